@@ -1,0 +1,28 @@
+# Helpers so that a new module or test is one line.
+
+set(VOXCAP_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+# voxcap_add_module(NAME SOURCES a.cpp b.cpp DEPS other_target ...)
+# Creates library voxcap_<NAME> from modules/<NAME>/src, with modules/<NAME>/include public.
+function(voxcap_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target voxcap_${name})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_options(${target} PRIVATE ${VOXCAP_WARNINGS})
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  add_library(voxcap::${name} ALIAS ${target})
+endfunction()
+
+# voxcap_add_test(NAME DEPS voxcap::core ...)
+# Builds tests/<NAME>_test.cpp into test_<NAME> and registers its Catch2 cases with CTest.
+function(voxcap_add_test name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  set(target test_${name})
+  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cpp)
+  target_compile_options(${target} PRIVATE ${VOXCAP_WARNINGS})
+  target_link_libraries(${target} PRIVATE voxcap_test_main voxcap_testing ${ARG_DEPS})
+  catch_discover_tests(${target}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES ENVIRONMENT "VOXCAP_SHARED_DIR=${VOXCAP_SHARED_DIR};VOXCAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()

@@ -1,0 +1,65 @@
+#pragma once
+// The paper's body model (Sec. 3, Fig. 2): 10 cylinders hung on the 15-joint skeleton.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "voxcap/core/skeleton.h"
+
+namespace voxcap {
+
+// Body-part ids, used as the `label` of pixels and voxels. 0 means "no part".
+enum class BodyPart : int {
+  None = 0,
+  Head = 1, Torso,
+  LUpperArm, RUpperArm, LLowerArm, RLowerArm,
+  LUpperLeg, RUpperLeg, LLowerLeg, RLowerLeg,
+};
+constexpr int kNumParts = 10;
+
+inline constexpr int idx(BodyPart p) { return static_cast<int>(p); }
+const char* partName(BodyPart p);
+// The i-th part, i in [0, kNumParts).
+inline BodyPart partAt(int i) { return static_cast<BodyPart>(i + 1); }
+
+// One cylinder: its axis runs from the proximal joint to the distal joint, extended beyond the
+// distal end by `distal_extension` metres (the top of the head above its centre, the hand past the
+// wrist) and shortened at the proximal end by `proximal_inset` (the head starts above the neck).
+struct Cylinder {
+  BodyPart part = BodyPart::None;
+  Joint proximal = Joint::Pelvis;
+  Joint distal = Joint::Pelvis;
+  double radius = 0.05;       // metres
+  double length = 0.0;        // proximal-to-distal joint distance, metres
+  double distal_extension = 0.0;
+  double proximal_inset = 0.0;
+};
+
+// A point sampled on the model, with the part it belongs to.
+struct ModelPoint {
+  Eigen::Vector3d position;
+  BodyPart part;
+};
+
+class BodyModel {
+ public:
+  // Cylinders with typical adult radii and the bone lengths of `skeleton` (which must be complete).
+  static BodyModel fromSkeleton(const Skeleton& skeleton);
+
+  const Cylinder& cylinder(BodyPart p) const { return cylinders_[idx(p) - 1]; }
+  Cylinder& cylinder(BodyPart p) { return cylinders_[idx(p) - 1]; }
+  const std::array<Cylinder, kNumParts>& cylinders() const { return cylinders_; }
+
+  // End points of a cylinder's axis for the joint positions of `pose`.
+  void axis(BodyPart p, const Skeleton& pose, Eigen::Vector3d& start, Eigen::Vector3d& end) const;
+  // Distance from x to the cylinder's solid (0 inside).
+  double distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const;
+  // Points on the side surfaces of every cylinder, about `spacing` metres apart.
+  std::vector<ModelPoint> sampleSurface(const Skeleton& pose, double spacing) const;
+
+ private:
+  std::array<Cylinder, kNumParts> cylinders_;
+};
+
+}  // namespace voxcap

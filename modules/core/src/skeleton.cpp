@@ -1,0 +1,62 @@
+#include "voxcap/core/skeleton.h"
+
+namespace voxcap {
+namespace {
+
+const char* const kNames[kNumJoints] = {
+    "head",  "neck",    "pelvis",  "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_wrist",
+    "r_wrist", "l_hip", "r_hip",   "l_knee",     "r_knee",     "l_ankle", "r_ankle"};
+
+const Joint kParents[kNumJoints] = {
+    Joint::Neck,      Joint::Pelvis,    Joint::Pelvis,    Joint::Neck,   Joint::Neck,
+    Joint::LShoulder, Joint::RShoulder, Joint::LElbow,    Joint::RElbow, Joint::Pelvis,
+    Joint::Pelvis,    Joint::LHip,      Joint::RHip,      Joint::LKnee,  Joint::RKnee};
+
+}  // namespace
+
+const char* jointName(Joint j) { return kNames[idx(j)]; }
+
+std::optional<Joint> jointFromName(const std::string& name) {
+  for (int i = 0; i < kNumJoints; ++i)
+    if (name == kNames[i]) return static_cast<Joint>(i);
+  return std::nullopt;
+}
+
+Joint jointParent(Joint j) { return kParents[idx(j)]; }
+
+bool isLeft(Joint j) { return kNames[idx(j)][0] == 'l' && kNames[idx(j)][1] == '_'; }
+
+Joint jointMirror(Joint j) {
+  const std::string name = kNames[idx(j)];
+  if (name.size() > 2 && name[1] == '_') {
+    std::string other = name;
+    other[0] = name[0] == 'l' ? 'r' : 'l';
+    return *jointFromName(other);
+  }
+  return j;
+}
+
+Skeleton::Skeleton() {
+  position.fill(Eigen::Vector3d::Zero());
+  valid.fill(false);
+}
+
+bool Skeleton::complete() const {
+  for (bool v : valid)
+    if (!v) return false;
+  return true;
+}
+
+bool Skeleton::empty() const {
+  for (bool v : valid)
+    if (v) return false;
+  return true;
+}
+
+double Skeleton::boneLength(Joint j) const {
+  const Joint p = jointParent(j);
+  if (p == j || !has(j) || !has(p)) return 0.0;
+  return (position[idx(j)] - position[idx(p)]).norm();
+}
+
+}  // namespace voxcap

@@ -1,0 +1,31 @@
+#pragma once
+// Write-then-rename: a file is written under a temporary name in the same folder and renamed over
+// the target only when complete, so an interrupted run never leaves half a file behind.
+
+#include <string>
+
+namespace voxcap {
+
+class AtomicFile {
+ public:
+  // Creates the parent folder if needed. The temporary name keeps the extension (image and YAML
+  // writers pick their format from it): <dir>/.<stem>.partial<ext>.
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();  // removes the temporary file if commit() was not called
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& tempPath() const { return temp_; }
+  const std::string& path() const { return path_; }
+  void commit();  // renames the temporary file onto the target; throws voxcap::Error on failure
+
+ private:
+  std::string path_;
+  std::string temp_;
+  bool committed_ = false;
+};
+
+// Convenience: the whole text written atomically.
+void writeTextFile(const std::string& path, const std::string& text);
+
+}  // namespace voxcap

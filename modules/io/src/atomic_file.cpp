@@ -1,0 +1,48 @@
+#include "voxcap/io/atomic_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "voxcap/core/error.h"
+
+namespace fs = std::filesystem;
+
+namespace voxcap {
+
+AtomicFile::AtomicFile(const std::string& path) : path_(path) {
+  const fs::path p(path);
+  if (p.has_parent_path()) {
+    std::error_code ec;
+    fs::create_directories(p.parent_path(), ec);
+    if (ec) throw fileError(p.parent_path().string(), "cannot create folder: " + ec.message());
+  }
+  temp_ = (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string())).string();
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove(temp_, ec);
+  }
+}
+
+void AtomicFile::commit() {
+  std::error_code ec;
+  fs::rename(temp_, path_, ec);
+  if (ec) throw fileError(path_, "cannot be written: " + ec.message());
+  committed_ = true;
+}
+
+void writeTextFile(const std::string& path, const std::string& text) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.tempPath(), std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out) throw fileError(path, "cannot be written");
+  }
+  file.commit();
+}
+
+}  // namespace voxcap

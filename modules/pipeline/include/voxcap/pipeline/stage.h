@@ -1,0 +1,67 @@
+#pragma once
+// A pipeline stage (PCL style): public non-virtual entry points check their inputs, then call one
+// protected virtual that does the work. Stages are built by name from the StageRegistry.
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "voxcap/core/camera.h"
+#include "voxcap/core/error.h"
+#include "voxcap/pipeline/options.h"
+#include "voxcap/pipeline/payload.h"
+
+namespace voxcap {
+
+// What a stage may know about the run before the first frame.
+struct StageContext {
+  Rig rig;
+  std::string dataset_dir;
+  std::string cache_dir;  // for tables computed once per rig (may be empty: no caching)
+};
+
+// What a stage may read of the frame beyond its input: the frame's files, and the last payload of
+// each type produced earlier in this frame (so init can use the silhouettes behind a cloud).
+struct FrameContext {
+  explicit FrameContext(FrameSet frame_set) : frames(std::move(frame_set)) {}
+  FrameSet frames;
+  std::map<PayloadType, Payload> latest;
+  const SilhouetteSet* silhouettes() const;
+  const CloudPayload* cloud() const;
+};
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+
+  const std::string& type() const { return type_; }
+  virtual PayloadType inputType() const = 0;
+  virtual PayloadType outputType() const = 0;
+
+  Options& options() { return options_; }
+  const Options& options() const { return options_; }
+
+  // Validates the options (throws voxcap::Error naming the stage and option), then prepares for the rig.
+  void initialize(const StageContext& context);
+  // Checks the input's type, then runs the stage on one frame.
+  Payload process(const Payload& input, FrameContext& frame);
+
+ protected:
+  // Called once after construction: declare options with options().add(...).
+  virtual void declareOptions(Options& options) {}
+  // Throw (via optionError) when an option value is out of range.
+  virtual void checkOptions() const {}
+  virtual void prepare(const StageContext& context) {}
+  virtual Payload run(const Payload& input, FrameContext& frame) = 0;
+
+  Error optionError(const std::string& option, const std::string& problem) const;
+  void requirePositive(const std::string& option, double value) const;
+  void requireNonNegative(const std::string& option, double value) const;
+
+ private:
+  friend class StageRegistry;
+  std::string type_;
+  Options options_;
+};
+
+}  // namespace voxcap

@@ -1,0 +1,137 @@
+#include "voxcap/pipeline/runner.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "voxcap/core/error.h"
+#include "voxcap/io/atomic_file.h"
+#include "voxcap/io/joints_csv.h"
+#include "voxcap/pipeline/dump_writer.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace voxcap {
+
+void parseFrameRange(const std::string& text, int& first, int& end) {
+  const auto colon = text.find(':');
+  auto parse = [&](const std::string& s, int fallback) {
+    if (s.empty()) return fallback;
+    if (s.find_first_not_of("0123456789") != std::string::npos)
+      throw Error("--frames '" + text + "': expected A:B with non-negative frame numbers");
+    return std::stoi(s);
+  };
+  if (colon == std::string::npos) throw Error("--frames '" + text + "': expected A:B (B exclusive), A: or :B");
+  first = parse(text.substr(0, colon), 0);
+  end = parse(text.substr(colon + 1), -1);
+  if (end >= 0 && end <= first) throw Error("--frames '" + text + "': the range is empty");
+}
+
+namespace {
+
+nlohmann::json summaryJson(const Pipeline& pipeline, const Dataset& dataset, const RunOptions& opt,
+                           const RunSummary& s, int first, int end) {
+  nlohmann::json j;
+  j["pipeline"] = pipeline.name();
+  j["stages_config"] = pipeline.describe();
+  j["dataset"] = dataset.dir();
+  j["frames"] = {{"first", first}, {"end", end}, {"total", s.frames_total}, {"ok", s.frames_ok},
+                 {"failed", s.frames_failed}};
+  j["camera_frames_missing"] = s.camera_frames_missing;
+  j["wall_seconds"] = s.wall_seconds;
+  j["fps_end_to_end"] = s.fps;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageStats& st : s.stages)
+    stages.push_back({{"type", st.type}, {"frames_processed", st.frames_processed},
+                      {"frames_failed", st.frames_failed}, {"mean_ms", st.meanMs()}, {"max_ms", st.max_ms}});
+  j["stages"] = stages;
+  j["failures"] = s.failures;
+  if (!s.joints_csv.empty()) j["joints_csv"] = s.joints_csv;
+  return j;
+}
+
+}  // namespace
+
+RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset, const RunOptions& options) {
+  if (options.out_dir.empty()) throw Error("no output folder given (--out DIR)");
+  fs::create_directories(options.out_dir);
+  const int first = options.first_frame;
+  const int end = options.end_frame < 0 ? dataset->frameCount() : std::min(options.end_frame, dataset->frameCount());
+  if (first >= end)
+    throw Error("no frames to run: range [" + std::to_string(first) + ", " + std::to_string(end) + ") of a dataset with " +
+                std::to_string(dataset->frameCount()) + " frames");
+
+  StageContext context;
+  context.rig = dataset->rig();
+  context.dataset_dir = dataset->dir();
+  context.cache_dir = (fs::path(options.out_dir) / "cache").string();
+  pipeline.initialize(context);
+
+  RunSummary summary;
+  for (const PipelineStep& step : pipeline.steps()) summary.stages.push_back({step.stage->type()});
+  std::unique_ptr<JointsCsvWriter> joints;
+  if (pipeline.outputType() == PayloadType::Pose) {
+    summary.joints_csv = (fs::path(options.out_dir) / "joints.csv").string();
+    joints = std::make_unique<JointsCsvWriter>(summary.joints_csv);
+  }
+
+  const bool tty = options.progress && isatty(STDERR_FILENO);
+  const auto run_start = Clock::now();
+  for (int f = first; f < end; ++f) {
+    FrameContext frame(dataset->frame(f));
+    Payload payload = frame.frames;
+    bool ok = true;
+    for (size_t s = 0; s < pipeline.steps().size(); ++s) {
+      PipelineStep& step = pipeline.steps()[s];
+      StageStats& stats = summary.stages[s];
+      const auto t0 = Clock::now();
+      try {
+        payload = step.stage->process(payload, frame);
+      } catch (const std::exception& e) {
+        ++stats.frames_failed;
+        summary.failures.push_back("frame " + std::to_string(f) + ": stage " + step.stage->type() + ": " + e.what());
+        spdlog::warn("{} (frame skipped)", summary.failures.back());
+        ok = false;
+        break;
+      }
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      ++stats.frames_processed;
+      stats.total_ms += ms;
+      stats.max_ms = std::max(stats.max_ms, ms);
+      frame.latest.insert_or_assign(payloadType(payload), payload);
+      if (step.dump) {
+        try {
+          writeDump(payload, (fs::path(options.out_dir) / "dumps" / step.stage->type()).string());
+        } catch (const std::exception& e) {
+          spdlog::warn("frame {}: dump of stage {} failed: {}", f, step.stage->type(), e.what());
+        }
+      }
+    }
+    for (const std::string& p : frame.frames.problems()) {
+      ++summary.camera_frames_missing;
+      spdlog::warn("frame {}: {}", f, p);
+    }
+    ++summary.frames_total;
+    ok ? ++summary.frames_ok : ++summary.frames_failed;
+    if (joints) joints->write(f, ok ? std::get<PosePayload>(payload).pose : Skeleton());
+    if (tty) {
+      const double secs = std::chrono::duration<double>(Clock::now() - run_start).count();
+      std::fprintf(stderr, "\r%d/%d frames, %.1f fps   ", summary.frames_total, end - first,
+                   secs > 0 ? summary.frames_total / secs : 0.0);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  if (joints) joints->close();
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - run_start).count();
+  summary.fps = summary.wall_seconds > 0 ? summary.frames_total / summary.wall_seconds : 0.0;
+  summary.run_json = (fs::path(options.out_dir) / "run.json").string();
+  writeTextFile(summary.run_json, summaryJson(pipeline, *dataset, options, summary, first, end).dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace voxcap

@@ -1,0 +1,24 @@
+#pragma once
+// Stage `silhouette.load`: the dataset's silhouette masks as a silhouette set (frame set -> silhouette
+// set). A camera without a readable mask for the frame is left out; too few cameras fail the frame.
+
+#include "voxcap/pipeline/stage.h"
+
+namespace voxcap {
+
+class SilhouetteLoadStage : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::FrameSet; }
+  PayloadType outputType() const override { return PayloadType::SilhouetteSet; }
+
+ protected:
+  void declareOptions(Options& options) override;
+  void checkOptions() const override;
+  Payload run(const Payload& input, FrameContext& frame) override;
+
+ private:
+  int threshold_ = 0;
+  int min_cameras_ = 1;
+};
+
+}  // namespace voxcap

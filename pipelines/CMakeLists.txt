@@ -1,0 +1,10 @@
+# The stage registry every front end shares, and the `voxcap` command.
+add_library(voxcap_builtin_stages STATIC runner/builtin_stages.cpp)
+target_include_directories(voxcap_builtin_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
+target_compile_options(voxcap_builtin_stages PRIVATE ${VOXCAP_WARNINGS})
+target_link_libraries(voxcap_builtin_stages PUBLIC voxcap::pipeline PRIVATE voxcap::silhouette)
+
+add_executable(voxcap runner/main.cpp runner/commands.cpp)
+target_compile_options(voxcap PRIVATE ${VOXCAP_WARNINGS})
+target_link_libraries(voxcap PRIVATE voxcap_builtin_stages voxcap::eval CLI11::CLI11 spdlog::spdlog)
+set_target_properties(voxcap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,81 @@
+#include "commands.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "builtin_stages.h"
+#include "voxcap/core/error.h"
+#include "voxcap/eval/pose_error.h"
+#include "voxcap/pipeline/runner.h"
+
+namespace voxcap::cli {
+namespace {
+
+std::vector<Override> parseOverrides(const std::vector<std::string>& args) {
+  std::vector<Override> out;
+  for (const std::string& a : args) {
+    if (a.rfind("--", 0) != 0) throw Error("unexpected argument '" + a + "' (overrides look like --<stage>.<option>=<value>)");
+    out.push_back(parseOverride(a));
+  }
+  return out;
+}
+
+}  // namespace
+
+int runCommand(const RunArgs& args) {
+  Pipeline pipeline = Pipeline::load(args.pipeline, builtinStages(), parseOverrides(args.overrides));
+  auto dataset = Dataset::open(args.dataset);
+  RunOptions opt;
+  opt.out_dir = args.out;
+  opt.progress = !args.quiet;
+  if (!args.frames.empty()) parseFrameRange(args.frames, opt.first_frame, opt.end_frame);
+  spdlog::info("pipeline {} on {} ({} cameras, {} frames)", args.pipeline, args.dataset,
+               dataset->rig().cameras.size(), dataset->frameCount());
+  const RunSummary s = runPipeline(pipeline, dataset, opt);
+  std::printf("%d frames (%d ok, %d failed, %d camera frames missing) at %.1f fps end to end\n", s.frames_total,
+              s.frames_ok, s.frames_failed, s.camera_frames_missing, s.fps);
+  for (const StageStats& st : s.stages)
+    std::printf("  %-22s %8.2f ms mean  %8.2f ms max  %d failed\n", st.type.c_str(), st.meanMs(), st.max_ms,
+                st.frames_failed);
+  if (!s.joints_csv.empty()) std::printf("poses:   %s\n", s.joints_csv.c_str());
+  std::printf("summary: %s\n", s.run_json.c_str());
+  std::printf("dumps:   %s\n", (std::filesystem::path(args.out) / "dumps").string().c_str());
+  return 0;
+}
+
+int stagesCommand() {
+  for (const StageRegistry::Entry& e : builtinStages().entries()) {
+    auto stage = builtinStages().create(e.type);
+    std::printf("%s  (%s -> %s)\n  %s\n", e.type.c_str(), payloadTypeName(stage->inputType()),
+                payloadTypeName(stage->outputType()), e.description.c_str());
+    for (const OptionInfo& o : stage->options().list())
+      std::printf("    %-20s %-8s default %-10s %s\n", o.name.c_str(), o.type.c_str(), o.default_value.c_str(),
+                  o.help.c_str());
+    std::printf("    %-20s %-8s default %-10s %s\n\n", "dump", "bool", "false",
+                "write this stage's output under <out>/dumps/<stage>/");
+  }
+  return 0;
+}
+
+int validateCommand(const std::string& path, const std::vector<std::string>& overrides) {
+  Pipeline pipeline = Pipeline::load(path, builtinStages(), parseOverrides(overrides));
+  std::printf("%s: valid, %zu stages, gives a %s\n%s", path.c_str(), pipeline.steps().size(),
+              payloadTypeName(pipeline.outputType()), pipeline.describe().c_str());
+  return 0;
+}
+
+int evalCommand(const EvalArgs& args) {
+  const auto truth = readJointsCsv(args.truth);
+  const auto estimate = readJointsCsv(args.estimate);
+  const EvalResult r = evaluatePoses(truth, estimate);
+  std::printf("%s\n", evalSummaryText(r).c_str());
+  if (!args.out.empty()) {
+    writeEvalOutputs(r, args.out);
+    std::printf("wrote %s/eval.json, per_frame.csv, error_over_frames.png, per_joint.png\n", args.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace voxcap::cli

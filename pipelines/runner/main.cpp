@@ -1,0 +1,64 @@
+// voxcap: markerless motion capture from calibrated cameras. See README.md.
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.h"
+#include "voxcap/core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace voxcap::cli;
+  spdlog::set_default_logger(spdlog::stderr_color_st("voxcap"));
+  spdlog::set_pattern("[%l] %v");
+
+  CLI::App app{"voxcap: markerless human motion capture from several calibrated cameras"};
+  app.require_subcommand(1);
+
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "run a pipeline over a dataset");
+  run->add_option("pipeline", run_args.pipeline, "pipeline file (YAML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--dataset", run_args.dataset, "dataset folder (../shared/spec/dataset-format.md)")->required();
+  run->add_option("--out", run_args.out, "output folder")->required();
+  run->add_option("--frames", run_args.frames, "frame range A:B (B exclusive)");
+  run->add_flag("--quiet", run_args.quiet, "no progress line");
+  run->allow_extras();
+  run->footer("Options of any stage can be overridden as --<stage>.<option>=<value>, e.g. --carve.sfs.voxel_size=0.01");
+
+  CLI::App* stages = app.add_subcommand("stages", "list every stage with its options");
+
+  std::string validate_path;
+  CLI::App* validate = app.add_subcommand("validate", "check a pipeline file without running it");
+  validate->add_option("pipeline", validate_path, "pipeline file (YAML)")->required();
+  validate->allow_extras();
+
+  EvalArgs eval_args;
+  CLI::App* eval = app.add_subcommand("eval", "joint error (paper Eq. 7) of an estimate against the truth");
+  eval->add_option("--truth", eval_args.truth, "ground-truth joints.csv")->required();
+  eval->add_option("--estimate", eval_args.estimate, "estimated joints.csv")->required();
+  eval->add_option("--out", eval_args.out, "folder for eval.json, per_frame.csv and plots");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*run) {
+      run_args.overrides = run->remaining();
+      return runCommand(run_args);
+    }
+    if (*stages) return stagesCommand();
+    if (*validate) return validateCommand(validate_path, validate->remaining());
+    if (*eval) return evalCommand(eval_args);
+  } catch (const voxcap::Error& e) {
+    std::fprintf(stderr, "voxcap: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "voxcap: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,3 @@
+# Load the dataset's silhouettes and dump them as PNG (a quick look at the input).
+- type: silhouette.load
+  dump: true

@@ -1,0 +1,25 @@
+# One test file per unit, mirroring modules/. `voxcap_add_test(NAME DEPS ...)` builds NAME_test.cpp.
+add_library(voxcap_test_main STATIC support/catch_main.cpp)
+target_link_libraries(voxcap_test_main PUBLIC Catch2::Catch2)
+
+# Shared test support: synthetic cameras and scenes with exact ground truth, temporary folders.
+add_library(voxcap_testing STATIC support/scene.cpp)
+target_include_directories(voxcap_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(voxcap_testing PUBLIC voxcap::io opencv_imgproc Catch2::Catch2)
+target_compile_definitions(voxcap_testing PRIVATE
+  VOXCAP_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}" VOXCAP_SHARED_DIR_DEFAULT="${VOXCAP_SHARED_DIR}")
+
+voxcap_add_test(camera DEPS opencv_calib3d)
+voxcap_add_test(skeleton)
+voxcap_add_test(body_model)
+voxcap_add_test(rig_io)
+voxcap_add_test(joints_csv)
+voxcap_add_test(dataset)
+voxcap_add_test(cloud_io)
+voxcap_add_test(pose_error DEPS voxcap::eval)
+voxcap_add_test(options DEPS voxcap::pipeline)
+voxcap_add_test(pipeline DEPS voxcap_builtin_stages)
+voxcap_add_test(runner DEPS voxcap_builtin_stages)
+voxcap_add_test(cli)
+add_dependencies(test_cli voxcap)
+target_compile_definitions(test_cli PRIVATE VOXCAP_BIN="$<TARGET_FILE:voxcap>")

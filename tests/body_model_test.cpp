@@ -1,0 +1,65 @@
+#include <catch2/catch.hpp>
+#include <set>
+
+#include "voxcap/core/body_model.h"
+
+using namespace voxcap;
+
+namespace {
+Skeleton standing() {
+  Skeleton s;
+  s.set(Joint::Pelvis, {0, 0, 0.95});
+  s.set(Joint::Neck, {0, 0, 1.45});
+  s.set(Joint::Head, {0, 0, 1.62});
+  for (int side : {-1, 1}) {
+    const bool left = side > 0;  // subject faces -Y, so the subject's left is +X
+    s.set(left ? Joint::LShoulder : Joint::RShoulder, {side * 0.18, 0, 1.42});
+    s.set(left ? Joint::LElbow : Joint::RElbow, {side * 0.20, 0, 1.12});
+    s.set(left ? Joint::LWrist : Joint::RWrist, {side * 0.21, 0, 0.86});
+    s.set(left ? Joint::LHip : Joint::RHip, {side * 0.09, 0, 0.93});
+    s.set(left ? Joint::LKnee : Joint::RKnee, {side * 0.10, 0, 0.50});
+    s.set(left ? Joint::LAnkle : Joint::RAnkle, {side * 0.10, 0, 0.08});
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("the model has the paper's 10 cylinders with lengths from the skeleton", "[body_model]") {
+  const Skeleton s = standing();
+  const BodyModel m = BodyModel::fromSkeleton(s);
+  std::set<int> parts;
+  for (const Cylinder& c : m.cylinders()) {
+    parts.insert(idx(c.part));
+    CHECK(c.radius > 0);
+    CHECK(c.length == Approx((s[c.distal] - s[c.proximal]).norm()));
+  }
+  CHECK(parts.size() == 10);
+  CHECK(m.cylinder(BodyPart::LLowerLeg).length == Approx(0.42));
+}
+
+TEST_CASE("surface samples lie on their own cylinder's surface", "[body_model]") {
+  const Skeleton s = standing();
+  const BodyModel m = BodyModel::fromSkeleton(s);
+  const auto pts = m.sampleSurface(s, 0.02);
+  REQUIRE(pts.size() > 500);
+  std::set<int> seen;
+  for (const ModelPoint& p : pts) {
+    seen.insert(idx(p.part));
+    CHECK(m.distanceToPart(p.part, s, p.position) < 1e-9);
+    // Just outside along the radial direction it is no longer inside.
+    Eigen::Vector3d a, b;
+    m.axis(p.part, s, a, b);
+    const Eigen::Vector3d u = (b - a).normalized();
+    Eigen::Vector3d radial = (p.position - a) - (p.position - a).dot(u) * u;
+    CHECK(radial.norm() == Approx(m.cylinder(p.part).radius).margin(1e-9));
+  }
+  CHECK(seen.size() == 10);
+}
+
+TEST_CASE("distance to a part is zero inside and grows outside", "[body_model]") {
+  const Skeleton s = standing();
+  const BodyModel m = BodyModel::fromSkeleton(s);
+  CHECK(m.distanceToPart(BodyPart::Torso, s, {0, 0, 1.2}) == 0.0);
+  CHECK(m.distanceToPart(BodyPart::Torso, s, {0.5, 0, 1.2}) == Approx(0.5 - 0.15));
+  CHECK(m.distanceToPart(BodyPart::Head, s, {0, 0, 1.62 + 0.10 + 0.2}) == Approx(0.2));
+}

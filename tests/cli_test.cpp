@@ -1,0 +1,93 @@
+// The `voxcap` command end to end: exit codes and messages a user sees.
+#include <catch2/catch.hpp>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "scene.h"
+#include "voxcap/io/joints_csv.h"
+
+using namespace voxcap;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;
+};
+Result run(const std::string& args) {
+  const std::string cmd = std::string(VOXCAP_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe);
+  std::string out;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+}  // namespace
+
+TEST_CASE("voxcap stages lists stages with their options", "[cli]") {
+  const Result r = run("stages");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("silhouette.load") && Catch::Contains("min_cameras") &&
+                           Catch::Contains("frame set -> silhouette set"));
+}
+
+TEST_CASE("voxcap validate names the problem and exits non-zero", "[cli]") {
+  test::TempDir dir;
+  std::ofstream(dir.file("bad.yaml")) << "- type: silhouette.load\n  treshold: 3\n";
+  const Result r = run("validate " + dir.file("bad.yaml"));
+  CHECK(r.code != 0);
+  CHECK_THAT(r.output, Catch::Contains("bad.yaml:1") && Catch::Contains("unknown option 'treshold'") &&
+                           Catch::Contains("valid options: threshold, min_cameras"));
+  std::ofstream(dir.file("good.yaml")) << "- type: silhouette.load\n";
+  CHECK(run("validate " + dir.file("good.yaml")).code == 0);
+}
+
+TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
+  test::TempDir dir;
+  {
+    JointsCsvWriter truth(dir.file("truth.csv")), est(dir.file("est.csv"));
+    for (int f = 0; f < 5; ++f) {
+      Skeleton a, b;
+      for (int j = 0; j < kNumJoints; ++j) {
+        a.set(static_cast<Joint>(j), {0.1 * j, 0, 1});
+        b.set(static_cast<Joint>(j), {0.1 * j, 0.010, 1});
+      }
+      truth.write(f, a);
+      est.write(f, b);
+    }
+  }
+  const Result r = run("eval --truth " + dir.file("truth.csv") + " --estimate " + dir.file("est.csv") + " --out " + dir.file("ev"));
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("mean error 10.0 mm over 5 frames"));
+  CHECK(std::filesystem::exists(dir.file("ev/eval.json")));
+  CHECK(std::filesystem::exists(dir.file("ev/error_over_frames.png")));
+  const Result bad = run("eval --truth " + dir.file("none.csv") + " --estimate " + dir.file("est.csv"));
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("none.csv: cannot be opened"));
+}
+
+TEST_CASE("voxcap run on a fixture dataset writes run.json and refuses a bad override", "[cli]") {
+  test::TempDir dir;
+  Rig rig = test::ringRig(2, 4.0, 2.0, 64, 48);
+  test::Scene scene{std::make_shared<test::Sphere>(Eigen::Vector3d(0, 0, 1), 0.4)};
+  std::vector<std::vector<cv::Mat>> masks(3);
+  for (auto& f : masks)
+    for (const Camera& cam : rig.cameras) f.push_back(test::renderMask(cam, scene));
+  test::writeDataset(dir.file("ds"), rig, masks);
+  std::ofstream(dir.file("p.yaml")) << "- type: silhouette.load\n";
+  const Result ok = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") + " --out " + dir.file("out") + " --quiet");
+  CHECK(ok.code == 0);
+  CHECK_THAT(ok.output, Catch::Contains("3 frames (3 ok, 0 failed"));
+  CHECK(std::filesystem::exists(dir.file("out/run.json")));
+  const Result bad = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") + " --out " + dir.file("out2") +
+                         " --silhouette.load.thresh=4");
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("has no option 'thresh'"));
+  CHECK_FALSE(std::filesystem::exists(dir.file("out2/run.json")));
+  const Result nods = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("nothing") + " --out " + dir.file("out3"));
+  CHECK(nods.code != 0);
+  CHECK_THAT(nods.output, Catch::Contains("dataset folder not found"));
+}

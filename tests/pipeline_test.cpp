@@ -1,0 +1,110 @@
+#include <catch2/catch.hpp>
+
+#include "builtin_stages.h"
+#include "scene.h"
+#include "voxcap/core/error.h"
+#include "voxcap/pipeline/pipeline.h"
+
+using namespace voxcap;
+
+namespace {
+
+// A stage of each shape, registered only in this test.
+class CloudFromMasks : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::SilhouetteSet; }
+  PayloadType outputType() const override { return PayloadType::Cloud; }
+
+ protected:
+  void declareOptions(Options& o) override { o.add("voxel_size", "edge", &size_, 0.02); }
+  void checkOptions() const override { requirePositive("voxel_size", size_); }
+  Payload run(const Payload& in, FrameContext&) override { return CloudPayload{}; }
+  double size_ = 0;
+};
+
+StageRegistry testRegistry() {
+  StageRegistry r;
+  r.add("silhouette.load", "", [] { return builtinStages().create("silhouette.load"); });
+  r.add<CloudFromMasks>("test.cloud", "masks to cloud");
+  return r;
+}
+
+std::string errorOf(const std::string& text, const std::vector<Override>& o = {}) {
+  try {
+    Pipeline::parse(text, "p.yaml", testRegistry(), o);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("a good pipeline loads with its options and dump flags", "[pipeline]") {
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0.01\n  dump: true\n",
+                               "p.yaml", testRegistry());
+  REQUIRE(p.steps().size() == 2);
+  CHECK(p.outputType() == PayloadType::Cloud);
+  CHECK_FALSE(p.steps()[0].dump);
+  CHECK(p.steps()[1].dump);
+  CHECK(p.steps()[1].line == 2);
+  CHECK_THAT(p.describe(), Catch::Contains("test.cloud voxel_size=0.01 dump=true"));
+}
+
+TEST_CASE("adjacent stages whose types do not match are refused at load", "[pipeline]") {
+  CHECK_THAT(errorOf("- type: test.cloud\n"),
+             Catch::Contains("p.yaml:1: stage 'test.cloud' takes a silhouette set but the dataset reader gives a frame set"));
+  CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n- type: test.cloud\n"),
+             Catch::Contains("p.yaml:3") && Catch::Contains("stage 'test.cloud' gives a labelled cloud"));
+}
+
+TEST_CASE("unknown stages and options are named with what is valid", "[pipeline]") {
+  CHECK_THAT(errorOf("- type: carve.nope\n"),
+             Catch::Contains("p.yaml:1: unknown stage 'carve.nope'; known stages: silhouette.load, test.cloud"));
+  CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n  voxelsize: 1\n"),
+             Catch::Contains("p.yaml:2") && Catch::Contains("unknown option 'voxelsize'") &&
+                 Catch::Contains("valid options: voxel_size, dump"));
+  CHECK_THAT(errorOf("- type: silhouette.load\n  threshold: high\n"), Catch::Contains("must be an integer, got 'high'"));
+  CHECK_THAT(errorOf("- voxel_size: 1\n"), Catch::Contains("stage has no 'type'"));
+}
+
+TEST_CASE("empty, non-YAML and non-list files are refused", "[pipeline]") {
+  CHECK_THAT(errorOf(""), Catch::Contains("empty pipeline"));
+  CHECK_THAT(errorOf("- type: [unclosed\n"), Catch::Contains("not valid YAML"));
+  CHECK_THAT(errorOf("type: silhouette.load\n"), Catch::Contains("a pipeline is a YAML list of stages"));
+  CHECK_THROWS_WITH(Pipeline::load("/nonexistent/p.yaml", testRegistry()), Catch::Contains("/nonexistent/p.yaml"));
+}
+
+TEST_CASE("overrides parse as --<stage>.<option>=value and apply", "[pipeline]") {
+  const Override o = parseOverride("--carve.sfs.voxel_size=0.01");
+  CHECK(o.stage == "carve.sfs");
+  CHECK(o.option == "voxel_size");
+  CHECK(o.value == "0.01");
+  CHECK(parseOverride("--a.b=").value.empty());
+  CHECK_THROWS_WITH(parseOverride("--voxel_size=1"), Catch::Contains("--<stage>.<option>=<value>"));
+  CHECK_THROWS(parseOverride("--carve.sfs.voxel_size"));
+
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n", "p.yaml", testRegistry(),
+                               {parseOverride("--test.cloud.voxel_size=0.005"), parseOverride("--test.cloud.dump=true")});
+  CHECK(p.steps()[1].stage->options().list()[0].value == "0.005");
+  CHECK(p.steps()[1].dump);
+  CHECK_THAT(errorOf("- type: silhouette.load\n", {parseOverride("--test.cloud.voxel_size=1")}),
+             Catch::Contains("no stage 'test.cloud' in p.yaml"));
+  CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n", {parseOverride("--test.cloud.size=1")}),
+             Catch::Contains("has no option 'size'"));
+}
+
+TEST_CASE("out-of-range option values fail at initialisation, naming the stage", "[pipeline]") {
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0\n", "p.yaml", testRegistry());
+  CHECK_THROWS_WITH(p.initialize(StageContext{}),
+                    Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 (got 0)"));
+}
+
+TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {
+  const std::string src = test::sourceDir();
+  for (const char* name : {"silhouettes.yaml"}) {
+    const std::string path = src + "/pipelines/" + name;
+    INFO(path);
+    CHECK_NOTHROW(Pipeline::load(path, builtinStages()));
+  }
+}

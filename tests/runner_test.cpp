@@ -1,0 +1,129 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "builtin_stages.h"
+#include "scene.h"
+#include "voxcap/core/error.h"
+#include "voxcap/io/joints_csv.h"
+#include "voxcap/pipeline/runner.h"
+
+using namespace voxcap;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Gives a pose whose pelvis x is the number of cameras with a mask; fails on frame 2.
+class CountingPose : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::SilhouetteSet; }
+  PayloadType outputType() const override { return PayloadType::Pose; }
+
+ protected:
+  Payload run(const Payload& in, FrameContext& frame) override {
+    const auto& s = std::get<SilhouetteSet>(in);
+    if (s.frame == 2) throw Error("synthetic failure");
+    REQUIRE(frame.silhouettes() != nullptr);  // earlier payloads are visible to later stages
+    PosePayload p;
+    p.frame = s.frame;
+    p.pose.set(Joint::Pelvis, {static_cast<double>(s.available()), static_cast<double>(s.frame), 0.0});
+    return p;
+  }
+};
+
+StageRegistry testRegistry() {
+  StageRegistry r;
+  r.add("silhouette.load", "", [] { return builtinStages().create("silhouette.load"); });
+  r.add<CountingPose>("test.pose", "");
+  return r;
+}
+
+std::shared_ptr<Dataset> fixture(const test::TempDir& dir) {
+  Rig rig = test::ringRig(3, 4.0, 2.0, 96, 72);
+  test::Scene scene{std::make_shared<test::Sphere>(Eigen::Vector3d(0, 0, 1), 0.4)};
+  std::vector<std::vector<cv::Mat>> masks(5);
+  for (auto& f : masks)
+    for (const Camera& cam : rig.cameras) f.push_back(test::renderMask(cam, scene));
+  masks[1][0] = cv::Mat();  // C1 drops frame 1
+  test::writeDataset(dir.file("ds"), rig, masks);
+  return Dataset::open(dir.file("ds"));
+}
+
+}  // namespace
+
+TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", "[runner]") {
+  test::TempDir dir;
+  auto ds = fixture(dir);
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n  dump: true\n- type: test.pose\n", "p.yaml", testRegistry());
+  RunOptions opt;
+  opt.out_dir = dir.file("out");
+  opt.progress = false;
+  const RunSummary s = runPipeline(p, ds, opt);
+  CHECK(s.frames_total == 5);
+  CHECK(s.frames_failed == 1);
+  CHECK(s.camera_frames_missing == 1);
+  REQUIRE(s.failures.size() == 1);
+  CHECK_THAT(s.failures[0], Catch::Contains("frame 2: stage test.pose: synthetic failure"));
+
+  const auto rows = readJointsCsv(dir.file("out/joints.csv"));
+  REQUIRE(rows.size() == 5);
+  CHECK(rows[0].pose[Joint::Pelvis].x() == 3);
+  CHECK(rows[1].pose[Joint::Pelvis].x() == 2);  // the dropped camera is left out, the frame goes on
+  CHECK(rows[2].pose.empty());                  // the failed frame is an empty row
+  CHECK(rows[4].pose[Joint::Pelvis].y() == 4);
+
+  std::ifstream in(dir.file("out/run.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  CHECK(j["frames"]["failed"] == 1);
+  CHECK(j["camera_frames_missing"] == 1);
+  REQUIRE(j["stages"].size() == 2);
+  CHECK(j["stages"][0]["type"] == "silhouette.load");
+  CHECK(j["stages"][0]["frames_processed"] == 5);
+  CHECK(j["stages"][1]["frames_processed"] == 4);
+  CHECK(j["stages"][1]["frames_failed"] == 1);
+  CHECK(j["stages"][0]["max_ms"].get<double>() >= j["stages"][0]["mean_ms"].get<double>());
+  CHECK(j["fps_end_to_end"].get<double>() > 0);
+
+  // Dumps: a PNG per camera and frame for the stage with dump: true, only for present cameras.
+  const cv::Mat dumped = cv::imread(dir.file("out/dumps/silhouette.load/000000_cam0.png"), cv::IMREAD_UNCHANGED);
+  REQUIRE_FALSE(dumped.empty());
+  CHECK(cv::countNonZero(dumped) == cv::countNonZero(ds->frame(0).silhouette(0)));
+  CHECK_FALSE(fs::exists(dir.file("out/dumps/silhouette.load/000001_cam0.png")));
+  CHECK(fs::exists(dir.file("out/dumps/silhouette.load/000001_cam1.png")));
+  CHECK_FALSE(fs::exists(dir.file("out/dumps/test.pose")));
+}
+
+TEST_CASE("a frame range runs only those frames", "[runner]") {
+  test::TempDir dir;
+  auto ds = fixture(dir);
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
+  RunOptions opt;
+  opt.out_dir = dir.file("out");
+  opt.progress = false;
+  parseFrameRange("3:5", opt.first_frame, opt.end_frame);
+  const RunSummary s = runPipeline(p, ds, opt);
+  CHECK(s.frames_total == 2);
+  const auto rows = readJointsCsv(dir.file("out/joints.csv"));
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].frame == 3);
+  int a, b;
+  CHECK_THROWS_WITH(parseFrameRange("5:3", a, b), Catch::Contains("empty"));
+  CHECK_THROWS_WITH(parseFrameRange("x", a, b), Catch::Contains("expected A:B"));
+  parseFrameRange("7:", a, b);
+  CHECK(a == 7);
+  CHECK(b == -1);
+}
+
+TEST_CASE("too few cameras fail the frame in silhouette.load", "[runner]") {
+  test::TempDir dir;
+  auto ds = fixture(dir);
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n  min_cameras: 3\n- type: test.pose\n", "p.yaml", testRegistry());
+  RunOptions opt;
+  opt.out_dir = dir.file("out");
+  opt.progress = false;
+  const RunSummary s = runPipeline(p, ds, opt);
+  CHECK(s.stages[0].frames_failed == 1);
+  CHECK_THAT(s.failures[0], Catch::Contains("frame 1: stage silhouette.load: only 2 of 3 cameras"));
+}
