@@ -5,7 +5,7 @@ target_link_libraries(voxcap_test_main PUBLIC Catch2::Catch2)
 # Shared test support: synthetic cameras and scenes with exact ground truth, temporary folders.
 add_library(voxcap_testing STATIC support/scene.cpp)
 target_include_directories(voxcap_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(voxcap_testing PUBLIC voxcap::io opencv_imgproc Catch2::Catch2)
+target_link_libraries(voxcap_testing PUBLIC voxcap::io opencv_imgproc)
 target_compile_definitions(voxcap_testing PRIVATE
   VOXCAP_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}" VOXCAP_SHARED_DIR_DEFAULT="${VOXCAP_SHARED_DIR}")
 
@@ -23,3 +23,10 @@ voxcap_add_test(runner DEPS voxcap_builtin_stages)
 voxcap_add_test(cli)
 add_dependencies(test_cli voxcap)
 target_compile_definitions(test_cli PRIVATE VOXCAP_BIN="$<TARGET_FILE:voxcap>")
+voxcap_add_test(carving DEPS voxcap::carving voxcap_builtin_stages)
+voxcap_add_test(voxel_classes DEPS voxcap::voxel_classes)
+
+# Benchmarks (scripts/bench_*.sh run them); they reuse the synthetic scenes above.
+add_executable(bench_carve ${PROJECT_SOURCE_DIR}/scripts/bench/bench_carve.cpp)
+target_link_libraries(bench_carve PRIVATE voxcap_testing voxcap::carving voxcap::voxel_classes)
+set_target_properties(bench_carve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,6 +1,8 @@
 #include "builtin_stages.h"
 
+#include "voxcap/carving/sfs_stage.h"
 #include "voxcap/silhouette/load_stage.h"
+#include "voxcap/voxel_classes/classify_stage.h"
 
 namespace voxcap {
 
@@ -8,6 +10,9 @@ const StageRegistry& builtinStages() {
   static const StageRegistry registry = [] {
     StageRegistry r;
     r.add<SilhouetteLoadStage>("silhouette.load", "the dataset's silhouette masks (frame set -> silhouette set)");
+    r.add<SfsStage>("carve.sfs", "labelled shape-from-silhouette over a look-up table (silhouette set -> labelled cloud)");
+    r.add<ClassifyStage>("voxels.classify", "surface / middle / interior voxel classes by connectivity (cloud -> cloud)");
+    r.add<SelectStage>("voxels.select", "keep only the voxels of some classes (cloud -> cloud)");
     return r;
   }();
   return registry;

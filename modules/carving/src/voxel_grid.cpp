@@ -1,0 +1,62 @@
+#include "voxcap/carving/voxel_grid.h"
+
+#include <cmath>
+
+#include "voxcap/core/error.h"
+
+namespace voxcap {
+
+VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size) : origin_(volume.min), voxel_size_(voxel_size) {
+  if (!(voxel_size > 0)) throw Error("voxel size must be > 0");
+  for (int a = 0; a < 3; ++a) {
+    const int n = static_cast<int>(std::ceil((volume.max[a] - volume.min[a]) / voxel_size - 1e-9));
+    n_[a] = std::max(1, (n + kBlock - 1) / kBlock) * kBlock;
+  }
+}
+
+void VoxelGrid::voxelOfBlock(int b, int v, int& i, int& j, int& k) const {
+  const int bx = b % blocksX();
+  const int by = (b / blocksX()) % blocksY();
+  const int bz = b / (blocksX() * blocksY());
+  i = bx * kBlock + v % kBlock;
+  j = by * kBlock + (v / kBlock) % kBlock;
+  k = bz * kBlock + v / (kBlock * kBlock);
+}
+
+Box3d captureVolume(const Rig& rig) {
+  if (rig.volume) return *rig.volume;
+  if (rig.cameras.empty()) throw Error("rig has no cameras: no capture volume");
+  // Search the floor area around the cameras at 5 cm for points every camera sees.
+  double reach = 1.0;
+  for (const Camera& cam : rig.cameras) reach = std::max(reach, cam.centre().head<2>().norm());
+  const double step = 0.05;
+  Box3d box;
+  box.min = Eigen::Vector3d::Constant(1e9);
+  box.max = Eigen::Vector3d::Constant(-1e9);
+  bool any = false;
+  for (double z = 0.0; z <= 2.5 + 1e-9; z += step)
+    for (double y = -reach; y <= reach; y += step)
+      for (double x = -reach; x <= reach; x += step) {
+        const Eigen::Vector3d p(x, y, z);
+        bool all = true;
+        for (const Camera& cam : rig.cameras) {
+          const auto px = cam.project(p);
+          if (!px || !cam.inImage(*px)) {
+            all = false;
+            break;
+          }
+        }
+        if (!all) continue;
+        any = true;
+        box.min = box.min.cwiseMin(p);
+        box.max = box.max.cwiseMax(p);
+      }
+  if (!any) throw Error("no point of the floor area is seen by every camera; give rig.yaml a 'volume'");
+  box.min -= Eigen::Vector3d(step, step, 0);
+  box.max += Eigen::Vector3d(step, step, 0);
+  box.min.z() = std::max(0.0, box.min.z());
+  box.max.z() = std::min(2.5, box.max.z());
+  return box;
+}
+
+}  // namespace voxcap
