@@ -9,6 +9,8 @@
 #include "voxcap/core/error.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/pipeline/runner.h"
+#include "voxcap/synth/generator.h"
+#include <unistd.h>
 
 namespace voxcap::cli {
 namespace {
@@ -75,6 +77,28 @@ int evalCommand(const EvalArgs& args) {
     writeEvalOutputs(r, args.out);
     std::printf("wrote %s/eval.json, per_frame.csv, error_over_frames.png, per_joint.png\n", args.out.c_str());
   }
+  return 0;
+}
+
+int synthCommand(const SynthArgs& args) {
+  SynthOptions o;
+  o.motion = args.motion;
+  o.body = args.body;
+  o.rig = args.rig;
+  o.noise = args.noise;
+  o.frames = args.frames;
+  o.seed = args.seed;
+  o.fps = args.fps;
+  o.images = args.images;
+  o.body_assets = args.body_assets;
+  o.out = args.out;
+  const bool tty = !args.quiet && isatty(STDERR_FILENO);
+  const SynthSummary s = generateDataset(o, [&](int done, int total) {
+    if (tty && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\rsynth: %d/%d frames", done, total);
+  });
+  if (tty) std::fprintf(stderr, "\n");
+  std::printf("wrote %s: %d frames x %d cameras (%d camera frames dropped) in %.1f s\n", args.out.c_str(), s.frames,
+              s.cameras, s.camera_frames_dropped, s.seconds);
   return 0;
 }
 

@@ -17,9 +17,19 @@ int runCommand(const RunArgs& args);
 int stagesCommand();
 int validateCommand(const std::string& pipeline, const std::vector<std::string>& overrides);
 
+struct SynthArgs {
+  std::string motion = "builtin:combo", body = "procedural", rig = "he4", noise = "clean", out, body_assets;
+  int frames = 300;
+  unsigned seed = 1;
+  double fps = 0;
+  bool images = false, quiet = false;
+};
+
 struct EvalArgs {
   std::string truth, estimate, out;
 };
 int evalCommand(const EvalArgs& args);
+
+int synthCommand(const struct SynthArgs& args);
 
 }  // namespace voxcap::cli

@@ -40,6 +40,20 @@ int main(int argc, char** argv) {
   eval->add_option("--estimate", eval_args.estimate, "estimated joints.csv")->required();
   eval->add_option("--out", eval_args.out, "folder for eval.json, per_frame.csv and plots");
 
+  SynthArgs synth_args;
+  CLI::App* synth = app.add_subcommand("synth", "generate a synthetic multi-view dataset with exact ground truth");
+  synth->add_option("--motion", synth_args.motion, "builtin:<walk|jog|balance|gestures|combo> or a .bvh file")->capture_default_str();
+  synth->add_option("--body", synth_args.body, "procedural[:height=H,build=B]")->capture_default_str();
+  synth->add_option("--rig", synth_args.rig, "he4, ring8, tri3 or a rig.yaml")->capture_default_str();
+  synth->add_option("--noise", synth_args.noise, "clean, noisy or hard")->capture_default_str();
+  synth->add_option("--frames", synth_args.frames, "frames to write (0: a whole BVH clip)")->capture_default_str();
+  synth->add_option("--seed", synth_args.seed, "random seed for noise and textures")->capture_default_str();
+  synth->add_option("--fps", synth_args.fps, "frame rate (default: the rig's, 60 for presets)");
+  synth->add_flag("--images", synth_args.images, "also write colour frames and background.png");
+  synth->add_option("--body-assets", synth_args.body_assets, "MakeHuman asset folder (default ../shared/data/body)");
+  synth->add_option("--out", synth_args.out, "dataset folder to write")->required();
+  synth->add_flag("--quiet", synth_args.quiet, "no progress line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -53,6 +67,7 @@ int main(int argc, char** argv) {
     if (*stages) return stagesCommand();
     if (*validate) return validateCommand(validate_path, validate->remaining());
     if (*eval) return evalCommand(eval_args);
+    if (*synth) return synthCommand(synth_args);
   } catch (const voxcap::Error& e) {
     std::fprintf(stderr, "voxcap: error: %s\n", e.what());
     return 1;

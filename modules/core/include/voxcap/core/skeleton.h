@@ -3,6 +3,7 @@
 // (Sec. 3: head, neck, root, shoulders, elbows, wrists, hips, knees, ankles). World frame, metres.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <optional>
 #include <string>

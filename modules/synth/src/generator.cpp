@@ -1,0 +1,171 @@
+#include "voxcap/synth/generator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "voxcap/core/error.h"
+#include "voxcap/io/dataset.h"
+#include "voxcap/io/joints_csv.h"
+#include "voxcap/io/rig_io.h"
+#include "voxcap/motion/procedural_motion.h"
+#include "voxcap/synth/noise.h"
+#include "voxcap/synth/procedural_body.h"
+#include "voxcap/synth/renderer.h"
+#include "voxcap/synth/rig_presets.h"
+
+namespace fs = std::filesystem;
+
+namespace voxcap {
+namespace {
+
+BodyBuild parseBody(const std::string& spec) {
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  if (kind == "procedural") return parseBodyBuild(colon == std::string::npos ? "" : spec.substr(colon + 1));
+  if (kind == "makehuman")
+    throw Error("body 'makehuman' is not available in this version of voxcap (see docs/synth.md); use 'procedural'");
+  throw Error("unknown body '" + kind + "' (valid: procedural[:height=H,build=B])");
+}
+
+// A textured, seeded background per camera: a colour gradient, floor tiles and fine noise.
+cv::Mat background(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> c(60, 200);
+  const cv::Vec3b a(c(rng), c(rng), c(rng)), b(c(rng), c(rng), c(rng));
+  cv::Mat img(h, w, CV_8UC3);
+  std::normal_distribution<float> n(0, 6);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float t = static_cast<float>(y) / h;
+      const bool tile = ((x / 32) + (y / 32)) % 2 == 0 && y > h / 2;
+      for (int k = 0; k < 3; ++k) {
+        const float v = (1 - t) * a[k] + t * b[k] + (tile ? 25.f : 0.f) + n(rng);
+        img.at<cv::Vec3b>(y, x)[k] = cv::saturate_cast<uchar>(v);
+      }
+    }
+  return img;
+}
+
+cv::Vec3f clothing(int part) {
+  switch (static_cast<BodyPart>(part)) {
+    case BodyPart::Head: return {120, 150, 205};  // skin (BGR)
+    case BodyPart::Torso: return {170, 90, 40};
+    case BodyPart::LUpperArm:
+    case BodyPart::RUpperArm: return {160, 85, 40};
+    case BodyPart::LLowerArm:
+    case BodyPart::RLowerArm: return {115, 145, 200};
+    default: return {60, 50, 45};  // trousers
+  }
+}
+
+void writePng(const std::string& path, const cv::Mat& img) {
+  if (!cv::imwrite(path, img)) throw fileError(path, "cannot be written");
+}
+
+}  // namespace
+
+Motion loadSynthMotion(const SynthOptions& opt, double fps, double height) {
+  if (opt.motion.rfind("builtin:", 0) == 0) {
+    if (opt.frames < 1) throw Error("--frames must be at least 1 for a built-in motion");
+    return builtinMotion(opt.motion.substr(8), opt.frames, fps, height);
+  }
+  if (!fs::exists(opt.motion))
+    throw fileError(opt.motion, "motion file not found (use builtin:<walk|jog|balance|gestures|combo> or a .bvh file)");
+  BvhImportOptions import;
+  import.fps = fps;
+  Motion m = motionFromBvh(readBvh(opt.motion), import);
+  if (opt.frames > 0 && opt.frames < m.frameCount()) m.frames.resize(opt.frames);
+  // Centre the path on the origin and stand the subject on the floor.
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  std::vector<double> ankle_z;
+  for (const Skeleton& s : m.frames) {
+    lo = lo.cwiseMin(s[Joint::Pelvis].head<2>());
+    hi = hi.cwiseMax(s[Joint::Pelvis].head<2>());
+    ankle_z.push_back(std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()));
+  }
+  std::sort(ankle_z.begin(), ankle_z.end());
+  const double floor_ankle = ankle_z[ankle_z.size() / 50];
+  const Eigen::Vector3d shift(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, 0.075 - floor_ankle);
+  for (Skeleton& s : m.frames)
+    for (int j = 0; j < kNumJoints; ++j)
+      if (s.valid[j]) s.position[j] += shift;
+  return m;
+}
+
+SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(int, int)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (opt.out.empty()) throw Error("no output folder given (--out DIR)");
+  const BodyBuild build = parseBody(opt.body);
+  const NoisePreset noise = parseNoisePreset(opt.noise);
+  Rig rig = rigPreset(opt.rig);
+  if (opt.fps > 0) rig.fps = opt.fps;
+  const Motion motion = loadSynthMotion(opt, rig.fps, build.height);
+  rig.frame_count = motion.frameCount();
+  rig.subject_height = build.height;
+
+  fs::create_directories(opt.out);
+  writeRig((fs::path(opt.out) / "rig.yaml").string(), rig);
+  std::vector<BodyRenderer> renderers;
+  std::vector<cv::Mat> backgrounds;
+  for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
+    const Camera& cam = rig.cameras[c];
+    fs::create_directories(fs::path(opt.out) / cam.name / "silhouette");
+    renderers.emplace_back(cam);
+    if (opt.images) {
+      fs::create_directories(fs::path(opt.out) / cam.name / "image");
+      backgrounds.push_back(background(cam.width, cam.height, opt.seed * 7919u + static_cast<unsigned>(c)));
+      writePng((fs::path(opt.out) / cam.name / "background.png").string(), backgrounds.back());
+    }
+  }
+
+  SynthSummary summary;
+  summary.cameras = static_cast<int>(rig.cameras.size());
+  JointsCsvWriter truth((fs::path(opt.out) / "joints.csv").string());
+  std::mt19937 rng(opt.seed);
+  const int chunk_camera = static_cast<int>(opt.seed % rig.cameras.size());
+  cv::Mat mask, part_labels, shade;
+  for (int f = 0; f < motion.frameCount(); ++f) {
+    const Skeleton& pose = motion.frames[f];
+    const std::vector<Ellipsoid> body = proceduralBody(pose, build);
+    for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
+      const Camera& cam = rig.cameras[c];
+      renderers[c].render(body, mask, opt.images ? &part_labels : nullptr, opt.images ? &shade : nullptr);
+      if (opt.images) {
+        cv::Mat img = backgrounds[c].clone();
+        for (int y = 0; y < img.rows; ++y)
+          for (int x = 0; x < img.cols; ++x) {
+            if (!mask.at<uchar>(y, x)) continue;
+            const cv::Vec3f base = clothing(part_labels.at<uchar>(y, x));
+            const float s = 0.35f + 0.65f * shade.at<float>(y, x);
+            img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(base[0] * s), cv::saturate_cast<uchar>(base[1] * s),
+                                                cv::saturate_cast<uchar>(base[2] * s));
+          }
+        writePng((fs::path(opt.out) / cam.name / "image" / frameFileName(f)).string(), img);
+      }
+      NoiseHints hints;
+      for (Joint j : {Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist, Joint::LKnee, Joint::RKnee})
+        if (auto p = cam.project(pose[j])) hints.limb_points.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
+      for (Joint j : {Joint::LAnkle, Joint::RAnkle})
+        if (auto p = cam.project({pose[j].x(), pose[j].y(), 0.0})) hints.feet.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
+      const double dist = (cam.toCamera(pose[Joint::Pelvis])).z();
+      hints.scale_px = static_cast<float>(cam.K(0, 0) * 0.1 / std::max(dist, 0.5));
+      if (!applyNoise(noise, mask, hints, static_cast<int>(c) == chunk_camera, rng)) {
+        ++summary.camera_frames_dropped;
+        continue;
+      }
+      writePng((fs::path(opt.out) / cam.name / "silhouette" / frameFileName(f)).string(), mask);
+    }
+    truth.write(f, pose);
+    ++summary.frames;
+    if (progress) progress(f + 1, motion.frameCount());
+  }
+  truth.close();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace voxcap
