@@ -1,5 +1,6 @@
 # One library per stage or concern; each folder has include/voxcap/<module>/ and src/.
 add_subdirectory(core)
+add_subdirectory(pcl_types)
 add_subdirectory(io)
 add_subdirectory(plot)
 add_subdirectory(eval)
@@ -9,3 +10,5 @@ add_subdirectory(carving)
 add_subdirectory(voxel_classes)
 add_subdirectory(motion)
 add_subdirectory(synth)
+add_subdirectory(init)
+add_subdirectory(tracking)

@@ -33,3 +33,4 @@ set_target_properties(bench_carve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 voxcap_add_test(bvh DEPS voxcap::motion)
 voxcap_add_test(procedural_motion DEPS voxcap::motion)
 voxcap_add_test(synth DEPS voxcap::synth opencv_imgproc opencv_imgcodecs)
+voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)

@@ -102,7 +102,7 @@ TEST_CASE("out-of-range option values fail at initialisation, naming the stage",
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {
   const std::string src = test::sourceDir();
-  for (const char* name : {"silhouettes.yaml", "carve.yaml"}) {
+  for (const char* name : {"silhouettes.yaml", "carve.yaml", "track.yaml", "init_only.yaml"}) {
     const std::string path = src + "/pipelines/" + name;
     INFO(path);
     CHECK_NOTHROW(Pipeline::load(path, builtinStages()));

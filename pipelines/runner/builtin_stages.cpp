@@ -1,7 +1,9 @@
 #include "builtin_stages.h"
 
 #include "voxcap/carving/sfs_stage.h"
+#include "voxcap/init/init_stage.h"
 #include "voxcap/silhouette/load_stage.h"
+#include "voxcap/tracking/track_stage.h"
 #include "voxcap/voxel_classes/classify_stage.h"
 
 namespace voxcap {
@@ -13,6 +15,8 @@ const StageRegistry& builtinStages() {
     r.add<SfsStage>("carve.sfs", "labelled shape-from-silhouette over a look-up table (silhouette set -> labelled cloud)");
     r.add<ClassifyStage>("voxels.classify", "surface / middle / interior voxel classes by connectivity (cloud -> cloud)");
     r.add<SelectStage>("voxels.select", "keep only the voxels of some classes (cloud -> cloud)");
+    r.add<InitStage>("init.silhouette", "automatic initialisation from a segmented silhouette, paper Sec. 3 (cloud -> pose)");
+    r.add<TrackStage>("track.hierarchical", "hierarchical tracking: head, torso, limbs by constrained ICP, global fit; paper Sec. 4 (pose -> pose)");
     return r;
   }();
   return registry;

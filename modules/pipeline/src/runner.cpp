@@ -70,6 +70,8 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
   context.rig = dataset->rig();
   context.dataset_dir = dataset->dir();
   context.cache_dir = (fs::path(options.out_dir) / "cache").string();
+  for (PipelineStep& step : pipeline.steps())
+    if (step.dump) step.stage->setDumpDir((fs::path(options.out_dir) / "dumps" / step.stage->type()).string());
   pipeline.initialize(context);
 
   RunSummary summary;

@@ -46,6 +46,11 @@ class Stage {
   // Checks the input's type, then runs the stage on one frame.
   Payload process(const Payload& input, FrameContext& frame);
 
+  // Where the stage may write its own extra dumps (debug images); empty when dumping is off. The
+  // runner sets it to <out>/dumps/<stage> for steps with `dump: true`.
+  void setDumpDir(std::string dir) { dump_dir_ = std::move(dir); }
+  const std::string& dumpDir() const { return dump_dir_; }
+
  protected:
   // Called once after construction: declare options with options().add(...).
   virtual void declareOptions(Options& options) {}
@@ -62,6 +67,7 @@ class Stage {
   friend class StageRegistry;
   std::string type_;
   Options options_;
+  std::string dump_dir_;
 };
 
 }  // namespace voxcap

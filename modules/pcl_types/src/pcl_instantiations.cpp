@@ -5,6 +5,8 @@
 #include <pcl/filters/impl/filter.hpp>
 #include <pcl/filters/impl/filter_indices.hpp>
 #include <pcl/kdtree/impl/kdtree_flann.hpp>
+#include <pcl/search/impl/kdtree.hpp>
+#include <pcl/search/impl/search.hpp>
 
 #include "voxcap/core/voxel_point.h"
 
@@ -12,3 +14,5 @@ template class pcl::PCLBase<voxcap::VoxelPoint>;
 template class pcl::Filter<voxcap::VoxelPoint>;
 template class pcl::FilterIndices<voxcap::VoxelPoint>;
 template class pcl::KdTreeFLANN<voxcap::VoxelPoint>;
+template class pcl::search::Search<voxcap::VoxelPoint>;
+template class pcl::search::KdTree<voxcap::VoxelPoint>;

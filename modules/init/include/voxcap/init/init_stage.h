@@ -1,0 +1,37 @@
+#pragma once
+// Stage `init.silhouette` (labelled cloud -> pose): the paper's automatic initialisation (Sec. 3).
+// By default it initialises once, on the first frame where the subject is well separated, trying
+// the following frames until one succeeds (Step 6) and logging which frame and why others failed;
+// after that it gives an empty pose that the tracker ignores. With `every_frame: true` it
+// initialises on every frame: the no-tracking baseline of the benchmarks.
+
+#include <memory>
+
+#include "voxcap/init/initializer.h"
+#include "voxcap/pipeline/stage.h"
+
+namespace voxcap {
+
+class InitStage : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::Cloud; }
+  PayloadType outputType() const override { return PayloadType::Pose; }
+
+ protected:
+  void declareOptions(Options& options) override;
+  void checkOptions() const override;
+  void prepare(const StageContext& context) override;
+  Payload run(const Payload& input, FrameContext& frame) override;
+
+ private:
+  double torso_threshold_ = 0.5;
+  bool every_frame_ = false;
+  int max_tries_ = 120;
+  StageContext context_;
+  std::unique_ptr<Initializer> initializer_;
+  double voxel_size_ = 0;
+  bool done_ = false;
+  int tries_ = 0;
+};
+
+}  // namespace voxcap

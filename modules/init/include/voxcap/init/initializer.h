@@ -1,0 +1,59 @@
+#pragma once
+// Automatic model initialisation (paper Sec. 3), the steps chained:
+//  1-2. 2D skeleton and pixel classification in every view where they succeed;
+//  3.   which silhouette: the view where the body is most spread out (arms and legs farthest from
+//       the torso axis, relative to body height): the paper's "one appropriate silhouette". Only
+//       that view labels voxels, so that image-left and image-right limbs stay consistent;
+//  4.   labelled voxels through the carving stage's labelled mode (the other views carve only);
+//  5.   sides resolved in 3D (the feet point forwards); then every view whose body is nearly as
+//       spread out labels its silhouette too, its image sides matched to the subject's sides by
+//       projecting the 3D left and right limbs, and the voxels are carved again with all those
+//       views voting (majority); then the initial 3D pose and the subject's body model.
+// The result says why when it fails, so the caller can try the next frame (Step 6).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "voxcap/carving/lookup_table.h"
+#include "voxcap/init/pose3d.h"
+#include "voxcap/init/region_model.h"
+#include "voxcap/pipeline/payload.h"
+
+namespace voxcap {
+
+struct InitOptions {
+  Skeleton2dOptions skeleton2d;
+  double voxel_size = 0.02;
+  bool multi_view = true;  // after the sides are known, every well-spread view votes on labels
+};
+
+// Swaps left and right part ids in a label image.
+cv::Mat mirrorLabels(const cv::Mat& labels);
+
+struct InitResult {
+  bool ok = false;
+  std::string reason;
+  int view = -1;  // the camera whose silhouette labelled the voxels
+  Skeleton pose;
+  BodyModel model;
+  double height = 0;
+  std::vector<Skeleton2d> views;  // per camera (ok or not)
+  cv::Mat labels;                 // labelled silhouette of the chosen view
+  LabelledCloud::Ptr voxels;      // labelled voxels
+};
+
+class Initializer {
+ public:
+  Initializer(const Rig& rig, const InitOptions& options, const std::string& cache_dir);
+  InitResult run(const SilhouetteSet& silhouettes) const;
+  // DT map, torso mask, region overlay and labelled silhouette (PNG), labelled voxels (PCD).
+  static void dump(const InitResult& result, int frame, const std::string& dir);
+
+ private:
+  Rig rig_;
+  InitOptions options_;
+  std::shared_ptr<LookupTable> table_;
+};
+
+}  // namespace voxcap

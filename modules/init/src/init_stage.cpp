@@ -1,0 +1,58 @@
+#include "voxcap/init/init_stage.h"
+
+#include <spdlog/spdlog.h>
+
+namespace voxcap {
+
+void InitStage::declareOptions(Options& options) {
+  options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &torso_threshold_, 0.5);
+  options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_, false);
+  options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
+}
+
+void InitStage::checkOptions() const {
+  if (!(torso_threshold_ > 0 && torso_threshold_ < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
+  if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
+}
+
+void InitStage::prepare(const StageContext& context) {
+  context_ = context;
+  initializer_.reset();
+  done_ = false;
+  tries_ = 0;
+}
+
+Payload InitStage::run(const Payload& input, FrameContext& frame) {
+  const CloudPayload& cloud = std::get<CloudPayload>(input);
+  PosePayload out;
+  out.frame = cloud.frame;
+  if (done_ && !every_frame_) return out;
+  const SilhouetteSet* sil = frame.silhouettes();
+  if (!sil) throw Error("init.silhouette needs a silhouette stage earlier in the pipeline");
+  if (!initializer_ || voxel_size_ != cloud.voxel_size) {
+    InitOptions o;
+    o.skeleton2d.torso_threshold = torso_threshold_;
+    o.voxel_size = cloud.voxel_size;
+    voxel_size_ = cloud.voxel_size;
+    initializer_ = std::make_unique<Initializer>(context_.rig, o, context_.cache_dir);
+  }
+  const InitResult r = initializer_->run(*sil);
+  if (!dumpDir().empty()) Initializer::dump(r, cloud.frame, dumpDir());
+  if (!r.ok) {
+    ++tries_;
+    if (!every_frame_) {
+      spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, r.reason);
+      if (tries_ >= max_tries_) throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
+    }
+    return out;
+  }
+  if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
+  done_ = true;
+  out.pose = r.pose;
+  out.model = r.model;
+  out.reinitialised = true;
+  out.fitness = 1.0;
+  return out;
+}
+
+}  // namespace voxcap

@@ -1,0 +1,136 @@
+#include "voxcap/init/initializer.h"
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "voxcap/carving/carver.h"
+#include "voxcap/io/cloud_io.h"
+#include "voxcap/io/dataset.h"
+#include "voxcap/pipeline/dump_writer.h"
+
+namespace fs = std::filesystem;
+
+namespace voxcap {
+
+cv::Mat mirrorLabels(const cv::Mat& labels) {
+  cv::Mat out = labels.clone();
+  for (int y = 0; y < out.rows; ++y) {
+    uchar* row = out.ptr<uchar>(y);
+    for (int x = 0; x < out.cols; ++x) {
+      const int l = row[x];
+      // L/R pairs are adjacent ids, the left one odd: 3/4, 5/6, 7/8, 9/10.
+      if (l >= idx(BodyPart::LUpperArm)) row[x] = static_cast<uchar>(l % 2 ? l + 1 : l - 1);
+    }
+  }
+  return out;
+}
+
+Initializer::Initializer(const Rig& rig, const InitOptions& options, const std::string& cache_dir)
+    : rig_(rig), options_(options) {
+  table_ = std::make_shared<LookupTable>(
+      LookupTable::loadOrBuild(rig, VoxelGrid(captureVolume(rig), options.voxel_size), cache_dir));
+}
+
+InitResult Initializer::run(const SilhouetteSet& sil) const {
+  InitResult r;
+  const int nc = static_cast<int>(rig_.cameras.size());
+  r.views.resize(nc);
+  std::string why;
+  for (int c = 0; c < nc; ++c) {
+    if (c >= static_cast<int>(sil.masks.size()) || sil.masks[c].empty()) {
+      r.views[c].reason = "no silhouette";
+      continue;
+    }
+    r.views[c] = extractSkeleton2d(sil.masks[c], options_.skeleton2d);
+    if (!r.views[c].ok) why += (why.empty() ? "" : "; ") + rig_.cameras[c].name + ": " + r.views[c].reason;
+    else if (r.view < 0 || r.views[c].spread > r.views[r.view].spread) r.view = c;
+  }
+  if (r.view < 0) {
+    r.reason = "no view gives a 2D skeleton (" + why + ")";
+    return r;
+  }
+  const Skeleton2d& best = r.views[r.view];
+  r.labels = classifyPixels(best.silhouette, regionModel(best));
+
+  // Labelled carving: only the chosen view votes on labels.
+  std::vector<cv::Mat> labels(nc);
+  labels[r.view] = r.labels;
+  r.voxels.reset(new LabelledCloud);
+  Carver(*table_).carve(sil.masks, labels, 0, *r.voxels);
+  if (r.voxels->size() < 200) {
+    r.reason = "too few voxels carved (" + std::to_string(r.voxels->size()) + ")";
+    return r;
+  }
+  // Height: the rig's, else the top of the head voxels (the floor is z = 0).
+  double top = 0;
+  for (const VoxelPoint& v : *r.voxels)
+    if (v.label == static_cast<std::uint32_t>(idx(BodyPart::Head))) top = std::max(top, static_cast<double>(v.z));
+  r.height = rig_.subject_height ? *rig_.subject_height : top + 0.5 * options_.voxel_size;
+  if (r.height < 1.0 || r.height > 2.4) {
+    r.reason = "implausible subject height " + std::to_string(r.height) + " m";
+    return r;
+  }
+  Eigen::Vector3d body = Eigen::Vector3d::Zero();
+  for (const VoxelPoint& v : *r.voxels) body += Eigen::Vector3d(v.x, v.y, v.z);
+  body /= static_cast<double>(r.voxels->size());
+  // Without usable feet, assume the chosen view sees the subject's front.
+  const Eigen::Vector3d facing = facingFromFeet(*r.voxels, r.height, rig_.cameras[r.view].centre() - body);
+  resolveSides(*r.voxels, facing);
+
+  // With the sides known in 3D, the other well-spread views can vote too: in each, the image side
+  // on which the subject's left limbs project is labelled left.
+  Eigen::Vector3d left_sum = Eigen::Vector3d::Zero(), right_sum = Eigen::Vector3d::Zero();
+  int nl = 0, nr = 0;
+  for (const VoxelPoint& v : *r.voxels) {
+    const BodyPart part = static_cast<BodyPart>(v.label);
+    if (part == BodyPart::LUpperArm || part == BodyPart::LLowerArm || part == BodyPart::LUpperLeg || part == BodyPart::LLowerLeg)
+      left_sum += Eigen::Vector3d(v.x, v.y, v.z), ++nl;
+    if (part == BodyPart::RUpperArm || part == BodyPart::RLowerArm || part == BodyPart::RUpperLeg || part == BodyPart::RLowerLeg)
+      right_sum += Eigen::Vector3d(v.x, v.y, v.z), ++nr;
+  }
+  int voters = 0;
+  if (options_.multi_view && nl > 0 && nr > 0) {
+    for (int c = 0; c < nc; ++c) {
+      const Skeleton2d& s = r.views[c];
+      if (!s.ok || s.spread < 0.6 * best.spread) continue;
+      const auto pl = rig_.cameras[c].project(left_sum / nl), pr = rig_.cameras[c].project(right_sum / nr);
+      if (!pl || !pr) continue;
+      cv::Mat view_labels = c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
+      if ((*pl - *pr).dot(s.v2) < 0) view_labels = mirrorLabels(view_labels);
+      labels[c] = view_labels;
+      ++voters;
+    }
+    // The chosen view's own labels may have been mirrored by resolveSides: recompute them too.
+    if (voters > 1) {
+      Carver(*table_).carve(sil.masks, labels, 0, *r.voxels);
+      r.labels = labels[r.view];
+    }
+  }
+  const Pose3d p = poseFromLabelledVoxels(*r.voxels, options_.voxel_size, r.height);
+  if (!p.ok) {
+    r.reason = "3D pose: " + p.reason;
+    return r;
+  }
+  r.pose = p.pose;
+  r.model = p.model;
+  r.ok = true;
+  return r;
+}
+
+void Initializer::dump(const InitResult& r, int frame, const std::string& dir) {
+  fs::create_directories(dir);
+  const std::string stem = (fs::path(dir) / frameFileName(frame, "")).string();
+  if (r.view >= 0) {
+    const Skeleton2d& s = r.views[r.view];
+    cv::Mat dt8;
+    s.dt.convertTo(dt8, CV_8U, 255.0 / std::max(1.0, s.dt_max));
+    cv::imwrite(stem + "_dt.png", dt8);
+    cv::imwrite(stem + "_torso.png", s.torso_mask);
+    cv::imwrite(stem + "_regions.png", drawRegionOverlay(s, regionModel(s)));
+    if (!r.labels.empty()) cv::imwrite(stem + "_labels.png", colouriseLabels(r.labels));
+  }
+  if (r.voxels && !r.voxels->empty()) savePcd(stem + "_labelled.pcd", *r.voxels);
+}
+
+}  // namespace voxcap

@@ -1,0 +1,243 @@
+#include "voxcap/init/pose3d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <vector>
+
+namespace voxcap {
+namespace {
+
+BodyPart mirrorPart(BodyPart p) {
+  switch (p) {
+    case BodyPart::LUpperArm: return BodyPart::RUpperArm;
+    case BodyPart::RUpperArm: return BodyPart::LUpperArm;
+    case BodyPart::LLowerArm: return BodyPart::RLowerArm;
+    case BodyPart::RLowerArm: return BodyPart::LLowerArm;
+    case BodyPart::LUpperLeg: return BodyPart::RUpperLeg;
+    case BodyPart::RUpperLeg: return BodyPart::LUpperLeg;
+    case BodyPart::LLowerLeg: return BodyPart::RLowerLeg;
+    case BodyPart::RLowerLeg: return BodyPart::LLowerLeg;
+    default: return p;
+  }
+}
+
+struct PartVoxels {
+  std::vector<Eigen::Vector3d> points[kNumParts + 1];
+  explicit PartVoxels(const LabelledCloud& c) {
+    for (const VoxelPoint& v : c)
+      if (v.label <= static_cast<std::uint32_t>(kNumParts)) points[v.label].emplace_back(v.x, v.y, v.z);
+  }
+  const std::vector<Eigen::Vector3d>& of(BodyPart p) const { return points[idx(p)]; }
+};
+
+Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) s += p;
+  return pts.empty() ? s : Eigen::Vector3d(s / pts.size());
+}
+
+Eigen::Vector3d horizontal(Eigen::Vector3d v) {
+  v.z() = 0;
+  return v;
+}
+
+}  // namespace
+
+std::pair<double, double> boneLengthRange(Joint j) {
+  // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
+  // neck: the torso, neck to root; head: neck to head centre).
+  switch (j) {
+    case Joint::LElbow: case Joint::RElbow: return {0.168, 0.205};
+    case Joint::LWrist: case Joint::RWrist: return {0.131, 0.161};
+    case Joint::LKnee: case Joint::RKnee: return {0.220, 0.270};
+    case Joint::LAnkle: case Joint::RAnkle: return {0.221, 0.271};
+    case Joint::Neck: return {0.256, 0.314};
+    case Joint::Head: return {0.085, 0.105};
+    case Joint::LShoulder: case Joint::RShoulder: return {0.094, 0.116};
+    case Joint::LHip: case Joint::RHip: return {0.045, 0.058};
+    default: return {0.0, 0.0};
+  }
+}
+
+Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback) {
+  Eigen::Vector3d forward = Eigen::Vector3d::Zero();
+  for (BodyPart leg : {BodyPart::LLowerLeg, BodyPart::RLowerLeg}) {
+    std::vector<Eigen::Vector3d> pts;
+    double lo = 1e9;
+    for (const VoxelPoint& v : cloud)
+      if (v.label == static_cast<std::uint32_t>(idx(leg))) pts.emplace_back(v.x, v.y, v.z), lo = std::min(lo, static_cast<double>(v.z));
+    if (pts.size() < 10) continue;
+    std::vector<Eigen::Vector3d> foot, shin;
+    for (const auto& p : pts) {
+      if (p.z() < lo + 0.035 * height) foot.push_back(p);
+      else if (p.z() > lo + 0.08 * height && p.z() < lo + 0.16 * height) shin.push_back(p);
+    }
+    if (foot.size() > 3 && shin.size() > 3) forward += horizontal(centroid(foot) - centroid(shin));
+  }
+  if (forward.norm() < 0.02) return horizontal(fallback).normalized();
+  return forward.normalized();
+}
+
+bool resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(facing);
+  const PartVoxels parts(cloud);
+  const Eigen::Vector3d torso = centroid(parts.of(BodyPart::Torso));
+  double vote = 0;
+  for (BodyPart p : {BodyPart::LUpperArm, BodyPart::LLowerArm, BodyPart::LUpperLeg, BodyPart::LLowerLeg}) {
+    if (!parts.of(p).empty()) vote += (centroid(parts.of(p)) - torso).dot(left);
+    if (!parts.of(mirrorPart(p)).empty()) vote -= (centroid(parts.of(mirrorPart(p))) - torso).dot(left);
+  }
+  if (vote >= 0) return false;
+  for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label))));
+  return true;
+}
+
+Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, double H) {
+  Pose3d out;
+  const PartVoxels parts(cloud);
+  for (int p = 1; p <= kNumParts; ++p)
+    if (parts.points[p].size() < 8) {
+      out.reason = std::string("too few voxels labelled ") + partName(static_cast<BodyPart>(p));
+      return out;
+    }
+  // Junction voxels: 26-neighbours with another label.
+  std::unordered_map<std::int64_t, std::uint32_t> grid;
+  auto key = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
+    const std::int64_t x = std::llround(p.x() / voxel_size) + dx, y = std::llround(p.y() / voxel_size) + dy,
+                       z = std::llround(p.z() / voxel_size) + dz;
+    return ((x + 100000) * 200003 + (y + 100000)) * 200003 + (z + 100000);
+  };
+  for (const VoxelPoint& v : cloud) grid[key(Eigen::Vector3d(v.x, v.y, v.z), 0, 0, 0)] = v.label;
+  auto junction = [&](BodyPart a, BodyPart b) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (BodyPart self : {a, b}) {
+      const BodyPart other = self == a ? b : a;
+      for (const Eigen::Vector3d& p : parts.of(self)) {
+        bool touches = false;
+        for (int dz = -1; dz <= 1 && !touches; ++dz)
+          for (int dy = -1; dy <= 1 && !touches; ++dy)
+            for (int dx = -1; dx <= 1 && !touches; ++dx) {
+              const auto it = grid.find(key(p, dx, dy, dz));
+              touches = it != grid.end() && it->second == static_cast<std::uint32_t>(idx(other));
+            }
+        if (touches) sum += p, ++n;
+      }
+    }
+    return std::make_pair(n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Zero(), n);
+  };
+
+  Skeleton& s = out.pose;
+  auto need = [&](BodyPart a, BodyPart b, Joint j) {
+    const auto [p, n] = junction(a, b);
+    if (n == 0) {
+      out.reason = std::string("no junction between ") + partName(a) + " and " + partName(b);
+      return false;
+    }
+    s.set(j, p);
+    return true;
+  };
+  if (!need(BodyPart::Head, BodyPart::Torso, Joint::Neck)) return out;
+  const BodyPart ua[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm}, la[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
+  const BodyPart ul[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg}, ll[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
+  const Joint sh[2] = {Joint::LShoulder, Joint::RShoulder}, el[2] = {Joint::LElbow, Joint::RElbow},
+              wr[2] = {Joint::LWrist, Joint::RWrist}, hp[2] = {Joint::LHip, Joint::RHip},
+              kn[2] = {Joint::LKnee, Joint::RKnee}, an[2] = {Joint::LAnkle, Joint::RAnkle};
+  for (int i = 0; i < 2; ++i) {
+    if (!need(BodyPart::Torso, ua[i], sh[i]) || !need(ua[i], la[i], el[i]) || !need(BodyPart::Torso, ul[i], hp[i]) ||
+        !need(ul[i], ll[i], kn[i]))
+      return out;
+    // Wrist: the lower arm's far end less a hand's length.
+    Eigen::Vector3d tip = s[el[i]];
+    for (const auto& p : parts.of(la[i]))
+      if ((p - s[el[i]]).norm() > (tip - s[el[i]]).norm()) tip = p;
+    const Eigen::Vector3d ua_dir = (tip - s[el[i]]).normalized();
+    s.set(wr[i], s[el[i]] + ua_dir * std::max(0.05, (tip - s[el[i]]).norm() - 0.1 * H));
+    // Ankle: along the shin axis, a foot's height above the lowest shin/foot voxel.
+    double lo = 1e9;
+    for (const auto& p : parts.of(ll[i])) lo = std::min(lo, p.z());
+    std::vector<Eigen::Vector3d> shin;
+    for (const auto& p : parts.of(ll[i]))
+      if (p.z() > lo + 0.08 * H) shin.push_back(p);
+    const Eigen::Vector3d axis = ((shin.empty() ? centroid(parts.of(ll[i])) : centroid(shin)) - s[kn[i]]).normalized();
+    double reach = 0;
+    for (const auto& p : parts.of(ll[i])) reach = std::max(reach, (p - s[kn[i]]).dot(axis));
+    s.set(an[i], s[kn[i]] + axis * std::max(0.05, reach - 0.045 * H));
+  }
+  s.set(Joint::Pelvis, 0.5 * (s[Joint::LHip] + s[Joint::RHip]));
+  // Head centre: the head voxels beyond the neck part.
+  const Eigen::Vector3d head_dir = (centroid(parts.of(BodyPart::Head)) - s[Joint::Neck]).normalized();
+  std::vector<Eigen::Vector3d> skull;
+  for (const auto& p : parts.of(BodyPart::Head))
+    if ((p - s[Joint::Neck]).dot(head_dir) > 0.07 * H) skull.push_back(p);
+  s.set(Joint::Head, skull.size() > 5 ? centroid(skull) : centroid(parts.of(BodyPart::Head)));
+
+  // Rigid-body constraints, from the root outwards: every bone keeps the direction the junctions
+  // give it, with its length made equal left and right and kept within the anthropometric range
+  // (a fraction of the height, boneLengthRange); the rest of the chain moves with its joint.
+  const Skeleton measured = s;
+  auto place = [&](Joint from, Joint to, double length) {
+    Eigen::Vector3d d = measured[to] - measured[from];
+    if (d.norm() < 1e-9) d = -Eigen::Vector3d::UnitZ();
+    s.set(to, s[from] + d.normalized() * length);
+  };
+  auto clampedLength = [&](Joint l, Joint r) {
+    const auto [lo, hi] = boneLengthRange(l);
+    const double raw = r == l ? measured.boneLength(l) : 0.5 * (measured.boneLength(l) + measured.boneLength(r));
+    return std::make_pair(raw, std::clamp(raw, lo * H, hi * H));
+  };
+  // Head and neck, then the root below the neck.
+  place(Joint::Head, Joint::Neck, clampedLength(Joint::Head, Joint::Head).second);
+  {
+    Eigen::Vector3d d = measured[Joint::Pelvis] - measured[Joint::Neck];
+    s.set(Joint::Pelvis, s[Joint::Neck] + d.normalized() * clampedLength(Joint::Neck, Joint::Neck).second);
+  }
+  // Shoulders and hips symmetric about the neck and the root.
+  for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
+                                     std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {
+    const Eigen::Vector3d mid = 0.5 * (measured[l] + measured[r]);
+    const Eigen::Vector3d half = 0.5 * (measured[l] - measured[r]);
+    const auto [lo, hi] = boneLengthRange(l);
+    const double w = std::clamp(half.norm(), lo * H, hi * H);
+    const Eigen::Vector3d offset = mid - measured[centre];  // e.g. the shoulders sit a little below the neck
+    s.set(l, s[centre] + offset + half.normalized() * w);
+    s.set(r, s[centre] + offset - half.normalized() * w);
+  }
+  const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
+                              {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
+  for (int c = 0; c < 4; c += 2)
+    for (int k = 1; k < 3; ++k) {
+      const auto [raw, len] = clampedLength(chains[c][k], chains[c + 1][k]);
+      const auto [lo, hi] = boneLengthRange(chains[c][k]);
+      if (raw < 0.5 * lo * H || raw > 1.6 * hi * H) {
+        out.reason = std::string("implausible ") + jointName(chains[c][k]) + " bone length " + std::to_string(raw) + " m";
+        return out;
+      }
+      for (int side = 0; side < 2; ++side) place(chains[c + side][k - 1], chains[c + side][k], len);
+    }
+  out.model = BodyModel::fromSkeleton(s);
+  // The subject's radii, robustly: for a solid cylinder the median distance of its voxels to the
+  // axis is r / sqrt(2); voxels of other parts or of the visual hull's phantom volume only add a tail.
+  for (int p = 1; p <= kNumParts; ++p) {
+    const BodyPart part = static_cast<BodyPart>(p);
+    Eigen::Vector3d a, b;
+    out.model.axis(part, s, a, b);
+    const Eigen::Vector3d d = b - a;
+    std::vector<double> dist;
+    for (const auto& q : parts.of(part)) {
+      const double t = (q - a).dot(d) / std::max(d.squaredNorm(), 1e-12);
+      if (t < 0.15 || t > 0.85) continue;
+      dist.push_back((q - (a + t * d)).norm());
+    }
+    Cylinder& cyl = out.model.cylinder(part);
+    if (dist.size() > 5) {
+      std::nth_element(dist.begin(), dist.begin() + dist.size() / 2, dist.end());
+      cyl.radius = std::clamp(std::sqrt(2.0) * dist[dist.size() / 2], 0.7 * cyl.radius, 1.3 * cyl.radius);
+    }
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace voxcap

@@ -1,0 +1,198 @@
+#include "voxcap/init/skeleton2d.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace voxcap {
+
+cv::Mat cleanSilhouette(const cv::Mat& mask) {
+  cv::Mat bin = mask > 0, labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(bin, labels, stats, centroids, 8, CV_32S);
+  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
+  if (n <= 1) return out;
+  int best = 1;
+  for (int i = 2; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  cv::Mat largest = labels == best;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(largest, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::drawContours(out, contours, -1, cv::Scalar(255), cv::FILLED);
+  return out;
+}
+
+namespace {
+
+struct Pixel {
+  Eigen::Vector2d p;
+  double a, b;  // along v1 and v2 from the PCA mean
+};
+
+// Mean of the pixels whose distance to `from` lies in [lo, hi]; `fallback` if none.
+Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vector2d& from, double lo, double hi,
+                         const Eigen::Vector2d& fallback) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (const Pixel* q : px) {
+    const double d = (q->p - from).norm();
+    if (d >= lo && d <= hi) sum += q->p, ++n;
+  }
+  return n > 3 ? Eigen::Vector2d(sum / n) : fallback;
+}
+
+}  // namespace
+
+Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) {
+  Skeleton2d s;
+  s.silhouette = cleanSilhouette(mask);
+  const int area = cv::countNonZero(s.silhouette);
+  if (area < 400) {
+    s.reason = "silhouette too small (" + std::to_string(area) + " pixels)";
+    return s;
+  }
+  // Eq. (1): D(p) = min { d(p, q) | I(q) = 0 }.
+  cv::distanceTransform(s.silhouette, s.dt, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::Point at_max;
+  cv::minMaxLoc(s.dt, nullptr, &s.dt_max, nullptr, &at_max);
+  s.p_dt_max = Eigen::Vector2d(at_max.x, at_max.y);
+  s.torso_mask = s.dt > opt.torso_threshold * s.dt_max;
+
+  // PCA of the torso pixels.
+  std::vector<cv::Point> torso;
+  cv::findNonZero(s.torso_mask, torso);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const cv::Point& p : torso) mean += Eigen::Vector2d(p.x, p.y);
+  mean /= static_cast<double>(torso.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const cv::Point& p : torso) {
+    const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  s.mean = mean;
+  s.v1 = eig.eigenvectors().col(1);
+  if (s.v1.y() < 0) s.v1 = -s.v1;  // towards the feet (cameras are upright)
+  s.v2 = Eigen::Vector2d(-s.v1.y(), s.v1.x());
+  if (s.v2.x() < 0) s.v2 = -s.v2;  // towards the image's right
+
+  std::vector<Pixel> pixels;
+  pixels.reserve(area);
+  for (int y = 0; y < s.silhouette.rows; ++y) {
+    const uchar* row = s.silhouette.ptr<uchar>(y);
+    for (int x = 0; x < s.silhouette.cols; ++x)
+      if (row[x]) {
+        const Eigen::Vector2d p(x, y);
+        pixels.push_back({p, (p - mean).dot(s.v1), (p - mean).dot(s.v2)});
+      }
+  }
+  const double a_dt = (s.p_dt_max - mean).dot(s.v1), b_dt = (s.p_dt_max - mean).dot(s.v2);
+  auto point = [&](double a, double b) -> Eigen::Vector2d { return mean + a * s.v1 + b * s.v2; };
+
+  // Head top (the highest pixel near the axis) and soles (the lowest pixel): the body's image height.
+  double a_top = 1e9, a_bottom = -1e9;
+  for (const Pixel& q : pixels) {
+    if (std::fabs(q.b - b_dt) < 0.6 * s.dt_max) a_top = std::min(a_top, q.a);
+    a_bottom = std::max(a_bottom, q.a);
+  }
+  const double H = a_bottom - a_top;
+  s.height_px = H;
+  if (H < 40) {
+    s.reason = "body too small in this view";
+    return s;
+  }
+  // Paper: P_root2d = P_dt_max + L_torso * v1, with L_torso the chest-to-root length prior.
+  const double L_torso = 0.19 * H;
+  s.root_prior = s.p_dt_max + L_torso * s.v1;
+
+  // Rectangle constraint: rows of Rect(P_dt_max, P, delta) across the torso axis, walking down.
+  const double delta = 0.5 * s.dt_max;
+  const int rows = static_cast<int>(std::ceil(1.8 * L_torso)) + 1;
+  std::vector<int> filled(rows, 0);
+  for (const Pixel& q : pixels) {
+    const int r = static_cast<int>(std::floor(q.a - a_dt));
+    if (r >= 0 && r < rows && std::fabs(q.b - b_dt) <= delta) ++filled[r];
+  }
+  const double width = 2 * delta + 1;
+  int crotch = -1;
+  for (int r = static_cast<int>(0.3 * L_torso); r < rows; ++r)
+    if (filled[r] < opt.row_fill * width) {
+      crotch = r;
+      break;
+    }
+  if (crotch < 0) {
+    s.reason = "legs not apart: no gap below the torso";
+    return s;
+  }
+  const double a_root = a_dt + crotch - 0.06 * H;
+  s.root = point(a_root, b_dt);
+  s.head_top = point(a_top, b_dt);
+  s.neck = point(a_top + 0.17 * H, b_dt);
+  s.head = point(a_top + 0.07 * H, b_dt);
+  const double a_neck = a_top + 0.17 * H;
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    s.shoulder[side] = point(a_neck + 0.02 * H, b_dt + sign * 0.105 * H);
+    s.hip[side] = point(a_root, b_dt + sign * 0.05 * H);
+  }
+
+  // Remaining pixels: arms beside the torso (above the root) or far out (below it), legs below.
+  const double torso_half = 1.1 * s.dt_max;
+  std::vector<const Pixel*> arm[2], leg[2];
+  for (const Pixel& q : pixels) {
+    const double b = q.b - b_dt;
+    const int side = b >= 0 ? 0 : 1;
+    if (q.a < a_neck) {
+      if (std::fabs(b) > 0.09 * H) arm[side].push_back(&q);  // raised arms beside the head
+    } else if (q.a < a_root) {
+      if (std::fabs(b) > torso_half) arm[side].push_back(&q);
+    } else if (std::fabs(b) > 0.17 * H) {
+      arm[side].push_back(&q);
+    } else if (q.a > a_root + 0.04 * H) {
+      leg[side].push_back(&q);
+    }
+  }
+  double separation = 0;
+  for (int side = 0; side < 2; ++side) {
+    const char* name = side == 0 ? "image-right" : "image-left";
+    if (arm[side].size() < 40) {
+      s.reason = std::string("the ") + name + " arm is not separated from the torso";
+      return s;
+    }
+    if (leg[side].size() < 60) {
+      s.reason = std::string("the ") + name + " leg is not separated";
+      return s;
+    }
+    // Arm: the farthest pixel from the shoulder is the hand's tip.
+    const Pixel* tip = arm[side].front();
+    for (const Pixel* q : arm[side])
+      if ((q->p - s.shoulder[side]).norm() > (tip->p - s.shoulder[side]).norm()) tip = q;
+    s.hand_tip[side] = tip->p;
+    const double reach = (tip->p - s.shoulder[side]).norm();
+    if (reach < 0.22 * H) {
+      s.reason = std::string("the ") + name + " arm is too short in this view";
+      return s;
+    }
+    s.wrist[side] = s.shoulder[side] + (tip->p - s.shoulder[side]) * (0.332 / 0.432);
+    s.elbow[side] = ringMean(arm[side], s.shoulder[side], 0.16 * H, 0.21 * H,
+                             0.5 * (s.shoulder[side] + s.wrist[side]));
+    // Leg: the lowest pixel is the sole; knee on the ring of thigh length around the hip.
+    const Pixel* low = leg[side].front();
+    for (const Pixel* q : leg[side])
+      if (q->a > low->a) low = q;
+    s.sole[side] = low->p;
+    s.ankle[side] = s.hip[side] + (low->p - s.hip[side]) * (0.491 / 0.530);
+    s.knee[side] = ringMean(leg[side], s.hip[side], 0.22 * H, 0.27 * H, 0.5 * (s.hip[side] + s.ankle[side]));
+    separation += std::fabs((tip->p - mean).dot(s.v2)) + std::fabs((low->p - mean).dot(s.v2));
+  }
+  if (std::fabs((s.sole[0] - s.sole[1]).dot(s.v2)) < 0.05 * H) {
+    s.reason = "feet too close together";
+    return s;
+  }
+  s.spread = separation / H;
+  s.ok = true;
+  return s;
+}
+
+}  // namespace voxcap

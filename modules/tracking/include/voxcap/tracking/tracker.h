@@ -1,0 +1,76 @@
+#pragma once
+// The hierarchical tracker of paper Sec. 4, one frame at a time:
+//   voxel sets  - interior voxels dropped, middle voxels (and, by option, surface voxels) for tracking,
+//                 surface voxels for the global fit;
+//   4.1 head    - spherical-crust fitting, then the neck;
+//   4.2 torso   - direction from the sampled direction set, then the root; shoulders and hips move
+//                 with the torso;
+//   4.3 limbs   - prediction X^t = X^{t-1} (or constant velocity), refined per segment by a
+//                 direction-set search (limb_search.h), voxel labelling by Eq. (5),
+//                 bottom-up constrained ICP per segment with joint limits, global SVD fit (Eq. 6);
+//   fitness     - the fraction of voxels the fitted model explains, and their mean distance to it.
+
+#include <string>
+#include <vector>
+
+#include "voxcap/core/body_model.h"
+#include "voxcap/core/voxel_point.h"
+#include "voxcap/tracking/head_tracker.h"
+#include "voxcap/tracking/limb_icp.h"
+#include "voxcap/tracking/torso_tracker.h"
+#include "voxcap/tracking/voxel_labelling.h"
+
+namespace voxcap {
+
+struct TrackerOptions {
+  HeadOptions head;
+  TorsoOptions torso;
+  LimbFitOptions limb;
+  LabelMethod labelling = LabelMethod::Mahalanobis;
+  bool constant_velocity = false;
+  bool global_fit = true;
+  bool surface_for_limbs = true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
+  double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
+  int search_samples = 120;          // directions per limb segment in the direction-set search (0: off)
+  double search_angle = 0.8;         // radians around the predicted direction
+};
+
+struct TrackResult {
+  bool ok = false;
+  std::string note;
+  Skeleton pose;
+  double fitness = 0.0;   // fraction of tracking voxels explained by the model
+  double residual = 0.0;  // mean voxel-to-model distance, metres
+  LabelledCloud labelled; // tracking voxels with their Eq. (5) part labels
+};
+
+class HierarchicalTracker {
+ public:
+  explicit HierarchicalTracker(const TrackerOptions& options = {}) : options_(options) {}
+  void reset(const Skeleton& pose, const BodyModel& model);
+  bool initialised() const { return initialised_; }
+  const Skeleton& pose() const { return pose_; }
+  const BodyModel& model() const { return model_; }
+
+  TrackResult track(const LabelledCloud& cloud, double voxel_size);
+
+ private:
+  void searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
+                   std::vector<Eigen::Vector3f>& free_voxels, Skeleton& pose) const;
+  void fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const LabelledCloud::Ptr& target,
+                Skeleton& pose) const;
+  void applyJointLimits(Skeleton& pose) const;
+
+  TrackerOptions options_;
+  bool initialised_ = false;
+  Skeleton pose_, previous_;
+  BodyModel model_;
+  Eigen::Vector3d left_ = Eigen::Vector3d::UnitY();
+  double head_to_neck_ = 0.17, torso_length_ = 0.5;
+};
+
+// Model points of one part as a cloud labelled with the part: the axis and rings at half and full
+// radius, so that they match middle and surface voxels alike.
+LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part, double spacing);
+
+}  // namespace voxcap

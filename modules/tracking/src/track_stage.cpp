@@ -1,0 +1,167 @@
+#include "voxcap/tracking/track_stage.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "voxcap/io/cloud_io.h"
+#include "voxcap/pipeline/dump_writer.h"
+
+namespace fs = std::filesystem;
+
+namespace voxcap {
+
+void TrackStage::declareOptions(Options& o) {
+  o.add("labelling", "voxel labelling: mahalanobis (paper Eq. 5) or cylinder (distance to the model)", &labelling_,
+        std::string("mahalanobis"));
+  o.add("constant_velocity", "predict X_t = 2 X_{t-1} - X_{t-2} instead of X_t = X_{t-1}", &constant_velocity_, false);
+  o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6)", &global_fit_, true);
+  o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
+  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.5);
+  o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
+  o.add("icp_iterations", "ICP iterations per limb segment", &icp_iterations_, 12);
+  o.add("head_search", "radius (metres) around the previous head searched for the crust template", &head_search_, 0.12);
+  o.add("refine_passes", "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton", &refine_passes_, 3);
+  o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &torso_delta_, 0.10);
+}
+
+void TrackStage::checkOptions() const {
+  try {
+    parseLabelMethod(labelling_);
+  } catch (const Error& e) {
+    throw optionError("labelling", e.what());
+  }
+  if (!(reinit_fitness_ >= 0 && reinit_fitness_ < 1)) throw optionError("reinit_fitness", "must be in [0, 1)");
+  requirePositive("max_pair_distance", max_pair_distance_);
+  requirePositive("head_search", head_search_);
+  requirePositive("torso_delta", torso_delta_);
+  if (icp_iterations_ < 1) throw optionError("icp_iterations", "must be at least 1");
+  requireNonNegative("refine_passes", refine_passes_);
+}
+
+void TrackStage::prepare(const StageContext& context) {
+  context_ = context;
+  TrackerOptions o;
+  o.labelling = parseLabelMethod(labelling_);
+  o.constant_velocity = constant_velocity_;
+  o.global_fit = global_fit_;
+  o.surface_for_limbs = surface_for_limbs_;
+  o.limb.max_distance = static_cast<float>(max_pair_distance_);
+  o.limb.iterations = icp_iterations_;
+  o.head.search_radius = head_search_;
+  o.torso.delta = torso_delta_;
+  tracker_ = std::make_unique<HierarchicalTracker>(o);
+  initializer_.reset();
+  lost_ = false;
+}
+
+PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameContext& frame) {
+  // The initial skeleton corrected against the same frame's voxels: a few tracking passes.
+  const CloudPayload* cloud = frame.cloud();
+  PosePayload out = initial;
+  if (!cloud || !cloud->cloud) return out;
+  for (int pass = 0; pass < refine_passes_; ++pass) {
+    const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size);
+    if (!r.ok) break;
+    out.pose = r.pose;
+    out.fitness = r.fitness;
+  }
+  return out;
+}
+
+PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_size, int f) {
+  PosePayload out;
+  out.frame = f;
+  const SilhouetteSet* sil = frame.silhouettes();
+  if (!sil) return out;
+  if (!initializer_ || init_voxel_size_ != voxel_size) {
+    InitOptions o;
+    o.voxel_size = voxel_size;
+    init_voxel_size_ = voxel_size;
+    initializer_ = std::make_unique<Initializer>(context_.rig, o, context_.cache_dir);
+  }
+  const InitResult r = initializer_->run(*sil);
+  if (!r.ok) {
+    spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.reason);
+    return out;
+  }
+  spdlog::info("track.hierarchical: frame {}: re-initialised", f);
+  tracker_->reset(r.pose, r.model);
+  out.pose = r.pose;
+  out.model = r.model;
+  out.reinitialised = true;
+  return refineInitial(out, frame);
+}
+
+Payload TrackStage::run(const Payload& input, FrameContext& frame) {
+  const PosePayload& in = std::get<PosePayload>(input);
+  if (in.reinitialised && !in.pose.empty() && in.model) {
+    tracker_->reset(in.pose, *in.model);
+    lost_ = false;
+    return refineInitial(in, frame);
+  }
+  PosePayload out;
+  out.frame = in.frame;
+  const CloudPayload* cloud = frame.cloud();
+  if (!tracker_->initialised() || !cloud || !cloud->cloud) return out;
+  if (lost_) {
+    out = reinitialise(frame, cloud->voxel_size, in.frame);
+    lost_ = out.pose.empty();
+    return out;
+  }
+  const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size);
+  if (!dumpDir().empty()) dumpFrame(r, frame, r.ok ? r.pose : Skeleton(), in.frame);
+  if (!r.ok) {
+    spdlog::info("track.hierarchical: frame {}: {}", in.frame, r.note);
+    if (r.note.rfind("no subject", 0) != 0) lost_ = true;
+    return out;
+  }
+  out.fitness = r.fitness;
+  out.model = tracker_->model();
+  if (r.fitness < reinit_fitness_) {
+    spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
+                 reinit_fitness_);
+    PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame);
+    if (!re.pose.empty()) return re;
+    lost_ = true;
+    out.pose = r.pose;  // keep the tracked estimate for this frame, try again on the next
+    return out;
+  }
+  out.pose = r.pose;
+  return out;
+}
+
+void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, const Skeleton& pose, int f) const {
+  fs::create_directories(dumpDir());
+  const std::string stem = (fs::path(dumpDir()) / frameFileName(f, "")).string();
+  savePcd(stem + "_labelled.pcd", r.labelled);
+  if (pose.empty()) return;
+  LabelledCloud model;
+  for (const ModelPoint& p : tracker_->model().sampleSurface(pose, 0.02))
+    model.push_back(VoxelPoint(static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                               static_cast<float>(p.position.z()), static_cast<std::uint32_t>(idx(p.part))));
+  savePcd(stem + "_model.pcd", model);
+  const SilhouetteSet* sil = frame.silhouettes();
+  if (!sil) return;
+  for (std::size_t c = 0; c < sil->masks.size() && c < context_.rig.cameras.size(); ++c) {
+    if (sil->masks[c].empty()) continue;
+    const Camera& cam = context_.rig.cameras[c];
+    cv::Mat img;
+    cv::cvtColor(sil->masks[c] / 3, img, cv::COLOR_GRAY2BGR);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const Joint joint = static_cast<Joint>(j);
+      const Joint parent = jointParent(joint);
+      const auto a = cam.project(pose[joint]), b = cam.project(pose[parent]);
+      if (!a || !b) continue;
+      const cv::Point pa(static_cast<int>(a->x()), static_cast<int>(a->y())), pb(static_cast<int>(b->x()), static_cast<int>(b->y()));
+      const cv::Scalar colour = isLeft(joint) ? cv::Scalar(0, 220, 0) : jointMirror(joint) == joint ? cv::Scalar(0, 200, 255) : cv::Scalar(255, 90, 0);
+      cv::line(img, pa, pb, colour, 2, cv::LINE_AA);
+      cv::circle(img, pa, 3, cv::Scalar(0, 0, 255), cv::FILLED);
+    }
+    cv::imwrite(stem + "_" + cam.name + ".png", img);
+  }
+}
+
+}  // namespace voxcap

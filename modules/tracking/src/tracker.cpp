@@ -1,0 +1,278 @@
+#include "voxcap/tracking/tracker.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "voxcap/tracking/global_fit.h"
+#include "voxcap/tracking/limb_search.h"
+
+namespace voxcap {
+namespace {
+
+Eigen::Vector3d transformPoint(const Eigen::Matrix4f& T, const Eigen::Vector3d& x) {
+  return (T.topLeftCorner<3, 3>().cast<double>() * x + T.block<3, 1>(0, 3).cast<double>());
+}
+
+// Rotation taking frame (a1, b1) to frame (a2, b2): both pairs orthonormalised.
+Eigen::Matrix3d frameRotation(const Eigen::Vector3d& a1, const Eigen::Vector3d& b1, const Eigen::Vector3d& a2,
+                              const Eigen::Vector3d& b2) {
+  auto frame = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    Eigen::Matrix3d m;
+    m.col(0) = a.normalized();
+    m.col(1) = (b - b.dot(m.col(0)) * m.col(0)).normalized();
+    m.col(2) = m.col(0).cross(m.col(1));
+    return m;
+  };
+  return frame(a2, b2) * frame(a1, b1).transpose();
+}
+
+}  // namespace
+
+LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part, double spacing) {
+  LabelledCloud::Ptr cloud(new LabelledCloud);
+  Eigen::Vector3d a, b;
+  model.axis(part, pose, a, b);
+  const Eigen::Vector3d d = b - a;
+  const double len = d.norm();
+  const Eigen::Vector3d u = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d v = u.unitOrthogonal(), w = u.cross(v);
+  const double r = model.cylinder(part).radius;
+  const int rings = std::max(2, static_cast<int>(std::ceil(len / spacing)) + 1);
+  for (int i = 0; i < rings; ++i) {
+    const Eigen::Vector3d c = a + d * (static_cast<double>(i) / (rings - 1));
+    auto add = [&](const Eigen::Vector3d& p) {
+      cloud->push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
+                                  static_cast<std::uint32_t>(idx(part))));
+    };
+    add(c);
+    for (double rr : {0.5 * r, r}) {
+      const int around = std::max(6, static_cast<int>(std::ceil(2 * M_PI * rr / spacing)));
+      for (int k = 0; k < around; ++k) {
+        const double t = 2 * M_PI * k / around;
+        add(c + rr * (std::cos(t) * v + std::sin(t) * w));
+      }
+    }
+  }
+  return cloud;
+}
+
+void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
+  pose_ = previous_ = pose;
+  model_ = model;
+  head_to_neck_ = (pose[Joint::Head] - pose[Joint::Neck]).norm();
+  torso_length_ = (pose[Joint::Pelvis] - pose[Joint::Neck]).norm();
+  Eigen::Vector3d l = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
+  const Eigen::Vector3d axis = (pose[Joint::Pelvis] - pose[Joint::Neck]).normalized();
+  l -= l.dot(axis) * axis;
+  left_ = l.normalized();
+  initialised_ = true;
+}
+
+void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
+                                      std::vector<Eigen::Vector3f>& free_voxels, Skeleton& pose) const {
+  if (options_.search_samples <= 0) return;
+  // Upper segment about its proximal joint; the rest of the chain turns with it. A thigh may not
+  // cross far over to the other side (its direction's component towards the other leg is limited).
+  const Eigen::Vector3d d1 = pose[b] - pose[a];
+  const bool leg = upper == BodyPart::LUpperLeg || upper == BodyPart::RUpperLeg;
+  const Eigen::Vector3d outward = (upper == BodyPart::LUpperLeg ? 1.0 : -1.0) * left_;
+  const SegmentSearch s1 = searchSegmentDirection(free_voxels, pose[a], d1, d1.norm(), model_.cylinder(upper).radius,
+                                                  options_.search_angle, options_.search_samples,
+                                                  leg ? outward : Eigen::Vector3d::Zero(), -0.2);
+  const Eigen::Matrix3d R1 = Eigen::Quaterniond::FromTwoVectors(d1, s1.direction).toRotationMatrix();
+  pose.set(b, pose[a] + R1 * d1);
+  pose.set(c, pose[a] + R1 * (pose[c] - pose[a]));
+  // Lower segment: over the voxels the upper segment does not explain, bending at most ~150 degrees.
+  std::vector<Eigen::Vector3f> rest;
+  rest.reserve(free_voxels.size());
+  const double r_upper = model_.cylinder(upper).radius;
+  for (const auto& p : free_voxels) {
+    const Eigen::Vector3d x = p.cast<double>();
+    const Eigen::Vector3d u = (pose[b] - pose[a]).normalized();
+    const double t = (x - pose[a]).dot(u);
+    if (t > 0 && t < (pose[b] - pose[a]).norm() - r_upper && (x - pose[a] - t * u).norm() < r_upper) continue;
+    rest.push_back(p);
+  }
+  const Eigen::Vector3d d2 = pose[c] - pose[b];
+  const SegmentSearch s2 = searchSegmentDirection(rest, pose[b], d2, d2.norm(), model_.cylinder(lower).radius,
+                                                  options_.search_angle, options_.search_samples,
+                                                  (pose[b] - pose[a]).normalized(), -0.85);
+  pose.set(c, pose[b] + s2.direction * d2.norm());
+  // The voxels this chain now explains are not for the chains after it.
+  std::vector<Eigen::Vector3f> left_over;
+  left_over.reserve(free_voxels.size());
+  for (const auto& p : free_voxels) {
+    const Eigen::Vector3d x = p.cast<double>();
+    if (model_.distanceToPart(upper, pose, x) <= 0.5 * model_.cylinder(upper).radius) continue;
+    if (model_.distanceToPart(lower, pose, x) <= 0.5 * model_.cylinder(lower).radius) continue;
+    left_over.push_back(p);
+  }
+  free_voxels.swap(left_over);
+}
+
+void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
+                                   const LabelledCloud::Ptr& target, Skeleton& pose) const {
+  const double spacing = 0.025;
+  // Upper segment about its proximal joint; the child and grandchild follow: x = R x + T.
+  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), target, pose[a].cast<float>(), options_.limb);
+  if (fit.ok) {
+    pose.set(b, transformPoint(fit.transform, pose[b]));
+    pose.set(c, transformPoint(fit.transform, pose[c]));
+  }
+  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), target, pose[b].cast<float>(), options_.limb);
+  if (fit.ok) pose.set(c, transformPoint(fit.transform, pose[c]));
+}
+
+void HierarchicalTracker::applyJointLimits(Skeleton& pose) const {
+  // Facing direction from the torso frame: forward = left x up.
+  const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  const Eigen::Vector3d forward = left_.cross(up).normalized();
+  // Knees bend backwards only: the shank may not swing ahead of the thigh's line.
+  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d thigh = (pose[knee] - pose[hip]).normalized();
+    Eigen::Vector3d shank = pose[ankle] - pose[knee];
+    const double len = shank.norm();
+    const Eigen::Vector3d perp = shank - shank.dot(thigh) * thigh;
+    const Eigen::Vector3d allowed = (forward - forward.dot(thigh) * thigh);
+    if (allowed.norm() > 1e-6 && perp.dot(allowed.normalized()) > 0.05 * len) {
+      // Hyper-extended: drop the forward component (straighten), keep the sideways one.
+      shank -= perp.dot(allowed.normalized()) * allowed.normalized();
+      pose.set(ankle, pose[knee] + shank.normalized() * len);
+    }
+  }
+  // Elbows do not bend backwards while the upper arm hangs down.
+  for (const auto& [sh, el, wr] : {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+                                   std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+    const Eigen::Vector3d upper = (pose[el] - pose[sh]).normalized();
+    if (upper.dot(-up) < 0.5) continue;
+    Eigen::Vector3d fore = pose[wr] - pose[el];
+    const double len = fore.norm();
+    const Eigen::Vector3d ahead = (forward - forward.dot(upper) * upper).normalized();
+    const double back = fore.dot(ahead);
+    if (back < -0.1 * len) {
+      fore -= (back + 0.1 * len) * ahead;
+      pose.set(wr, pose[el] + fore.normalized() * len);
+    }
+  }
+}
+
+TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_size) {
+  TrackResult r;
+  if (!initialised_) {
+    r.note = "not initialised";
+    return r;
+  }
+  // Voxel sets: interior dropped; middle (+ surface) for tracking; surface for the global fit.
+  std::vector<Eigen::Vector3f> body, tracking, surface;
+  for (const VoxelPoint& v : cloud) {
+    const auto c = static_cast<VoxelClass>(v.voxel_class);
+    if (c == VoxelClass::Interior) continue;
+    const Eigen::Vector3f p(v.x, v.y, v.z);
+    body.push_back(p);
+    if (c == VoxelClass::Surface || c == VoxelClass::Unclassified) surface.push_back(p);
+    if (c != VoxelClass::Surface || options_.surface_for_limbs) tracking.push_back(p);
+  }
+  if (body.size() < 50) {
+    r.note = "no subject in view (" + std::to_string(body.size()) + " voxels)";
+    return r;
+  }
+
+  // Step 1 of 4.3 (the prediction), used by every level below.
+  Skeleton pred = pose_;
+  if (options_.constant_velocity)
+    for (int j = 0; j < kNumJoints; ++j) pred.position[j] = 2 * pose_.position[j] - previous_.position[j];
+
+  // 4.1 Head and neck.
+  const HeadFit head = fitHead(body, voxel_size, pred[Joint::Head], pred[Joint::Neck],
+                               model_.cylinder(BodyPart::Head).radius, head_to_neck_, options_.head);
+  if (!head.ok) {
+    r.note = "head not found";
+    return r;
+  }
+  Skeleton pose = pred;
+  // 4.2 Torso direction, root, and the torso frame that carries shoulders, hips and limbs.
+  const TorsoFit torso = fitTorso(body, head.neck, pred[Joint::Neck], pred[Joint::Pelvis], left_, torso_length_,
+                                  model_.cylinder(BodyPart::Torso).radius, options_.torso);
+  if (!torso.ok) {
+    r.note = "torso not found";
+    return r;
+  }
+  const Eigen::Vector3d old_axis = (pred[Joint::Pelvis] - pred[Joint::Neck]).normalized();
+  const Eigen::Matrix3d R = frameRotation(old_axis, left_, torso.direction, torso.left);
+  const Eigen::Vector3d old_neck = pred[Joint::Neck];
+  for (int j = 0; j < kNumJoints; ++j) pose.position[j] = head.neck + R * (pred.position[j] - old_neck);
+  pose.set(Joint::Neck, head.neck);
+  pose.set(Joint::Head, head.head);
+  pose.set(Joint::Pelvis, torso.root);
+  // Hips: symmetric about the root.
+  const Eigen::Vector3d hip_offset = 0.5 * (pose[Joint::LHip] - pose[Joint::RHip]);
+  pose.set(Joint::LHip, torso.root + hip_offset);
+  pose.set(Joint::RHip, torso.root - hip_offset);
+
+  // Step 1, refined: a direction-set search per limb segment over the voxels the torso and head do
+  // not explain, so that fast limbs start the ICP near their voxels.
+  {
+    std::vector<Eigen::Vector3f> free_voxels;  // shrinks as each chain claims its voxels
+    const double torso_r = 0.9 * model_.cylinder(BodyPart::Torso).radius, head_r = model_.cylinder(BodyPart::Head).radius;
+    for (const auto& p : tracking) {
+      const Eigen::Vector3d x = p.cast<double>();
+      if (model_.distanceToPart(BodyPart::Torso, pose, x) <= 0 &&
+          (x - pose[Joint::Pelvis] - (x - pose[Joint::Pelvis]).dot(torso.direction) * torso.direction).norm() < torso_r)
+        continue;
+      if ((x - pose[Joint::Head]).norm() < head_r) continue;
+      free_voxels.push_back(p);
+    }
+    searchChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, free_voxels, pose);
+    searchChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, free_voxels, pose);
+    searchChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, free_voxels, pose);
+    searchChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, free_voxels, pose);
+    applyJointLimits(pose);
+  }
+
+  // 4.3 Step 2: label the tracking voxels by Eq. (5).
+  const std::vector<std::uint8_t> labels = labelVoxels(tracking, model_, pose, options_.labelling, voxel_size);
+  LabelledCloud::Ptr target(new LabelledCloud);
+  target->reserve(tracking.size());
+  for (std::size_t i = 0; i < tracking.size(); ++i)
+    if (labels[i]) target->push_back(VoxelPoint(tracking[i].x(), tracking[i].y(), tracking[i].z(), labels[i]));
+  r.labelled = *target;
+
+  // Step 3: bottom-up constrained ICP, limb by limb.
+  fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, target, pose);
+  fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, target, pose);
+  fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, target, pose);
+  fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, target, pose);
+  applyJointLimits(pose);
+
+  // Step 4: the global fit on the surface voxels (Eq. 6).
+  if (options_.global_fit && surface.size() > 50) {
+    std::vector<Eigen::Vector3f> model_points;
+    for (const ModelPoint& p : model_.sampleSurface(pose, 0.04)) model_points.push_back(p.position.cast<float>());
+    const GlobalFit g = globalFit(model_points, surface);
+    if (g.applied)
+      for (int j = 0; j < kNumJoints; ++j) pose.position[j] = transformPoint(g.transform, pose.position[j]);
+  }
+
+  // Fitness: how much of the subject the model explains.
+  double sum = 0;
+  int explained = 0;
+  for (const auto& p : tracking) {
+    double best = 1e9;
+    for (int i = 0; i < kNumParts; ++i) best = std::min(best, model_.distanceToPart(partAt(i), pose, p.cast<double>()));
+    sum += best;
+    explained += best <= options_.explained_distance;
+  }
+  r.fitness = tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
+  r.residual = tracking.empty() ? 0.0 : sum / tracking.size();
+
+  previous_ = pose_;
+  pose_ = pose;
+  left_ = torso.left;
+  r.pose = pose;
+  r.ok = true;
+  return r;
+}
+
+}  // namespace voxcap

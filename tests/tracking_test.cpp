@@ -1,0 +1,178 @@
+#include <catch2/catch.hpp>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "voxcap/motion/procedural_motion.h"
+#include "voxcap/tracking/global_fit.h"
+#include "voxcap/tracking/head_tracker.h"
+#include "voxcap/tracking/limb_icp.h"
+#include "voxcap/tracking/torso_tracker.h"
+#include "voxcap/tracking/tracker.h"
+#include "voxcap/tracking/voxel_labelling.h"
+
+using namespace voxcap;
+
+namespace {
+
+// Voxel centres (on a grid of `size`) inside a capped cylinder from a to b.
+std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size) {
+  std::vector<Eigen::Vector3f> out;
+  const Eigen::Vector3d lo = a.cwiseMin(b) - Eigen::Vector3d::Constant(r), hi = a.cwiseMax(b) + Eigen::Vector3d::Constant(r);
+  const Eigen::Vector3d d = b - a;
+  for (double z = std::floor(lo.z() / size) * size; z <= hi.z(); z += size)
+    for (double y = std::floor(lo.y() / size) * size; y <= hi.y(); y += size)
+      for (double x = std::floor(lo.x() / size) * size; x <= hi.x(); x += size) {
+        const Eigen::Vector3d p(x, y, z);
+        const double t = (p - a).dot(d) / d.squaredNorm();
+        if (t < 0 || t > 1) continue;
+        if ((p - (a + t * d)).norm() <= r) out.push_back(p.cast<float>());
+      }
+  return out;
+}
+
+// The outer layer (one grid step thick) of a solid capped cylinder: what surface voxels look like.
+std::vector<Eigen::Vector3f> shellCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size) {
+  std::vector<Eigen::Vector3f> out;
+  const Eigen::Vector3d d = b - a;
+  for (const auto& p : solidCylinder(a, b, r, size)) {
+    const Eigen::Vector3d x = p.cast<double>();
+    const double t = (x - a).dot(d) / d.squaredNorm();
+    const double radial = (x - (a + t * d)).norm();
+    if (radial > r - size || t * d.norm() < size || (1 - t) * d.norm() < size) out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3f> solidSphere(const Eigen::Vector3d& c, double r, double size) {
+  std::vector<Eigen::Vector3f> out;
+  for (double z = c.z() - r; z <= c.z() + r; z += size)
+    for (double y = c.y() - r; y <= c.y() + r; y += size)
+      for (double x = c.x() - r; x <= c.x() + r; x += size)
+        if ((Eigen::Vector3d(x, y, z) - c).norm() <= r) out.emplace_back(x, y, z);
+  return out;
+}
+
+LabelledCloud::Ptr labelled(const std::vector<Eigen::Vector3f>& pts, int label) {
+  LabelledCloud::Ptr c(new LabelledCloud);
+  for (const auto& p : pts) c->push_back(VoxelPoint(p.x(), p.y(), p.z(), static_cast<std::uint32_t>(label)));
+  return c;
+}
+
+double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+}  // namespace
+
+TEST_CASE("the pivot warp rotates about its pivot and keeps the pivot fixed", "[tracking]") {
+  WarpPointPivot warp(Eigen::Vector3f(1, 2, 3));
+  Eigen::VectorXf p(3);
+  p << 0, 0, static_cast<float>(M_PI / 2);
+  warp.setParam(p);
+  VoxelPoint in(1, 2, 3), out;
+  warp.warpPoint(in, out);
+  CHECK(out.getVector3fMap().isApprox(Eigen::Vector3f(1, 2, 3), 1e-6f));
+  in = VoxelPoint(2, 2, 3);
+  warp.warpPoint(in, out);
+  CHECK((out.getVector3fMap() - Eigen::Vector3f(1, 3, 3)).norm() < 1e-5f);
+}
+
+TEST_CASE("the label-distance rejector drops pairs of other parts or too far apart", "[tracking]") {
+  LabelledCloud::Ptr src = labelled({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, 3);
+  LabelledCloud::Ptr tgt = labelled({{0, 0, 0.01f}, {1, 0, 0.01f}, {2, 0, 0.5f}}, 3);
+  (*tgt)[1].label = 5;
+  LabelDistanceRejector rej;
+  rej.setClouds(src, tgt);
+  rej.setMaxDistance(0.1f);
+  pcl::Correspondences in{{0, 0, 0.0001f}, {1, 1, 0.0001f}, {2, 2, 0.25f}}, out;
+  rej.getRemainingCorrespondences(in, out);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].index_query == 0);
+}
+
+TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constrained ICP", "[tracking]") {
+  const Eigen::Vector3d shoulder(0.2, 0.0, 1.4), elbow(0.2, 0.0, 1.12);
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 0.4, 0).normalized();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(20.0 * M_PI / 180, axis).toRotationMatrix();
+  const Eigen::Vector3d moved = shoulder + R * (elbow - shoulder);
+  // Voxels of the true (moved) upper arm; model points of the old pose.
+  LabelledCloud::Ptr target = labelled(solidCylinder(shoulder, moved, 0.05, 0.02), idx(BodyPart::LUpperArm));
+  Skeleton pose;
+  for (int j = 0; j < kNumJoints; ++j) pose.set(static_cast<Joint>(j), Eigen::Vector3d(0, 0, 1));
+  pose.set(Joint::LShoulder, shoulder);
+  pose.set(Joint::LElbow, elbow);
+  BodyModel model = BodyModel::fromSkeleton(pose);
+  const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), target, shoulder.cast<float>(),
+                                     LimbFitOptions{30, 0.12f});
+  REQUIRE(fit.ok);
+  const Eigen::Vector3d got = fit.transform.topLeftCorner<3, 3>().cast<double>() * elbow + fit.transform.block<3, 1>(0, 3).cast<double>();
+  INFO("recovered elbow " << got.transpose() << ", truth " << moved.transpose());
+  CHECK(angleBetween(got - shoulder, moved - shoulder) < 3.0);
+  CHECK((got - shoulder).norm() == Approx((elbow - shoulder).norm()).epsilon(1e-4));  // stays attached
+}
+
+TEST_CASE("the head is found within 1 cm after a 10 cm move", "[tracking]") {
+  const Eigen::Vector3d head(0.05, 0.02, 1.62), moved = head + Eigen::Vector3d(0.06, -0.05, -0.06);  // 9.8 cm
+  REQUIRE((moved - head).norm() > 0.095);
+  std::vector<Eigen::Vector3f> v = solidSphere(moved, 0.10, 0.02);
+  const auto neck = solidCylinder(moved - Eigen::Vector3d(0, 0, 0.1), moved - Eigen::Vector3d(0, 0, 0.2), 0.05, 0.02);
+  const auto torso = solidCylinder(moved - Eigen::Vector3d(0, 0, 0.2), moved - Eigen::Vector3d(0, 0, 0.7), 0.16, 0.02);
+  v.insert(v.end(), neck.begin(), neck.end());
+  v.insert(v.end(), torso.begin(), torso.end());
+  const HeadFit fit = fitHead(v, 0.02, head, head - Eigen::Vector3d(0, 0, 0.17), 0.10, 0.17);
+  REQUIRE(fit.ok);
+  INFO("found " << fit.head.transpose() << ", truth " << moved.transpose());
+  CHECK((fit.head - moved).norm() < 0.01);
+  CHECK(fit.neck.z() < fit.head.z() - 0.15);
+}
+
+TEST_CASE("the torso direction is found within 5 degrees", "[tracking]") {
+  const Eigen::Vector3d neck(0, 0, 1.45);
+  const Eigen::Vector3d tilted = Eigen::AngleAxisd(12.0 * M_PI / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, 0, -0.5);
+  const auto v = solidCylinder(neck, neck + tilted, 0.15, 0.02);
+  const TorsoFit fit = fitTorso(v, neck, neck, neck + Eigen::Vector3d(0, 0, -0.5), Eigen::Vector3d::UnitY(), 0.5, 0.15);
+  REQUIRE(fit.ok);
+  CHECK(angleBetween(fit.direction, tilted) < 5.0);
+  CHECK((fit.root - (neck + tilted)).norm() < 0.05);
+}
+
+TEST_CASE("Eq. (5) labels voxels of each cylinder with its own part", "[tracking]") {
+  const BodyDimensions b = BodyDimensions::fromHeight(1.75);
+  KinematicPose kp;
+  kp.pelvis.z() = b.pelvis_height;
+  for (int i = 0; i < 2; ++i) kp.shoulder_abd[i] = 0.6, kp.hip_abd[i] = 0.12;
+  const Skeleton pose = forwardKinematics(b, kp);
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  int right = 0, total = 0;
+  for (const Cylinder& c : model.cylinders()) {
+    Eigen::Vector3d a, e;
+    model.axis(c.part, pose, a, e);
+    // Voxels of the middle half of each part's axis, inside its radius.
+    const auto v = solidCylinder(a + 0.25 * (e - a), a + 0.75 * (e - a), 0.6 * c.radius, 0.02);
+    const auto labels = labelVoxels(v, model, pose, LabelMethod::Mahalanobis, 0.02);
+    for (auto l : labels) right += l == idx(c.part), ++total;
+  }
+  CHECK(total > 300);
+  CHECK(static_cast<double>(right) / total > 0.9);
+}
+
+TEST_CASE("the global SVD fit removes a small rigid offset (Eq. 6)", "[tracking]") {
+  // Surface voxels of a torso with an arm out sideways (no direction to slide along), and model
+  // points on the same surfaces, finer and offset.
+  auto target = shellCylinder({0, 0, 0.9}, {0, 0, 1.4}, 0.15, 0.02);
+  const auto arm = shellCylinder({0.15, 0, 1.3}, {0.6, 0, 1.3}, 0.05, 0.02);
+  target.insert(target.end(), arm.begin(), arm.end());
+  std::vector<Eigen::Vector3f> model;
+  const Eigen::Vector3f offset(0.035f, -0.025f, 0.02f);  // about two voxels
+  auto fine = shellCylinder({0, 0, 0.9}, {0, 0, 1.4}, 0.15, 0.01);
+  const auto fine_arm = shellCylinder({0.15, 0, 1.3}, {0.6, 0, 1.3}, 0.05, 0.01);
+  fine.insert(fine.end(), fine_arm.begin(), fine_arm.end());
+  for (const auto& p : fine) model.push_back(p + offset);
+  const GlobalFit g = globalFit(model, target, 0.08, 10);
+  REQUIRE(g.applied);
+  CHECK(g.residual_after < g.residual_before);
+  CAPTURE(g.transform(0, 3), g.transform(1, 3), g.transform(2, 3));
+  // Against voxels 2 cm apart the fit cannot be exact; it must take away most of the offset.
+  CHECK((g.transform.block<3, 1>(0, 3) + offset).norm() < 0.4f * offset.norm());
+}
