@@ -148,12 +148,10 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     if (!need(BodyPart::Torso, ua[i], sh[i]) || !need(ua[i], la[i], el[i]) || !need(BodyPart::Torso, ul[i], hp[i]) ||
         !need(ul[i], ll[i], kn[i]))
       return out;
-    // Wrist: the lower arm's far end less a hand's length.
-    Eigen::Vector3d tip = s[el[i]];
-    for (const auto& p : parts.of(la[i]))
-      if ((p - s[el[i]]).norm() > (tip - s[el[i]]).norm()) tip = p;
-    const Eigen::Vector3d ua_dir = (tip - s[el[i]]).normalized();
-    s.set(wr[i], s[el[i]] + ua_dir * std::max(0.05, (tip - s[el[i]]).norm() - 0.1 * H));
+    // Wrist: along the lower arm's axis (elbow to the centroid of its voxels, robust to stray
+    // voxels), at the forearm's length; the rigid constraints below settle the length.
+    const Eigen::Vector3d fore = (centroid(parts.of(la[i])) - s[el[i]]).normalized();
+    s.set(wr[i], s[el[i]] + fore * 0.146 * H);
     // Ankle: along the shin axis, a foot's height above the lowest shin/foot voxel.
     double lo = 1e9;
     for (const auto& p : parts.of(ll[i])) lo = std::min(lo, p.z());

@@ -66,7 +66,7 @@ TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vecto
   int m = 0;
   // The shoulder band just below the neck: the shoulder girdle is far wider than deep, and the
   // arms pivot there rather than swing through it.
-  const double r2 = 1.7 * radius * 1.7 * radius;
+  const double r2 = 2.25 * radius * 2.25 * radius;  // radius here is the slimmed one (0.75 r)
   for (const auto& pf : voxels) {
     const Eigen::Vector3d q = pf.cast<double>() - neck;
     const double t = q.dot(axis);

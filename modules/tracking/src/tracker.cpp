@@ -193,8 +193,9 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   }
   Skeleton pose = pred;
   // 4.2 Torso direction, root, and the torso frame that carries shoulders, hips and limbs.
+  // The direction count uses a slimmer radius than the torso's, so arms beside it do not pull it.
   const TorsoFit torso = fitTorso(body, head.neck, pred[Joint::Neck], pred[Joint::Pelvis], left_, torso_length_,
-                                  model_.cylinder(BodyPart::Torso).radius, options_.torso);
+                                  0.75 * model_.cylinder(BodyPart::Torso).radius, options_.torso);
   if (!torso.ok) {
     r.note = "torso not found";
     return r;
