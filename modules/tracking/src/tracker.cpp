@@ -112,8 +112,14 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
 }
 
 void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
-                                   const LabelledCloud::Ptr& target, Skeleton& pose) const {
+                                   const LabelledCloud::Ptr& all, Skeleton& pose) const {
   const double spacing = 0.025;
+  // The chain's own voxels and the torso's: pairs with the wrong part are rejected, not pulled to.
+  LabelledCloud::Ptr target(new LabelledCloud);
+  for (const VoxelPoint& v : *all)
+    if (v.label == static_cast<std::uint32_t>(idx(upper)) || v.label == static_cast<std::uint32_t>(idx(lower)) ||
+        v.label == static_cast<std::uint32_t>(idx(BodyPart::Torso)))
+      target->push_back(v);
   // Upper segment about its proximal joint; the child and grandchild follow: x = R x + T.
   LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), target, pose[a].cast<float>(), options_.limb);
   if (fit.ok) {
@@ -256,17 +262,17 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
       for (int j = 0; j < kNumJoints; ++j) pose.position[j] = transformPoint(g.transform, pose.position[j]);
   }
 
-  // Fitness: how much of the subject the model explains.
+  // Fitness: how much of the subject the model explains (each voxel against the part it was
+  // labelled with; unlabelled voxels count as unexplained).
   double sum = 0;
   int explained = 0;
-  for (const auto& p : tracking) {
-    double best = 1e9;
-    for (int i = 0; i < kNumParts; ++i) best = std::min(best, model_.distanceToPart(partAt(i), pose, p.cast<double>()));
-    sum += best;
-    explained += best <= options_.explained_distance;
+  for (const VoxelPoint& v : *target) {
+    const double d = model_.distanceToPart(static_cast<BodyPart>(v.label), pose, Eigen::Vector3d(v.x, v.y, v.z));
+    sum += d;
+    explained += d <= options_.explained_distance;
   }
   r.fitness = tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
-  r.residual = tracking.empty() ? 0.0 : sum / tracking.size();
+  r.residual = target->empty() ? 0.0 : sum / target->size();
 
   previous_ = pose_;
   pose_ = pose;
