@@ -1,4 +1,5 @@
 #include "voxcap/init/pose3d.h"
+#include "voxcap/init/region_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -71,7 +72,7 @@ Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const 
     std::vector<Eigen::Vector3d> foot, shin;
     for (const auto& p : pts) {
       if (p.z() < lo + 0.035 * height) foot.push_back(p);
-      else if (p.z() > lo + 0.08 * height && p.z() < lo + 0.16 * height) shin.push_back(p);
+      else if (p.z() > lo + 0.06 * height && p.z() < lo + 0.09 * height) shin.push_back(p);  // just above the foot
     }
     if (foot.size() > 3 && shin.size() > 3) forward += horizontal(centroid(foot) - centroid(shin));
   }
@@ -148,6 +149,8 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     if (!need(BodyPart::Torso, ua[i], sh[i]) || !need(ua[i], la[i], el[i]) || !need(BodyPart::Torso, ul[i], hp[i]) ||
         !need(ul[i], ll[i], kn[i]))
       return out;
+    // The torso region reaches kPelvisBelowHips below the hip joints (region_model.h).
+    s.set(hp[i], s[hp[i]] + kPelvisBelowHips * H * Eigen::Vector3d::UnitZ());
     // Wrist: along the lower arm's axis (elbow to the centroid of its voxels, robust to stray
     // voxels), at the forearm's length; the rigid constraints below settle the length.
     const Eigen::Vector3d fore = (centroid(parts.of(la[i])) - s[el[i]]).normalized();

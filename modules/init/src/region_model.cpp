@@ -41,9 +41,10 @@ std::vector<Region> regionModel(const Skeleton2d& s) {
   const double H = s.height_px;
   std::vector<Region> r;
   r.push_back(band(s.neck, s.head_top, 0.065 * H, 0.0, BodyPart::Head));
-  // Torso: shoulders to hips, a little wider than the joints.
-  const Eigen::Vector2d out = 0.03 * H * s.v2;
-  r.push_back({{s.shoulder[0] + out, s.hip[0] + out, s.hip[1] - out, s.shoulder[1] - out}, BodyPart::Torso});
+  // Torso: shoulders to hips, a little wider than the joints, and reaching a little below the hip
+  // joints, as the pelvis does.
+  const Eigen::Vector2d out = 0.03 * H * s.v2, down = kPelvisBelowHips * H * s.v1;
+  r.push_back({{s.shoulder[0] + out, s.hip[0] + out + down, s.hip[1] - out + down, s.shoulder[1] - out}, BodyPart::Torso});
   const BodyPart upper_arm[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm}, lower_arm[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
   const BodyPart upper_leg[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg}, lower_leg[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
   for (int side = 0; side < 2; ++side) {

@@ -101,8 +101,9 @@ std::vector<Ellipsoid> proceduralBody(const Skeleton& s, const BodyBuild& build)
   // Shoulders and hip joints filled out.
   for (Joint j : {Joint::LShoulder, Joint::RShoulder})
     body.push_back({s[j] - 0.01 * k * up, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.058 * g), BodyPart::Torso});
+  // The pelvis filled out above the hip joints (below them is the thigh).
   for (Joint j : {Joint::LHip, Joint::RHip})
-    body.push_back({s[j] + 0.01 * k * up, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.085 * g), BodyPart::Torso});
+    body.push_back({s[j] + 0.04 * k * up, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(0.075 * g), BodyPart::Torso});
 
   // Limbs, hands and feet.
   struct Limb {

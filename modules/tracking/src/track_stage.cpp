@@ -19,7 +19,7 @@ void TrackStage::declareOptions(Options& o) {
   o.add("constant_velocity", "predict X_t = 2 X_{t-1} - X_{t-2} instead of X_t = X_{t-1}", &constant_velocity_, false);
   o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6)", &global_fit_, true);
   o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
-  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.5);
+  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.4);
   o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
   o.add("icp_iterations", "ICP iterations per limb segment", &icp_iterations_, 12);
   o.add("head_search", "radius (metres) around the previous head searched for the crust template", &head_search_, 0.12);

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/limb_search.h"
@@ -271,7 +272,31 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     sum += d;
     explained += d <= options_.explained_distance;
   }
-  r.fitness = tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
+  const double voxels_explained = tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
+  // ... and how much of the model the voxels support: a model drifted into empty space is lost
+  // however well the few voxels near it fit.
+  std::unordered_set<std::int64_t> occupied;
+  auto key = [voxel_size](const Eigen::Vector3d& p) {
+    const std::int64_t x = std::llround(p.x() / voxel_size), y = std::llround(p.y() / voxel_size),
+                       z = std::llround(p.z() / voxel_size);
+    return ((x + 100000) * 200003 + (y + 100000)) * 200003 + (z + 100000);
+  };
+  for (const auto& p : body) occupied.insert(key(p.cast<double>()));
+  int supported = 0, samples = 0;
+  const double reach = options_.explained_distance;
+  for (const ModelPoint& m : model_.sampleSurface(pose, 0.05)) {
+    ++samples;
+    bool near = false;
+    // The point and six points one explained-distance away along the axes.
+    for (int k = 0; k < 7 && !near; ++k) {
+      Eigen::Vector3d q = m.position;
+      if (k > 0) q[(k - 1) / 2] += (k % 2 ? 1 : -1) * reach;
+      near = occupied.count(key(q)) > 0;
+    }
+    supported += near;
+  }
+  const double model_supported = samples ? static_cast<double>(supported) / samples : 0.0;
+  r.fitness = std::min(voxels_explained, model_supported);
   r.residual = target->empty() ? 0.0 : sum / target->size();
 
   previous_ = pose_;

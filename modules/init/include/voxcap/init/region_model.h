@@ -21,6 +21,9 @@ struct Region {
   BodyPart part;
 };
 
+// How far (fraction of body height) the torso region reaches below the hip joints.
+constexpr double kPelvisBelowHips = 0.03;
+
 std::vector<Region> regionModel(const Skeleton2d& skeleton);
 
 // Eq. (3) with the sign convention above.

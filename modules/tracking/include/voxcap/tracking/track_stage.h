@@ -30,7 +30,7 @@ class TrackStage : public Stage {
 
   std::string labelling_;
   bool constant_velocity_ = false, global_fit_ = true, surface_for_limbs_ = true;
-  double reinit_fitness_ = 0.5, max_pair_distance_ = 0.08, head_search_ = 0.12, torso_delta_ = 0.1;
+  double reinit_fitness_ = 0.4, max_pair_distance_ = 0.08, head_search_ = 0.12, torso_delta_ = 0.1;
   int icp_iterations_ = 12, refine_passes_ = 3;
   StageContext context_;
   std::unique_ptr<HierarchicalTracker> tracker_;

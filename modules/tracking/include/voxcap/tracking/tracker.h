@@ -8,7 +8,8 @@
 //   4.3 limbs   - prediction X^t = X^{t-1} (or constant velocity), refined per segment by a
 //                 direction-set search (limb_search.h), voxel labelling by Eq. (5),
 //                 bottom-up constrained ICP per segment with joint limits, global SVD fit (Eq. 6);
-//   fitness     - the fraction of voxels the fitted model explains, and their mean distance to it.
+//   fitness     - the smaller of the fraction of voxels the fitted model explains and the fraction
+//                 of the model's surface that voxels support; and the mean voxel-to-model distance.
 
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@ struct TrackResult {
   bool ok = false;
   std::string note;
   Skeleton pose;
-  double fitness = 0.0;   // fraction of tracking voxels explained by the model
+  double fitness = 0.0;   // min(fraction of voxels the model explains, fraction of the model voxels support)
   double residual = 0.0;  // mean voxel-to-model distance, metres
   LabelledCloud labelled; // tracking voxels with their Eq. (5) part labels
 };

@@ -1,0 +1,120 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "scene.h"
+#include "voxcap/eval/pose_error.h"
+#include "voxcap/init/initializer.h"
+#include "voxcap/init/region_model.h"
+#include "voxcap/init/skeleton2d.h"
+#include "voxcap/motion/procedural_motion.h"
+#include "voxcap/synth/procedural_body.h"
+#include "voxcap/synth/renderer.h"
+#include "voxcap/synth/rig_presets.h"
+
+using namespace voxcap;
+
+namespace {
+
+// A neutral standing subject facing the camera (facing -Y towards a camera on -Y).
+struct FrontView {
+  Camera camera = lookAt("F", {0, -3.5, 1.0}, {0, 0, 0.95}, 600, 480, 640);
+  Skeleton pose;
+  cv::Mat mask, labels;
+  FrontView() {
+    pose = builtinMotion("balance", 1, 60).frames[0];  // the neutral first frame
+    // Turn the subject to face -Y (the motion starts facing +X at (0, -1)): rotate about Z, recentre.
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d c = pose[Joint::Pelvis];
+    for (int j = 0; j < kNumJoints; ++j) {
+      pose.position[j] = R * (pose.position[j] - c) + Eigen::Vector3d(0, 0, c.z());
+    }
+    BodyRenderer(camera).render(proceduralBody(pose, BodyBuild{}), mask, &labels);
+  }
+  Eigen::Vector2d px(Joint j) const { return *camera.project(pose[j]); }
+};
+
+}  // namespace
+
+TEST_CASE("Step 1: DT, torso PCA and the rectangle-constrained root on a rendered neutral pose", "[init]") {
+  const FrontView v;
+  // The subject's left is on the image right in a front view.
+  REQUIRE(v.px(Joint::LShoulder).x() > v.px(Joint::RShoulder).x());
+  const Skeleton2d s = extractSkeleton2d(v.mask);
+  REQUIRE(s.ok);
+  // v1 runs down the body: the image vertical within 5 degrees.
+  CHECK(std::acos(std::fabs(s.v1.dot(Eigen::Vector2d(0, 1)))) * 180 / M_PI < 5.0);
+  // The DT maximum lies inside the torso, between the shoulders and the pelvis.
+  CHECK(s.p_dt_max.y() > v.px(Joint::Neck).y());
+  CHECK(s.p_dt_max.y() < v.px(Joint::Pelvis).y());
+  const double H = s.height_px;
+  CHECK(H > 250);
+  // Root and joints within a few percent of the body height of the projected truth.
+  CAPTURE(H, s.root.transpose().eval(), v.px(Joint::Pelvis).transpose().eval());
+  CHECK((s.root - v.px(Joint::Pelvis)).norm() < 0.03 * H);
+  CHECK((s.neck - v.px(Joint::Neck)).norm() < 0.04 * H);
+  CHECK((s.head - v.px(Joint::Head)).norm() < 0.04 * H);
+  // Side 0 (image right) is the subject's left here.
+  CHECK((s.shoulder[0] - v.px(Joint::LShoulder)).norm() < 0.04 * H);
+  CHECK((s.hip[1] - v.px(Joint::RHip)).norm() < 0.04 * H);
+  CHECK((s.wrist[0] - v.px(Joint::LWrist)).norm() < 0.05 * H);
+  CHECK((s.knee[1] - v.px(Joint::RKnee)).norm() < 0.05 * H);
+  CHECK((s.ankle[0] - v.px(Joint::LAnkle)).norm() < 0.05 * H);
+}
+
+TEST_CASE("Step 1 refuses a silhouette whose legs are together", "[init]") {
+  cv::Mat blob = cv::Mat::zeros(400, 300, CV_8UC1);
+  cv::ellipse(blob, {150, 200}, {50, 170}, 0, 0, 360, cv::Scalar(255), cv::FILLED);
+  const Skeleton2d s = extractSkeleton2d(blob);
+  CHECK_FALSE(s.ok);
+  CHECK_FALSE(s.reason.empty());
+}
+
+TEST_CASE("Step 2: Eqs. (2)-(3) label over 90% of pixels like the generator's parts", "[init]") {
+  const FrontView v;
+  const Skeleton2d s = extractSkeleton2d(v.mask);
+  REQUIRE(s.ok);
+  const cv::Mat labels = classifyPixels(s.silhouette, regionModel(s));
+  int agree = 0, total = 0;
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      if (!v.mask.at<uchar>(y, x)) continue;
+      ++total;
+      agree += labels.at<uchar>(y, x) == v.labels.at<uchar>(y, x);
+    }
+  CAPTURE(agree, total);
+  CHECK(static_cast<double>(agree) / total > 0.9);
+}
+
+TEST_CASE("point-to-polygon distance is zero on the boundary and negative inside", "[init]") {
+  const Region r{{Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 0), Eigen::Vector2d(10, 4), Eigen::Vector2d(0, 4)}, BodyPart::Torso};
+  CHECK(signedDistanceToRegion({5, 2}, r) == Approx(-2));
+  CHECK(signedDistanceToRegion({5, 0}, r) == Approx(0).margin(1e-12));
+  CHECK(signedDistanceToRegion({13, 8}, r) == Approx(5));
+}
+
+TEST_CASE("the initial 3D pose of a walking frame is within 90 mm (Eq. 7) with the sides right", "[init]") {
+  const Rig rig = rigPreset("he4");
+  const Skeleton truth = builtinMotion("combo", 1, 60).frames[0];
+  const auto body = proceduralBody(truth, BodyBuild{});
+  SilhouetteSet sil;
+  for (const Camera& cam : rig.cameras) {
+    cv::Mat m;
+    BodyRenderer(cam).render(body, m);
+    sil.masks.push_back(m);
+  }
+  test::TempDir dir;
+  Initializer init(rig, InitOptions{}, dir.path());
+  const InitResult r = init.run(sil);
+  REQUIRE(r.ok);
+  CHECK(r.height == Approx(1.75).margin(0.05));
+  const double err = poseErrorMm(truth, r.pose);
+  CAPTURE(err);
+  CHECK(err < 90.0);
+  // Left and right are the subject's own.
+  CHECK((r.pose[Joint::LHip] - truth[Joint::LHip]).norm() < (r.pose[Joint::LHip] - truth[Joint::RHip]).norm());
+  CHECK((r.pose[Joint::LWrist] - truth[Joint::LWrist]).norm() < (r.pose[Joint::LWrist] - truth[Joint::RWrist]).norm());
+  // Equal left and right bone lengths.
+  CHECK(r.pose.boneLength(Joint::LKnee) == Approx(r.pose.boneLength(Joint::RKnee)));
+  CHECK(r.pose.boneLength(Joint::LWrist) == Approx(r.pose.boneLength(Joint::RWrist)));
+}
