@@ -16,8 +16,8 @@ namespace voxcap {
 void TrackStage::declareOptions(Options& o) {
   o.add("labelling", "voxel labelling: mahalanobis (paper Eq. 5) or cylinder (distance to the model)", &labelling_,
         std::string("mahalanobis"));
-  o.add("constant_velocity", "predict X_t = 2 X_{t-1} - X_{t-2} instead of X_t = X_{t-1}", &constant_velocity_, false);
-  o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6)", &global_fit_, true);
+  o.add("constant_velocity", "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}", &constant_velocity_, false);
+  o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it lowers the residual but moves joints away on our data (docs/method.md)", &global_fit_, false);
   o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
   o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.4);
   o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
@@ -87,12 +87,13 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.reason);
     return out;
   }
-  spdlog::info("track.hierarchical: frame {}: re-initialised", f);
   tracker_->reset(r.pose, r.model);
   out.pose = r.pose;
   out.model = r.model;
   out.reinitialised = true;
-  return refineInitial(out, frame);
+  out = refineInitial(out, frame);
+  spdlog::info("track.hierarchical: frame {}: re-initialised (fitness {:.2f})", f, out.fitness);
+  return out;
 }
 
 Payload TrackStage::run(const Payload& input, FrameContext& frame) {
@@ -115,21 +116,23 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   if (!dumpDir().empty()) dumpFrame(r, frame, r.ok ? r.pose : Skeleton(), in.frame);
   if (!r.ok) {
     spdlog::info("track.hierarchical: frame {}: {}", in.frame, r.note);
-    if (r.note.rfind("no subject", 0) != 0) lost_ = true;
+    if (!tracker_->initialised()) lost_ = true;
     return out;
   }
   out.fitness = r.fitness;
   out.model = tracker_->model();
+  out.pose = r.pose;
   if (r.fitness < reinit_fitness_) {
+    // Re-initialise, but keep whichever of the two explains the voxels better.
     spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
                  reinit_fitness_);
+    const HierarchicalTracker tracked = *tracker_;
     PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame);
-    if (!re.pose.empty()) return re;
-    lost_ = true;
-    out.pose = r.pose;  // keep the tracked estimate for this frame, try again on the next
-    return out;
+    if (!re.pose.empty() && re.fitness > r.fitness) return re;
+    if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
+                                       in.frame, r.fitness, re.fitness);
+    *tracker_ = tracked;
   }
-  out.pose = r.pose;
   return out;
 }
 

@@ -39,6 +39,7 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
   const Eigen::Vector3d u = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d v = u.unitOrthogonal(), w = u.cross(v);
   const double r = model.cylinder(part).radius;
+  if (!std::isfinite(len) || len > 3.0 || !std::isfinite(r)) return cloud;  // a broken pose: no points
   const int rings = std::max(2, static_cast<int>(std::ceil(len / spacing)) + 1);
   for (int i = 0; i < rings; ++i) {
     const Eigen::Vector3d c = a + d * (static_cast<double>(i) / (rings - 1));
@@ -181,15 +182,25 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     if (c == VoxelClass::Surface || c == VoxelClass::Unclassified) surface.push_back(p);
     if (c != VoxelClass::Surface || options_.surface_for_limbs) tracking.push_back(p);
   }
+  for (const Eigen::Vector3d& p : pose_.position)
+    if (!p.allFinite()) {
+      r.note = "tracker state is not finite";
+      initialised_ = false;
+      return r;
+    }
   if (body.size() < 50) {
     r.note = "no subject in view (" + std::to_string(body.size()) + " voxels)";
     return r;
   }
 
   // Step 1 of 4.3 (the prediction), used by every level below.
+  // Constant velocity moves the whole body by the root's last displacement, keeping bone lengths.
   Skeleton pred = pose_;
-  if (options_.constant_velocity)
-    for (int j = 0; j < kNumJoints; ++j) pred.position[j] = 2 * pose_.position[j] - previous_.position[j];
+  if (options_.constant_velocity) {
+    const Eigen::Vector3d v = pose_[Joint::Pelvis] - previous_[Joint::Pelvis];
+    if (v.allFinite() && v.norm() < 0.3)
+      for (int j = 0; j < kNumJoints; ++j) pred.position[j] += v;
+  }
 
   // 4.1 Head and neck.
   const HeadFit head = fitHead(body, voxel_size, pred[Joint::Head], pred[Joint::Neck],

@@ -29,7 +29,7 @@ struct TrackerOptions {
   LimbFitOptions limb;
   LabelMethod labelling = LabelMethod::Mahalanobis;
   bool constant_velocity = false;
-  bool global_fit = true;
+  bool global_fit = false;  // Eq. (6); see track_stage.cpp for why it is off by default
   bool surface_for_limbs = true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
   int search_samples = 120;          // directions per limb segment in the direction-set search (0: off)

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# End-to-end benchmark: a suite of synthetic captures, each run through the default pipeline
+# (pipelines/track.yaml) and, in the same run, through the baseline (pipelines/init_only.yaml:
+# initialisation on every frame, no tracking). One core, 2 cm voxels. Writes docs/benchmarks.md.
+# Usage: scripts/bench.sh [FRAMES]   (default 300 frames per case)
+source "$(dirname "$0")/bench_common.sh"
+frames="${1:-300}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cases=("builtin:combo he4 clean" "builtin:combo he4 noisy" "builtin:combo tri3 clean" "builtin:gestures he4 clean")
+if [ -d "$shared/data/mocap" ]; then
+  for clip in cmu_mbfriendly/12_03 cmu_mbfriendly/131_01 cmu_dazfriendly/02_01 cmu_dazfriendly/09_01 cmu_asfnames/16_01; do
+    cases+=("$shared/data/mocap/$clip.bvh he4 clean")
+  done
+  cases+=("$shared/data/mocap/cmu_mbfriendly/12_03.bvh he4 noisy")
+else
+  echo "[bench] $shared/data is absent: built-in motions only"
+fi
+results="$work/results.jsonl"
+i=0
+for c in "${cases[@]}"; do
+  read -r motion rig noise <<<"$c"
+  i=$((i + 1))
+  ds="$work/ds$i"
+  echo "[bench] case $i: $motion, $rig, $noise"
+  "$voxcap" synth --motion "$motion" --rig "$rig" --noise "$noise" --frames "$frames" --seed "$i" --out "$ds" --quiet >/dev/null
+  for p in track init_only; do
+    one_core "$voxcap" run "$root/pipelines/$p.yaml" --dataset "$ds" --out "$work/$p$i" --quiet >/dev/null 2>"$work/$p$i.log" || true
+    "$voxcap" eval --truth "$ds/joints.csv" --estimate "$work/$p$i/joints.csv" --out "$work/$p$i/eval" >/dev/null
+  done
+  python3 - "$motion" "$rig" "$noise" "$work/track$i" "$work/init_only$i" "$work/track$i.log" >>"$results" <<'PY'
+import json, sys
+motion, rig, noise, track, base, log = sys.argv[1:7]
+def load(d):
+    return json.load(open(d + "/eval/eval.json")), json.load(open(d + "/run.json"))
+te, tr = load(track)
+be, br = load(base)
+reinit = sum(1 for l in open(log) if "re-initialised" in l)
+over150 = 0
+for line in open(track + "/eval/per_frame.csv").readlines()[1:]:
+    cells = line.split(",")
+    if cells[1] and float(cells[1]) > 150: over150 += 1
+name = motion.split("/")[-1] if "/" in motion else motion
+print(json.dumps({"case": f"{name} {rig} {noise}", "track": te, "base": be, "track_run": tr, "base_run": br,
+                  "reinit": reinit, "over150": over150}))
+PY
+done
+python3 - "$results" "$root/docs/benchmarks.md" "$frames" <<'PY'
+import json, sys, platform, datetime
+rows = [json.loads(l) for l in open(sys.argv[1])]
+out = open(sys.argv[2], "w")
+f = lambda v: "-" if v is None else f"{v:.1f}"
+out.write("# Benchmarks\n\n")
+out.write(f"Written by `scripts/bench.sh` on {datetime.date.today()} ({platform.processor() or platform.machine()}), "
+          f"{sys.argv[3]} frames per case, 2 cm voxels, one core (taskset). Synthetic captures from `voxcap synth`, "
+          "procedural body (the MakeHuman body is not implemented yet). Errors are the paper's Eq. (7) in mm; "
+          "the baseline is `pipelines/init_only.yaml`, initialisation on every frame without tracking, "
+          "measured in the same run. Baseline errors are over the frames where it initialised "
+          "(`missing` counts the others).\n\n")
+out.write("| case | track mean | track p95 | frames > 150 mm | re-inits | track fps | baseline mean | baseline p95 | baseline missing | baseline fps | mean ratio track/baseline |\n")
+out.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
+for r in rows:
+    t, b = r["track"], r["base"]
+    ratio = (t["mean_mm"] / b["mean_mm"]) if t["mean_mm"] and b["mean_mm"] else None
+    out.write(f"| {r['case']} | {f(t['mean_mm'])} | {f(t['p95_mm'])} | {r['over150']} | {r['reinit']} | "
+              f"{f(r['track_run']['fps_end_to_end'])} | {f(b['mean_mm'])} | {f(b['p95_mm'])} | {b['frames_missing']} | "
+              f"{f(r['base_run']['fps_end_to_end'])} | {('%.2f' % ratio) if ratio else '-'} |\n")
+out.write("\n## Milliseconds per frame per stage (default pipeline)\n\n")
+stages = [s["type"] for s in rows[0]["track_run"]["stages"]]
+out.write("| case | " + " | ".join(stages) + " |\n|---|" + "---|" * len(stages) + "\n")
+for r in rows:
+    out.write(f"| {r['case']} | " + " | ".join(f(s['mean_ms']) for s in r["track_run"]["stages"]) + " |\n")
+out.write("\n## Mean error per joint (default pipeline), mm\n\n")
+joints = list(rows[0]["track"]["per_joint_mean_mm"].keys())
+out.write("| case | " + " | ".join(joints) + " |\n|---|" + "---|" * len(joints) + "\n")
+for r in rows:
+    out.write(f"| {r['case']} | " + " | ".join(f(r['track']['per_joint_mean_mm'][j]) for j in joints) + " |\n")
+out.write("\nTargets (issue): mean under 30 mm clean and 45 mm noisy on he4, no frame over 150 mm except just before "
+          "a recovery, 60 fps end to end. See the table for where voxcap stands.\n")
+print(open(sys.argv[2]).read())
+PY
