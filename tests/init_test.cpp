@@ -18,7 +18,7 @@ namespace {
 
 // A neutral standing subject facing the camera (facing -Y towards a camera on -Y).
 struct FrontView {
-  Camera camera = lookAt("F", {0, -3.5, 1.0}, {0, 0, 0.95}, 600, 480, 640);
+  Camera camera = Camera::lookAt("F", {0, -3.5, 1.0}, {0, 0, 0.95}, 600, 480, 640);
   Skeleton pose;
   cv::Mat mask, labels;
   FrontView() {

@@ -29,22 +29,7 @@ TempDir::~TempDir() {
 
 Camera lookAtCamera(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
                     double focal_px, int width, int height) {
-  Camera cam;
-  cam.name = name;
-  cam.width = width;
-  cam.height = height;
-  cam.K << focal_px, 0, width / 2.0, 0, focal_px, height / 2.0, 0, 0, 1;
-  // Camera axes in world: z forward, x right, y down.
-  const Eigen::Vector3d z = (target - position).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d R;
-  R.row(0) = x;
-  R.row(1) = y;
-  R.row(2) = z;
-  cam.cam_from_world.rotation = R;
-  cam.cam_from_world.translation = -R * position;
-  return cam;
+  return Camera::lookAt(name, position, target, focal_px, width, height);
 }
 
 Rig ringRig(int n, double radius, double height, int width, int height_px, bool distort) {

@@ -66,6 +66,23 @@ Ray Camera::ray(const Eigen::Vector2d& pixel) const {
   return r;
 }
 
+Camera Camera::lookAt(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
+                      double focal_px, int width, int height) {
+  Camera cam;
+  cam.name = name;
+  cam.width = width;
+  cam.height = height;
+  cam.K << focal_px, 0, width / 2.0, 0, focal_px, height / 2.0, 0, 0, 1;
+  const Eigen::Vector3d z = (target - position).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  cam.cam_from_world.rotation.row(0) = x;
+  cam.cam_from_world.rotation.row(1) = y;
+  cam.cam_from_world.rotation.row(2) = z;
+  cam.cam_from_world.translation = -cam.cam_from_world.rotation * position;
+  return cam;
+}
+
 int Rig::cameraIndex(const std::string& name) const {
   for (size_t i = 0; i < cameras.size(); ++i)
     if (cameras[i].name == name) return static_cast<int>(i);

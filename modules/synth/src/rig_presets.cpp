@@ -9,25 +9,6 @@
 
 namespace voxcap {
 
-Camera lookAt(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target, double focal_px,
-              int width, int height) {
-  Camera cam;
-  cam.name = name;
-  cam.width = width;
-  cam.height = height;
-  cam.K << focal_px, 0, width / 2.0, 0, focal_px, height / 2.0, 0, 0, 1;
-  const Eigen::Vector3d z = (target - position).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d R;
-  R.row(0) = x;
-  R.row(1) = y;
-  R.row(2) = z;
-  cam.cam_from_world.rotation = R;
-  cam.cam_from_world.translation = -R * position;
-  return cam;
-}
-
 const std::vector<std::string>& rigPresetNames() {
   static const std::vector<std::string> names = {"he4", "ring8", "tri3"};
   return names;
@@ -41,7 +22,7 @@ Rig ring(int n, double radius, double focal, double angle0, bool two_heights) {
   for (int i = 0; i < n; ++i) {
     const double a = angle0 + 2 * M_PI * i / n;
     const double z = two_heights ? (i % 2 ? 2.6 : 1.5) : 2.3;
-    Camera cam = lookAt("C" + std::to_string(i + 1), {radius * std::cos(a), radius * std::sin(a), z}, {0, 0, 0.95}, focal,
+    Camera cam = Camera::lookAt("C" + std::to_string(i + 1), {radius * std::cos(a), radius * std::sin(a), z}, {0, 0, 0.95}, focal,
                         656, 490);
     if (i % 2 == 1) cam.dist = {-0.18, 0.08, 0.0006, -0.0004, 0.0};
     // A little decentring of the principal point, as real cameras have.

@@ -53,6 +53,11 @@ struct Camera {
     return pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < width && pixel.y() < height;
   }
   bool hasDistortion() const;
+
+  // A distortion-free camera at `position` looking at `target` with world Z up in the image
+  // (x right, y down, z forward), principal point at the image centre.
+  static Camera lookAt(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
+                       double focal_px, int width, int height);
 };
 
 // An axis-aligned box in world coordinates (metres).

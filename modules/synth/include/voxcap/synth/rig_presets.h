@@ -16,8 +16,4 @@ const std::vector<std::string>& rigPresetNames();
 // A preset by name, or a rig.yaml path; throws voxcap::Error naming the presets.
 Rig rigPreset(const std::string& name_or_file);
 
-// Camera at `position` looking at `target`, world Z up (x right, y down, z forward in the camera).
-Camera lookAt(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target, double focal_px,
-              int width, int height);
-
 }  // namespace voxcap
