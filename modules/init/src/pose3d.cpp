@@ -217,6 +217,22 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
       }
       for (int side = 0; side < 2; ++side) place(chains[c + side][k - 1], chains[c + side][k], len);
     }
+  // Sanity of the result: an upright body with its head at the top of the voxels and a foot on the
+  // floor. A wrong 2D skeleton gives something else; the frame is then refused.
+  double top = -1e9;
+  for (const VoxelPoint& v : cloud) top = std::max(top, static_cast<double>(v.z));
+  const double lowest_ankle = std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z());
+  const double highest_knee = std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z());
+  const char* insane = nullptr;
+  if (s[Joint::Head].z() < top - 0.2 * H) insane = "the head is not at the top of the voxels";
+  else if (!(s[Joint::Head].z() > s[Joint::Neck].z() && s[Joint::Neck].z() > s[Joint::Pelvis].z() + 0.15 * H))
+    insane = "head, neck and pelvis are not stacked upright";
+  else if (highest_knee > s[Joint::Pelvis].z() + 0.05 * H) insane = "a knee above the pelvis";
+  else if (lowest_ankle > 0.2 * H) insane = "no foot near the floor";
+  if (insane) {
+    out.reason = insane;
+    return out;
+  }
   out.model = BodyModel::fromSkeleton(s);
   // The subject's radii, robustly: for a solid cylinder the median distance of its voxels to the
   // axis is r / sqrt(2); voxels of other parts or of the visual hull's phantom volume only add a tail.

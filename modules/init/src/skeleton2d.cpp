@@ -144,7 +144,7 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     const double b = q.b - b_dt;
     const int side = b >= 0 ? 0 : 1;
     if (q.a < a_neck) {
-      if (std::fabs(b) > 0.09 * H) arm[side].push_back(&q);  // raised arms beside the head
+      if (std::fabs(b) > 0.13 * H) arm[side].push_back(&q);  // raised arms, clear of head and shoulders
     } else if (q.a < a_root) {
       if (std::fabs(b) > torso_half) arm[side].push_back(&q);
     } else if (std::fabs(b) > 0.17 * H) {
@@ -170,6 +170,11 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
       if ((q->p - s.shoulder[side]).norm() > (tip->p - s.shoulder[side]).norm()) tip = q;
     s.hand_tip[side] = tip->p;
     const double reach = (tip->p - s.shoulder[side]).norm();
+    // The hand must stand out from the torso's side, or the arm is not really separated.
+    if (std::fabs((tip->p - mean).dot(s.v2) - b_dt) < torso_half + 0.04 * H) {
+      s.reason = std::string("the ") + name + " hand is not away from the torso";
+      return s;
+    }
     if (reach < 0.22 * H) {
       s.reason = std::string("the ") + name + " arm is too short in this view";
       return s;

@@ -99,12 +99,19 @@ Motion loadSynthMotion(const SynthOptions& opt, double fps, double height) {
 SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.out.empty()) throw Error("no output folder given (--out DIR)");
-  const BodyBuild build = parseBody(opt.body);
+  BodyBuild build = parseBody(opt.body);
   const NoisePreset noise = parseNoisePreset(opt.noise);
   Rig rig = rigPreset(opt.rig);
   if (opt.fps > 0) rig.fps = opt.fps;
   const Motion motion = loadSynthMotion(opt, rig.fps, build.height);
   rig.frame_count = motion.frameCount();
+  if (opt.motion.rfind("builtin:", 0) != 0 && !motion.frames.empty()) {
+    // A BVH skeleton has its own size: the body's proportions and the rig's subject_height follow it
+    // (the head centre stands at about 0.93 of the height; the ankles at 0.075 m).
+    const Skeleton& s0 = motion.frames.front();
+    const double ankle = std::min(s0[Joint::LAnkle].z(), s0[Joint::RAnkle].z());
+    build.height = std::clamp((s0[Joint::Head].z() - ankle + 0.075) / 0.93, 1.2, 2.2);
+  }
   rig.subject_height = build.height;
 
   fs::create_directories(opt.out);
