@@ -130,7 +130,7 @@ cv::Mat LinePlot::render(int width, int height) const {
     cv::putText(img, h.label, {area.x + 6, py(h.y) - 4}, font, 0.4, h.colour, 1, cv::LINE_AA);
   }
   // Titles.
-  cv::putText(img, title_, {left, 26}, font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, title_, {left + 110, 22}, font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, x_label_, {area.x + area.width / 2 - 40, height - 12}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, y_label_, {5, top - 8}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return img;

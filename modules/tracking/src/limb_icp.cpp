@@ -1,6 +1,7 @@
 // The one translation unit that instantiates PCL's registration templates for VoxelPoint.
 #include "voxcap/tracking/limb_icp.h"
 
+#include <pcl/console/print.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_lm.h>
 
@@ -37,6 +38,12 @@ LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledClou
                        const Eigen::Vector3f& pivot, const LimbFitOptions& opt) {
   LimbFit fit;
   if (!source || !target || source->size() < 3 || target->size() < 3) return fit;
+  // Too few pairs after rejection is an ordinary outcome here (fit.ok says so): keep PCL quiet about it.
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   pcl::IterativeClosestPoint<VoxelPoint, VoxelPoint> icp;
   auto estimation = std::make_shared<pcl::registration::TransformationEstimationLM<VoxelPoint, VoxelPoint, float>>();
   estimation->setWarpFunction(std::make_shared<WarpPointPivot>(pivot));
