@@ -1,4 +1,5 @@
 #include "voxcap/init/pose3d.h"
+#include "voxcap/core/voxel_key.h"
 #include "voxcap/init/region_model.h"
 
 #include <algorithm>
@@ -104,11 +105,7 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     }
   // Junction voxels: 26-neighbours with another label.
   std::unordered_map<std::int64_t, std::uint32_t> grid;
-  auto key = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
-    const std::int64_t x = std::llround(p.x() / voxel_size) + dx, y = std::llround(p.y() / voxel_size) + dy,
-                       z = std::llround(p.z() / voxel_size) + dz;
-    return ((x + 100000) * 200003 + (y + 100000)) * 200003 + (z + 100000);
-  };
+  auto key = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) { return voxelKey(p, voxel_size, dx, dy, dz); };
   for (const VoxelPoint& v : cloud) grid[key(Eigen::Vector3d(v.x, v.y, v.z), 0, 0, 0)] = v.label;
   auto junction = [&](BodyPart a, BodyPart b) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "voxcap/core/voxel_key.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/limb_search.h"
 
@@ -287,11 +288,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // ... and how much of the model the voxels support: a model drifted into empty space is lost
   // however well the few voxels near it fit.
   std::unordered_set<std::int64_t> occupied;
-  auto key = [voxel_size](const Eigen::Vector3d& p) {
-    const std::int64_t x = std::llround(p.x() / voxel_size), y = std::llround(p.y() / voxel_size),
-                       z = std::llround(p.z() / voxel_size);
-    return ((x + 100000) * 200003 + (y + 100000)) * 200003 + (z + 100000);
-  };
+  auto key = [voxel_size](const Eigen::Vector3d& p) { return voxelKey(p, voxel_size); };
   for (const auto& p : body) occupied.insert(key(p.cast<double>()));
   int supported = 0, samples = 0;
   const double reach = options_.explained_distance;
