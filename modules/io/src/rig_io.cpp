@@ -76,8 +76,6 @@ class CameraReader {
 };
 
 Eigen::Vector3d readVector3(const std::string& path, const cv::FileNode& node, const std::string& where) {
-  CameraReader r(path, node, where);
-  (void)r;
   cv::Mat m;
   if (node.isSeq()) {
     std::vector<double> v;

@@ -20,6 +20,17 @@ Override parseOverride(const std::string& arg) {
   return {s.substr(0, dot), s.substr(dot + 1, eq - dot - 1), s.substr(eq + 1)};
 }
 
+namespace {
+
+// `dump` is an option of every step, parsed like a stage's bool options.
+void setDump(PipelineStep& step, const std::string& value) {
+  Options dump_option(step.stage->type());
+  dump_option.add("dump", "", &step.dump, step.dump);
+  dump_option.set("dump", value);
+}
+
+}  // namespace
+
 Pipeline Pipeline::load(const std::string& path, const StageRegistry& registry, const std::vector<Override>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw fileError(path, "pipeline file not found or unreadable");
@@ -63,9 +74,7 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
       const std::string value = kv.second.as<std::string>();
       try {
         if (key == "dump") {
-          Options dump_opt(step.stage->type());
-          dump_opt.add("dump", "", &step.dump, false);
-          dump_opt.set("dump", value);
+          setDump(step, value);
         } else if (!step.stage->options().has(key)) {
           throw Error("stage '" + step.stage->type() + "': unknown option '" + key + "'; valid options: " +
                       step.stage->options().names() + ", dump");
@@ -85,9 +94,7 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
       if (step.stage->type() != o.stage) continue;
       applied = true;
       if (o.option == "dump") {
-        Options dump_opt(o.stage);
-        dump_opt.add("dump", "", &step.dump, false);
-        dump_opt.set("dump", o.value);
+        setDump(step, o.value);
       } else if (!step.stage->options().has(o.option)) {
         throw Error("override --" + o.stage + "." + o.option + ": stage '" + o.stage + "' has no option '" + o.option +
                     "'; valid options: " + step.stage->options().names() + ", dump");
