@@ -33,6 +33,7 @@ set_target_properties(bench_carve PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 voxcap_add_test(bvh DEPS voxcap::motion)
 voxcap_add_test(procedural_motion DEPS voxcap::motion)
 voxcap_add_test(synth DEPS voxcap::synth opencv_imgproc opencv_imgcodecs)
+voxcap_add_test(synth_makehuman DEPS voxcap::synth)
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval)
 voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap::voxel_classes)

@@ -173,9 +173,21 @@ TEST_CASE("daz clips are in centimetres and skip their T-pose", "[bvh][shared]")
   const BvhClip clip = readBvh(shared("cmu_dazfriendly/02_03.bvh"));
   CHECK(guessMetresPerUnit(clip) == 0.01);
   CHECK(isTPose(bvhFrameJoints(clip, 0)));
+  // The T-pose, and the few frames the export spends blending out of it, are not motion.
+  const int rest = leadingRestFrames(clip);
+  CHECK(rest >= 1);
+  CHECK(rest <= 5);
   BvhImportOptions opt;
   opt.fps = 120;
-  CHECK(motionFromBvh(clip, opt).frameCount() == 173);
+  const Motion m = motionFromBvh(clip, opt);
+  CHECK(m.frameCount() == 174 - rest);
+  auto step = [&](int f) {
+    double s = 0;
+    for (int j = 0; j < kNumJoints; ++j) s = std::max(s, (m.frames[f + 1].position[j] - m.frames[f].position[j]).norm());
+    return s;
+  };
+  CHECK(step(0) < 2 * step(20));  // the first kept frame moves like the rest of the run
+  CHECK(leadingRestFrames(readBvh(shared("cmu_asfnames/16_01.bvh"))) == 0);
   const BvhClip asf = readBvh(shared("cmu_asfnames/16_01.bvh"));
   opt.fps = 30;
   CHECK(motionFromBvh(asf, opt).frameCount() == 322);  // no T-pose frame in this one

@@ -164,6 +164,10 @@ TEST_CASE("colour frames come with a background, and bad options are named", "[s
   o.rig = "he4";
   o.body = "procedural:height=9";
   CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("height must be"));
+  o.body = "cylinders";
+  CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("valid: procedural[:height=H,build=B], makehuman"));
+  o.body = "makehuman:weight=2";
+  CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("out of range"));
   o.body = "procedural";
   o.motion = "missing.bvh";
   CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("missing.bvh: motion file not found"));

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   SynthArgs synth_args;
   CLI::App* synth = app.add_subcommand("synth", "generate a synthetic multi-view dataset with exact ground truth");
   synth->add_option("--motion", synth_args.motion, "builtin:<walk|jog|balance|gestures|combo> or a .bvh file")->capture_default_str();
-  synth->add_option("--body", synth_args.body, "procedural[:height=H,build=B]")->capture_default_str();
+  synth->add_option("--body", synth_args.body, "procedural[:height=H,build=B] or makehuman[:gender=G,weight=W,muscle=M,height=H]")->capture_default_str();
   synth->add_option("--rig", synth_args.rig, "he4, ring8, tri3 or a rig.yaml")->capture_default_str();
   synth->add_option("--noise", synth_args.noise, "clean, noisy or hard")->capture_default_str();
   synth->add_option("--frames", synth_args.frames, "frames to write (0: a whole BVH clip)")->capture_default_str();

@@ -117,11 +117,9 @@ int BvhClip::jointIndex(const std::string& name) const {
   return -1;
 }
 
-void BvhClip::positions(int frame, std::vector<Eigen::Vector3d>& out, std::vector<Eigen::Vector3d>& ends) const {
+std::vector<Eigen::Isometry3d> BvhClip::globalTransforms(int frame) const {
   const std::vector<double>& v = frames.at(frame);
   std::vector<Eigen::Isometry3d> global(joints.size());
-  out.resize(joints.size());
-  ends.resize(joints.size());
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const BvhJoint& j = joints[i];
     Eigen::Vector3d translation = j.offset;
@@ -141,8 +139,17 @@ void BvhClip::positions(int frame, std::vector<Eigen::Vector3d>& out, std::vecto
     local.linear() = rotation;
     local.translation() = translation;
     global[i] = j.parent < 0 ? local : global[j.parent] * local;
+  }
+  return global;
+}
+
+void BvhClip::positions(int frame, std::vector<Eigen::Vector3d>& out, std::vector<Eigen::Vector3d>& ends) const {
+  const std::vector<Eigen::Isometry3d> global = globalTransforms(frame);
+  out.resize(joints.size());
+  ends.resize(joints.size());
+  for (std::size_t i = 0; i < joints.size(); ++i) {
     out[i] = global[i].translation();
-    ends[i] = j.end_site ? Eigen::Vector3d(global[i] * *j.end_site) : out[i];
+    ends[i] = joints[i].end_site ? Eigen::Vector3d(global[i] * *joints[i].end_site) : out[i];
   }
 }
 

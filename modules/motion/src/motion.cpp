@@ -1,5 +1,6 @@
 #include "voxcap/motion/motion.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "voxcap/core/error.h"
@@ -40,10 +41,15 @@ const Scheme& schemeOf(const BvhClip& clip) {
   throw Error("BVH skeleton matches no known naming scheme (" + report + ")");
 }
 
-// Rotation taking the BVH's Y-up axes to voxcap's Z-up world: (x, y, z) -> (x, -z, y).
-Eigen::Vector3d toWorld(const Eigen::Vector3d& v) { return {v.x(), -v.z(), v.y()}; }
+Eigen::Vector3d toWorld(const Eigen::Vector3d& v) { return bvhAxesToWorld() * v; }
 
 }  // namespace
+
+Eigen::Matrix3d bvhAxesToWorld() {
+  Eigen::Matrix3d a;
+  a << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  return a;
+}
 
 std::string bvhNamingScheme(const BvhClip& clip) { return schemeOf(clip).name; }
 
@@ -99,14 +105,46 @@ bool isTPose(const Skeleton& s) {
   return span > shoulders + 1.8 * arm && drop < 0.25 * arm;
 }
 
+namespace {
+
+// The largest joint displacement between two frames (file units).
+double largestStep(const Skeleton& a, const Skeleton& b) {
+  double step = 0;
+  for (int j = 0; j < kNumJoints; ++j)
+    if (a.valid[j] && b.valid[j]) step = std::max(step, (b.position[j] - a.position[j]).norm());
+  return step;
+}
+
+}  // namespace
+
+int leadingRestFrames(const BvhClip& clip) {
+  const int n = clip.frameCount();
+  if (n < 3) return 0;
+  std::vector<Skeleton> s;
+  for (int f = 0; f < std::min(n, 32); ++f) s.push_back(bvhFrameJoints(clip, f));
+  std::vector<double> steps;  // steps[k]: frame k to k + 1
+  for (std::size_t k = 0; k + 1 < s.size(); ++k) steps.push_back(largestStep(s[k], s[k + 1]));
+  std::vector<double> later(steps.begin() + 1, steps.end());
+  std::nth_element(later.begin(), later.begin() + later.size() / 2, later.end());
+  const double typical = later[later.size() / 2];
+  const double arm = s[1].boneLength(Joint::LElbow) + s[1].boneLength(Joint::LWrist);
+  // Frame 0 is a rest pose: a T-pose followed by motion, or any pose followed by a jump far larger
+  // than the clip's own steps (the Daz files' rest arms hang a little).
+  const bool rest = (isTPose(s[0]) && !isTPose(s[1])) || (steps[0] > 0.1 * arm && steps[0] > 5 * typical);
+  if (!rest) return 0;
+  // Some exports blend out of the rest pose over a few frames: those are not motion either.
+  int first = 1;
+  while (first < 8 && first < static_cast<int>(steps.size()) && steps[first] > 4 * typical) ++first;
+  return first;
+}
+
 Motion motionFromBvh(const BvhClip& clip, const BvhImportOptions& opt) {
   if (clip.frames.empty()) throw Error("BVH has no frames");
   const double unit = opt.metres_per_unit > 0 ? opt.metres_per_unit : guessMetresPerUnit(clip);
   int first = 0;
   if (opt.skip_tpose == 1) first = 1;
-  else if (opt.skip_tpose < 0 && clip.frameCount() > 1 && isTPose(bvhFrameJoints(clip, 0)) &&
-           !isTPose(bvhFrameJoints(clip, 1)))
-    first = 1;
+  else if (opt.skip_tpose < 0)
+    first = leadingRestFrames(clip);
   Motion native;
   native.fps = clip.fps();
   for (int f = first; f < clip.frameCount(); ++f) {

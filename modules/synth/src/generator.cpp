@@ -7,29 +7,20 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "voxcap/core/body_model.h"
 #include "voxcap/core/error.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/io/rig_io.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/synth/noise.h"
-#include "voxcap/synth/procedural_body.h"
-#include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
+#include "subject.h"
 
 namespace fs = std::filesystem;
 
 namespace voxcap {
 namespace {
-
-BodyBuild parseBody(const std::string& spec) {
-  const auto colon = spec.find(':');
-  const std::string kind = spec.substr(0, colon);
-  if (kind == "procedural") return parseBodyBuild(colon == std::string::npos ? "" : spec.substr(colon + 1));
-  if (kind == "makehuman")
-    throw Error("body 'makehuman' is not available in this version of voxcap (see docs/synth.md); use 'procedural'");
-  throw Error("unknown body '" + kind + "' (valid: procedural[:height=H,build=B])");
-}
 
 // A textured, seeded background per camera: a colour gradient, floor tiles and fine noise.
 cv::Mat background(int w, int h, unsigned seed) {
@@ -99,29 +90,20 @@ Motion loadSynthMotion(const SynthOptions& opt, double fps, double height) {
 SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.out.empty()) throw Error("no output folder given (--out DIR)");
-  BodyBuild build = parseBody(opt.body);
   const NoisePreset noise = parseNoisePreset(opt.noise);
   Rig rig = rigPreset(opt.rig);
   if (opt.fps > 0) rig.fps = opt.fps;
-  const Motion motion = loadSynthMotion(opt, rig.fps, build.height);
-  rig.frame_count = motion.frameCount();
-  if (opt.motion.rfind("builtin:", 0) != 0 && !motion.frames.empty()) {
-    // A BVH skeleton has its own size: the body's proportions and the rig's subject_height follow it
-    // (the head centre stands at about 0.93 of the height; the ankles at 0.075 m).
-    const Skeleton& s0 = motion.frames.front();
-    const double ankle = std::min(s0[Joint::LAnkle].z(), s0[Joint::RAnkle].z());
-    build.height = std::clamp((s0[Joint::Head].z() - ankle + 0.075) / 0.93, 1.2, 2.2);
-  }
-  rig.subject_height = build.height;
+  const std::unique_ptr<SynthSubject> subject = makeSubject(opt, rig);
+  const int frame_count = subject->frameCount();
+  rig.frame_count = frame_count;
+  rig.subject_height = subject->height();
 
   fs::create_directories(opt.out);
   writeRig((fs::path(opt.out) / "rig.yaml").string(), rig);
-  std::vector<BodyRenderer> renderers;
   std::vector<cv::Mat> backgrounds;
   for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
     const Camera& cam = rig.cameras[c];
     fs::create_directories(fs::path(opt.out) / cam.name / "silhouette");
-    renderers.emplace_back(cam);
     if (opt.images) {
       fs::create_directories(fs::path(opt.out) / cam.name / "image");
       backgrounds.push_back(background(cam.width, cam.height, opt.seed * 7919u + static_cast<unsigned>(c)));
@@ -135,12 +117,11 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
   std::mt19937 rng(opt.seed);
   const int chunk_camera = static_cast<int>(opt.seed % rig.cameras.size());
   cv::Mat mask, part_labels, shade;
-  for (int f = 0; f < motion.frameCount(); ++f) {
-    const Skeleton& pose = motion.frames[f];
-    const std::vector<Ellipsoid> body = proceduralBody(pose, build);
+  for (int f = 0; f < frame_count; ++f) {
+    const Skeleton pose = subject->pose(f);
     for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
       const Camera& cam = rig.cameras[c];
-      renderers[c].render(body, mask, opt.images ? &part_labels : nullptr, opt.images ? &shade : nullptr);
+      subject->render(c, mask, opt.images ? &part_labels : nullptr, opt.images ? &shade : nullptr);
       if (opt.images) {
         cv::Mat img = backgrounds[c].clone();
         for (int y = 0; y < img.rows; ++y)
@@ -168,7 +149,7 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
     }
     truth.write(f, pose);
     ++summary.frames;
-    if (progress) progress(f + 1, motion.frameCount());
+    if (progress) progress(f + 1, frame_count);
   }
   truth.close();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -4,6 +4,7 @@
 // motion.h for the conversion to voxcap's world (Z up, metres).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct BvhClip {
   // Site of joint j (or its own position when it has none). Rotations compose in the order the
   // joint's CHANNELS line lists them (R = Rz * Ry * Rx for "Zrotation Yrotation Xrotation").
   void positions(int frame, std::vector<Eigen::Vector3d>& joints, std::vector<Eigen::Vector3d>& end_sites) const;
+  // Each joint's world transform (file units and axes) for one frame: its rotation turns the
+  // joint's outgoing bones from their rest OFFSET directions.
+  std::vector<Eigen::Isometry3d> globalTransforms(int frame) const;
 };
 
 // Throws voxcap::Error with "<file>:<line>: <problem>" on malformed input.

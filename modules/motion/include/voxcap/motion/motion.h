@@ -18,6 +18,9 @@ struct Motion {
   int frameCount() const { return static_cast<int>(frames.size()); }
 };
 
+// The rotation taking a BVH file's Y-up axes to voxcap's Z-up world: (x, y, z) -> (x, -z, y).
+Eigen::Matrix3d bvhAxesToWorld();
+
 // Which naming scheme a BVH skeleton uses ("motionbuilder", "3dsmax", "daz", "asf"); throws
 // voxcap::Error listing the joints it could not find.
 std::string bvhNamingScheme(const BvhClip& clip);
@@ -25,7 +28,7 @@ std::string bvhNamingScheme(const BvhClip& clip);
 struct BvhImportOptions {
   double fps = 60.0;           // output frame rate
   double metres_per_unit = 0;  // 0: guess from the skeleton's size
-  int skip_tpose = -1;         // -1: detect a leading T-pose frame, 0: keep frame 0, 1: drop it
+  int skip_tpose = -1;         // -1: drop the leadingRestFrames, 0: keep frame 0, 1: drop frame 0 only
 };
 
 // The 15 joints of one BVH frame in the file's own units and axes.
@@ -34,6 +37,10 @@ Skeleton bvhFrameJoints(const BvhClip& clip, int frame);
 // rest skeleton 1.3 - 2.2 m tall.
 double guessMetresPerUnit(const BvhClip& clip);
 bool isTPose(const Skeleton& file_joints);
+// How many leading frames of a clip are not motion: a synthetic rest pose at frame 0 (a T-pose
+// followed by motion, or any pose followed by a jump far larger than the clip's own steps) and the
+// frames some exports spend blending out of it.
+int leadingRestFrames(const BvhClip& clip);
 Motion motionFromBvh(const BvhClip& clip, const BvhImportOptions& options = {});
 
 // Linear resampling of joint positions to another frame rate.
