@@ -7,28 +7,38 @@ source "$(dirname "$0")/bench_common.sh"
 frames="${1:-300}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-cases=("builtin:combo he4 clean" "builtin:combo he4 noisy" "builtin:combo tri3 clean" "builtin:gestures he4 clean")
+# Each case: motion rig noise body.
+cases=("builtin:combo he4 clean procedural" "builtin:combo he4 noisy procedural" "builtin:combo tri3 clean procedural"
+       "builtin:gestures he4 clean procedural")
 if [ -d "$shared/data/mocap" ]; then
   for clip in cmu_mbfriendly/12_03 cmu_mbfriendly/131_01 cmu_dazfriendly/02_01 cmu_dazfriendly/09_01 cmu_asfnames/16_01; do
-    cases+=("$shared/data/mocap/$clip.bvh he4 clean")
+    cases+=("$shared/data/mocap/$clip.bvh he4 clean procedural")
   done
-  cases+=("$shared/data/mocap/cmu_mbfriendly/12_03.bvh he4 noisy")
+  cases+=("$shared/data/mocap/cmu_mbfriendly/12_03.bvh he4 noisy procedural")
 else
   echo "[bench] $shared/data is absent: built-in motions only"
+fi
+if [ -f "$shared/data/body/base.obj" ]; then
+  cases+=("builtin:combo he4 clean makehuman" "builtin:combo he4 noisy makehuman")
+  [ -d "$shared/data/mocap" ] && cases+=("$shared/data/mocap/cmu_mbfriendly/12_03.bvh he4 clean makehuman"
+                                          "$shared/data/mocap/cmu_dazfriendly/02_03.bvh tri3 clean makehuman")
+else
+  echo "[bench] $shared/data/body is absent: procedural body only"
 fi
 results="$work/results.jsonl"
 i=0
 for c in "${cases[@]}"; do
-  read -r motion rig noise <<<"$c"
+  read -r motion rig noise body <<<"$c"
   i=$((i + 1))
   ds="$work/ds$i"
-  echo "[bench] case $i: $motion, $rig, $noise"
-  "$voxcap" synth --motion "$motion" --rig "$rig" --noise "$noise" --frames "$frames" --seed "$i" --out "$ds" --quiet >/dev/null
+  echo "[bench] case $i: $motion, $rig, $noise, $body body"
+  "$voxcap" synth --motion "$motion" --rig "$rig" --noise "$noise" --body "$body" --body-assets "$shared/data/body" \
+    --frames "$frames" --seed "$i" --out "$ds" --quiet >/dev/null
   for p in track init_only; do
     one_core "$voxcap" run "$root/pipelines/$p.yaml" --dataset "$ds" --out "$work/$p$i" --quiet >/dev/null 2>"$work/$p$i.log" || true
     "$voxcap" eval --truth "$ds/joints.csv" --estimate "$work/$p$i/joints.csv" --out "$work/$p$i/eval" >/dev/null
   done
-  python3 - "$motion" "$rig" "$noise" "$work/track$i" "$work/init_only$i" "$work/track$i.log" >>"$results" <<'PY'
+  python3 - "$motion $body" "$rig" "$noise" "$work/track$i" "$work/init_only$i" "$work/track$i.log" >>"$results" <<'PY'
 import json, sys
 motion, rig, noise, track, base, log = sys.argv[1:7]
 def load(d):
@@ -41,6 +51,7 @@ for line in open(track + "/eval/per_frame.csv").readlines()[1:]:
     cells = line.split(",")
     if cells[1] and float(cells[1]) > 150: over150 += 1
 name = motion.split("/")[-1] if "/" in motion else motion
+name = name.replace(".bvh", "")
 print(json.dumps({"case": f"{name} {rig} {noise}", "track": te, "base": be, "track_run": tr, "base_run": br,
                   "reinit": reinit, "over150": over150}))
 PY
@@ -52,8 +63,9 @@ out = open(sys.argv[2], "w")
 f = lambda v: "-" if v is None else f"{v:.1f}"
 out.write("# Benchmarks\n\n")
 out.write(f"Written by `scripts/bench.sh` on {datetime.date.today()} ({platform.processor() or platform.machine()}), "
-          f"{sys.argv[3]} frames per case, 2 cm voxels, one core (taskset). Synthetic captures from `voxcap synth`, "
-          "procedural body (the MakeHuman body is not implemented yet). Errors are the paper's Eq. (7) in mm; "
+          f"{sys.argv[3]} frames per case, 2 cm voxels, one core (taskset). Synthetic captures from `voxcap synth`; "
+          "each case names its motion, body (procedural ellipsoids, or the MakeHuman mesh: a body the tracker was "
+          "never tuned on), rig and noise. Errors are the paper's Eq. (7) in mm; "
           "the baseline is `pipelines/init_only.yaml`, initialisation on every frame without tracking, "
           "measured in the same run. Baseline errors are over the frames where it initialised "
           "(`missing` counts the others).\n\n")

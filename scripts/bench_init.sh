@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Initial-pose error (Eq. 7) of the paper's initialisation alone, on every frame of a few synthetic
-# captures (built-in combo; CMU clips when ../shared is present): the frames where it succeeds, and
+# captures (built-in combo; CMU clips and the MakeHuman body when ../shared is present): the frames where it succeeds, and
 # how many it refuses (subject not well separated). Target: under 50 mm on clean data.
 source "$(dirname "$0")/bench_common.sh"
 frames="${1:-120}"
@@ -8,9 +8,14 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 motions=("builtin:combo" "builtin:gestures")
 [ -d "$shared/data/mocap" ] && motions+=("$shared/data/mocap/cmu_mbfriendly/12_03.bvh" "$shared/data/mocap/cmu_dazfriendly/07_01.bvh")
-for m in "${motions[@]}"; do
-  "$voxcap" synth --motion "$m" --rig he4 --frames "$frames" --out "$work/ds" --quiet >/dev/null
-  one_core "$voxcap" run "$root/pipelines/init_only.yaml" --dataset "$work/ds" --out "$work/run" --quiet >/dev/null 2>&1
-  echo "$(basename "$m"): $("$voxcap" eval --truth "$work/ds/joints.csv" --estimate "$work/run/joints.csv")"
-  rm -rf "$work/ds" "$work/run"
+bodies=(procedural)
+[ -f "$shared/data/body/base.obj" ] && bodies+=(makehuman)
+for body in "${bodies[@]}"; do
+  for m in "${motions[@]}"; do
+    "$voxcap" synth --motion "$m" --rig he4 --body "$body" --body-assets "$shared/data/body" --frames "$frames" \
+      --out "$work/ds" --quiet >/dev/null
+    one_core "$voxcap" run "$root/pipelines/init_only.yaml" --dataset "$work/ds" --out "$work/run" --quiet >/dev/null 2>&1
+    echo "$(basename "$m") ($body body): $("$voxcap" eval --truth "$work/ds/joints.csv" --estimate "$work/run/joints.csv")"
+    rm -rf "$work/ds" "$work/run"
+  done
 done

@@ -63,6 +63,10 @@ TEST_CASE("frames missing from the estimate are counted separately", "[eval]") {
   CHECK(r.frames_missing == 2);
   CHECK(r.frames_evaluated == 8);
   CHECK(r.mean_mm == Approx(20.0));
+  // An estimate with no pose at all says so instead of printing "nan mm".
+  const EvalResult none = evaluatePoses(truth, {});
+  CHECK(none.frames_missing == 10);
+  CHECK_THAT(evalSummaryText(none), Catch::Contains("no frame to compare") && !Catch::Contains("nan"));
 }
 
 TEST_CASE("percentiles and thresholds", "[eval]") {

@@ -11,6 +11,9 @@
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/synth/generator.h"
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace voxcap::cli {
 namespace {
@@ -92,6 +95,11 @@ int synthCommand(const SynthArgs& args) {
   o.images = args.images;
   o.body_assets = args.body_assets;
   o.out = args.out;
+#ifdef __GLIBC__
+  // The generator's per-frame image temporaries otherwise make glibc give the heap top back and
+  // fault it in again every frame (with the MakeHuman body, over half the run time).
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
   const bool tty = !args.quiet && isatty(STDERR_FILENO);
   const SynthSummary s = generateDataset(o, [&](int done, int total) {
     if (tty && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\rsynth: %d/%d frames", done, total);

@@ -99,6 +99,11 @@ nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json
 
 std::string evalSummaryText(const EvalResult& r) {
   char buf[512];
+  if (r.frames_evaluated == 0) {
+    std::snprintf(buf, sizeof(buf), "Eq. (7): no frame to compare (the estimate has no pose where the truth has one); "
+                  "%d frames missing from the estimate", r.frames_missing);
+    return buf;
+  }
   std::snprintf(buf, sizeof(buf),
                 "Eq. (7) mean error %.1f mm over %d frames (median %.1f, p95 %.1f, max %.1f mm); "
                 "%.0f%% of frames under 50 mm, %.0f%% under 100 mm; %d frames missing from the estimate",

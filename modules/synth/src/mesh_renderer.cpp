@@ -15,13 +15,15 @@ void MeshRenderer::render(const TriangleMesh& mesh, cv::Mat& mask, cv::Mat* labe
   if (labels) labels->create(h, w, CV_8UC1), labels->setTo(0);
   if (shade) shade->create(h, w, CV_32FC1), shade->setTo(0);
   const bool need_depth = labels || shade;
-  std::vector<float> depth;
+  std::vector<float>& depth = depth_;
   if (need_depth) depth.assign(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::max());
 
   // Every vertex once: its pixel (distorted) and its depth; depth <= 0 marks "behind the camera".
   const std::size_t n = mesh.vertices.size();
-  std::vector<Eigen::Vector2d> pixel(n);
-  std::vector<double> z(n);
+  std::vector<Eigen::Vector2d>& pixel = pixel_;
+  std::vector<double>& z = z_;
+  pixel.resize(n);
+  z.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
     z[v] = camera_.toCamera(mesh.vertices[v]).z();
     if (z[v] <= 0) continue;

@@ -33,6 +33,11 @@ class MeshRenderer {
 
  private:
   Camera camera_;
+  // Scratch buffers kept between calls (per-call allocations of this size made the heap trim and
+  // refault every frame).
+  mutable std::vector<Eigen::Vector2d> pixel_;
+  mutable std::vector<double> z_;
+  mutable std::vector<float> depth_;
 };
 
 }  // namespace voxcap
