@@ -74,6 +74,16 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   CHECK(rows[2].pose.empty());                  // the failed frame is an empty row
   CHECK(rows[4].pose[Joint::Pelvis].y() == 4);
 
+  // Exports: TRC and JSON of every frame; no BVH, as no frame has a whole skeleton (a warning says so).
+  CHECK(fs::exists(dir.file("out/poses.trc")));
+  CHECK_FALSE(fs::exists(dir.file("out/poses.bvh")));
+  CHECK(s.exports.size() == 2);
+  std::ifstream pj(dir.file("out/poses.json"));
+  const nlohmann::json poses = nlohmann::json::parse(pj);
+  REQUIRE(poses["frames"].size() == 5);
+  CHECK(poses["frames"][2]["joints"]["pelvis"].is_null());
+  CHECK(poses["frames"][4]["joints"]["pelvis"][1] == 4.0);
+
   std::ifstream in(dir.file("out/run.json"));
   const nlohmann::json j = nlohmann::json::parse(in);
   CHECK(j["frames"]["failed"] == 1);

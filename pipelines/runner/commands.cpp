@@ -45,6 +45,7 @@ int runCommand(const RunArgs& args) {
     std::printf("  %-22s %8.2f ms mean  %8.2f ms max  %d failed\n", st.type.c_str(), st.meanMs(), st.max_ms,
                 st.frames_failed);
   if (!s.joints_csv.empty()) std::printf("poses:   %s\n", s.joints_csv.c_str());
+  for (const std::string& e : s.exports) std::printf("export:  %s\n", e.c_str());
   std::printf("summary: %s\n", s.run_json.c_str());
   std::printf("dumps:   %s\n", (std::filesystem::path(args.out) / "dumps").string().c_str());
   return 0;

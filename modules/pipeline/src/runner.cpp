@@ -10,6 +10,9 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/exports/bvh_export.h"
+#include "voxcap/exports/poses_json.h"
+#include "voxcap/exports/trc_export.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/pipeline/dump_writer.h"
 
@@ -55,6 +58,21 @@ nlohmann::json summaryJson(const Pipeline& pipeline, const Dataset& dataset, con
   return j;
 }
 
+// The poses in the formats other tools open; a failed export is reported, the run is not lost.
+void exportPoses(const PoseTrack& track, const std::string& out_dir, RunSummary& summary) {
+  const std::pair<const char*, void (*)(const std::string&, const PoseTrack&)> formats[] = {
+      {"poses.bvh", writeBvh}, {"poses.trc", writeTrc}, {"poses.json", writePosesJson}};
+  for (const auto& [name, write] : formats) {
+    const std::string path = (fs::path(out_dir) / name).string();
+    try {
+      write(path, track);
+      summary.exports.push_back(path);
+    } catch (const std::exception& e) {
+      spdlog::warn("{} not written: {}", path, e.what());
+    }
+  }
+}
+
 }  // namespace
 
 RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset, const RunOptions& options) {
@@ -82,6 +100,8 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
     joints = std::make_unique<JointsCsvWriter>(summary.joints_csv);
   }
 
+  PoseTrack track;
+  track.fps = dataset->rig().fps > 0 ? dataset->rig().fps : 60.0;
   const bool tty = options.progress && isatty(STDERR_FILENO);
   const auto run_start = Clock::now();
   for (int f = first; f < end; ++f) {
@@ -120,7 +140,11 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
     }
     ++summary.frames_total;
     ok ? ++summary.frames_ok : ++summary.frames_failed;
-    if (joints) joints->write(f, ok ? std::get<PosePayload>(payload).pose : Skeleton());
+    if (joints) {
+      const PosePayload* pose = ok ? &std::get<PosePayload>(payload) : nullptr;
+      joints->write(f, pose ? pose->pose : Skeleton());
+      track.frames.push_back(pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised} : PoseRecord{f, {}, 0.0, false});
+    }
     if (tty) {
       const double secs = std::chrono::duration<double>(Clock::now() - run_start).count();
       std::fprintf(stderr, "\r%d/%d frames, %.1f fps   ", summary.frames_total, end - first,
@@ -128,7 +152,10 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
     }
   }
   if (tty) std::fprintf(stderr, "\n");
-  if (joints) joints->close();
+  if (joints) {
+    joints->close();
+    exportPoses(track, options.out_dir, summary);
+  }
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - run_start).count();
   summary.fps = summary.wall_seconds > 0 ? summary.frames_total / summary.wall_seconds : 0.0;
   summary.run_json = (fs::path(options.out_dir) / "run.json").string();

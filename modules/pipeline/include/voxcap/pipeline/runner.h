@@ -1,7 +1,7 @@
 #pragma once
 // Drives the frames of a dataset through a pipeline: times every stage, writes the dumps, streams the
 // pose output to <out>/joints.csv (one row per frame, empty cells where no pose) and finishes with
-// <out>/run.json. A frame that fails in a stage is logged, counted and skipped; the run goes on.
+// <out>/run.json, and the poses exported as poses.bvh, poses.trc and poses.json. A frame that fails in a stage is logged, counted and skipped; the run goes on.
 
 #include <functional>
 #include <memory>
@@ -39,6 +39,7 @@ struct RunSummary {
   std::vector<StageStats> stages;
   std::vector<std::string> failures;  // "frame 12: stage carve.sfs: ..."
   std::string joints_csv;             // path, empty if the pipeline gives no pose
+  std::vector<std::string> exports;   // poses.bvh, poses.trc, poses.json (when there is a pose)
   std::string run_json;
 };
 

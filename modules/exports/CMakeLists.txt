@@ -1,0 +1,4 @@
+voxcap_add_module(exports
+  SOURCES src/bvh_export.cpp src/trc_export.cpp src/poses_json.cpp
+  DEPS voxcap::io
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,22 @@
+#pragma once
+// A tracked sequence as the exporters take it: one record per frame, in frame order.
+
+#include <vector>
+
+#include "voxcap/core/skeleton.h"
+
+namespace voxcap {
+
+struct PoseRecord {
+  int frame = 0;
+  Skeleton pose;               // empty when the frame has no pose
+  double fitness = 0.0;        // the tracker's fraction of voxels explained (0 when unknown)
+  bool reinitialised = false;  // the frame was (re)initialised rather than tracked
+};
+
+struct PoseTrack {
+  double fps = 60.0;
+  std::vector<PoseRecord> frames;
+};
+
+}  // namespace voxcap
