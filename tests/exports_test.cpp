@@ -20,7 +20,7 @@ namespace {
 PoseTrack trackOf(const Motion& m) {
   PoseTrack t;
   t.fps = m.fps;
-  for (int f = 0; f < m.frameCount(); ++f) t.frames.push_back({f, m.frames[f], 0.5 + 0.001 * f, f % 50 == 0});
+  for (int f = 0; f < m.frameCount(); ++f) t.frames.push_back({f, m.frames[f], 0.5 + 0.001 * f, f % 50 == 0, std::nullopt});
   return t;
 }
 

@@ -78,6 +78,8 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   CHECK(fs::exists(dir.file("out/poses.trc")));
   CHECK_FALSE(fs::exists(dir.file("out/poses.bvh")));
   CHECK(s.exports.size() == 2);
+  const cv::Mat timing = cv::imread(dir.file("out/stage_ms.png"));
+  CHECK(timing.cols == 900);  // the timing plot of run.json
   std::ifstream pj(dir.file("out/poses.json"));
   const nlohmann::json poses = nlohmann::json::parse(pj);
   REQUIRE(poses["frames"].size() == 5);

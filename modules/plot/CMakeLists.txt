@@ -1,3 +1,3 @@
 voxcap_add_module(plot
-  SOURCES src/line_plot.cpp
-  DEPS voxcap::io opencv_core opencv_imgproc opencv_imgcodecs)
+  SOURCES src/line_plot.cpp src/pose_overlay.cpp
+  DEPS voxcap::core voxcap::io opencv_core opencv_imgproc opencv_imgcodecs)

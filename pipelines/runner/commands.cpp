@@ -9,6 +9,7 @@
 #include "voxcap/core/error.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/pipeline/runner.h"
+#include "voxcap/report/finish_run.h"
 #include "voxcap/synth/generator.h"
 #include <unistd.h>
 #ifdef __GLIBC__
@@ -47,7 +48,18 @@ int runCommand(const RunArgs& args) {
   if (!s.joints_csv.empty()) std::printf("poses:   %s\n", s.joints_csv.c_str());
   for (const std::string& e : s.exports) std::printf("export:  %s\n", e.c_str());
   std::printf("summary: %s\n", s.run_json.c_str());
+  if (!s.stage_plot.empty()) std::printf("timing:  %s\n", s.stage_plot.c_str());
   std::printf("dumps:   %s\n", (std::filesystem::path(args.out) / "dumps").string().c_str());
+  FinishOptions finish;
+  finish.pipeline_file = args.pipeline;
+  finish.overrides = args.overrides;
+  finish.all_overlays = args.overlays;
+  const FinishedRun done = finishRun(*dataset, s, args.out, finish);
+  if (done.eval) std::printf("eval:    %s (%s)\n", done.eval_dir.c_str(), evalSummaryText(*done.eval).c_str());
+  if (!done.overlays.pngs.empty())
+    std::printf("overlay: %s (%zu PNG)\n", (std::filesystem::path(args.out) / "overlays").string().c_str(), done.overlays.pngs.size());
+  for (const std::string& v : done.overlays.videos) std::printf("video:   %s\n", v.c_str());
+  if (!done.report.empty()) std::printf("report:  %s\n", done.report.c_str());
   return 0;
 }
 

@@ -11,6 +11,7 @@ struct RunArgs {
   std::string pipeline, dataset, out, frames;
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool overlays = false;  // every frame's overlay as PNG and a video per camera
 };
 int runCommand(const RunArgs& args);
 

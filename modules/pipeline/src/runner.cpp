@@ -15,6 +15,7 @@
 #include "voxcap/exports/trc_export.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/pipeline/dump_writer.h"
+#include "voxcap/plot/line_plot.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -143,23 +144,39 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
     if (joints) {
       const PosePayload* pose = ok ? &std::get<PosePayload>(payload) : nullptr;
       joints->write(f, pose ? pose->pose : Skeleton());
-      track.frames.push_back(pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised} : PoseRecord{f, {}, 0.0, false});
+      track.frames.push_back(pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised, pose->model}
+                                  : PoseRecord{f, {}, 0.0, false, std::nullopt});
     }
     if (tty) {
       const double secs = std::chrono::duration<double>(Clock::now() - run_start).count();
-      std::fprintf(stderr, "\r%d/%d frames, %.1f fps   ", summary.frames_total, end - first,
-                   secs > 0 ? summary.frames_total / secs : 0.0);
+      const double fps = secs > 0 ? summary.frames_total / secs : 0.0;
+      const double eta = fps > 0 ? (end - first - summary.frames_total) / fps : 0.0;
+      std::fprintf(stderr, "\r%d/%d frames, %.1f fps, ETA %d:%02d   ", summary.frames_total, end - first, fps,
+                   static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
     }
   }
   if (tty) std::fprintf(stderr, "\n");
   if (joints) {
     joints->close();
     exportPoses(track, options.out_dir, summary);
+    summary.poses = std::move(track);
   }
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - run_start).count();
   summary.fps = summary.wall_seconds > 0 ? summary.frames_total / summary.wall_seconds : 0.0;
   summary.run_json = (fs::path(options.out_dir) / "run.json").string();
   writeTextFile(summary.run_json, summaryJson(pipeline, *dataset, options, summary, first, end).dump(2) + "\n");
+  try {
+    LinePlot plot("Milliseconds per frame per stage (mean)", "stage", "ms per frame");
+    std::vector<double> ms;
+    std::vector<std::string> names;
+    for (const StageStats& st : summary.stages) ms.push_back(st.meanMs()), names.push_back(st.type);
+    plot.addBars(ms, names, cv::Scalar(180, 110, 40));
+    summary.stage_plot = (fs::path(options.out_dir) / "stage_ms.png").string();
+    plot.savePng(summary.stage_plot);
+  } catch (const std::exception& e) {
+    spdlog::warn("stage_ms.png not written: {}", e.what());
+    summary.stage_plot.clear();
+  }
   return summary;
 }
 

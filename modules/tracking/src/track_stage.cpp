@@ -8,6 +8,7 @@
 
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
+#include "voxcap/plot/pose_overlay.h"
 
 namespace fs = std::filesystem;
 
@@ -151,18 +152,7 @@ void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, cons
   for (std::size_t c = 0; c < sil->masks.size() && c < context_.rig.cameras.size(); ++c) {
     if (sil->masks[c].empty()) continue;
     const Camera& cam = context_.rig.cameras[c];
-    cv::Mat img;
-    cv::cvtColor(sil->masks[c] / 3, img, cv::COLOR_GRAY2BGR);
-    for (int j = 0; j < kNumJoints; ++j) {
-      const Joint joint = static_cast<Joint>(j);
-      const Joint parent = jointParent(joint);
-      const auto a = cam.project(pose[joint]), b = cam.project(pose[parent]);
-      if (!a || !b) continue;
-      const cv::Point pa(static_cast<int>(a->x()), static_cast<int>(a->y())), pb(static_cast<int>(b->x()), static_cast<int>(b->y()));
-      const cv::Scalar colour = isLeft(joint) ? cv::Scalar(0, 220, 0) : jointMirror(joint) == joint ? cv::Scalar(0, 200, 255) : cv::Scalar(255, 90, 0);
-      cv::line(img, pa, pb, colour, 2, cv::LINE_AA);
-      cv::circle(img, pa, 3, cv::Scalar(0, 0, 255), cv::FILLED);
-    }
+    const cv::Mat img = drawPoseOverlay(cam, sil->masks[c], pose, &tracker_->model());
     cv::imwrite(stem + "_" + cam.name + ".png", img);
   }
 }

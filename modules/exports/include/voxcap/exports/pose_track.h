@@ -1,8 +1,10 @@
 #pragma once
 // A tracked sequence as the exporters take it: one record per frame, in frame order.
 
+#include <optional>
 #include <vector>
 
+#include "voxcap/core/body_model.h"
 #include "voxcap/core/skeleton.h"
 
 namespace voxcap {
@@ -12,6 +14,7 @@ struct PoseRecord {
   Skeleton pose;               // empty when the frame has no pose
   double fitness = 0.0;        // the tracker's fraction of voxels explained (0 when unknown)
   bool reinitialised = false;  // the frame was (re)initialised rather than tracked
+  std::optional<BodyModel> model;  // the subject's fitted model, when the pipeline gives one
 };
 
 struct PoseTrack {

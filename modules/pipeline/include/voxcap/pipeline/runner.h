@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "voxcap/exports/pose_track.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/pipeline.h"
 
@@ -40,7 +41,9 @@ struct RunSummary {
   std::vector<std::string> failures;  // "frame 12: stage carve.sfs: ..."
   std::string joints_csv;             // path, empty if the pipeline gives no pose
   std::vector<std::string> exports;   // poses.bvh, poses.trc, poses.json (when there is a pose)
+  PoseTrack poses;                    // every frame's pose, fitness and model (pose pipelines)
   std::string run_json;
+  std::string stage_plot;             // stage_ms.png: mean ms per frame of every stage
 };
 
 // "A:B" -> [A, B) ; "A:" -> [A, end); throws voxcap::Error if malformed.

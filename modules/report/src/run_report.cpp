@@ -1,0 +1,131 @@
+#include "voxcap/report/run_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "voxcap/io/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace voxcap {
+namespace {
+
+std::string escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string number(double v, const char* fmt = "%.1f") {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), fmt, v);
+  return buf;
+}
+
+std::string figure(const std::string& src, const std::string& caption) {
+  return "<figure><img src=\"" + escape(src) + "\" alt=\"" + escape(caption) + "\"><figcaption>" + escape(caption) +
+         "</figcaption></figure>\n";
+}
+
+std::string row(const std::vector<std::string>& cells, const char* tag = "td") {
+  std::string out = "<tr>";
+  for (const std::string& c : cells) out += std::string("<") + tag + ">" + c + "</" + tag + ">";
+  return out + "</tr>\n";
+}
+
+}  // namespace
+
+std::string runReportHtml(const ReportInputs& in) {
+  const RunSummary& s = *in.summary;
+  std::string h = R"(<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>voxcap run report</title>
+<style>
+body { font-family: sans-serif; margin: 2em; max-width: 1100px; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; }
+td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
+td:first-child, th:first-child { text-align: left; }
+figure { display: inline-block; margin: 0.5em; } figure img { max-width: 520px; border: 1px solid #ddd; }
+pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
+</style></head>
+<body data-figures-loaded="0">
+<h1>voxcap run report</h1>
+)";
+  h += "<h2>Settings</h2>\n<table>\n";
+  h += row({"dataset", escape(in.dataset_dir)});
+  h += row({"cameras", std::to_string(in.cameras)});
+  h += row({"pipeline", escape(in.pipeline_file)});
+  std::string overrides;
+  for (const std::string& o : in.overrides) overrides += escape(o) + " ";
+  h += row({"overrides", overrides.empty() ? "none" : overrides});
+  h += row({"frames", std::to_string(s.frames_total) + " (" + std::to_string(s.frames_ok) + " ok, " +
+                          std::to_string(s.frames_failed) + " failed, " + std::to_string(s.camera_frames_missing) +
+                          " camera frames missing)"});
+  h += row({"end to end", number(s.fps) + " frames per second (" + number(s.wall_seconds, "%.2f") + " s)"});
+  h += "</table>\n<pre>" + escape(in.pipeline_text) + "</pre>\n";
+
+  h += "<h2>Timing</h2>\n<table>\n" + row({"stage", "mean ms", "max ms", "frames", "failed"}, "th");
+  for (const StageStats& st : s.stages)
+    h += row({escape(st.type), number(st.meanMs(), "%.2f"), number(st.max_ms, "%.2f"), std::to_string(st.frames_processed),
+              std::to_string(st.frames_failed)});
+  h += "</table>\n";
+  if (!s.stage_plot.empty()) h += figure(fs::path(s.stage_plot).filename().string(), "mean milliseconds per frame per stage");
+
+  h += "<h2>Accuracy</h2>\n";
+  if (in.eval && in.eval->frames_evaluated > 0) {
+    const EvalResult& e = *in.eval;
+    h += "<p>Eq. (7), mean Euclidean joint error against the dataset's ground truth.</p>\n<table>\n";
+    h += row({"mean", number(e.mean_mm) + " mm"}) + row({"median", number(e.median_mm) + " mm"}) +
+         row({"p95", number(e.p95_mm) + " mm"}) + row({"max", number(e.max_mm) + " mm"}) +
+         row({"frames evaluated", std::to_string(e.frames_evaluated)}) +
+         row({"frames missing", std::to_string(e.frames_missing)});
+    h += "</table>\n<table>\n" + row({"joint", "mean mm"}, "th");
+    for (int j = 0; j < kNumJoints; ++j) h += row({jointName(static_cast<Joint>(j)), number(e.joint_mean_mm[j])});
+    h += "</table>\n";
+    h += figure("eval/error_over_frames.png", "error over frames (Eq. 7)");
+    h += figure("eval/per_joint.png", "mean error per joint");
+  } else if (in.eval) {
+    h += "<p>The dataset has ground truth, but no frame had a pose to compare.</p>\n";
+  } else {
+    h += "<p>The dataset has no ground truth (joints.csv): no error figures.</p>\n";
+  }
+
+  h += "<h2>Overlays</h2>\n";
+  if (in.overlay_images.empty()) h += "<p>No frame with a pose.</p>\n";
+  for (const std::string& img : in.overlay_images) h += figure(img, img);
+
+  h += "<h2>Outputs</h2>\n<ul>\n";
+  for (const std::string& p : {s.joints_csv, s.run_json})
+    if (!p.empty()) h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" + escape(fs::path(p).filename().string()) + "</a></li>\n";
+  for (const std::string& p : s.exports)
+    h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" + escape(fs::path(p).filename().string()) + "</a></li>\n";
+  h += "</ul>\n";
+  h += R"(<script>
+window.addEventListener('load', function () {
+  var imgs = document.querySelectorAll('figure img'), ok = 0;
+  imgs.forEach(function (i) { if (i.complete && i.naturalWidth > 0) ok++; });
+  document.body.setAttribute('data-figures', imgs.length);
+  document.body.setAttribute('data-figures-loaded', ok);
+});
+</script>
+</body></html>
+)";
+  return h;
+}
+
+std::string writeRunReport(const ReportInputs& in) {
+  const std::string path = (fs::path(in.out_dir) / "report.html").string();
+  writeTextFile(path, runReportHtml(in));
+  return path;
+}
+
+}  // namespace voxcap
