@@ -66,6 +66,23 @@ TEST_CASE("wrong-size and corrupt frames are reported, not fatal", "[dataset]") 
   CHECK(f.silhouette(2).empty());
   CHECK_THAT(f.problem(2), Catch::Contains("000002.png") && Catch::Contains("corrupt"));
   CHECK_FALSE(f.silhouette(1).empty());
+
+  // A truncated PNG (a copy cut short, as a full disk leaves it) and a corrupt JPG colour image.
+  {
+    std::ifstream good(path + "/C2/silhouette/000003.png", std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(good)), {});
+    good.close();
+    std::ofstream(path + "/C2/silhouette/000003.png", std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+    fs::create_directories(path + "/C1/image");
+    std::ofstream(path + "/C1/image/000003.jpg", std::ios::binary) << "\xff\xd8\xff\xe0 not really a JPEG";
+  }
+  const FrameSet f3 = ds->frame(3);
+  CHECK(f3.silhouette(1).empty());
+  CHECK_THAT(f3.problem(1), Catch::Contains("C2/silhouette/000003.png"));
+  CHECK(f3.image(0).empty());
+  CHECK_THAT(f3.problem(0), Catch::Contains("C1/image/000003.jpg"));
+  CHECK_FALSE(f3.silhouette(0).empty());  // the camera's silhouette is still there
+  CHECK_FALSE(f3.silhouette(2).empty());
 }
 
 TEST_CASE("opening fails clearly for a missing folder or camera folder", "[dataset]") {

@@ -100,6 +100,16 @@ TEST_CASE("out-of-range option values fail at initialisation, naming the stage",
                     Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 (got 0)"));
 }
 
+TEST_CASE("the built-in stages refuse a zero voxel size and a negative radius, naming both", "[pipeline]") {
+  const std::string path = test::sourceDir() + "/pipelines/track.yaml";
+  Pipeline zero = Pipeline::load(path, builtinStages(), {parseOverride("--carve.sfs.voxel_size=0")});
+  CHECK_THROWS_WITH(zero.initialize(StageContext{}),
+                    Catch::Contains("track.yaml") && Catch::Contains("carve.sfs") && Catch::Contains("voxel_size"));
+  Pipeline negative = Pipeline::load(path, builtinStages(), {parseOverride("--track.hierarchical.head_search=-0.1")});
+  CHECK_THROWS_WITH(negative.initialize(StageContext{}), Catch::Contains("track.hierarchical") &&
+                                                             Catch::Contains("head_search") && Catch::Contains("> 0"));
+}
+
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {
   const std::string src = test::sourceDir();
   for (const char* name : {"silhouettes.yaml", "carve.yaml", "track.yaml", "init_only.yaml"}) {

@@ -145,6 +145,16 @@ TEST_CASE("bad rig files are rejected with the file, camera and problem named", 
     writeRig(dir.file("bad2.yaml"), rig);
     CHECK_THAT(errorOf(dir.file("bad2.yaml")), Catch::Contains("reflection"));
   }
+  SECTION("camera behind the volume") {
+    Rig rig = test::ringRig(2);
+    rig.volume = Box3d{Eigen::Vector3d(-1, -1, 0), Eigen::Vector3d(1, 1, 2)};
+    // Turned half a turn about its own y axis: it now looks away from the volume.
+    const Eigen::Matrix3d flip = Eigen::Vector3d(-1, 1, -1).asDiagonal();
+    rig.cameras[1].cam_from_world.rotation = flip * rig.cameras[1].cam_from_world.rotation;
+    rig.cameras[1].cam_from_world.translation = flip * rig.cameras[1].cam_from_world.translation;
+    writeRig(dir.file("bad.yaml"), rig);
+    CHECK_THAT(errorOf(dir.file("bad.yaml")), Catch::Contains("camera 'C2': the capture volume is behind it"));
+  }
   SECTION("wrong format tag") {
     const std::string path = brokenRig(dir, "voxcap-dataset-1", "voxcap-dataset-9");
     CHECK_THAT(errorOf(path), Catch::Contains("format must be"));

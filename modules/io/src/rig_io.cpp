@@ -176,6 +176,13 @@ Rig readRig(const std::string& path) {
     if (!box.min.allFinite() || !box.max.allFinite() || !box.valid())
       throw fileError(path, "volume.max must be greater than volume.min on every axis");
     rig.volume = box;
+    // Every camera must look at the volume: a camera with the volume behind it has R or t wrong
+    // (often cam_from_world given as world_from_cam).
+    const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+    for (const Camera& cam : rig.cameras)
+      if (cam.toCamera(centre).z() <= 0)
+        throw fileError(path, "camera '" + cam.name + "': the capture volume is behind it (its centre has z <= 0 "
+                              "in camera coordinates); R and t must map world to camera, x_cam = R x_world + t");
   }
   const cv::FileNode height = root["subject_height"];
   if (!height.empty()) {

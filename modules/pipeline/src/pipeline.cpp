@@ -129,6 +129,14 @@ PayloadType Pipeline::outputType() const {
 }
 
 void Pipeline::initialize(const StageContext& context) {
+  // Every stage's options first, so a bad value is named before any stage does work.
+  for (PipelineStep& step : steps_) {
+    try {
+      step.stage->validate();
+    } catch (const Error& e) {
+      throw Error(name_ + ":" + std::to_string(step.line) + ": " + e.what());
+    }
+  }
   for (PipelineStep& step : steps_) {
     try {
       step.stage->initialize(context);

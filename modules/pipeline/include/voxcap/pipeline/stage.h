@@ -41,7 +41,9 @@ class Stage {
   Options& options() { return options_; }
   const Options& options() const { return options_; }
 
-  // Validates the options (throws voxcap::Error naming the stage and option), then prepares for the rig.
+  // Validates the options (throws voxcap::Error naming the stage and option).
+  void validate() const { checkOptions(); }
+  // Validates the options, then prepares for the rig.
   void initialize(const StageContext& context);
   // Checks the input's type, then runs the stage on one frame.
   Payload process(const Payload& input, FrameContext& frame);
