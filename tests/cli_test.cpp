@@ -91,3 +91,57 @@ TEST_CASE("voxcap run on a fixture dataset writes run.json and refuses a bad ove
   CHECK(nods.code != 0);
   CHECK_THAT(nods.output, Catch::Contains("dataset folder not found"));
 }
+
+namespace {
+
+int lineCount(const std::string& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an uninterrupted run", "[cli][resume]") {
+  test::TempDir dir;
+  const std::string ds = dir.file("ds");
+  REQUIRE(run("synth --motion builtin:combo --rig tri3 --frames 150 --quiet --out " + ds).code == 0);
+  const std::string pipeline = test::sourceDir() + "/pipelines/track.yaml";
+  const std::string common = "run " + pipeline + " --dataset " + ds + " --quiet --out ";
+  REQUIRE(run(common + dir.file("whole")).code == 0);
+
+  // Start a second run in the background and kill it (SIGKILL: no clean-up at all) once it is
+  // well into the sequence.
+  const std::string killed = dir.file("killed");
+  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + common + killed + " >/dev/null 2>&1 & echo $! > " +
+                       dir.file("pid") + ")").c_str()) == 0);
+  const std::string partial = killed + "/joints.csv.partial";
+  for (int i = 0; i < 600 && lineCount(partial) < 40; ++i) std::system("sleep 0.1");
+  REQUIRE(std::system(("kill -9 $(cat " + dir.file("pid") + ")").c_str()) == 0);
+  std::system("sleep 0.3");
+  const int done = lineCount(partial) - 1;
+  INFO("frames done when killed: " << done);
+  CHECK(done >= 39);
+  CHECK(done < 150);
+  CHECK_FALSE(std::filesystem::exists(killed + "/joints.csv"));  // never a half-written final file
+
+  const Result resumed = run(common + killed + " --resume");
+  CHECK(resumed.code == 0);
+  CHECK_THAT(resumed.output, Catch::Contains("resuming"));
+  for (const char* f : {"joints.csv", "poses.json", "poses.bvh", "poses.trc"}) {
+    INFO(f);
+    CHECK(slurp(dir.file("whole") + "/" + f) == slurp(killed + "/" + f));
+  }
+  // Resuming a finished run changes nothing; resuming with other options is refused.
+  CHECK(run(common + killed + " --resume").code == 0);
+  CHECK(slurp(dir.file("whole/joints.csv")) == slurp(killed + "/joints.csv"));
+  const Result other = run(common + killed + " --resume --track.hierarchical.icp_iterations=5");
+  CHECK(other.code != 0);
+  CHECK_THAT(other.output, Catch::Contains("is from another run"));
+}

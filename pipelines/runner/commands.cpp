@@ -36,6 +36,7 @@ int runCommand(const RunArgs& args) {
   RunOptions opt;
   opt.out_dir = args.out;
   opt.progress = !args.quiet;
+  opt.resume = args.resume;
   if (!args.frames.empty()) parseFrameRange(args.frames, opt.first_frame, opt.end_frame);
   spdlog::info("pipeline {} on {} ({} cameras, {} frames)", args.pipeline, args.dataset,
                dataset->rig().cameras.size(), dataset->frameCount());

@@ -11,7 +11,8 @@ struct RunArgs {
   std::string pipeline, dataset, out, frames;
   std::vector<std::string> overrides;
   bool quiet = false;
-  bool overlays = false;  // every frame's overlay as PNG and a video per camera
+  bool overlays = false;
+  bool resume = false;  // every frame's overlay as PNG and a video per camera
 };
 int runCommand(const RunArgs& args);
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_args.out, "output folder")->required();
   run->add_option("--frames", run_args.frames, "frame range A:B (B exclusive)");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
+  run->add_flag("--resume", run_args.resume, "continue an interrupted run in --out from its last complete frame");
   run->add_flag("--overlays", run_args.overlays, "every frame's overlay as PNG, and a video per camera (default: a few, for the report)");
   run->allow_extras();
   run->footer("Options of any stage can be overridden as --<stage>.<option>=<value>, e.g. --carve.sfs.voxel_size=0.01");

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "voxcap/core/state_codec.h"
+
 namespace voxcap {
 
 void InitStage::declareOptions(Options& options) {
@@ -53,6 +55,14 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
   out.reinitialised = true;
   out.fitness = 1.0;
   return out;
+}
+
+std::string InitStage::saveState() const { return StateWriter().flag(done_).integer(tries_).str(); }
+
+void InitStage::restoreState(const std::string& state) {
+  StateReader in(state);
+  done_ = in.flag();
+  tries_ = static_cast<int>(in.integer());
 }
 
 }  // namespace voxcap

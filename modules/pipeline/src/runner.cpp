@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "voxcap/core/error.h"
@@ -14,6 +16,7 @@
 #include "voxcap/exports/poses_json.h"
 #include "voxcap/exports/trc_export.h"
 #include "voxcap/io/joints_csv.h"
+#include "voxcap/pipeline/checkpoint.h"
 #include "voxcap/pipeline/dump_writer.h"
 #include "voxcap/plot/line_plot.h"
 
@@ -46,6 +49,7 @@ nlohmann::json summaryJson(const Pipeline& pipeline, const Dataset& dataset, con
   j["dataset"] = dataset.dir();
   j["frames"] = {{"first", first}, {"end", end}, {"total", s.frames_total}, {"ok", s.frames_ok},
                  {"failed", s.frames_failed}};
+  if (s.resumed_from >= 0) j["frames"]["resumed_from"] = s.resumed_from;  // counts and timings cover this call
   j["camera_frames_missing"] = s.camera_frames_missing;
   j["wall_seconds"] = s.wall_seconds;
   j["fps_end_to_end"] = s.fps;
@@ -57,6 +61,27 @@ nlohmann::json summaryJson(const Pipeline& pipeline, const Dataset& dataset, con
   j["failures"] = s.failures;
   if (!s.joints_csv.empty()) j["joints_csv"] = s.joints_csv;
   return j;
+}
+
+// The frames a resumed run keeps: the records of .voxcap-frames up to `last`.
+std::vector<PoseRecord> finishedFrames(const std::string& records_path, int last) {
+  std::ifstream rec(records_path);
+  if (!rec) throw fileError(records_path, "cannot be read to resume (the checkpoint has no frame records beside it)");
+  std::vector<PoseRecord> out;
+  for (std::string line; std::getline(rec, line);) {
+    if (line.empty()) continue;
+    PoseRecord r;
+    try {
+      r = parseFrameRecord(line);
+    } catch (const Error&) {
+      break;  // a line cut off by the kill
+    }
+    if (r.frame > last) break;
+    out.push_back(std::move(r));
+  }
+  if (out.empty() || out.back().frame != last)
+    throw fileError(records_path, "ends before frame " + std::to_string(last) + ", which the checkpoint counts as done");
+  return out;
 }
 
 // The poses in the formats other tools open; a failed export is reported, the run is not lost.
@@ -95,17 +120,44 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
 
   RunSummary summary;
   for (const PipelineStep& step : pipeline.steps()) summary.stages.push_back({step.stage->type()});
-  std::unique_ptr<JointsCsvWriter> joints;
-  if (pipeline.outputType() == PayloadType::Pose) {
-    summary.joints_csv = (fs::path(options.out_dir) / "joints.csv").string();
-    joints = std::make_unique<JointsCsvWriter>(summary.joints_csv);
-  }
-
+  // --resume: the stages' state and the finished frames' outputs from the checkpoint.
+  const std::string checkpoint_path = (fs::path(options.out_dir) / ".voxcap-checkpoint").string();
+  const std::string records_path = (fs::path(options.out_dir) / ".voxcap-frames").string();
+  Checkpoint checkpoint{pipeline.describe(), dataset->dir(), first, end, first - 1, {}};
   PoseTrack track;
   track.fps = dataset->rig().fps > 0 ? dataset->rig().fps : 60.0;
+  summary.joints_csv = pipeline.outputType() == PayloadType::Pose ? (fs::path(options.out_dir) / "joints.csv").string() : "";
+  if (options.resume) {
+    if (const auto saved = readCheckpoint(checkpoint_path)) {
+      if (saved->pipeline != checkpoint.pipeline || saved->dataset != checkpoint.dataset || saved->first != first ||
+          saved->end != end || saved->states.size() != pipeline.steps().size())
+        throw fileError(checkpoint_path, "is from another run (pipeline, options, dataset or frame range differ); "
+                                         "run without --resume, or use another --out");
+      for (size_t s = 0; s < pipeline.steps().size(); ++s) pipeline.steps()[s].stage->restoreState(saved->states[s]);
+      checkpoint.last_frame = saved->last_frame;
+      if (!summary.joints_csv.empty() && saved->last_frame >= first) track.frames = finishedFrames(records_path, saved->last_frame);
+      summary.resumed_from = saved->last_frame + 1;
+      spdlog::info("resuming {} after frame {} ({} frames already done)", options.out_dir, saved->last_frame,
+                   saved->last_frame + 1 - first);
+    } else {
+      spdlog::warn("--resume: no checkpoint in {}; starting at frame {}", options.out_dir, first);
+    }
+  }
+  std::unique_ptr<JointsCsvWriter> joints;
+  std::ofstream records;
+  if (!summary.joints_csv.empty()) {
+    joints = std::make_unique<JointsCsvWriter>(summary.joints_csv);
+    records.open(records_path, std::ios::binary | std::ios::trunc);
+    for (const PoseRecord& r : track.frames) {
+      joints->write(r.frame, r.pose);
+      records << frameRecordLine(r) << '\n';
+    }
+    records.flush();
+  }
+
   const bool tty = options.progress && isatty(STDERR_FILENO);
   const auto run_start = Clock::now();
-  for (int f = first; f < end; ++f) {
+  for (int f = checkpoint.last_frame + 1; f < end; ++f) {
     FrameContext frame(dataset->frame(f));
     Payload payload = frame.frames;
     bool ok = true;
@@ -146,12 +198,19 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
       joints->write(f, pose ? pose->pose : Skeleton());
       track.frames.push_back(pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised, pose->model}
                                   : PoseRecord{f, {}, 0.0, false, std::nullopt});
+      records << frameRecordLine(track.frames.back()) << '\n';
+      records.flush();
     }
+    // The frame is complete: from here a killed run resumes after it.
+    checkpoint.last_frame = f;
+    checkpoint.states.clear();
+    for (const PipelineStep& step : pipeline.steps()) checkpoint.states.push_back(step.stage->saveState());
+    writeCheckpoint(checkpoint_path, checkpoint);
     if (tty) {
       const double secs = std::chrono::duration<double>(Clock::now() - run_start).count();
       const double fps = secs > 0 ? summary.frames_total / secs : 0.0;
-      const double eta = fps > 0 ? (end - first - summary.frames_total) / fps : 0.0;
-      std::fprintf(stderr, "\r%d/%d frames, %.1f fps, ETA %d:%02d   ", summary.frames_total, end - first, fps,
+      const double eta = fps > 0 ? (end - 1 - f) / fps : 0.0;
+      std::fprintf(stderr, "\r%d/%d frames, %.1f fps, ETA %d:%02d   ", f + 1 - first, end - first, fps,
                    static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
     }
   }

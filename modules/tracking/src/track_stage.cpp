@@ -157,4 +157,17 @@ void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, cons
   }
 }
 
+std::string TrackStage::saveState() const {
+  StateWriter out;
+  out.flag(lost_);
+  tracker_->save(out);
+  return out.str();
+}
+
+void TrackStage::restoreState(const std::string& state) {
+  StateReader in(state);
+  lost_ = in.flag();
+  tracker_->restore(in);
+}
+
 }  // namespace voxcap

@@ -315,4 +315,18 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   return r;
 }
 
+void HierarchicalTracker::save(StateWriter& out) const {
+  out.flag(initialised_).skeleton(pose_).skeleton(previous_).model(model_).vector3(left_).real(head_to_neck_).real(torso_length_);
+}
+
+void HierarchicalTracker::restore(StateReader& in) {
+  initialised_ = in.flag();
+  pose_ = in.skeleton();
+  previous_ = in.skeleton();
+  model_ = in.model();
+  left_ = in.vector3();
+  head_to_neck_ = in.real();
+  torso_length_ = in.real();
+}
+
 }  // namespace voxcap

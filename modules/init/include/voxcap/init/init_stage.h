@@ -23,6 +23,9 @@ class InitStage : public Stage {
   void prepare(const StageContext& context) override;
   Payload run(const Payload& input, FrameContext& frame) override;
 
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
+
  private:
   double torso_threshold_ = 0.5;
   bool every_frame_ = false;

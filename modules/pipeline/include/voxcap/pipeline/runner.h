@@ -19,6 +19,9 @@ struct RunOptions {
   int first_frame = 0;
   int end_frame = -1;  // exclusive; -1: the dataset's frame count
   bool progress = true;
+  // Continue an interrupted run in out_dir from its last complete frame (same pipeline, options,
+  // dataset and frame range), giving the same outputs as an uninterrupted run.
+  bool resume = false;
 };
 
 struct StageStats {
@@ -31,7 +34,8 @@ struct StageStats {
 };
 
 struct RunSummary {
-  int frames_total = 0;
+  int frames_total = 0;            // frames processed by this call (after a resume: the rest)
+  int resumed_from = -1;           // the first frame this call processed after --resume, else -1
   int frames_ok = 0;
   int frames_failed = 0;
   int camera_frames_missing = 0;  // (camera, frame) silhouettes the dataset lacked or could not read

@@ -51,6 +51,12 @@ class Stage {
   // Where the stage may write its own extra dumps (debug images); empty when dumping is off. The
   // runner sets it to <out>/dumps/<stage> for steps with `dump: true`.
   void setDumpDir(std::string dir) { dump_dir_ = std::move(dir); }
+
+  // The state a stage carries from frame to frame, as text (see core/state_codec.h), for
+  // `voxcap run --resume`; empty for a stage without such state. Called between frames only;
+  // restoreState gets what saveState gave, on a stage initialised with the same options and rig.
+  virtual std::string saveState() const { return {}; }
+  virtual void restoreState(const std::string& /*state*/) {}
   const std::string& dumpDir() const { return dump_dir_; }
 
  protected:

@@ -23,6 +23,9 @@ class TrackStage : public Stage {
   void prepare(const StageContext& context) override;
   Payload run(const Payload& input, FrameContext& frame) override;
 
+  std::string saveState() const override;
+  void restoreState(const std::string& state) override;
+
  private:
   PosePayload refineInitial(const PosePayload& initial, const FrameContext& frame);
   PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "voxcap/core/body_model.h"
+#include "voxcap/core/state_codec.h"
 #include "voxcap/core/voxel_point.h"
 #include "voxcap/tracking/head_tracker.h"
 #include "voxcap/tracking/limb_icp.h"
@@ -54,6 +55,10 @@ class HierarchicalTracker {
   const BodyModel& model() const { return model_; }
 
   TrackResult track(const LabelledCloud& cloud, double voxel_size);
+
+  // Everything track() carries to the next frame, exactly (for --resume).
+  void save(StateWriter& out) const;
+  void restore(StateReader& in);
 
  private:
   void searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
