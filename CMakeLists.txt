@@ -12,9 +12,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VOXCAP_BUILD_TESTS "Build the Catch2 unit tests" ON)
 option(VOXCAP_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(VOXCAP_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 
 if(VOXCAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(VOXCAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VOXCAP_FUZZ needs clang (CXX=clang++); scripts/fuzz.sh sets it up")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

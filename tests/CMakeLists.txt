@@ -24,6 +24,19 @@ voxcap_add_test(cli)
 add_dependencies(test_cli voxcap)
 target_compile_definitions(test_cli PRIVATE VOXCAP_BIN="$<TARGET_FILE:voxcap>")
 voxcap_add_test(carving DEPS voxcap::carving voxcap_builtin_stages)
+
+# The readers the fuzz targets exercise, and the corpus regression test that runs them in CI.
+add_library(voxcap_fuzz_parsers STATIC fuzz/parsers.cpp)
+target_include_directories(voxcap_fuzz_parsers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(voxcap_fuzz_parsers PUBLIC voxcap::io voxcap::motion voxcap::pipeline)
+voxcap_add_test(fuzz_regression DEPS voxcap_fuzz_parsers)
+if(VOXCAP_FUZZ)
+  foreach(target rig bvh joints_csv pipeline)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE voxcap_fuzz_parsers)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 voxcap_add_test(voxel_classes DEPS voxcap::voxel_classes)
 
 # Benchmarks (scripts/bench_*.sh run them); they reuse the synthetic scenes above.

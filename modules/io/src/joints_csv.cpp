@@ -89,8 +89,8 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
       throw fileError(where(line_no), "has " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
     PoseRow row;
     double f = 0;
-    if (!parseDouble(cells[frame_col], f) || f < 0 || f != std::floor(f))
-      throw fileError(where(line_no), "frame '" + cells[frame_col] + "' is not a non-negative integer");
+    if (!parseDouble(cells[frame_col], f) || !(f >= 0) || f != std::floor(f) || f > 1e9)
+      throw fileError(where(line_no), "frame '" + cells[frame_col] + "' is not a non-negative integer (at most 10^9)");
     row.frame = static_cast<int>(f);
     if (!rows.empty() && row.frame <= rows.back().frame)
       throw fileError(where(line_no), "frame " + std::to_string(row.frame) + " does not follow frame " + std::to_string(rows.back().frame) + " (frames must increase)");

@@ -3,7 +3,9 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
@@ -37,6 +39,16 @@ class CameraReader {
   cv::Mat matrix(const char* key, int rows, int cols, bool allow_transpose = false) const {
     cv::FileNode n = require(key);
     cv::Mat m;
+    if (n.isMap()) {
+      // Check the declared shape before OpenCV allocates it (a corrupt "rows: 2000000000" would).
+      const cv::FileNode r = n["rows"], c = n["cols"];
+      const double nr = r.isInt() || r.isReal() ? static_cast<double>(r) : -1, nc = c.isInt() || c.isReal() ? static_cast<double>(c) : -1;
+      const bool fits = (nr == rows && nc == cols) || (allow_transpose && nr == cols && nc == rows);
+      if (!fits)
+        throw error(std::string("key '") + key + "' must be " + std::to_string(rows) + "x" + std::to_string(cols) +
+                    ", got " + (nr >= 0 && nr < 1e6 ? std::to_string(static_cast<long>(nr)) : std::string("?")) + "x" +
+                    (nc >= 0 && nc < 1e6 ? std::to_string(static_cast<long>(nc)) : std::string("?")));
+    }
     try {
       n >> m;
     } catch (const cv::Exception&) {
@@ -133,16 +145,30 @@ Camera readCamera(const std::string& path, const cv::FileNode& node, int index) 
 
 }  // namespace
 
+namespace {
+// Lines before the text yaml-cpp sees, plus one for 1-based line numbers.
+int yamlLineOffset(const std::string& text) { return text.rfind("%YAML:", 0) == 0 ? 2 : 1; }
+}  // namespace
+
 Rig readRig(const std::string& path) {
   if (!std::filesystem::exists(path)) throw fileError(path, "file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw fileError(path, "cannot be read");
+  return parseRig(std::string(std::istreambuf_iterator<char>(in), {}), path);
+}
+
+namespace {
+
+Rig parseRigText(const std::string& text, const std::string& path) {
   cv::FileStorage fs;
   try {
-    if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML))
+    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML))
       throw fileError(path, "cannot be opened as YAML");
   } catch (const cv::Exception& e) {
     throw fileError(path, std::string("not valid OpenCV YAML: ") + e.msg);
   }
   const cv::FileNode root = fs.root();
+  if (!root.isMap()) throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
   const cv::FileNode format = root["format"];
   if (format.empty()) throw fileError(path, std::string("missing key 'format' (expected \"") + kDatasetFormat + "\")");
   if (!format.isString() || static_cast<std::string>(format) != kDatasetFormat)
@@ -191,6 +217,32 @@ Rig readRig(const std::string& path) {
     rig.subject_height = h;
   }
   return rig;
+}
+
+}  // namespace
+
+Rig parseRig(const std::string& text, const std::string& path) {
+  // yaml-cpp checks the syntax first: OpenCV 4.6's YAML reader can loop forever or fail inside the
+  // standard library on malformed text (found by scripts/fuzz.sh), yaml-cpp reports a line.
+  try {
+    const std::size_t eol = text.find('\n');
+    const bool opencv_header = text.rfind("%YAML:", 0) == 0;
+    const YAML::Node doc = YAML::Load(opencv_header ? (eol == std::string::npos ? "" : text.substr(eol + 1)) : text);
+    if (!doc.IsMap()) throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
+  } catch (const YAML::Exception& e) {
+    throw fileError(path, "not valid YAML (line " + std::to_string(e.mark.line + (yamlLineOffset(text))) + "): " + e.msg);
+  }
+  try {
+    return parseRigText(text, path);
+  } catch (const Error&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    // OpenCV asserts on a document of the wrong shape (a list where a map should be, ...).
+    throw fileError(path, std::string("not a valid rig.yaml (") + e.err + ")");
+  } catch (const std::exception& e) {
+    // OpenCV's YAML reader can fail inside the standard library on garbage input.
+    throw fileError(path, std::string("not a valid rig.yaml (the YAML reader failed: ") + e.what() + ")");
+  }
 }
 
 void writeRig(const std::string& path, const Rig& rig) {

@@ -1,6 +1,7 @@
 #include "voxcap/motion/bvh.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -163,12 +164,12 @@ BvhClip parseBvh(const std::string& text, const std::string& name) {
   t.expect("MOTION");
   t.expect("Frames:");
   const double n = t.number();
-  if (n < 0 || n != std::floor(n)) throw t.error("frame count must be a non-negative integer");
+  if (!(n >= 0) || n != std::floor(n) || n > 1e8) throw t.error("frame count must be a non-negative integer (at most 10^8)");
   t.expect("Frame");
   t.expect("Time:");
   clip.frame_time = t.number();
   if (!(clip.frame_time > 0)) throw t.error("Frame Time must be positive");
-  clip.frames.reserve(static_cast<std::size_t>(n));
+  clip.frames.reserve(std::min<std::size_t>(static_cast<std::size_t>(n), 100000));  // not what a corrupt count says
   for (int f = 0; f < static_cast<int>(n); ++f) {
     if (t.done())
       throw t.error("file ends after " + std::to_string(f) + " of " + std::to_string(static_cast<int>(n)) + " frames");

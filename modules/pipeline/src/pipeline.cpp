@@ -67,6 +67,7 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
       throw Error(where + ": " + e.what());
     }
     for (const auto& kv : item) {
+      if (!kv.first.IsScalar()) throw Error(where + ": stage '" + step.stage->type() + "': an option name must be a single word");
       const std::string key = kv.first.as<std::string>();
       if (key == "type") continue;
       if (!kv.second.IsScalar())

@@ -12,6 +12,8 @@ namespace voxcap {
 constexpr const char* kDatasetFormat = "voxcap-dataset-1";
 
 Rig readRig(const std::string& path);
+// The same from text (`path` names it in messages).
+Rig parseRig(const std::string& text, const std::string& path);
 // Written to a temporary name and renamed, so a reader never sees half a file.
 void writeRig(const std::string& path, const Rig& rig);
 

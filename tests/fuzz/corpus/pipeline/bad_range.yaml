@@ -1,0 +1,2 @@
+- type: b.cloud
+  size: -1

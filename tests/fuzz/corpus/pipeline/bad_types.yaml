@@ -1,0 +1,2 @@
+- type: a.frames
+- type: c.pose

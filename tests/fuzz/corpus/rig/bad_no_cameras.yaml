@@ -1,0 +1,3 @@
+format: voxcap-dataset-1
+fps: 60
+cameras: []
