@@ -1,7 +1,9 @@
 // Tracking whole sequences: accuracy on a short clean walk, and what happens when the subject leaves.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "builtin_stages.h"
 #include "scene.h"
@@ -83,4 +85,109 @@ TEST_CASE("frames without the subject give empty rows and tracking resumes when 
   const EvalResult e = evaluatePoses(late_truth, late);
   CAPTURE(e.mean_mm);
   CHECK(e.mean_mm < 120.0);
+}
+
+namespace {
+
+// A 120-frame walk on he4 with its truth, and the default pipeline's per-frame errors on it (run
+// once; the fault tests compare against it).
+struct CleanRun {
+  test::TempDir dir;
+  std::vector<double> error_mm;  // per frame, NaN where no pose
+};
+
+std::vector<double> perFrameErrors(const std::string& truth_csv, const std::string& joints_csv) {
+  const auto truth = readJointsCsv(truth_csv), est = readJointsCsv(joints_csv);
+  std::vector<double> e;
+  for (std::size_t f = 0; f < truth.size(); ++f)
+    e.push_back(f < est.size() && !est[f].pose.empty() ? poseErrorMm(truth[f].pose, est[f].pose) : std::nan(""));
+  return e;
+}
+
+std::vector<double> runTrack(const std::string& dataset, const std::string& out) {
+  Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages());
+  RunOptions run;
+  run.out_dir = out;
+  run.progress = false;
+  runPipeline(p, Dataset::open(dataset), run);
+  return perFrameErrors(dataset + "/joints.csv", out + "/joints.csv");
+}
+
+void makeWalk(const std::string& out) {
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 120;
+  o.out = out;
+  generateDataset(o);
+}
+
+const CleanRun& cleanRun() {
+  static CleanRun run = [] {
+    CleanRun r;
+    makeWalk(r.dir.file("ds"));
+    r.error_mm = runTrack(r.dir.file("ds"), r.dir.file("out"));
+    return r;
+  }();
+  return run;
+}
+
+double meanOver(const std::vector<double>& e, int from, int to, int* missing) {
+  double sum = 0;
+  int n = 0;
+  *missing = 0;
+  for (int f = from; f < to; ++f) std::isnan(e[f]) ? ++*missing : (sum += e[f], ++n);
+  return n ? sum / n : std::nan("");
+}
+
+}  // namespace
+
+// Known shortfall (issue 9): the tracker drifts during a fault and does not recover, because its
+// fitness (about 0.5 on good and drifted poses alike) does not tell them apart, so no
+// re-initialisation is tried. These cases run and report in CI without failing it ([!mayfail]).
+TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[track_sequence][faults][!mayfail]") {
+  const CleanRun& clean = cleanRun();
+  test::TempDir dir;
+  makeWalk(dir.file("ds"));
+  const Rig rig = rigPreset("he4");
+  const Camera& cam = rig.cameras[1];
+  for (int f = 30; f < 60; ++f)
+    cv::imwrite(dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f)), cv::Mat::zeros(cam.height, cam.width, CV_8UC1));
+  const std::vector<double> e = runTrack(dir.file("ds"), dir.file("out"));
+  int missing = 0;
+  const double during = meanOver(e, 30, 60, &missing);
+  CHECK(missing == 0);  // three cameras still carve the subject
+  const double clean_during = meanOver(clean.error_mm, 30, 60, &missing);
+  CAPTURE(during, clean_during);
+  CHECK(during < clean_during + 40);
+  // Within 30 frames of the camera's return, the errors are back to the clean run's.
+  const double after = meanOver(e, 90, 120, &missing), clean_after = meanOver(clean.error_mm, 90, 120, &missing);
+  CAPTURE(after, clean_after);
+  CHECK(missing == 0);
+  CHECK(after < clean_after + 15);
+}
+
+TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers within 30 frames",
+          "[track_sequence][faults][!mayfail]") {
+  const CleanRun& clean = cleanRun();
+  test::TempDir dir;
+  makeWalk(dir.file("ds"));
+  const Rig rig = rigPreset("he4");
+  cv::RNG rng(7);
+  for (int f = 30; f < 40; ++f)
+    for (const Camera& cam : rig.cameras) {
+      const std::string path = dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f));
+      cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+      // The lower half of the person lost, and large false blobs around it.
+      const cv::Rect box = cv::boundingRect(m);
+      m(cv::Rect(box.x, box.y + box.height / 2, box.width, box.height - box.height / 2)).setTo(0);
+      for (int k = 0; k < 4; ++k)
+        cv::circle(m, {rng.uniform(0, m.cols), rng.uniform(0, m.rows)}, rng.uniform(20, 60), cv::Scalar(255), cv::FILLED);
+      cv::imwrite(path, m);
+    }
+  const std::vector<double> e = runTrack(dir.file("ds"), dir.file("out"));
+  int missing = 0;
+  const double after = meanOver(e, 70, 120, &missing), clean_after = meanOver(clean.error_mm, 70, 120, &missing);
+  CAPTURE(after, clean_after, missing);
+  CHECK(missing == 0);
+  CHECK(after < clean_after + 15);
 }

@@ -13,128 +13,118 @@
 namespace voxcap {
 namespace {
 
-// Reads one camera's keys, with `where` ("cameras[1] (C2)") in every message.
-class CameraReader {
+// yaml-cpp reads rig.yaml (OpenCV 4.6's reader loops forever on some malformed files, found by
+// scripts/fuzz.sh); cv::FileStorage still writes it, so OpenCV reads what we write.
+double toNumber(const YAML::Node& n, bool* ok) {
+  *ok = false;
+  if (!n || !n.IsScalar()) return 0;
+  const std::string text = n.Scalar();
+  if (text == ".Nan" || text == ".nan" || text == ".NaN") {
+    *ok = true;
+    return std::nan("");
+  }
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  *ok = !text.empty() && end == text.c_str() + text.size();
+  return v;
+}
+
+// Reads one map's keys, with `where` ("cameras[1] (C2)") in every message.
+class KeyReader {
  public:
-  CameraReader(const std::string& path, const cv::FileNode& node, const std::string& where)
+  KeyReader(const std::string& path, const YAML::Node& node, const std::string& where)
       : path_(path), node_(node), where_(where) {}
 
   Error error(const std::string& what) const { return fileError(path_, where_ + ": " + what); }
 
-  cv::FileNode require(const char* key) const {
-    cv::FileNode n = node_[key];
-    if (n.empty() || n.isNone()) throw error(std::string("missing key '") + key + "'");
+  YAML::Node require(const char* key) const {
+    const YAML::Node n = node_[key];
+    if (!n || n.IsNull()) throw error(std::string("missing key '") + key + "'");
     return n;
   }
 
   double number(const char* key) const {
-    cv::FileNode n = require(key);
-    if (!n.isReal() && !n.isInt()) throw error(std::string("key '") + key + "' must be a number");
-    const double v = static_cast<double>(n);
+    bool ok = false;
+    const double v = toNumber(require(key), &ok);
+    if (!ok) throw error(std::string("key '") + key + "' must be a number");
     if (!std::isfinite(v)) throw error(std::string("key '") + key + "' is not finite");
     return v;
   }
 
-  // A matrix of the given total shape; `alt_rows/alt_cols` allow a transposed vector.
-  cv::Mat matrix(const char* key, int rows, int cols, bool allow_transpose = false) const {
-    cv::FileNode n = require(key);
-    cv::Mat m;
-    if (n.isMap()) {
-      // Check the declared shape before OpenCV allocates it (a corrupt "rows: 2000000000" would).
-      const cv::FileNode r = n["rows"], c = n["cols"];
-      const double nr = r.isInt() || r.isReal() ? static_cast<double>(r) : -1, nc = c.isInt() || c.isReal() ? static_cast<double>(c) : -1;
-      const bool fits = (nr == rows && nc == cols) || (allow_transpose && nr == cols && nc == rows);
-      if (!fits)
-        throw error(std::string("key '") + key + "' must be " + std::to_string(rows) + "x" + std::to_string(cols) +
-                    ", got " + (nr >= 0 && nr < 1e6 ? std::to_string(static_cast<long>(nr)) : std::string("?")) + "x" +
-                    (nc >= 0 && nc < 1e6 ? std::to_string(static_cast<long>(nc)) : std::string("?")));
+  // A rows x cols matrix: an !!opencv-matrix map (rows, cols, dt, data) or a plain list of numbers;
+  // `allow_transpose` accepts a vector either way.
+  std::vector<double> matrix(const char* key, int rows, int cols, bool allow_transpose = false) const {
+    const YAML::Node n = require(key);
+    YAML::Node data = n;
+    double nr = rows, nc = cols;
+    if (n.IsMap()) {
+      bool ok_r = false, ok_c = false;
+      nr = toNumber(n["rows"], &ok_r);
+      nc = toNumber(n["cols"], &ok_c);
+      if (!ok_r || !ok_c) throw error(std::string("key '") + key + "' needs 'rows' and 'cols' (an !!opencv-matrix)");
+      data = n["data"];
     }
-    try {
-      n >> m;
-    } catch (const cv::Exception&) {
-      m.release();
+    const bool fits = (nr == rows && nc == cols) || (allow_transpose && nr == cols && nc == rows);
+    auto shape = [](double v) { return v >= 0 && v < 1e6 ? std::to_string(static_cast<long>(v)) : std::string("?"); };
+    if (!fits)
+      throw error(std::string("key '") + key + "' must be " + std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
+                  shape(nr) + "x" + shape(nc));
+    if (!data || !data.IsSequence()) throw error(std::string("key '") + key + "' is not a matrix (expected !!opencv-matrix)");
+    std::vector<double> values;
+    for (const YAML::Node& item : data) {
+      bool ok = false;
+      values.push_back(toNumber(item, &ok));
+      if (!ok) throw error(std::string("key '") + key + "' has a non-number entry");
+      if (!std::isfinite(values.back())) throw error(std::string("key '") + key + "' contains NaN or Inf");
     }
-    if (m.empty()) {
-      // Also accept a plain YAML sequence of numbers.
-      if (n.isSeq()) {
-        std::vector<double> values;
-        for (const auto& item : n) {
-          if (!item.isReal() && !item.isInt()) throw error(std::string("key '") + key + "' has a non-number entry");
-          values.push_back(static_cast<double>(item));
-        }
-        if (static_cast<int>(values.size()) == rows * cols) m = cv::Mat(values, true).reshape(1, rows);
-        else
-          throw error(std::string("key '") + key + "' must have " + std::to_string(rows * cols) +
-                      " values, got " + std::to_string(values.size()));
-      } else {
-        throw error(std::string("key '") + key + "' is not a matrix (expected !!opencv-matrix)");
-      }
-    }
-    const bool ok = (m.rows == rows && m.cols == cols) || (allow_transpose && m.rows == cols && m.cols == rows);
-    if (!ok || m.channels() != 1)
-      throw error(std::string("key '") + key + "' must be " + std::to_string(rows) + "x" + std::to_string(cols) +
-                  ", got " + std::to_string(m.rows) + "x" + std::to_string(m.cols));
-    m.convertTo(m, CV_64F);
-    for (int i = 0; i < m.rows; ++i)
-      for (int j = 0; j < m.cols; ++j)
-        if (!std::isfinite(m.at<double>(i, j))) throw error(std::string("key '") + key + "' contains NaN or Inf");
-    return m.reshape(1, rows);
+    if (static_cast<int>(values.size()) != rows * cols)
+      throw error(std::string("key '") + key + "' must have " + std::to_string(rows * cols) + " values, got " +
+                  std::to_string(values.size()));
+    return values;  // row-major
+  }
+
+  Eigen::Vector3d vector3(const char* key) const { 
+    const std::vector<double> v = matrix(key, 3, 1, true);
+    return {v[0], v[1], v[2]};
   }
 
  private:
   std::string path_;
-  cv::FileNode node_;
+  YAML::Node node_;
   std::string where_;
 };
 
-Eigen::Vector3d readVector3(const std::string& path, const cv::FileNode& node, const std::string& where) {
-  cv::Mat m;
-  if (node.isSeq()) {
-    std::vector<double> v;
-    for (const auto& item : node) v.push_back(static_cast<double>(item));
-    if (v.size() != 3) throw fileError(path, where + " must have 3 values");
-    return {v[0], v[1], v[2]};
-  }
-  try {
-    node >> m;
-  } catch (const cv::Exception&) {
-  }
-  if (m.total() != 3) throw fileError(path, where + " must be a 3-vector");
-  m.convertTo(m, CV_64F);
-  return {m.at<double>(0), m.at<double>(1), m.at<double>(2)};
-}
-
-Camera readCamera(const std::string& path, const cv::FileNode& node, int index) {
+Camera readCamera(const std::string& path, const YAML::Node& node, int index) {
   std::string where = "cameras[" + std::to_string(index) + "]";
-  if (!node.isMap()) throw fileError(path, where + ": must be a map of camera keys");
-  cv::FileNode name_node = node["name"];
-  if (name_node.empty() || !name_node.isString()) throw fileError(path, where + ": missing key 'name'");
+  if (!node.IsMap()) throw fileError(path, where + ": must be a map of camera keys");
+  const YAML::Node name_node = node["name"];
+  if (!name_node || !name_node.IsScalar() || name_node.Scalar().empty()) throw fileError(path, where + ": missing key 'name'");
   Camera cam;
-  cam.name = static_cast<std::string>(name_node);
+  cam.name = name_node.Scalar();
   where += " (" + cam.name + ")";
-  CameraReader r(path, node, where);
+  KeyReader r(path, node, where);
 
   const double w = r.number("width"), h = r.number("height");
-  if (w < 1 || h < 1 || w != std::floor(w) || h != std::floor(h))
+  if (w < 1 || h < 1 || w > 1e5 || h > 1e5 || w != std::floor(w) || h != std::floor(h))
     throw r.error("width and height must be positive integers");
   cam.width = static_cast<int>(w);
   cam.height = static_cast<int>(h);
 
-  const cv::Mat K = r.matrix("K", 3, 3);
+  const std::vector<double> K = r.matrix("K", 3, 3);
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) cam.K(i, j) = K.at<double>(i, j);
+    for (int j = 0; j < 3; ++j) cam.K(i, j) = K[3 * i + j];
   if (cam.K(0, 0) <= 0 || cam.K(1, 1) <= 0) throw r.error("K must have positive focal lengths");
   if (cam.K(1, 0) != 0 || cam.K(2, 0) != 0 || cam.K(2, 1) != 0 || cam.K(2, 2) != 1)
     throw r.error("K must be upper triangular with K(2,2) = 1");
 
-  const cv::Mat dist = r.matrix("dist", 1, 5, true);
-  for (int i = 0; i < 5; ++i) cam.dist[i] = dist.at<double>(i);
+  const std::vector<double> dist = r.matrix("dist", 1, 5, true);
+  for (int i = 0; i < 5; ++i) cam.dist[i] = dist[i];
 
-  const cv::Mat R = r.matrix("R", 3, 3);
-  const cv::Mat t = r.matrix("t", 3, 1, true);
+  const std::vector<double> R = r.matrix("R", 3, 3);
+  const std::vector<double> t = r.matrix("t", 3, 1, true);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) cam.cam_from_world.rotation(i, j) = R.at<double>(i, j);
-    cam.cam_from_world.translation(i) = t.at<double>(i);
+    for (int j = 0; j < 3; ++j) cam.cam_from_world.rotation(i, j) = R[3 * i + j];
+    cam.cam_from_world.translation(i) = t[i];
   }
   const Eigen::Matrix3d& Rm = cam.cam_from_world.rotation;
   const double ortho = (Rm.transpose() * Rm - Eigen::Matrix3d::Identity()).norm();
@@ -143,64 +133,61 @@ Camera readCamera(const std::string& path, const cv::FileNode& node, int index) 
   return cam;
 }
 
-}  // namespace
-
-namespace {
-// Lines before the text yaml-cpp sees, plus one for 1-based line numbers.
-int yamlLineOffset(const std::string& text) { return text.rfind("%YAML:", 0) == 0 ? 2 : 1; }
-}  // namespace
-
-Rig readRig(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw fileError(path, "file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw fileError(path, "cannot be read");
-  return parseRig(std::string(std::istreambuf_iterator<char>(in), {}), path);
+// OpenCV writes a "%YAML:1.0" directive, which is not YAML 1.2 syntax: it is dropped before parsing
+// (the returned offset keeps yaml-cpp's line numbers those of the file).
+std::string withoutOpenCvHeader(const std::string& text, int* lines_dropped) {
+  *lines_dropped = 0;
+  if (text.rfind("%YAML", 0) != 0) return text;
+  const std::size_t eol = text.find('\n');
+  const std::string header = text.substr(0, std::min(eol, text.find('\r')));
+  if (header != "%YAML:1.0" && header != "%YAML:1.2" && header != "%YAML 1.0" && header != "%YAML 1.2")
+    throw Error("line 1: '" + header.substr(0, 40) + "' is not a YAML header (%YAML:1.0)");
+  *lines_dropped = 1;
+  return eol == std::string::npos ? "" : text.substr(eol + 1);
 }
 
-namespace {
-
-Rig parseRigText(const std::string& text, const std::string& path) {
-  cv::FileStorage fs;
+Rig parseRigYaml(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  int dropped = 0;
   try {
-    if (!fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML))
-      throw fileError(path, "cannot be opened as YAML");
-  } catch (const cv::Exception& e) {
-    throw fileError(path, std::string("not valid OpenCV YAML: ") + e.msg);
+    root = YAML::Load(withoutOpenCvHeader(text, &dropped));
+  } catch (const YAML::Exception& e) {
+    throw fileError(path, "not valid YAML (line " + std::to_string(e.mark.line + 1 + dropped) + "): " + e.msg);
+  } catch (const Error& e) {
+    throw fileError(path, e.what());
   }
-  const cv::FileNode root = fs.root();
-  if (!root.isMap()) throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
-  const cv::FileNode format = root["format"];
-  if (format.empty()) throw fileError(path, std::string("missing key 'format' (expected \"") + kDatasetFormat + "\")");
-  if (!format.isString() || static_cast<std::string>(format) != kDatasetFormat)
+  if (!root || !root.IsMap()) throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
+  const YAML::Node format = root["format"];
+  if (!format || format.IsNull()) throw fileError(path, std::string("missing key 'format' (expected \"") + kDatasetFormat + "\")");
+  if (!format.IsScalar() || format.Scalar() != kDatasetFormat)
     throw fileError(path, std::string("format must be \"") + kDatasetFormat + "\"");
 
   Rig rig;
-  CameraReader top(path, root, "top level");
+  const KeyReader top(path, root, "top level");
   rig.fps = top.number("fps");
   if (rig.fps <= 0) throw fileError(path, "fps must be positive");
-  const cv::FileNode fc = root["frame_count"];
-  if (!fc.empty()) {
-    const double n = static_cast<double>(fc);
-    if (!fc.isInt() || n < 0) throw fileError(path, "frame_count must be a non-negative integer");
+  if (root["frame_count"] && !root["frame_count"].IsNull()) {
+    const double n = top.number("frame_count");
+    if (n < 0 || n != std::floor(n) || n > 1e9) throw fileError(path, "frame_count must be a non-negative integer");
     rig.frame_count = static_cast<int>(n);
   }
-  const cv::FileNode cams = root["cameras"];
-  if (cams.empty()) throw fileError(path, "missing key 'cameras'");
-  if (!cams.isSeq() || cams.size() == 0) throw fileError(path, "'cameras' must be a non-empty list");
+  const YAML::Node cams = root["cameras"];
+  if (!cams || cams.IsNull()) throw fileError(path, "missing key 'cameras'");
+  if (!cams.IsSequence() || cams.size() == 0) throw fileError(path, "'cameras' must be a non-empty list");
   int index = 0;
-  for (const auto& node : cams) {
+  for (const YAML::Node& node : cams) {
     Camera cam = readCamera(path, node, index++);
     if (rig.cameraIndex(cam.name) >= 0) throw fileError(path, "camera name '" + cam.name + "' appears twice");
     rig.cameras.push_back(std::move(cam));
   }
-  const cv::FileNode volume = root["volume"];
-  if (!volume.empty()) {
-    if (volume["min"].empty() || volume["max"].empty()) throw fileError(path, "volume needs keys 'min' and 'max'");
+  const YAML::Node volume = root["volume"];
+  if (volume && !volume.IsNull()) {
+    if (!volume.IsMap() || !volume["min"] || !volume["max"]) throw fileError(path, "volume needs keys 'min' and 'max'");
+    const KeyReader v(path, volume, "volume");
     Box3d box;
-    box.min = readVector3(path, volume["min"], "volume.min");
-    box.max = readVector3(path, volume["max"], "volume.max");
-    if (!box.min.allFinite() || !box.max.allFinite() || !box.valid())
-      throw fileError(path, "volume.max must be greater than volume.min on every axis");
+    box.min = v.vector3("min");
+    box.max = v.vector3("max");
+    if (!box.valid()) throw fileError(path, "volume.max must be greater than volume.min on every axis");
     rig.volume = box;
     // Every camera must look at the volume: a camera with the volume behind it has R or t wrong
     // (often cam_from_world given as world_from_cam).
@@ -210,9 +197,8 @@ Rig parseRigText(const std::string& text, const std::string& path) {
         throw fileError(path, "camera '" + cam.name + "': the capture volume is behind it (its centre has z <= 0 "
                               "in camera coordinates); R and t must map world to camera, x_cam = R x_world + t");
   }
-  const cv::FileNode height = root["subject_height"];
-  if (!height.empty()) {
-    const double h = static_cast<double>(height);
+  if (root["subject_height"] && !root["subject_height"].IsNull()) {
+    const double h = top.number("subject_height");
     if (!(h > 0.5 && h < 3.0)) throw fileError(path, "subject_height must be in metres (0.5 .. 3)");
     rig.subject_height = h;
   }
@@ -221,27 +207,20 @@ Rig parseRigText(const std::string& text, const std::string& path) {
 
 }  // namespace
 
+Rig readRig(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw fileError(path, "file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw fileError(path, "cannot be read");
+  return parseRig(std::string(std::istreambuf_iterator<char>(in), {}), path);
+}
+
 Rig parseRig(const std::string& text, const std::string& path) {
-  // yaml-cpp checks the syntax first: OpenCV 4.6's YAML reader can loop forever or fail inside the
-  // standard library on malformed text (found by scripts/fuzz.sh), yaml-cpp reports a line.
   try {
-    const std::size_t eol = text.find('\n');
-    const bool opencv_header = text.rfind("%YAML:", 0) == 0;
-    const YAML::Node doc = YAML::Load(opencv_header ? (eol == std::string::npos ? "" : text.substr(eol + 1)) : text);
-    if (!doc.IsMap()) throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
-  } catch (const YAML::Exception& e) {
-    throw fileError(path, "not valid YAML (line " + std::to_string(e.mark.line + (yamlLineOffset(text))) + "): " + e.msg);
-  }
-  try {
-    return parseRigText(text, path);
+    return parseRigYaml(text, path);
   } catch (const Error&) {
     throw;
-  } catch (const cv::Exception& e) {
-    // OpenCV asserts on a document of the wrong shape (a list where a map should be, ...).
-    throw fileError(path, std::string("not a valid rig.yaml (") + e.err + ")");
-  } catch (const std::exception& e) {
-    // OpenCV's YAML reader can fail inside the standard library on garbage input.
-    throw fileError(path, std::string("not a valid rig.yaml (the YAML reader failed: ") + e.what() + ")");
+  } catch (const YAML::Exception& e) {
+    throw fileError(path, std::string("not a valid rig.yaml: ") + e.what());
   }
 }
 
