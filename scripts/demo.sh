@@ -21,4 +21,5 @@ if [ -f "$out/run/joints.csv" ]; then
   "$voxcap" eval --truth "$out/dataset/joints.csv" --estimate "$out/run/joints.csv" --out "$out/eval"
   echo "[demo] error plot: $out/eval/error_over_frames.png"
 fi
-echo "[demo] outputs: dataset $out/dataset, run $out/run (run.json, joints.csv, dumps/), eval $out/eval"
+echo "[demo] outputs: dataset $out/dataset, run $out/run (report.html, joints.csv, poses.bvh/.trc/.json, run.json, overlays/, dumps/), eval $out/eval"
+echo "[demo] open $out/run/report.html in a browser"
