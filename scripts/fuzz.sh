@@ -23,6 +23,11 @@ for r in "${readers[@]}"; do
   corpus="$root/tests/fuzz/corpus/$r"
   work="$(mktemp -d)"
   cp "$corpus"/* "$work/"
+  # BVH seeds are the shared CMU clips, read in place (never copied into the repository).
+  shared="${VOXCAP_SHARED_DIR:-$root/../shared}"
+  if [ "$r" = bvh ] && [ -d "$shared/data/mocap" ]; then
+    find "$shared/data/mocap" -name '*.bvh' | while read -r f; do head -c 4096 "$f" >"$work/seed-$(basename "$f")"; done
+  fi
   echo "[fuzz] $r: ${seconds}s"
   if ! (cd "$work" && UBSAN_OPTIONS=halt_on_error=1 "$build/tests/fuzz_$r" -max_total_time="$seconds" -max_len=4096 \
           -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$work/" "$work" >"$work/log.txt" 2>&1); then
