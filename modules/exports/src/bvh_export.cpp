@@ -7,6 +7,7 @@
 #include <map>
 
 #include "voxcap/core/error.h"
+#include "voxcap/core/rotation.h"
 #include "voxcap/io/atomic_file.h"
 
 namespace voxcap {
@@ -59,11 +60,6 @@ const std::vector<BvhBone>& bones() {
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
-}
-
-Eigen::Matrix3d rotationBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  if (a.norm() < 1e-12 || b.norm() < 1e-12) return Eigen::Matrix3d::Identity();
-  return Eigen::Quaterniond::FromTwoVectors(a, b).toRotationMatrix();
 }
 
 // Each frame's pose, gaps filled from the nearest earlier pose (the first pose before any).

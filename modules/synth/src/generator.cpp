@@ -71,20 +71,24 @@ Motion loadSynthMotion(const SynthOptions& opt, double fps, double height) {
   Motion m = motionFromBvh(readBvh(opt.motion), import);
   if (opt.frames > 0 && opt.frames < m.frameCount()) m.frames.resize(opt.frames);
   // Centre the path on the origin and stand the subject on the floor.
+  const Eigen::Vector3d shift = floorAndCentreShift(m.frames, 0.075);
+  for (Skeleton& s : m.frames)
+    for (int j = 0; j < kNumJoints; ++j)
+      if (s.valid[j]) s.position[j] += shift;
+  return m;
+}
+
+Eigen::Vector3d floorAndCentreShift(const std::vector<Skeleton>& poses, double ankle_height) {
+  if (poses.empty()) return Eigen::Vector3d::Zero();
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
   std::vector<double> ankle_z;
-  for (const Skeleton& s : m.frames) {
+  for (const Skeleton& s : poses) {
     lo = lo.cwiseMin(s[Joint::Pelvis].head<2>());
     hi = hi.cwiseMax(s[Joint::Pelvis].head<2>());
     ankle_z.push_back(std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()));
   }
   std::sort(ankle_z.begin(), ankle_z.end());
-  const double floor_ankle = ankle_z[ankle_z.size() / 50];
-  const Eigen::Vector3d shift(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, 0.075 - floor_ankle);
-  for (Skeleton& s : m.frames)
-    for (int j = 0; j < kNumJoints; ++j)
-      if (s.valid[j]) s.position[j] += shift;
-  return m;
+  return {-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, ankle_height - ankle_z[ankle_z.size() / 50]};
 }
 
 SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(int, int)>& progress) {

@@ -4,17 +4,12 @@
 #include <cmath>
 #include <map>
 
+#include "voxcap/core/rotation.h"
 #include "voxcap/motion/bvh.h"
 #include "voxcap/synth/makehuman.h"
 
 namespace voxcap {
 namespace {
-
-// The smallest rotation turning direction a into direction b (identity when either is degenerate).
-Eigen::Matrix3d rotationBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  if (a.norm() < 1e-9 || b.norm() < 1e-9) return Eigen::Matrix3d::Identity();
-  return Eigen::Quaterniond::FromTwoVectors(a, b).toRotationMatrix();
-}
 
 // An orthonormal frame: x along `lateral`, z along `up` made orthogonal to it.
 Eigen::Matrix3d frameOf(const Eigen::Vector3d& lateral, const Eigen::Vector3d& up) {
@@ -96,19 +91,14 @@ Skeleton rigJoints(const MakeHumanBody& body, const RigPose& pose) {
   const int h = body.boneIndex("Head");
   const Eigen::Vector3d head_tail = pose.head[h] + pose.rotation[h] * (body.bones[h].tail_rest - body.bones[h].head_rest);
   s.set(Joint::Head, 0.5 * (pose.head[h] + head_tail));
-  s.set(Joint::Neck, head("Neck"));
-  s.set(Joint::LShoulder, head("LeftArm"));
-  s.set(Joint::RShoulder, head("RightArm"));
-  s.set(Joint::LElbow, head("LeftForeArm"));
-  s.set(Joint::RElbow, head("RightForeArm"));
-  s.set(Joint::LWrist, head("LeftHand"));
-  s.set(Joint::RWrist, head("RightHand"));
-  s.set(Joint::LHip, head("LeftUpLeg"));
-  s.set(Joint::RHip, head("RightUpLeg"));
-  s.set(Joint::LKnee, head("LeftLeg"));
-  s.set(Joint::RKnee, head("RightLeg"));
-  s.set(Joint::LAnkle, head("LeftFoot"));
-  s.set(Joint::RAnkle, head("RightFoot"));
+  // Every other joint is the head of one bone.
+  static const std::pair<Joint, const char*> at_bone_head[] = {
+      {Joint::Neck, "Neck"},          {Joint::LShoulder, "LeftArm"},    {Joint::RShoulder, "RightArm"},
+      {Joint::LElbow, "LeftForeArm"}, {Joint::RElbow, "RightForeArm"}, {Joint::LWrist, "LeftHand"},
+      {Joint::RWrist, "RightHand"},   {Joint::LHip, "LeftUpLeg"},      {Joint::RHip, "RightUpLeg"},
+      {Joint::LKnee, "LeftLeg"},      {Joint::RKnee, "RightLeg"},      {Joint::LAnkle, "LeftFoot"},
+      {Joint::RAnkle, "RightFoot"}};
+  for (const auto& [joint, bone] : at_bone_head) s.set(joint, head(bone));
   s.set(Joint::Pelvis, 0.5 * (s[Joint::LHip] + s[Joint::RHip]));
   return s;
 }

@@ -101,21 +101,11 @@ class MakeHumanSubject : public SynthSubject {
     }
   }
 
-  // Centres the pelvis path on the origin and stands the lower ankle at its rest height above the
-  // floor (in all but the 2% highest-footed frames, so jumps stay jumps).
+  // Centres the pelvis path on the origin and stands the lower ankle at its rest height.
   void placeOnFloor(const Skeleton& rest) {
-    if (poses_.empty()) return;
-    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-    std::vector<double> ankle_z;
-    for (const RigPose& p : poses_) {
-      const Skeleton s = rigJoints(body_, p);
-      lo = lo.cwiseMin(s[Joint::Pelvis].head<2>());
-      hi = hi.cwiseMax(s[Joint::Pelvis].head<2>());
-      ankle_z.push_back(std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()));
-    }
-    std::sort(ankle_z.begin(), ankle_z.end());
-    const double rest_ankle = std::min(rest[Joint::LAnkle].z(), rest[Joint::RAnkle].z());
-    const Eigen::Vector3d shift(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, rest_ankle - ankle_z[ankle_z.size() / 50]);
+    std::vector<Skeleton> joints;
+    for (const RigPose& p : poses_) joints.push_back(rigJoints(body_, p));
+    const Eigen::Vector3d shift = floorAndCentreShift(joints, std::min(rest[Joint::LAnkle].z(), rest[Joint::RAnkle].z()));
     for (RigPose& p : poses_) translate(p, shift);
   }
 

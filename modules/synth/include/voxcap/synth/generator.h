@@ -34,6 +34,10 @@ struct SynthSummary {
 // origin and put on the floor).
 Motion loadSynthMotion(const SynthOptions& options, double fps, double height);
 
+// The shift that centres a path of poses on the origin (pelvis, horizontally) and stands the lower
+// ankle at `ankle_height` above the floor in all but the 2% highest-footed frames (jumps stay jumps).
+Eigen::Vector3d floorAndCentreShift(const std::vector<Skeleton>& poses, double ankle_height);
+
 SynthSummary generateDataset(const SynthOptions& options,
                              const std::function<void(int done, int total)>& progress = {});
 
