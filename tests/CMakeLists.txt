@@ -52,3 +52,4 @@ voxcap_add_test(report DEPS voxcap_builtin_stages voxcap::report voxcap::plot vo
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval)
 voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap::voxel_classes)
+voxcap_add_test(silhouette DEPS voxcap_builtin_stages voxcap::silhouette voxcap::synth opencv_imgcodecs)

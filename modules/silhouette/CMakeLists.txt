@@ -1,4 +1,5 @@
 voxcap_add_module(silhouette
-  SOURCES src/load_stage.cpp
-  DEPS voxcap::pipeline
-  PRIVATE_DEPS opencv_imgproc spdlog::spdlog)
+  SOURCES src/load_stage.cpp src/dark_cameras.cpp src/background.cpp src/mask_cleanup.cpp src/extractor.cpp
+          src/extract_stage.cpp
+  DEPS voxcap::pipeline opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_video spdlog::spdlog)

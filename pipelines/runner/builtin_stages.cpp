@@ -2,6 +2,7 @@
 
 #include "voxcap/carving/sfs_stage.h"
 #include "voxcap/init/init_stage.h"
+#include "voxcap/silhouette/extract_stage.h"
 #include "voxcap/silhouette/load_stage.h"
 #include "voxcap/tracking/track_stage.h"
 #include "voxcap/voxel_classes/classify_stage.h"
@@ -12,6 +13,7 @@ const StageRegistry& builtinStages() {
   static const StageRegistry registry = [] {
     StageRegistry r;
     r.add<SilhouetteLoadStage>("silhouette.load", "the dataset's silhouette masks (frame set -> silhouette set)");
+    r.add<SilhouetteExtractStage>("silhouette.extract", "silhouettes from the colour frames by background subtraction (frame set -> silhouette set)");
     r.add<SfsStage>("carve.sfs", "labelled shape-from-silhouette over a look-up table (silhouette set -> labelled cloud)");
     r.add<ClassifyStage>("voxels.classify", "surface / middle / interior voxel classes by connectivity (cloud -> cloud)");
     r.add<SelectStage>("voxels.select", "keep only the voxels of some classes (cloud -> cloud)");

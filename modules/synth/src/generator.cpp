@@ -119,6 +119,7 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
   summary.cameras = static_cast<int>(rig.cameras.size());
   JointsCsvWriter truth((fs::path(opt.out) / "joints.csv").string());
   std::mt19937 rng(opt.seed);
+  std::mt19937 image_rng(opt.seed * 2654435761u + 17u);  // its own stream: masks do not change with --images
   const int chunk_camera = static_cast<int>(opt.seed % rig.cameras.size());
   cv::Mat mask, part_labels, shade;
   for (int f = 0; f < frame_count; ++f) {
@@ -126,6 +127,13 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
     for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
       const Camera& cam = rig.cameras[c];
       subject->render(c, mask, opt.images ? &part_labels : nullptr, opt.images ? &shade : nullptr);
+      NoiseHints hints;
+      for (Joint j : {Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist, Joint::LKnee, Joint::RKnee})
+        if (auto p = cam.project(pose[j])) hints.limb_points.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
+      for (Joint j : {Joint::LAnkle, Joint::RAnkle})
+        if (auto p = cam.project({pose[j].x(), pose[j].y(), 0.0})) hints.feet.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
+      const double dist = (cam.toCamera(pose[Joint::Pelvis])).z();
+      hints.scale_px = static_cast<float>(cam.K(0, 0) * 0.1 / std::max(dist, 0.5));
       if (opt.images) {
         cv::Mat img = backgrounds[c].clone();
         for (int y = 0; y < img.rows; ++y)
@@ -136,15 +144,9 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
             img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(base[0] * s), cv::saturate_cast<uchar>(base[1] * s),
                                                 cv::saturate_cast<uchar>(base[2] * s));
           }
+        applyImageNoise(noise, img, mask, hints, image_rng);
         writePng((fs::path(opt.out) / cam.name / "image" / frameFileName(f)).string(), img);
       }
-      NoiseHints hints;
-      for (Joint j : {Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist, Joint::LKnee, Joint::RKnee})
-        if (auto p = cam.project(pose[j])) hints.limb_points.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
-      for (Joint j : {Joint::LAnkle, Joint::RAnkle})
-        if (auto p = cam.project({pose[j].x(), pose[j].y(), 0.0})) hints.feet.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
-      const double dist = (cam.toCamera(pose[Joint::Pelvis])).z();
-      hints.scale_px = static_cast<float>(cam.K(0, 0) * 0.1 / std::max(dist, 0.5));
       if (!applyNoise(noise, mask, hints, static_cast<int>(c) == chunk_camera, rng)) {
         ++summary.camera_frames_dropped;
         continue;

@@ -59,4 +59,31 @@ bool applyNoise(NoisePreset preset, cv::Mat& mask, const NoiseHints& hints, bool
   return u(rng) >= 0.01f;
 }
 
+void applyImageNoise(NoisePreset preset, cv::Mat& image, const cv::Mat& body, const NoiseHints& hints, std::mt19937& rng) {
+  if (preset == NoisePreset::Clean) return;
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  // A soft cast shadow on the floor: the background darkened to 55-75% of its brightness, hue kept.
+  cv::Mat shadow(image.size(), CV_32F, cv::Scalar(0));
+  for (const cv::Point2f& f : hints.feet)
+    cv::ellipse(shadow, f, {static_cast<int>(1.4f * hints.scale_px), static_cast<int>(0.4f * hints.scale_px)}, 0, 0, 360,
+                cv::Scalar(1), cv::FILLED);
+  const int blur = 2 * static_cast<int>(0.25f * hints.scale_px) + 1;
+  cv::GaussianBlur(shadow, shadow, {blur, blur}, 0);
+  const float depth = 0.25f + 0.2f * u(rng);
+  const float gain = 0.96f + 0.08f * u(rng);  // exposure flicker
+  cv::Mat sensor(image.size(), CV_32FC3);
+  cv::RNG sensor_rng(rng());
+  sensor_rng.fill(sensor, cv::RNG::NORMAL, 0.0, 3.0);
+  for (int y = 0; y < image.rows; ++y) {
+    cv::Vec3b* px = image.ptr<cv::Vec3b>(y);
+    const cv::Vec3f* n = sensor.ptr<cv::Vec3f>(y);
+    const float* sh = shadow.ptr<float>(y);
+    const uchar* b = body.ptr<uchar>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      const float s = gain * (b[x] ? 1.0f : 1.0f - depth * sh[x]);
+      for (int k = 0; k < 3; ++k) px[x][k] = cv::saturate_cast<uchar>(px[x][k] * s + n[x][k]);
+    }
+  }
+}
+
 }  // namespace voxcap

@@ -1,0 +1,33 @@
+#pragma once
+// Static background subtraction for colour frames: a background image (the dataset's
+// background.png, or the per-pixel median of frames of the sequence), a colour-distance threshold,
+// and shadow suppression by a chromaticity test (a cast shadow darkens the background but keeps its
+// colour; Horprasert et al., ICCV FRAME-RATE workshop 1999, in its simplest form).
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace voxcap {
+
+struct ForegroundOptions {
+  double threshold = 30.0;           // BGR distance (0..441) above which a pixel differs from the background
+  bool suppress_shadows = true;
+  double shadow_min_brightness = 0.35;  // a shadow keeps this much of the background's brightness, at least...
+  double shadow_max_brightness = 0.92;  // ...and at most this much
+  double shadow_max_chroma = 0.035;     // and its normalised rgb differs from the background's by under this
+};
+
+// Per-pixel, per-channel median of same-size CV_8UC3 frames (throws voxcap::Error if they differ or
+// there are none). A person who moves is in no pixel for more than half of well-spread frames.
+cv::Mat medianBackground(const std::vector<cv::Mat>& frames);
+
+// Frame indices for a median background: `count` frames spread `stride` apart from frame 0, within
+// `frame_count` (fewer when the sequence is short).
+std::vector<int> medianFrameIndices(int frame_count, int count, int stride);
+
+// The raw foreground (CV_8UC1, 255 person) of a CV_8UC3 frame against its background; pixels that
+// pass the distance test but look like a shadow go to `shadows` (if given) instead.
+cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background, const ForegroundOptions& options,
+                           cv::Mat* shadows = nullptr);
+
+}  // namespace voxcap

@@ -1,0 +1,49 @@
+#pragma once
+// Stage `silhouette.extract`: silhouettes from the dataset's colour frames (frame set -> silhouette
+// set), for recordings that come without masks. Background per camera: the dataset's
+// background.png, else the per-pixel median of frames spread over the sequence. A camera without a
+// colour frame for a frame is left out of that frame (and said so); a dark camera is left out as
+// in `silhouette.load`. With `dump: true` the backgrounds used are written to the dump folder.
+
+#include <string>
+#include <vector>
+
+#include "voxcap/pipeline/stage.h"
+#include "voxcap/silhouette/dark_cameras.h"
+#include "voxcap/silhouette/extractor.h"
+
+namespace voxcap {
+
+class SilhouetteExtractStage : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::FrameSet; }
+  PayloadType outputType() const override { return PayloadType::SilhouetteSet; }
+
+ protected:
+  void declareOptions(Options& options) override;
+  void checkOptions() const override;
+  void prepare(const StageContext& context) override;
+  Payload run(const Payload& input, FrameContext& frame) override;
+
+ private:
+  ExtractorOptions extractorOptions() const;
+
+  std::string method_ = "static";
+  std::string background_ = "auto";
+  int median_frames_ = 25;
+  int median_stride_ = 10;
+  double threshold_ = 30.0;
+  bool shadows_ = true;
+  double shadow_min_ = 0.35, shadow_max_ = 0.92, shadow_chroma_ = 0.035;
+  int open_px_ = 1, close_px_ = 2, max_components_ = 1;
+  double min_component_fraction_ = 0.1, max_hole_fraction_ = 0.01;
+  int history_ = 300;
+  int min_cameras_ = 1;
+  double dark_fraction_ = 0.05;
+
+  std::vector<SilhouetteExtractor> extractors_;  // per camera
+  std::vector<std::string> names_;
+  DarkCameraFilter dark_cameras_;
+};
+
+}  // namespace voxcap

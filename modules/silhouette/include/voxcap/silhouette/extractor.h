@@ -1,0 +1,52 @@
+#pragma once
+// One camera's silhouette extraction from colour frames: a static background model (background.h)
+// or OpenCV's adaptive MOG2 / KNN models, then the clean-up of mask_cleanup.h.
+
+#include <opencv2/core.hpp>
+#include <memory>
+#include <string>
+
+#include "voxcap/silhouette/background.h"
+#include "voxcap/silhouette/mask_cleanup.h"
+
+namespace cv {
+class BackgroundSubtractor;
+}
+
+namespace voxcap {
+
+enum class ExtractMethod { Static, Mog2, Knn };
+// "static", "mog2" or "knn"; throws voxcap::Error naming the valid ones.
+ExtractMethod parseExtractMethod(const std::string& name);
+
+struct ExtractorOptions {
+  ExtractMethod method = ExtractMethod::Static;
+  ForegroundOptions foreground;  // static model
+  CleanupOptions cleanup;
+  int history = 300;             // MOG2 / KNN: frames of history
+};
+
+class SilhouetteExtractor {
+ public:
+  // `background` (CV_8UC3, or grey): required for the static model; for MOG2 / KNN, when given, the
+  // model starts from it instead of from the first frame.
+  SilhouetteExtractor(const ExtractorOptions& options, const cv::Mat& background);
+  ~SilhouetteExtractor();
+  SilhouetteExtractor(SilhouetteExtractor&&) noexcept;
+  SilhouetteExtractor& operator=(SilhouetteExtractor&&) noexcept;
+
+  // The cleaned silhouette (CV_8UC1 0/255) of a frame (CV_8UC3 BGR or CV_8UC1 grey) of this camera.
+  // MOG2 / KNN learn from every frame given, so frames must come in order.
+  cv::Mat extract(const cv::Mat& frame);
+
+ private:
+  ExtractorOptions options_;
+  cv::Mat background_;
+  cv::Ptr<cv::BackgroundSubtractor> adaptive_;
+  double learning_rate_ = -1.0;  // OpenCV's automatic rate until a background image is given
+};
+
+// A grey frame as BGR; a BGR frame as it is.
+cv::Mat asBgr(const cv::Mat& frame);
+
+}  // namespace voxcap

@@ -1,0 +1,24 @@
+#pragma once
+// Turning a raw foreground into a silhouette: morphological opening (specks) and closing (cracks),
+// only the largest connected components, and small holes filled. Holes that are large are kept:
+// the gap between an arm and the torso is a real hole of the silhouette.
+
+#include <opencv2/core.hpp>
+
+namespace voxcap {
+
+struct CleanupOptions {
+  int open_radius_px = 1;              // 0: no opening
+  int close_radius_px = 2;             // 0: no closing
+  int max_components = 1;              // keep at most this many connected components (0: all)
+  double min_component_fraction = 0.1; // ...each at least this fraction of the largest
+  double max_hole_fraction = 0.01;     // fill holes smaller than this fraction of the foreground (0: none)
+};
+
+// CV_8UC1 in (>0 foreground), CV_8UC1 0/255 out.
+cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& options);
+
+// Intersection over union of two masks (>0 set); 1 when both are empty.
+double maskIoU(const cv::Mat& a, const cv::Mat& b);
+
+}  // namespace voxcap

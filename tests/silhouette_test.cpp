@@ -1,0 +1,206 @@
+// Silhouette extraction from colour frames (modules/silhouette): background models, shadow
+// suppression, clean-up, and the `silhouette.extract` stage on `voxcap synth --images` frames whose
+// true masks the generator rendered.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "builtin_stages.h"
+#include "scene.h"
+#include "voxcap/io/dataset.h"
+#include "voxcap/silhouette/background.h"
+#include "voxcap/silhouette/extractor.h"
+#include "voxcap/silhouette/mask_cleanup.h"
+#include "voxcap/synth/generator.h"
+
+namespace fs = std::filesystem;
+using namespace voxcap;
+
+namespace {
+
+cv::Mat texturedBackground(int w, int h) {
+  cv::Mat bg(h, w, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(bg, cv::RNG::UNIFORM, 40, 220);
+  cv::GaussianBlur(bg, bg, {7, 7}, 0);
+  return bg;
+}
+
+// Mean IoU of the stage's silhouettes against the rendered masks of `truth_dir`, over `frames`.
+struct IoUFigures {
+  double mean = 0, min = 1;
+  int camera_frames = 0;
+};
+IoUFigures extractAndCompare(const std::string& images_dir, const std::string& truth_dir, int frames,
+                             const std::vector<std::pair<std::string, std::string>>& options) {
+  auto stage = builtinStages().create("silhouette.extract");
+  for (const auto& [k, v] : options) stage->options().set(k, v);
+  auto dataset = Dataset::open(images_dir);
+  auto truth = Dataset::open(truth_dir);
+  StageContext ctx;
+  ctx.rig = dataset->rig();
+  ctx.dataset_dir = images_dir;
+  stage->initialize(ctx);
+  IoUFigures fig;
+  double sum = 0;
+  for (int f = 0; f < frames; ++f) {
+    FrameContext frame(dataset->frame(f));
+    const Payload out = stage->process(frame.frames, frame);
+    const auto& set = std::get<SilhouetteSet>(out);
+    for (int c = 0; c < static_cast<int>(set.masks.size()); ++c) {
+      std::string problem;
+      const cv::Mat t = truth->loadSilhouette(c, f, problem);
+      REQUIRE_FALSE(t.empty());
+      REQUIRE_FALSE(set.masks[c].empty());
+      const double iou = maskIoU(set.masks[c], t);
+      sum += iou;
+      fig.min = std::min(fig.min, iou);
+      ++fig.camera_frames;
+    }
+  }
+  fig.mean = sum / fig.camera_frames;
+  return fig;
+}
+
+}  // namespace
+
+TEST_CASE("the median of frames is the background wherever the subject stays under half the time", "[silhouette]") {
+  const cv::Mat bg = texturedBackground(80, 60);
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 9; ++i) {
+    cv::Mat f = bg.clone();
+    cv::rectangle(f, cv::Rect(5 + 7 * i, 20, 10, 20), cv::Scalar(0, 0, 255), cv::FILLED);  // a moving red block
+    frames.push_back(f);
+  }
+  const cv::Mat median = medianBackground(frames);
+  CHECK(cv::norm(median, bg, cv::NORM_INF) == 0);
+  // Stand the block still for most frames and it becomes background, as it should.
+  for (int i = 0; i < 6; ++i) cv::rectangle(frames[i], cv::Rect(30, 20, 10, 20), cv::Scalar(0, 0, 255), cv::FILLED);
+  CHECK(medianBackground(frames).at<cv::Vec3b>(25, 35) == cv::Vec3b(0, 0, 255));
+  CHECK(medianFrameIndices(100, 25, 10) == std::vector<int>{0, 10, 20, 30, 40, 50, 60, 70, 80, 90});
+  CHECK_THROWS_WITH(medianBackground({bg, cv::Mat(10, 10, CV_8UC3)}), Catch::Contains("differ in size"));
+}
+
+TEST_CASE("a cast shadow is told from the person by its chromaticity", "[silhouette]") {
+  const cv::Mat bg = texturedBackground(80, 60);
+  cv::Mat img = bg.clone();
+  const cv::Rect person(10, 10, 20, 40), shadow(40, 30, 30, 20);
+  cv::rectangle(img, person, cv::Scalar(170, 90, 40), cv::FILLED);
+  img(shadow) *= 0.6;  // darker, same colour
+  ForegroundOptions o;
+  cv::Mat shadows;
+  const cv::Mat fg = subtractBackground(img, bg, o, &shadows);
+  CHECK(cv::countNonZero(fg(person)) > 0.97 * person.area());
+  CHECK(cv::countNonZero(fg(shadow)) < 0.03 * shadow.area());
+  CHECK(cv::countNonZero(shadows(shadow)) > 0.9 * shadow.area());
+  o.suppress_shadows = false;
+  CHECK(cv::countNonZero(subtractBackground(img, bg, o)(shadow)) > 0.9 * shadow.area());
+  // Nothing outside the two regions differs.
+  cv::Mat outside = fg.clone();
+  outside(person).setTo(0);
+  CHECK(cv::countNonZero(outside) == 0);
+  CHECK_THROWS_WITH(subtractBackground(img, bg(cv::Rect(0, 0, 40, 30)).clone(), o), Catch::Contains("one size"));
+}
+
+TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large ones", "[silhouette]") {
+  cv::Mat raw(200, 200, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(raw, cv::Rect(50, 20, 60, 160), cv::Scalar(255), cv::FILLED);  // the person
+  cv::rectangle(raw, cv::Rect(70, 60, 4, 4), cv::Scalar(0), cv::FILLED);       // a small hole
+  cv::rectangle(raw, cv::Rect(60, 100, 40, 40), cv::Scalar(0), cv::FILLED);    // a large hole (arm gap)
+  cv::rectangle(raw, cv::Rect(150, 150, 8, 8), cv::Scalar(255), cv::FILLED);   // a false blob
+  raw.at<uchar>(5, 5) = 255;                                                   // a speck
+  const cv::Mat clean = cleanMask(raw, CleanupOptions{});
+  CHECK(clean.at<uchar>(5, 5) == 0);
+  CHECK(cv::countNonZero(clean(cv::Rect(150, 150, 8, 8))) == 0);
+  CHECK(cv::countNonZero(clean(cv::Rect(70, 60, 4, 4))) == 16);
+  CHECK(cv::countNonZero(clean(cv::Rect(62, 102, 36, 36))) == 0);
+  CleanupOptions two;
+  two.max_components = 2;
+  two.min_component_fraction = 0.001;
+  CHECK(cv::countNonZero(cleanMask(raw, two)(cv::Rect(150, 150, 8, 8))) > 56);  // the opening rounds its corners
+  CHECK(maskIoU(clean, clean) == 1.0);
+  CHECK(maskIoU(raw, cv::Mat(200, 200, CV_8UC1, cv::Scalar(0))) == 0.0);
+}
+
+TEST_CASE("silhouette.extract recovers the rendered masks from synthetic colour frames", "[silhouette][synth]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.frames = 30;
+  o.images = true;
+  o.out = dir.file("clean");
+  generateDataset(o);
+  o.noise = "noisy";
+  o.out = dir.file("noisy");
+  generateDataset(o);  // same motion and seed: the same rendered bodies, noisy frames and masks
+
+  SECTION("static model on background.png, clean frames") {
+    const IoUFigures fig = extractAndCompare(dir.file("clean"), dir.file("clean"), 30, {});
+    INFO("clean frames: mean IoU " << fig.mean << ", worst " << fig.min << " over " << fig.camera_frames);
+    CHECK(fig.mean > 0.95);
+    CHECK(fig.min > 0.9);
+    WARN("silhouette.extract, clean synthetic frames: mean IoU " << fig.mean << ", worst " << fig.min);
+  }
+  SECTION("static model on noisy frames (sensor noise, flicker, cast shadow), against the clean masks") {
+    const IoUFigures fig = extractAndCompare(dir.file("noisy"), dir.file("clean"), 30, {});
+    CHECK(fig.mean > 0.92);
+    WARN("silhouette.extract, noisy synthetic frames: mean IoU " << fig.mean << ", worst " << fig.min);
+    // Without the chromaticity test, the cast shadow becomes part of the person.
+    const IoUFigures no_shadow = extractAndCompare(dir.file("noisy"), dir.file("clean"), 30, {{"shadows", "false"}});
+    CHECK(no_shadow.mean < fig.mean - 0.02);
+  }
+  SECTION("MOG2 and KNN, started from background.png") {
+    for (const char* method : {"mog2", "knn"}) {
+      const IoUFigures fig = extractAndCompare(dir.file("clean"), dir.file("clean"), 30, {{"method", method}});
+      CHECK(fig.mean > 0.85);
+      WARN("silhouette.extract method " << method << ": mean IoU " << fig.mean);
+    }
+  }
+}
+
+TEST_CASE("without background.png, the median of frames spread over the sequence serves", "[silhouette][synth]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 150;  // the subject walks on: no pixel is covered in half of 25 frames 6 apart
+  o.images = true;
+  o.rig = "tri3";
+  o.out = dir.file("ds");
+  generateDataset(o);
+  for (const char* cam : {"C1", "C2", "C3"}) fs::remove(dir.file(std::string("ds/") + cam + "/background.png"));
+  const IoUFigures fig = extractAndCompare(dir.file("ds"), dir.file("ds"), 150, {{"median_stride", "6"}});
+  CHECK(fig.mean > 0.95);
+  WARN("silhouette.extract, median background of 25 frames: mean IoU " << fig.mean << ", worst " << fig.min);
+  CHECK_THROWS_WITH(extractAndCompare(dir.file("ds"), dir.file("ds"), 1, {{"background", "file"}}),
+                    Catch::Contains("background.png: not found"));
+}
+
+TEST_CASE("silhouette.extract leaves out a camera without a colour frame and names bad options", "[silhouette]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.frames = 3;
+  o.images = true;
+  o.rig = "tri3";
+  o.out = dir.file("ds");
+  generateDataset(o);
+  fs::remove(dir.file("ds/C2/image/000001.png"));
+  auto stage = builtinStages().create("silhouette.extract");
+  auto dataset = Dataset::open(dir.file("ds"));
+  StageContext ctx;
+  ctx.rig = dataset->rig();
+  ctx.dataset_dir = dir.file("ds");
+  stage->initialize(ctx);
+  FrameContext frame(dataset->frame(1));
+  const Payload out = stage->process(frame.frames, frame);
+  const auto& set = std::get<SilhouetteSet>(out);
+  CHECK(set.masks[1].empty());
+  CHECK(set.available() == 2);
+  stage->options().set("method", "gmm");
+  CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("static, mog2, knn"));
+  stage->options().set("method", "static");
+  stage->options().set("shadow_min_brightness", "0.95");
+  CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("shadow_min_brightness"));
+  CHECK_THROWS_WITH(stage->options().set("treshold", "3"), Catch::Contains("threshold"));
+}
