@@ -34,4 +34,19 @@ int evalCommand(const EvalArgs& args);
 
 int synthCommand(const struct SynthArgs& args);
 
+struct ImportArgs {
+  std::string out, frames, image_format = "png", silhouettes = "static";
+  double threshold = 30.0;
+  bool quiet = false;
+  // import video
+  std::string rig;
+  std::vector<std::string> videos, offsets, backgrounds;  // CAMERA=VALUE
+  // import humaneva
+  std::string subject_dir, sequence, background_sequence;
+  std::vector<std::string> cameras;
+  int first_image_index = 1;
+};
+int importVideoCommand(const ImportArgs& args);
+int importHumanEvaCommand(const ImportArgs& args);
+
 }  // namespace voxcap::cli

@@ -56,6 +56,31 @@ int main(int argc, char** argv) {
   synth->add_option("--out", synth_args.out, "dataset folder to write")->required();
   synth->add_flag("--quiet", synth_args.quiet, "no progress line");
 
+  ImportArgs import_args;
+  CLI::App* import = app.add_subcommand("import", "turn recordings into a dataset (colour frames, silhouettes, rig.yaml)");
+  import->require_subcommand(1);
+  auto common = [&](CLI::App* c) {
+    c->add_option("--out", import_args.out, "dataset folder to write")->required();
+    c->add_option("--frames", import_args.frames, "frame range A:B of the synchronised sequence (B exclusive)");
+    c->add_option("--image-format", import_args.image_format, "png or jpg for the colour frames")->capture_default_str();
+    c->add_option("--silhouettes", import_args.silhouettes, "static, mog2, knn or none")->capture_default_str();
+    c->add_option("--threshold", import_args.threshold, "colour distance for the static model")->capture_default_str();
+    c->add_flag("--quiet", import_args.quiet, "no progress line");
+  };
+  CLI::App* import_video = import->add_subcommand("video", "a rig.yaml and a video file or image folder per camera");
+  import_video->add_option("--rig", import_args.rig, "rig.yaml of the cameras")->required()->check(CLI::ExistingFile);
+  import_video->add_option("--video", import_args.videos, "CAMERA=FILE_OR_FOLDER, once per camera")->required();
+  import_video->add_option("--offset", import_args.offsets, "CAMERA=N: the camera's frame N is sequence frame 0");
+  import_video->add_option("--background", import_args.backgrounds, "CAMERA=IMAGE_VIDEO_OR_FOLDER of the empty scene");
+  common(import_video);
+  CLI::App* import_he = import->add_subcommand("humaneva", "a HumanEva-I/II subject folder (.cal, .ofs, videos)");
+  import_he->add_option("--subject-dir", import_args.subject_dir, "e.g. .../S2, with Calibration_Data, Sync_Data, Image_Data")->required();
+  import_he->add_option("--sequence", import_args.sequence, "e.g. Combo_1")->required();
+  import_he->add_option("--cameras", import_args.cameras, "cameras to import (default: all with calibration, sync and video)")->delimiter(',');
+  import_he->add_option("--background-sequence", import_args.background_sequence, "empty-scene sequence (default: Background_1 where present)");
+  import_he->add_option("--first-image-index", import_args.first_image_index, "the .ofs number of a video's first frame")->capture_default_str();
+  common(import_he);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,6 +95,8 @@ int main(int argc, char** argv) {
     if (*validate) return validateCommand(validate_path, validate->remaining());
     if (*eval) return evalCommand(eval_args);
     if (*synth) return synthCommand(synth_args);
+    if (*import_video) return importVideoCommand(import_args);
+    if (*import_he) return importHumanEvaCommand(import_args);
   } catch (const voxcap::Error& e) {
     std::fprintf(stderr, "voxcap: error: %s\n", e.what());
     return 1;

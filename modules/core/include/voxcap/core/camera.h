@@ -4,6 +4,10 @@
 // Convention (COLMAP style, written once here): the extrinsics map world to camera,
 //     x_cam = R * x_world + t          (cam_from_world)
 // World frame: right-handed, Z up, floor at z = 0, metres.
+// Pixels: pixel (i, j) covers [i, i+1) x [j, j+1), so its centre is (i + 0.5, j + 0.5), as in
+// COLMAP; the synthetic rigs and the carver's look-up table (floor of the projection) use this.
+// OpenCV and the Bouguet toolbox put the centre at (i, j): the calibrator and the HumanEva importer
+// add 0.5 to the principal point they get from those tools, and subtract it going back.
 
 #include <Eigen/Core>
 #include <array>
