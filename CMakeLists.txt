@@ -42,6 +42,7 @@ find_package(spdlog REQUIRED)
 set(VOXCAP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Path to the shared data folder")
 
 add_subdirectory(modules)
+add_subdirectory(calib)
 add_subdirectory(pipelines)
 
 if(VOXCAP_BUILD_TESTS)

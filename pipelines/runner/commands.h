@@ -49,4 +49,15 @@ struct ImportArgs {
 int importVideoCommand(const ImportArgs& args);
 int importHumanEvaCommand(const ImportArgs& args);
 
+struct CalibrateArgs {
+  std::string images, out, rig, intrinsics, pattern = "9x6";
+  double square = 0.1, fps = 60.0, tolerance = 1.0;
+  bool free_k3 = false;
+  int views = 20;
+  unsigned seed = 1;
+};
+int calibrateCommand(const CalibrateArgs& args);
+int calibrateCheckCommand(const CalibrateArgs& args);
+int calibrateSynthCommand(const CalibrateArgs& args);
+
 }  // namespace voxcap::cli

@@ -81,6 +81,31 @@ int main(int argc, char** argv) {
   import_he->add_option("--first-image-index", import_args.first_image_index, "the .ofs number of a video's first frame")->capture_default_str();
   common(import_he);
 
+  CalibrateArgs cal_args;
+  auto board = [&](CLI::App* c) {
+    c->add_option("--pattern", cal_args.pattern, "inner corners of the chessboard, COLSxROWS (a 10x7-square board is 9x6)")->capture_default_str();
+    c->add_option("--square", cal_args.square, "side of one square, metres")->capture_default_str();
+  };
+  CLI::App* calibrate = app.add_subcommand("calibrate", "calibrate a rig from chessboard images (Zhang's method) and write rig.yaml");
+  calibrate->add_option("--images", cal_args.images, "session folder: intrinsics/<camera>/*.png, floor/<camera>.png, views/<name>/<camera>.png");
+  calibrate->add_option("--out", cal_args.out, "rig.yaml to write");
+  calibrate->add_option("--intrinsics", cal_args.intrinsics, "rig.yaml whose cameras' K and distortion to keep");
+  calibrate->add_option("--fps", cal_args.fps, "frame rate to write into rig.yaml")->capture_default_str();
+  calibrate->add_flag("--free-k3", cal_args.free_k3, "estimate the sixth-order radial term k3 too");
+  board(calibrate);
+  calibrate->footer("Sub-commands: `check` (reprojection report of a rig against board images), `synth` (a rendered session to try it on).");
+  CLI::App* cal_check = calibrate->add_subcommand("check", "reprojection report of a rig against board images; exit 3 when a camera is off");
+  cal_check->add_option("--rig", cal_args.rig, "rig.yaml to check")->required()->check(CLI::ExistingFile);
+  cal_check->add_option("--images", cal_args.images, "session folder with floor/ and views/")->required();
+  cal_check->add_option("--tolerance", cal_args.tolerance, "largest RMS error (px) that passes")->capture_default_str();
+  board(cal_check);
+  CLI::App* cal_synth = calibrate->add_subcommand("synth", "render a calibration session from a known rig (to try voxcap calibrate)");
+  cal_synth->add_option("--rig", cal_args.rig, "he4, ring8, tri3 or a rig.yaml (default he4)");
+  cal_synth->add_option("--out", cal_args.out, "session folder to write")->required();
+  cal_synth->add_option("--views", cal_args.views, "intrinsics views per camera")->capture_default_str();
+  cal_synth->add_option("--seed", cal_args.seed, "random seed of the board poses")->capture_default_str();
+  board(cal_synth);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,6 +121,9 @@ int main(int argc, char** argv) {
     if (*eval) return evalCommand(eval_args);
     if (*synth) return synthCommand(synth_args);
     if (*import_video) return importVideoCommand(import_args);
+    if (*cal_check) return calibrateCheckCommand(cal_args);
+    if (*cal_synth) return calibrateSynthCommand(cal_args);
+    if (*calibrate) return calibrateCommand(cal_args);
     if (*import_he) return importHumanEvaCommand(import_args);
   } catch (const voxcap::Error& e) {
     std::fprintf(stderr, "voxcap: error: %s\n", e.what());

@@ -1,0 +1,65 @@
+#pragma once
+// A calibration session on disk, and the whole calibration of a rig from it:
+//
+//   <dir>/intrinsics/<camera>/*.png|jpg   many views of the board, per camera (Zhang's method)
+//   <dir>/floor/<camera>.png              the board lying on the floor, seen at once by the cameras
+//                                         (it defines the world: origin, x axis, Z up)
+//   <dir>/views/<name>/<camera>.png       optional: the board held up and seen at once by several
+//                                         cameras, to chain cameras that do not see the floor board
+//
+// `voxcap calibrate` runs calibrateSession; `voxcap calibrate check` runs checkRig on a session's
+// floor and views; `voxcap calibrate synth` writes a session rendered from a known rig.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "voxcap/calib/board.h"
+#include "voxcap/calib/intrinsics.h"
+#include "voxcap/calib/rig_calibration.h"
+
+namespace voxcap {
+
+struct CalibrationFolder {
+  std::map<std::string, std::vector<std::string>> intrinsics;        // camera -> image paths
+  std::map<std::string, std::string> floor;                          // camera -> image path
+  std::map<std::string, std::map<std::string, std::string>> views;  // view -> camera -> image path
+};
+// Throws voxcap::Error naming the folder and the layout above when it is not there.
+CalibrationFolder scanCalibrationFolder(const std::string& dir);
+
+// The board's corners in each image of a simultaneous view (unfound boards leave a camera out).
+RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const ChessboardSpec& spec);
+
+struct SessionResult {
+  std::vector<IntrinsicsResult> intrinsics;  // empty when the intrinsics came from a rig file
+  RigCalibrationResult rig;
+  std::string report() const;
+};
+
+// `known_intrinsics`: cameras whose K and dist to keep (from a rig.yaml); the others are
+// calibrated from intrinsics/<camera>/. `overlay_dir` (optional): the floor images with the
+// world axes drawn, to see where the origin and the axes ended up.
+SessionResult calibrateSession(const std::string& dir, const ChessboardSpec& spec, const IntrinsicsOptions& options = {},
+                               const std::vector<Camera>& known_intrinsics = {}, const std::string& overlay_dir = "");
+
+struct RigCheck {
+  struct Entry {
+    std::string view, camera;
+    double rms_px = 0;
+  };
+  std::vector<Entry> entries;              // every (view, camera) where the board was found
+  std::map<std::string, double> camera_rms_px;
+  std::vector<std::string> warnings;       // cameras off by more than `tolerance_px`, views seen by one camera
+  std::string report() const;
+};
+// For every floor or shared view and each camera that sees it: the board's pose fitted to the
+// other cameras, then this camera's reprojection error. A camera moved since calibration stands out.
+RigCheck checkRig(const Rig& rig, const std::string& dir, const ChessboardSpec& spec, double tolerance_px = 1.0);
+
+// Renders a session of `rig` (intrinsics views per camera, the floor view with the board's first
+// corner at the world origin, and shared views between neighbouring cameras) into `dir`.
+void writeSyntheticSession(const Rig& rig, const ChessboardSpec& spec, const std::string& dir, int views_per_camera = 18,
+                           unsigned seed = 1, int shared_views = 6);
+
+}  // namespace voxcap
