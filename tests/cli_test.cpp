@@ -145,3 +145,51 @@ TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an un
   CHECK(other.code != 0);
   CHECK_THAT(other.output, Catch::Contains("is from another run"));
 }
+
+TEST_CASE("own footage end to end: frames and a rig in, silhouettes out, poses tracked", "[cli][import]") {
+  test::TempDir dir;
+  const std::string d = dir.path();
+  REQUIRE(run("synth --images --quiet --rig tri3 --frames 40 --out " + d + "/truth").code == 0);
+  // What a user has: a rig.yaml and a folder of frames per camera, no masks.
+  std::string videos;
+  for (const char* cam : {"C1", "C2", "C3"})
+    videos += std::string(" --video ") + cam + "=" + d + "/truth/" + cam + "/image --background " + cam + "=" + d + "/truth/" + cam +
+              "/background.png";
+  const Result imported = run("import video --quiet --rig " + d + "/truth/rig.yaml" + videos + " --out " + d + "/mine");
+  INFO(imported.output);
+  REQUIRE(imported.code == 0);
+  CHECK_THAT(imported.output, Catch::Contains("40 frames x 3 cameras (0 camera frames missing)"));
+  CHECK(std::filesystem::exists(d + "/mine/C2/silhouette/000039.png"));
+  const Result tracked = run("run " + test::sourceDir() + "/pipelines/track.yaml --quiet --dataset " + d + "/mine --out " + d + "/run");
+  INFO(tracked.output);
+  REQUIRE(tracked.code == 0);
+  const Result eval = run("eval --truth " + d + "/truth/joints.csv --estimate " + d + "/run/joints.csv");
+  INFO(eval.output);
+  REQUIRE(eval.code == 0);
+  CHECK_THAT(eval.output, Catch::Contains("40 frames"));
+
+  CHECK_THAT(run("import video --rig " + d + "/truth/rig.yaml --video C1 --out " + d + "/x").output,
+             Catch::Contains("--video 'C1': expected CAMERA=VALUE"));
+  CHECK_THAT(run("import video --rig " + d + "/truth/rig.yaml --video C1=" + d + "/truth/C1/image --offset C5=2 --out " + d + "/x").output,
+             Catch::Contains("--offset names camera 'C5', which has no --video"));
+}
+
+TEST_CASE("voxcap calibrate on a rendered session writes a rig that its check passes", "[cli][calib]") {
+  test::TempDir dir;
+  const std::string d = dir.path();
+  REQUIRE(run("calibrate synth --rig tri3 --views 15 --square 0.15 --out " + d + "/session").code == 0);
+  const Result cal = run("calibrate --images " + d + "/session --square 0.15 --out " + d + "/rig.yaml");
+  INFO(cal.output);
+  REQUIRE(cal.code == 0);
+  CHECK_THAT(cal.output, Catch::Contains("RMS reprojection error") && Catch::Contains("C3: from the floor board"));
+  CHECK(std::filesystem::exists(d + "/calibration/floor_axes_C1.png"));
+  const Result check = run("calibrate check --rig " + d + "/rig.yaml --images " + d + "/session --square 0.15");
+  INFO(check.output);
+  CHECK(check.code == 0);
+  // The rig of another setup does not pass.
+  const Result other = run("calibrate check --rig " + d + "/session/true_rig.yaml --images " + d + "/session --square 0.2");
+  CHECK(other.code == 3);
+  CHECK_THAT(other.output, Catch::Contains("has it moved"));
+  CHECK_THAT(run("calibrate --images " + d + "/session --pattern 9by6 --out " + d + "/r.yaml").output,
+             Catch::Contains("expected COLSxROWS"));
+}

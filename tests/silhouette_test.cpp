@@ -112,12 +112,14 @@ TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large
   cv::rectangle(raw, cv::Rect(60, 100, 40, 40), cv::Scalar(0), cv::FILLED);    // a large hole (arm gap)
   cv::rectangle(raw, cv::Rect(150, 150, 8, 8), cv::Scalar(255), cv::FILLED);   // a false blob
   raw.at<uchar>(5, 5) = 255;                                                   // a speck
-  const cv::Mat clean = cleanMask(raw, CleanupOptions{});
+  CleanupOptions o;
+  o.max_hole_fraction = 0.005;
+  const cv::Mat clean = cleanMask(raw, o);
   CHECK(clean.at<uchar>(5, 5) == 0);
   CHECK(cv::countNonZero(clean(cv::Rect(150, 150, 8, 8))) == 0);
   CHECK(cv::countNonZero(clean(cv::Rect(70, 60, 4, 4))) == 16);
   CHECK(cv::countNonZero(clean(cv::Rect(62, 102, 36, 36))) == 0);
-  CleanupOptions two;
+  CleanupOptions two = o;
   two.max_components = 2;
   two.min_component_fraction = 0.001;
   CHECK(cv::countNonZero(cleanMask(raw, two)(cv::Rect(150, 150, 8, 8))) > 56);  // the opening rounds its corners

@@ -26,10 +26,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("shadow_max_brightness", "...and at most this fraction", &shadow_max_, 0.92);
   o.add("shadow_max_chroma", "a shadow's normalised rgb differs from the background's by under this", &shadow_chroma_, 0.035);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
-  o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 2);
+  o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
   o.add("max_components", "keep at most this many connected components (0: all)", &max_components_, 1);
   o.add("min_component_fraction", "a kept component has at least this fraction of the largest's area", &min_component_fraction_, 0.1);
-  o.add("max_hole_fraction", "fill holes under this fraction of the silhouette's area (0: none)", &max_hole_fraction_, 0.01);
+  o.add("max_hole_fraction", "fill holes under this fraction of the silhouette's area (0: none)", &max_hole_fraction_, 0.001);
   o.add("history", "frames of history of the mog2 / knn models", &history_, 300);
   o.add("min_cameras", "fail the frame when fewer cameras than this have a silhouette", &min_cameras_, 1);
   o.add("dark_fraction", "leave out a camera with under this fraction of the median foreground (0: never)", &dark_fraction_, 0.05);

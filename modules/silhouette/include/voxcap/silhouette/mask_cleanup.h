@@ -1,7 +1,9 @@
 #pragma once
 // Turning a raw foreground into a silhouette: morphological opening (specks) and closing (cracks),
 // only the largest connected components, and small holes filled. Holes that are large are kept:
-// the gap between an arm and the torso is a real hole of the silhouette.
+// the gap between an arm and the torso is a real hole of the silhouette. The defaults are light:
+// on `voxcap synth` frames a closing of 2 px and holes up to 1% filled glued arms to the torso
+// (1.4% extra foreground) and doubled the tracking error; real footage may need more (options).
 
 #include <opencv2/core.hpp>
 
@@ -9,10 +11,10 @@ namespace voxcap {
 
 struct CleanupOptions {
   int open_radius_px = 1;              // 0: no opening
-  int close_radius_px = 2;             // 0: no closing
+  int close_radius_px = 1;             // 0: no closing
   int max_components = 1;              // keep at most this many connected components (0: all)
   double min_component_fraction = 0.1; // ...each at least this fraction of the largest
-  double max_hole_fraction = 0.01;     // fill holes smaller than this fraction of the foreground (0: none)
+  double max_hole_fraction = 0.001;    // fill holes smaller than this fraction of the foreground (0: none)
 };
 
 // CV_8UC1 in (>0 foreground), CV_8UC1 0/255 out.
