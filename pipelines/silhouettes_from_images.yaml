@@ -1,0 +1,3 @@
+# Silhouettes extracted from the dataset's colour frames, dumped as PNG (to tune silhouette.extract).
+- type: silhouette.extract
+  dump: true
