@@ -31,7 +31,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(VoxcapHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d video videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d video videoio aruco)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree octree filters registration)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

@@ -21,8 +21,8 @@ using namespace voxcap;
 
 namespace {
 
-ChessboardSpec board() {
-  ChessboardSpec spec;
+BoardSpec board() {
+  BoardSpec spec;
   spec.inner_corners = {9, 6};
   spec.square_m = 0.15;
   return spec;
@@ -45,10 +45,10 @@ const std::string& he4Session() {
 }  // namespace
 
 TEST_CASE("board patterns are read and their symmetry known", "[calib]") {
-  CHECK(ChessboardSpec::parsePattern("9x6") == cv::Size(9, 6));
-  CHECK_THROWS_WITH(ChessboardSpec::parsePattern("9-6"), Catch::Contains("expected COLSxROWS of inner corners"));
-  CHECK_THROWS_WITH(ChessboardSpec::parsePattern("1x6"), Catch::Contains("9x6"));
-  ChessboardSpec s = board();
+  CHECK(BoardSpec::parsePattern("9x6") == cv::Size(9, 6));
+  CHECK_THROWS_WITH(BoardSpec::parsePattern("9-6"), Catch::Contains("expected COLSxROWS of inner corners"));
+  CHECK_THROWS_WITH(BoardSpec::parsePattern("1x6"), Catch::Contains("9x6"));
+  BoardSpec s = board();
   CHECK_FALSE(s.symmetric());
   s.inner_corners = {8, 6};
   CHECK(s.symmetric());
@@ -60,7 +60,7 @@ TEST_CASE("board patterns are read and their symmetry known", "[calib]") {
 TEST_CASE("corners of a rendered board are found where the camera projects them, in board order", "[calib]") {
   Camera cam = Camera::lookAt("C1", {0, -3, 1.2}, {0, 0, 1.2}, 600, 656, 490);
   cam.dist = {-0.15, 0.05, 0, 0, 0};
-  const ChessboardSpec spec = board();
+  const BoardSpec spec = board();
   for (double roll : {0.0, 30.0, 180.0}) {
     // The board upright facing the camera (its z away from it), turned by `roll` in its plane.
     Rigid3d world_from_board;
@@ -163,7 +163,7 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
   const CalibrationFolder folder = scanCalibrationFolder(he4Session());
   const std::vector<std::string>& images = folder.intrinsics.at("C1");
   SECTION("the squares counted instead of the inner corners") {
-    ChessboardSpec squares = board();
+    BoardSpec squares = board();
     squares.inner_corners = {10, 7};
     CHECK_THROWS_WITH(calibrateIntrinsics("C1", {images.begin(), images.begin() + 5}, squares),
                       Catch::Contains("found in 0 of 5 images") && Catch::Contains("view_00.png") &&
@@ -174,7 +174,7 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
     CHECK_THAT(r.report(), Catch::Contains("only 6 usable views"));
   }
   SECTION("a symmetric board") {
-    ChessboardSpec sym = board();
+    BoardSpec sym = board();
     sym.inner_corners = {8, 6};
     const Camera cam = rigPreset("he4").cameras[0];
     std::vector<BoardView> views;
@@ -191,7 +191,7 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
     CHECK_THAT(r.report(), Catch::Contains("is symmetric") && Catch::Contains("one even and one odd"));
   }
   SECTION("square size in millimetres instead of metres") {
-    ChessboardSpec mm = board();
+    BoardSpec mm = board();
     mm.square_m = 150;
     const SessionResult r = calibrateSession(he4Session(), mm, {}, rigPreset("he4").cameras);
     CHECK_THAT(r.report(), Catch::Contains("is --square the side of one square in metres"));
@@ -206,4 +206,44 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
     CHECK(r.rms_px < 0.2);
   }
   CHECK_THROWS_WITH(scanCalibrationFolder(he4Session() + "/intrinsics"), Catch::Contains("floor: not found"));
+}
+
+TEST_CASE("a ChArUco board calibrates intrinsics too, and counts when only partly in view", "[calib][charuco]") {
+  const BoardSpec spec = BoardSpec::charuco({10, 7}, 0.15, 0.11, "DICT_5X5_100");
+  CHECK(spec.inner_corners == cv::Size(9, 6));
+  CHECK_FALSE(spec.symmetric());
+  CHECK_THROWS_WITH(BoardSpec::charuco({10, 7}, 0.15, 0.11, "DICT_9X9_1"), Catch::Contains("valid: DICT_4X4_50"));
+  CHECK_THROWS_WITH(BoardSpec::charuco({30, 20}, 0.15, 0.11, "DICT_4X4_50"), Catch::Contains("more than DICT_4X4_50 holds"));
+  const Camera cam = rigPreset("he4").cameras[1];  // with lens distortion
+  // Half the board outside the image: the corners that are seen are found, the others are NaN.
+  Rigid3d cam_from_board;
+  cam_from_board.rotation = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  cam_from_board.translation = Eigen::Vector3d(0.1, -0.5, 2.2);
+  const Rigid3d world_from_cam = cam.cam_from_world.inverse();
+  const Rigid3d world_from_board{world_from_cam.rotation * cam_from_board.rotation, world_from_cam * cam_from_board.translation};
+  const std::vector<cv::Point2f> corners = findBoardCorners(renderBoard(cam, spec, world_from_board), spec);
+  REQUIRE(corners.size() == 54);
+  const int seen = cornersSeen(corners);
+  CHECK(seen >= 12);
+  CHECK(seen < 54);
+  const auto object = spec.objectPoints();
+  double worst = 0;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (!cornerSeen(corners[i])) continue;
+    const Eigen::Vector2d p = *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
+    worst = std::max(worst, (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm());
+  }
+  CHECK(worst < 0.5);
+
+  test::TempDir dir;
+  Rig one;
+  one.cameras = {cam};
+  writeSyntheticSession(one, spec, dir.file("s"), 15, 3, 0);
+  const IntrinsicsResult r = calibrateIntrinsics(cam.name, scanCalibrationFolder(dir.file("s")).intrinsics.at(cam.name), spec);
+  INFO(r.report());
+  CHECK(r.views.size() >= 12);
+  CHECK(std::abs(r.camera.K(0, 0) / cam.K(0, 0) - 1) < 0.01);
+  CHECK(std::abs(r.camera.K(0, 2) - cam.K(0, 2)) < 0.01 * cam.width);
+  CHECK(std::abs(r.camera.K(1, 2) - cam.K(1, 2)) < 0.01 * cam.height);
+  WARN("ChArUco intrinsics of " << cam.name << ": fx " << r.camera.K(0, 0) << " (true " << cam.K(0, 0) << "), RMS " << r.rms_px << " px");
 }

@@ -5,14 +5,28 @@
 
 namespace voxcap {
 
-cv::Mat renderBoard(const Camera& cam, const ChessboardSpec& spec, const Rigid3d& world_from_board, int supersample) {
+cv::Mat renderBoard(const Camera& cam, const BoardSpec& spec, const Rigid3d& world_from_board, int supersample) {
   cv::Mat img(cam.height, cam.width, CV_8UC1);
   // A soft vertical gradient, so the background is not flat.
   for (int y = 0; y < img.rows; ++y) img.row(y).setTo(90 + 40 * y / std::max(1, img.rows - 1));
   const double s = spec.square_m;
-  // Squares cover [-s, w s] x [-s, h s]; the white border one more square around them.
+  const cv::Rect2d o = spec.outline();
+  const double x0 = o.x, y0 = o.y, x1 = o.x + o.width, y1 = o.y + o.height;
+  // A chessboard is drawn exactly; a ChArUco board from its printed image (square edges fall on
+  // texel edges, so they are exact too).
+  const int pps = 100;
+  const cv::Mat texture = spec.type == BoardType::Charuco ? boardImage(spec, pps) : cv::Mat();
   const double sx1 = spec.inner_corners.width * s, sy1 = spec.inner_corners.height * s;
-  const double x0 = -2 * s, y0 = -2 * s, x1 = sx1 + s, y1 = sy1 + s;
+  auto shade = [&](double bx, double by) -> double {
+    if (!texture.empty()) {
+      const int tx = std::clamp(static_cast<int>(std::floor((bx - x0) / s * pps)), 0, texture.cols - 1);
+      const int ty = std::clamp(static_cast<int>(std::floor((by - y0) / s * pps)), 0, texture.rows - 1);
+      return texture.at<uchar>(ty, tx) ? 235 : 20;
+    }
+    const bool border = bx < -s || by < -s || bx > sx1 || by > sy1;
+    const bool dark = !border && (static_cast<int>(std::floor(bx / s)) + static_cast<int>(std::floor(by / s))) % 2 != 0;
+    return dark ? 20 : 235;
+  };
   // Only pixels near the board's image are cast: its outline projected (with a margin for distortion).
   const Rigid3d board_from_world = world_from_board.inverse();
   double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
@@ -47,9 +61,7 @@ cv::Mat renderBoard(const Camera& cam, const ChessboardSpec& spec, const Rigid3d
             sum += 150;
             continue;
           }
-          const bool border = bx < -s || by < -s || bx > sx1 || by > sy1;
-          const bool dark = !border && (static_cast<int>(std::floor(bx / s)) + static_cast<int>(std::floor(by / s))) % 2 != 0;
-          sum += dark ? 20 : 235;
+          sum += shade(bx, by);
         }
       if (board_hits == 0) continue;
       const int n = supersample * supersample;

@@ -29,10 +29,16 @@ struct Calibration {
   double rms = 0;
 };
 
-Calibration calibrate(cv::Size size, const std::vector<const BoardView*>& views, const ChessboardSpec& spec, bool fix_k3) {
-  std::vector<std::vector<cv::Point3f>> object(views.size(), spec.objectPoints());
+Calibration calibrate(cv::Size size, const std::vector<const BoardView*>& views, const BoardSpec& spec, bool fix_k3) {
+  const std::vector<cv::Point3f> all = spec.objectPoints();
+  std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image;
-  for (const BoardView* v : views) image.push_back(v->corners);
+  for (const BoardView* v : views) {
+    object.emplace_back();
+    image.emplace_back();
+    for (std::size_t i = 0; i < v->corners.size(); ++i)
+      if (cornerSeen(v->corners[i])) object.back().push_back(all[i]), image.back().push_back(v->corners[i]);
+  }
   Calibration c;
   c.K = cv::Matx33d::eye();
   std::vector<cv::Mat> rvecs, tvecs;
@@ -47,7 +53,7 @@ Calibration calibrate(cv::Size size, const std::vector<const BoardView*>& views,
 }  // namespace
 
 IntrinsicsResult calibrateFromViews(const std::string& name, cv::Size size, const std::vector<BoardView>& views,
-                                    const ChessboardSpec& spec, const IntrinsicsOptions& o) {
+                                    const BoardSpec& spec, const IntrinsicsOptions& o) {
   IntrinsicsResult r;
   std::vector<const BoardView*> usable;
   for (const BoardView& v : views) {
@@ -98,7 +104,8 @@ IntrinsicsResult calibrateFromViews(const std::string& name, cv::Size size, cons
   // Coverage: the corners of all views should reach the image's edges.
   float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
   for (const BoardView* v : usable)
-    for (const cv::Point2f& p : v->corners) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    for (const cv::Point2f& p : v->corners)
+      if (cornerSeen(p)) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
   const double covered = (x1 - x0) * (y1 - y0) / (static_cast<double>(size.width) * size.height);
   if (covered < 0.5)
     r.warnings.push_back("the board's corners cover only " + std::to_string(static_cast<int>(covered * 100)) +
@@ -109,7 +116,7 @@ IntrinsicsResult calibrateFromViews(const std::string& name, cv::Size size, cons
   return r;
 }
 
-IntrinsicsResult calibrateIntrinsics(const std::string& name, const std::vector<std::string>& images, const ChessboardSpec& spec,
+IntrinsicsResult calibrateIntrinsics(const std::string& name, const std::vector<std::string>& images, const BoardSpec& spec,
                                      const IntrinsicsOptions& o) {
   if (images.empty()) throw Error("camera " + name + ": no calibration images");
   std::vector<BoardView> views;

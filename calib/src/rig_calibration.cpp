@@ -20,6 +20,7 @@ using calib_detail::refinePoses;
 void appendResiduals(const Camera& cam, const Rigid3d& world_from_board, const std::vector<cv::Point2f>& corners,
                      const std::vector<cv::Point3f>& object, std::vector<double>& out) {
   for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (!cornerSeen(corners[i])) continue;
     const Eigen::Vector3d x = world_from_board * Eigen::Vector3d(object[i].x, object[i].y, object[i].z);
     const auto p = cam.project(x);
     // voxcap's pixel centres are at +0.5 of OpenCV's (core/camera.h)
@@ -30,10 +31,15 @@ void appendResiduals(const Camera& cam, const Rigid3d& world_from_board, const s
 
 }  // namespace
 
-Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& corners, const ChessboardSpec& spec) {
+Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& corners, const BoardSpec& spec) {
   cv::Mat rvec, tvec;
   const cv::Mat dist(1, 5, CV_64F, const_cast<double*>(cam.dist.data()));
-  if (!cv::solvePnP(spec.objectPoints(), corners, cv::Mat(opencvK(cam)), dist, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE))
+  const std::vector<cv::Point3f> all = spec.objectPoints();
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    if (cornerSeen(corners[i])) object.push_back(all[i]), image.push_back(corners[i]);
+  if (!cv::solvePnP(object, image, cv::Mat(opencvK(cam)), dist, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE))
     throw Error("camera " + cam.name + ": the board's pose cannot be found from its corners");
   cv::Mat R;
   cv::Rodrigues(rvec, R);
@@ -44,7 +50,7 @@ Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& cor
 }
 
 double reprojectionRms(const Camera& cam, const Rigid3d& world_from_board, const std::vector<cv::Point2f>& corners,
-                       const ChessboardSpec& spec) {
+                       const BoardSpec& spec) {
   std::vector<double> r;
   appendResiduals(cam, world_from_board, corners, spec.objectPoints(), r);
   double s = 0;
@@ -53,7 +59,7 @@ double reprojectionRms(const Camera& cam, const Rigid3d& world_from_board, const
 }
 
 RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigView& floor, const std::vector<RigView>& views,
-                                  const ChessboardSpec& spec, bool refine) {
+                                  const BoardSpec& spec, bool refine) {
   RigCalibrationResult result;
   const int nc = static_cast<int>(cameras.size());
   auto index = [&](const std::string& name) {

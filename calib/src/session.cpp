@@ -45,10 +45,10 @@ Rigid3d compose(const Rigid3d& a_from_b, const Rigid3d& b_from_c) {
 }
 
 // The board's outline (with its border) inside the image, `margin` px from the edges?
-bool boardInView(const Camera& cam, const ChessboardSpec& spec, const Rigid3d& world_from_board, double margin) {
-  const double s = spec.square_m, w = spec.inner_corners.width * s, h = spec.inner_corners.height * s;
-  for (const Eigen::Vector3d& c : {Eigen::Vector3d(-2 * s, -2 * s, 0), Eigen::Vector3d(w + s, -2 * s, 0),
-                                   Eigen::Vector3d(-2 * s, h + s, 0), Eigen::Vector3d(w + s, h + s, 0)}) {
+bool boardInView(const Camera& cam, const BoardSpec& spec, const Rigid3d& world_from_board, double margin) {
+  const cv::Rect2d o = spec.outline();
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(o.x, o.y, 0), Eigen::Vector3d(o.x + o.width, o.y, 0),
+                                   Eigen::Vector3d(o.x, o.y + o.height, 0), Eigen::Vector3d(o.x + o.width, o.y + o.height, 0)}) {
     const auto p = cam.project(world_from_board * c);
     if (!p || p->x() < margin || p->y() < margin || p->x() > cam.width - margin || p->y() > cam.height - margin) return false;
   }
@@ -99,7 +99,7 @@ CalibrationFolder scanCalibrationFolder(const std::string& dir) {
   return f;
 }
 
-RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const ChessboardSpec& spec) {
+RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const BoardSpec& spec) {
   RigView view;
   view.name = name;
   for (const auto& [cam, path] : images) {
@@ -112,7 +112,7 @@ RigView detectRigView(const std::string& name, const std::map<std::string, std::
   return view;
 }
 
-SessionResult calibrateSession(const std::string& dir, const ChessboardSpec& spec, const IntrinsicsOptions& options,
+SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, const IntrinsicsOptions& options,
                                const std::vector<Camera>& known, const std::string& overlay_dir) {
   const CalibrationFolder folder = scanCalibrationFolder(dir);
   SessionResult result;
@@ -159,7 +159,7 @@ std::string SessionResult::report() const {
   return out;
 }
 
-RigCheck checkRig(const Rig& rig, const std::string& dir, const ChessboardSpec& spec, double tolerance_px) {
+RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec, double tolerance_px) {
   const CalibrationFolder folder = scanCalibrationFolder(dir);
   std::vector<RigView> views{detectRigView("floor", folder.floor, spec)};
   for (const auto& [name, images] : folder.views) views.push_back(detectRigView(name, images, spec));
@@ -190,6 +190,7 @@ RigCheck checkRig(const Rig& rig, const std::string& dir, const ChessboardSpec& 
         r.clear();
         for (const auto& [cam, corners] : others)
           for (std::size_t i = 0; i < corners->size(); ++i) {
+            if (!cornerSeen((*corners)[i])) continue;
             const auto px = cam->project(p[0] * Eigen::Vector3d(object[i].x, object[i].y, object[i].z));
             r.push_back(px ? px->x() - 0.5 - (*corners)[i].x : 1e3);
             r.push_back(px ? px->y() - 0.5 - (*corners)[i].y : 1e3);
@@ -236,22 +237,26 @@ std::string RigCheck::report() const {
   return out.str();
 }
 
-void writeSyntheticSession(const Rig& rig, const ChessboardSpec& spec, const std::string& dir, int views_per_camera,
+void writeSyntheticSession(const Rig& rig, const BoardSpec& spec, const std::string& dir, int views_per_camera,
                            unsigned seed, int shared_views) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const fs::path root(dir);
-  const Eigen::Vector3d centre_on_board((spec.inner_corners.width - 1) * spec.square_m / 2,
-                                        (spec.inner_corners.height - 1) * spec.square_m / 2, 0);
+  const cv::Rect2d outline = spec.outline();
+  const Eigen::Vector3d centre_on_board(outline.x + outline.width / 2, outline.y + outline.height / 2, 0);
   char name[64];
-  // Intrinsics: the board held in front of each camera, tilted, all over the image.
+  // Intrinsics: the board held in front of each camera, tilted, all over the image as a careful
+  // user does it: the views go round a 3 x 3 grid of image regions, the corners included, the
+  // board moved in towards the middle until it fits in the image.
   for (const Camera& cam : rig.cameras) {
     const Rigid3d world_from_cam = cam.cam_from_world.inverse();
     for (int v = 0; v < views_per_camera; ++v) {
+      const double cell_x = (v % 3) / 2.0, cell_y = ((v / 3) % 3) / 2.0;  // 0, 0.5, 1
+      const double depth = 2.2 + 1.6 * u(rng);
       for (int attempt = 0; attempt < 200; ++attempt) {
-        // Near views fill the image, far ones reach its corners.
-        const double depth = 1.8 + 3.4 * u(rng), reach = std::min(0.45, 0.2 + 0.06 * depth);
-        const Eigen::Vector2d px(cam.width * (0.5 + reach * (2 * u(rng) - 1)), cam.height * (0.5 + reach * (2 * u(rng) - 1)));
+        const double reach = std::max(0.05, 0.42 - 0.002 * attempt);
+        const Eigen::Vector2d px(cam.width * (0.5 + reach * (2 * cell_x - 1) + 0.04 * (u(rng) - 0.5)),
+                                 cam.height * (0.5 + reach * (2 * cell_y - 1) + 0.04 * (u(rng) - 0.5)));
         const Eigen::Vector2d xn = cam.undistortPixel(px);
         Rigid3d cam_from_board;
         cam_from_board.rotation = rotationXYZ((u(rng) - 0.5) * 1.4, (u(rng) - 0.5) * 1.4, (u(rng) - 0.5) * 0.8);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
 #include "voxcap/calib/session.h"
@@ -14,10 +15,16 @@ namespace fs = std::filesystem;
 namespace voxcap::cli {
 namespace {
 
-ChessboardSpec boardOf(const CalibrateArgs& args) {
-  ChessboardSpec spec;
-  spec.inner_corners = ChessboardSpec::parsePattern(args.pattern);
+BoardSpec boardOf(const CalibrateArgs& args) {
   if (!(args.square > 0)) throw Error("--square must be the side of one square in metres, e.g. 0.1");
+  if (args.board == "charuco") {
+    // For ChArUco boards --pattern counts squares, as OpenCV's CharucoBoard::create does.
+    return BoardSpec::charuco(BoardSpec::parsePattern(args.pattern), args.square,
+                              args.marker > 0 ? args.marker : 0.75 * args.square, args.dictionary);
+  }
+  if (args.board != "chessboard") throw Error("--board '" + args.board + "' (valid: chessboard, charuco)");
+  BoardSpec spec;
+  spec.inner_corners = BoardSpec::parsePattern(args.pattern);
   spec.square_m = args.square;
   return spec;
 }
@@ -26,7 +33,7 @@ ChessboardSpec boardOf(const CalibrateArgs& args) {
 
 int calibrateCommand(const CalibrateArgs& args) {
   if (args.images.empty() || args.out.empty()) throw Error("voxcap calibrate needs --images DIR and --out rig.yaml (see --help)");
-  const ChessboardSpec spec = boardOf(args);
+  const BoardSpec spec = boardOf(args);
   std::vector<Camera> known;
   if (!args.intrinsics.empty()) known = readRig(args.intrinsics).cameras;
   IntrinsicsOptions options;
@@ -48,6 +55,16 @@ int calibrateCheckCommand(const CalibrateArgs& args) {
   std::printf("%s", check.report().c_str());
   for (const auto& [cam, rms] : check.camera_rms_px)
     if (rms > args.tolerance) return 3;  // a camera is off: scripts can tell
+  return 0;
+}
+
+int calibrateBoardCommand(const CalibrateArgs& args) {
+  if (args.out.empty()) throw Error("voxcap calibrate board needs --out board.png");
+  const BoardSpec spec = boardOf(args);
+  const int pps = 200;
+  if (!cv::imwrite(args.out, boardImage(spec, pps))) throw fileError(args.out, "cannot be written");
+  std::printf("wrote %s: %s, %d px per square; print it so that one square is %.1f mm\n", args.out.c_str(), spec.text().c_str(),
+              pps, spec.square_m * 1000);
   return 0;
 }
 

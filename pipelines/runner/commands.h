@@ -50,8 +50,8 @@ int importVideoCommand(const ImportArgs& args);
 int importHumanEvaCommand(const ImportArgs& args);
 
 struct CalibrateArgs {
-  std::string images, out, rig, intrinsics, pattern = "9x6";
-  double square = 0.1, fps = 60.0, tolerance = 1.0;
+  std::string images, out, rig, intrinsics, pattern = "9x6", board = "chessboard", dictionary = "DICT_5X5_100";
+  double square = 0.1, marker = 0, fps = 60.0, tolerance = 1.0;
   bool free_k3 = false;
   int views = 20;
   unsigned seed = 1;
@@ -59,5 +59,6 @@ struct CalibrateArgs {
 int calibrateCommand(const CalibrateArgs& args);
 int calibrateCheckCommand(const CalibrateArgs& args);
 int calibrateSynthCommand(const CalibrateArgs& args);
+int calibrateBoardCommand(const CalibrateArgs& args);
 
 }  // namespace voxcap::cli

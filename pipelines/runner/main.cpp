@@ -83,8 +83,11 @@ int main(int argc, char** argv) {
 
   CalibrateArgs cal_args;
   auto board = [&](CLI::App* c) {
-    c->add_option("--pattern", cal_args.pattern, "inner corners of the chessboard, COLSxROWS (a 10x7-square board is 9x6)")->capture_default_str();
+    c->add_option("--board", cal_args.board, "chessboard or charuco")->capture_default_str();
+    c->add_option("--pattern", cal_args.pattern, "chessboard: inner corners COLSxROWS (a 10x7-square board is 9x6); charuco: squares")->capture_default_str();
     c->add_option("--square", cal_args.square, "side of one square, metres")->capture_default_str();
+    c->add_option("--marker", cal_args.marker, "charuco: side of one marker, metres (default 0.75 x square)");
+    c->add_option("--dictionary", cal_args.dictionary, "charuco: OpenCV ArUco dictionary")->capture_default_str();
   };
   CLI::App* calibrate = app.add_subcommand("calibrate", "calibrate a rig from chessboard images (Zhang's method) and write rig.yaml");
   calibrate->add_option("--images", cal_args.images, "session folder: intrinsics/<camera>/*.png, floor/<camera>.png, views/<name>/<camera>.png");
@@ -93,7 +96,7 @@ int main(int argc, char** argv) {
   calibrate->add_option("--fps", cal_args.fps, "frame rate to write into rig.yaml")->capture_default_str();
   calibrate->add_flag("--free-k3", cal_args.free_k3, "estimate the sixth-order radial term k3 too");
   board(calibrate);
-  calibrate->footer("Sub-commands: `check` (reprojection report of a rig against board images), `synth` (a rendered session to try it on).");
+  calibrate->footer("Sub-commands: `check` (reprojection report of a rig against board images), `synth` (a rendered session to try it on), `board` (the board as a PNG to print).");
   CLI::App* cal_check = calibrate->add_subcommand("check", "reprojection report of a rig against board images; exit 3 when a camera is off");
   cal_check->add_option("--rig", cal_args.rig, "rig.yaml to check")->required()->check(CLI::ExistingFile);
   cal_check->add_option("--images", cal_args.images, "session folder with floor/ and views/")->required();
@@ -105,6 +108,9 @@ int main(int argc, char** argv) {
   cal_synth->add_option("--views", cal_args.views, "intrinsics views per camera")->capture_default_str();
   cal_synth->add_option("--seed", cal_args.seed, "random seed of the board poses")->capture_default_str();
   board(cal_synth);
+  CLI::App* cal_board = calibrate->add_subcommand("board", "write the board as a PNG to print");
+  cal_board->add_option("--out", cal_args.out, "PNG to write")->required();
+  board(cal_board);
 
   try {
     app.parse(argc, argv);
@@ -123,6 +129,7 @@ int main(int argc, char** argv) {
     if (*import_video) return importVideoCommand(import_args);
     if (*cal_check) return calibrateCheckCommand(cal_args);
     if (*cal_synth) return calibrateSynthCommand(cal_args);
+    if (*cal_board) return calibrateBoardCommand(cal_args);
     if (*calibrate) return calibrateCommand(cal_args);
     if (*import_he) return importHumanEvaCommand(import_args);
   } catch (const voxcap::Error& e) {

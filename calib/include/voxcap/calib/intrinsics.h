@@ -42,10 +42,10 @@ struct IntrinsicsResult {
 // Detects the board in each image (paths) of one camera and calibrates it. Throws voxcap::Error
 // naming the images when too few show the board, with the patterns that are found instead.
 IntrinsicsResult calibrateIntrinsics(const std::string& camera_name, const std::vector<std::string>& images,
-                                     const ChessboardSpec& spec, const IntrinsicsOptions& options = {});
+                                     const BoardSpec& spec, const IntrinsicsOptions& options = {});
 // The same from corners already found (`size`: the image size).
 IntrinsicsResult calibrateFromViews(const std::string& camera_name, cv::Size size, const std::vector<BoardView>& views,
-                                    const ChessboardSpec& spec, const IntrinsicsOptions& options = {});
+                                    const BoardSpec& spec, const IntrinsicsOptions& options = {});
 
 // OpenCV's camera matrix of a voxcap camera (principal point 0.5 px less) and back.
 cv::Matx33d opencvK(const Camera& camera);

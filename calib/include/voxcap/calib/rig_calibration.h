@@ -33,13 +33,13 @@ struct RigCalibrationResult {
 // `cameras`: calibrated intrinsics (extrinsics ignored). Throws voxcap::Error when the floor view
 // has no camera, or a camera shares no view with the placed ones (naming it and what to do).
 RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigView& floor, const std::vector<RigView>& views,
-                                  const ChessboardSpec& spec, bool refine = true);
+                                  const BoardSpec& spec, bool refine = true);
 
 // The board's pose in one camera (OpenCV's solvePnP on voxcap's camera), cam_from_board.
-Rigid3d boardPoseInCamera(const Camera& camera, const std::vector<cv::Point2f>& corners, const ChessboardSpec& spec);
+Rigid3d boardPoseInCamera(const Camera& camera, const std::vector<cv::Point2f>& corners, const BoardSpec& spec);
 
 // RMS distance (px) between corners and the board's corners projected through the camera.
 double reprojectionRms(const Camera& camera, const Rigid3d& world_from_board, const std::vector<cv::Point2f>& corners,
-                       const ChessboardSpec& spec);
+                       const BoardSpec& spec);
 
 }  // namespace voxcap

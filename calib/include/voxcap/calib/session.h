@@ -29,7 +29,7 @@ struct CalibrationFolder {
 CalibrationFolder scanCalibrationFolder(const std::string& dir);
 
 // The board's corners in each image of a simultaneous view (unfound boards leave a camera out).
-RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const ChessboardSpec& spec);
+RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const BoardSpec& spec);
 
 struct SessionResult {
   std::vector<IntrinsicsResult> intrinsics;  // empty when the intrinsics came from a rig file
@@ -40,7 +40,7 @@ struct SessionResult {
 // `known_intrinsics`: cameras whose K and dist to keep (from a rig.yaml); the others are
 // calibrated from intrinsics/<camera>/. `overlay_dir` (optional): the floor images with the
 // world axes drawn, to see where the origin and the axes ended up.
-SessionResult calibrateSession(const std::string& dir, const ChessboardSpec& spec, const IntrinsicsOptions& options = {},
+SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, const IntrinsicsOptions& options = {},
                                const std::vector<Camera>& known_intrinsics = {}, const std::string& overlay_dir = "");
 
 struct RigCheck {
@@ -55,11 +55,11 @@ struct RigCheck {
 };
 // For every floor or shared view and each camera that sees it: the board's pose fitted to the
 // other cameras, then this camera's reprojection error. A camera moved since calibration stands out.
-RigCheck checkRig(const Rig& rig, const std::string& dir, const ChessboardSpec& spec, double tolerance_px = 1.0);
+RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec, double tolerance_px = 1.0);
 
 // Renders a session of `rig` (intrinsics views per camera, the floor view with the board's first
 // corner at the world origin, and shared views between neighbouring cameras) into `dir`.
-void writeSyntheticSession(const Rig& rig, const ChessboardSpec& spec, const std::string& dir, int views_per_camera = 18,
+void writeSyntheticSession(const Rig& rig, const BoardSpec& spec, const std::string& dir, int views_per_camera = 18,
                            unsigned seed = 1, int shared_views = 6);
 
 }  // namespace voxcap
