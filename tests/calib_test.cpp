@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "scene.h"
@@ -32,12 +34,22 @@ double angleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a * b.transpose()).angle() * 180.0 / M_PI;
 }
 
-// A session of the he4 preset, rendered once for the test cases that need it.
+// A session of the he4 preset, rendered once and kept in the build tree for the test cases that
+// need it (ctest runs each case in its own process): rendered under a temporary name, then renamed,
+// so two processes rendering at once do not see half a session. Bump the name when the renderer or
+// the session's layout changes.
 const std::string& he4Session() {
-  static test::TempDir dir("voxcap-calib");
   static const std::string path = [] {
-    writeSyntheticSession(rigPreset("he4"), board(), dir.file("session"), 20, 7, 8);
-    return dir.file("session");
+    const fs::path done = fs::absolute("calib-session-he4-seed7-v3");
+    if (fs::exists(done / "complete")) return done.string();
+    const fs::path tmp = done.string() + ".tmp" + std::to_string(::getpid());
+    fs::remove_all(tmp);
+    writeSyntheticSession(rigPreset("he4"), board(), tmp.string(), 20, 7, 8);
+    std::ofstream(tmp / "complete") << "ok\n";
+    std::error_code ec;
+    fs::rename(tmp, done, ec);  // fails if another process got there first: use theirs
+    if (ec) fs::remove_all(tmp);
+    return done.string();
   }();
   return path;
 }
