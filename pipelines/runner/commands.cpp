@@ -97,6 +97,14 @@ int evalCommand(const EvalArgs& args) {
   return 0;
 }
 
+std::function<void(int, int)> terminalProgress(const std::string& what, bool quiet) {
+  const bool tty = !quiet && isatty(STDERR_FILENO);
+  return [tty, what](int done, int total) {
+    if (tty && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\r%s: %d/%d frames", what.c_str(), done, total);
+    if (tty && done == total) std::fprintf(stderr, "\n");
+  };
+}
+
 int synthCommand(const SynthArgs& args) {
   SynthOptions o;
   o.motion = args.motion;
@@ -114,11 +122,7 @@ int synthCommand(const SynthArgs& args) {
   // fault it in again every frame (with the MakeHuman body, over half the run time).
   mallopt(M_TOP_PAD, 64 << 20);
 #endif
-  const bool tty = !args.quiet && isatty(STDERR_FILENO);
-  const SynthSummary s = generateDataset(o, [&](int done, int total) {
-    if (tty && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\rsynth: %d/%d frames", done, total);
-  });
-  if (tty) std::fprintf(stderr, "\n");
+  const SynthSummary s = generateDataset(o, terminalProgress("synth", args.quiet));
   std::printf("wrote %s: %d frames x %d cameras (%d camera frames dropped) in %.1f s\n", args.out.c_str(), s.frames,
               s.cameras, s.camera_frames_dropped, s.seconds);
   return 0;

@@ -2,10 +2,14 @@
 // The `voxcap` sub-commands. Each returns the process exit code; errors are thrown as voxcap::Error
 // and printed by main().
 
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace voxcap::cli {
+
+// "<what>: done/total frames" on stderr, every 10 frames, when it is a terminal and not `quiet`.
+std::function<void(int done, int total)> terminalProgress(const std::string& what, bool quiet);
 
 struct RunArgs {
   std::string pipeline, dataset, out, frames;

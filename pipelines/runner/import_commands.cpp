@@ -1,7 +1,5 @@
 // `voxcap import video` and `voxcap import humaneva`: recordings into datasets of the spec.
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <map>
 
@@ -23,14 +21,6 @@ void applyCommon(const ImportArgs& args, RecordingImport& rec) {
   if (rec.silhouettes) rec.extract.method = parseExtractMethod(args.silhouettes);
   if (!(args.threshold > 0)) throw Error("--threshold must be positive");
   rec.extract.foreground.threshold = args.threshold;
-}
-
-std::function<void(int, int)> progressLine(const ImportArgs& args) {
-  const bool tty = !args.quiet && isatty(STDERR_FILENO);
-  return [tty](int done, int total) {
-    if (tty && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\rimport: %d/%d frames", done, total);
-    if (tty && done == total) std::fprintf(stderr, "\n");
-  };
 }
 
 void printSummary(const std::string& out, const ImportSummary& s) {
@@ -64,7 +54,7 @@ int importVideoCommand(const ImportArgs& args) {
     if (!found) throw Error("--offset names camera '" + cam + "', which has no --video");
   }
   applyCommon(args, rec);
-  printSummary(args.out, importRecording(rec, progressLine(args)));
+  printSummary(args.out, importRecording(rec, terminalProgress("import", args.quiet)));
   return 0;
 }
 
@@ -76,7 +66,7 @@ int importHumanEvaCommand(const ImportArgs& args) {
   imp.background_sequence = args.background_sequence;
   imp.first_image_index = args.first_image_index;
   applyCommon(args, imp.recording);
-  const HumanEvaSummary s = importHumanEva(imp, progressLine(args));
+  const HumanEvaSummary s = importHumanEva(imp, terminalProgress("import", args.quiet));
   printSummary(args.out, s.import);
   std::string offsets;
   for (std::size_t c = 0; c < s.cameras.size(); ++c)

@@ -31,8 +31,7 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("min_component_fraction", "a kept component has at least this fraction of the largest's area", &min_component_fraction_, 0.1);
   o.add("max_hole_fraction", "fill holes under this fraction of the silhouette's area (0: none)", &max_hole_fraction_, 0.001);
   o.add("history", "frames of history of the mog2 / knn models", &history_, 300);
-  o.add("min_cameras", "fail the frame when fewer cameras than this have a silhouette", &min_cameras_, 1);
-  o.add("dark_fraction", "leave out a camera with under this fraction of the median foreground (0: never)", &dark_fraction_, 0.05);
+  cameras_.declareOptions(o);
 }
 
 void SilhouetteExtractStage::checkOptions() const {
@@ -54,8 +53,7 @@ void SilhouetteExtractStage::checkOptions() const {
   if (!(min_component_fraction_ >= 0 && min_component_fraction_ <= 1)) throw optionError("min_component_fraction", "must be in [0, 1]");
   if (!(max_hole_fraction_ >= 0 && max_hole_fraction_ <= 1)) throw optionError("max_hole_fraction", "must be in [0, 1]");
   if (history_ < 1) throw optionError("history", "must be at least 1");
-  if (min_cameras_ < 1) throw optionError("min_cameras", "must be at least 1");
-  if (!(dark_fraction_ >= 0 && dark_fraction_ < 1)) throw optionError("dark_fraction", "must be in [0, 1)");
+  if (const auto p = cameras_.problem()) throw optionError(p->first, p->second);
 }
 
 ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
@@ -106,7 +104,7 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
     }
     extractors_.emplace_back(options, background);
   }
-  dark_cameras_.reset(dark_fraction_, names_, "silhouette.extract");
+  cameras_.prepare(context.rig, "silhouette.extract");
 }
 
 Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
@@ -123,10 +121,7 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
     }
     out.masks[c] = extractors_[c].extract(img);
   }
-  dark_cameras_.apply(out);
-  if (out.available() < min_cameras_)
-    throw Error("only " + std::to_string(out.available()) + " of " + std::to_string(frames.cameraCount()) +
-                " cameras have a silhouette (min_cameras = " + std::to_string(min_cameras_) + ")");
+  cameras_.apply(out);
   return out;
 }
 

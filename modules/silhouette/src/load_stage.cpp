@@ -8,23 +8,16 @@ namespace voxcap {
 
 void SilhouetteLoadStage::declareOptions(Options& options) {
   options.add("threshold", "mask pixels above this value are the person (0..254)", &threshold_, 0);
-  options.add("min_cameras", "fail the frame when fewer cameras than this have a silhouette", &min_cameras_, 1);
-  options.add("dark_fraction",
-              "leave out a camera whose mask has under this fraction of the median foreground of the cameras "
-              "that see the subject (a camera gone dark); 0: never",
-              &dark_fraction_, 0.05);
+  cameras_.declareOptions(options);
 }
 
 void SilhouetteLoadStage::checkOptions() const {
   if (threshold_ < 0 || threshold_ > 254) throw optionError("threshold", "must be in 0..254");
-  if (min_cameras_ < 1) throw optionError("min_cameras", "must be at least 1");
-  if (!(dark_fraction_ >= 0 && dark_fraction_ < 1)) throw optionError("dark_fraction", "must be in [0, 1)");
+  if (const auto p = cameras_.problem()) throw optionError(p->first, p->second);
 }
 
 void SilhouetteLoadStage::prepare(const StageContext& context) {
-  std::vector<std::string> names;
-  for (const Camera& cam : context.rig.cameras) names.push_back(cam.name);
-  dark_cameras_.reset(dark_fraction_, names, "silhouette.load");
+  cameras_.prepare(context.rig, "silhouette.load");
 }
 
 Payload SilhouetteLoadStage::run(const Payload& input, FrameContext&) {
@@ -36,10 +29,7 @@ Payload SilhouetteLoadStage::run(const Payload& input, FrameContext&) {
     const cv::Mat& s = frames.silhouette(c);
     if (!s.empty()) cv::threshold(s, out.masks[c], threshold_, 255, cv::THRESH_BINARY);
   }
-  dark_cameras_.apply(out);
-  if (out.available() < min_cameras_)
-    throw Error("only " + std::to_string(out.available()) + " of " + std::to_string(frames.cameraCount()) +
-                " cameras have a silhouette (min_cameras = " + std::to_string(min_cameras_) + ")");
+  cameras_.apply(out);
   return out;
 }
 

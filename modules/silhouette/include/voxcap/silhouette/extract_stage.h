@@ -3,13 +3,14 @@
 // set), for recordings that come without masks. Background per camera: the dataset's
 // background.png, else the per-pixel median of frames spread over the sequence. A camera without a
 // colour frame for a frame is left out of that frame (and said so); a dark camera is left out as
-// in `silhouette.load`. With `dump: true` the backgrounds used are written to the dump folder.
+// in `silhouette.load` (camera_gate.h). With `dump: true` the backgrounds used are written to the
+// dump folder.
 
 #include <string>
 #include <vector>
 
 #include "voxcap/pipeline/stage.h"
-#include "voxcap/silhouette/dark_cameras.h"
+#include "voxcap/silhouette/camera_gate.h"
 #include "voxcap/silhouette/extractor.h"
 
 namespace voxcap {
@@ -38,12 +39,10 @@ class SilhouetteExtractStage : public Stage {
   int open_px_ = 1, close_px_ = 1, max_components_ = 1;
   double min_component_fraction_ = 0.1, max_hole_fraction_ = 0.001;
   int history_ = 300;
-  int min_cameras_ = 1;
-  double dark_fraction_ = 0.05;
 
   std::vector<SilhouetteExtractor> extractors_;  // per camera
   std::vector<std::string> names_;
-  DarkCameraFilter dark_cameras_;
+  CameraGate cameras_;  // min_cameras, dark_fraction
 };
 
 }  // namespace voxcap

@@ -1,10 +1,10 @@
 #pragma once
 // Stage `silhouette.load`: the dataset's silhouette masks as a silhouette set (frame set -> silhouette
 // set). A camera without a readable mask for the frame is left out; too few cameras fail the frame.
-// A camera gone dark is left out too (dark_cameras.h).
+// A camera gone dark is left out too (camera_gate.h).
 
 #include "voxcap/pipeline/stage.h"
-#include "voxcap/silhouette/dark_cameras.h"
+#include "voxcap/silhouette/camera_gate.h"
 
 namespace voxcap {
 
@@ -21,9 +21,7 @@ class SilhouetteLoadStage : public Stage {
 
  private:
   int threshold_ = 0;
-  int min_cameras_ = 1;
-  double dark_fraction_ = 0.05;
-  DarkCameraFilter dark_cameras_;
+  CameraGate cameras_;  // min_cameras, dark_fraction
 };
 
 }  // namespace voxcap
