@@ -40,11 +40,11 @@ double angleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 // the session's layout changes.
 const std::string& he4Session() {
   static const std::string path = [] {
-    const fs::path done = fs::absolute("calib-session-he4-seed7-v3");
+    const fs::path done = fs::absolute("calib-session-he4-seed7-v4");
     if (fs::exists(done / "complete")) return done.string();
     const fs::path tmp = done.string() + ".tmp" + std::to_string(::getpid());
     fs::remove_all(tmp);
-    writeSyntheticSession(rigPreset("he4"), board(), tmp.string(), 20, 7, 8);
+    writeSyntheticSession(rigPreset("he4"), board(), tmp.string(), 30, 7, 8);
     std::ofstream(tmp / "complete") << "ok\n";
     std::error_code ec;
     fs::rename(tmp, done, ec);  // fails if another process got there first: use theirs
@@ -114,7 +114,7 @@ TEST_CASE("Zhang intrinsics recover focal length, principal point and distortion
     calibrated.dist = r.camera.dist;
     const Eigen::Vector3d edge = cam.cam_from_world.inverse() * Eigen::Vector3d(0.4, 0.3, 1.0);  // 80% out to the corner
     CHECK((*calibrated.project(edge) - *cam.project(edge)).norm() < 2.0);
-    CHECK(r.views.size() == 20);
+    CHECK(r.views.size() == 30);
   }
 }
 

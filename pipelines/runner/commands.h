@@ -57,7 +57,7 @@ struct CalibrateArgs {
   std::string images, out, rig, intrinsics, pattern = "9x6", board = "chessboard", dictionary = "DICT_5X5_100";
   double square = 0.1, marker = 0, fps = 60.0, tolerance = 1.0;
   bool free_k3 = false;
-  int views = 20;
+  int views = 30;
   unsigned seed = 1;
 };
 int calibrateCommand(const CalibrateArgs& args);
