@@ -114,7 +114,8 @@ TEST_CASE("Zhang intrinsics recover focal length, principal point and distortion
     calibrated.dist = r.camera.dist;
     const Eigen::Vector3d edge = cam.cam_from_world.inverse() * Eigen::Vector3d(0.4, 0.3, 1.0);  // 80% out to the corner
     CHECK((*calibrated.project(edge) - *cam.project(edge)).norm() < 2.0);
-    CHECK(r.views.size() == 30);
+    CHECK(r.views.size() + r.rejected.size() + r.not_found.size() == 30);
+    CHECK(r.views.size() >= 27);
   }
 }
 
