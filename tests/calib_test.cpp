@@ -15,7 +15,9 @@
 #include "voxcap/calib/board_renderer.h"
 #include "voxcap/calib/intrinsics.h"
 #include "voxcap/calib/rig_calibration.h"
+#include "voxcap/calib/rig_check.h"
 #include "voxcap/calib/session.h"
+#include "voxcap/calib/synthetic_session.h"
 #include "voxcap/synth/rig_presets.h"
 
 namespace fs = std::filesystem;

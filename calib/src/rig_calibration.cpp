@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "detail.h"
 #include "pose_refinement.h"
 #include "voxcap/calib/intrinsics.h"
 #include "voxcap/core/error.h"
@@ -14,6 +15,7 @@
 namespace voxcap {
 namespace {
 
+using calib_detail::compose;
 using calib_detail::meanPose;
 using calib_detail::refinePoses;
 
@@ -90,14 +92,10 @@ RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigV
   std::vector<Rigid3d> cam_from_world(nc);
   std::vector<bool> placed(nc, false);
   for (const auto& [c, cam_from_board] : seen[0]) {
-    cam_from_world[c] = Rigid3d{cam_from_board.rotation * floor_from_world.rotation,
-                                cam_from_board.rotation * floor_from_world.translation + cam_from_board.translation};
+    cam_from_world[c] = compose(cam_from_board, floor_from_world);
     placed[c] = true;
     result.placement.push_back(cameras[c].name + ": from the floor board");
   }
-  auto compose = [](const Rigid3d& a_from_b, const Rigid3d& b_from_c) {
-    return Rigid3d{a_from_b.rotation * b_from_c.rotation, a_from_b.rotation * b_from_c.translation + a_from_b.translation};
-  };
   // Chain the others in, the best-connected first.
   for (;;) {
     int best = -1;

@@ -5,7 +5,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
+#include "voxcap/calib/rig_check.h"
 #include "voxcap/calib/session.h"
+#include "voxcap/calib/synthetic_session.h"
 #include "voxcap/core/error.h"
 #include "voxcap/io/rig_io.h"
 #include "voxcap/synth/rig_presets.h"

@@ -7,8 +7,9 @@
 //   <dir>/views/<name>/<camera>.png       optional: the board held up and seen at once by several
 //                                         cameras, to chain cameras that do not see the floor board
 //
-// `voxcap calibrate` runs calibrateSession; `voxcap calibrate check` runs checkRig on a session's
-// floor and views; `voxcap calibrate synth` writes a session rendered from a known rig.
+// `voxcap calibrate` runs calibrateSession; `voxcap calibrate check` runs checkRig (rig_check.h) on a
+// session's floor and views; `voxcap calibrate synth` writes one rendered from a known rig
+// (synthetic_session.h).
 
 #include <map>
 #include <string>
@@ -42,24 +43,5 @@ struct SessionResult {
 // world axes drawn, to see where the origin and the axes ended up.
 SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, const IntrinsicsOptions& options = {},
                                const std::vector<Camera>& known_intrinsics = {}, const std::string& overlay_dir = "");
-
-struct RigCheck {
-  struct Entry {
-    std::string view, camera;
-    double rms_px = 0;
-  };
-  std::vector<Entry> entries;              // every (view, camera) where the board was found
-  std::map<std::string, double> camera_rms_px;
-  std::vector<std::string> warnings;       // cameras off by more than `tolerance_px`, views seen by one camera
-  std::string report() const;
-};
-// For every floor or shared view and each camera that sees it: the board's pose fitted to the
-// other cameras, then this camera's reprojection error. A camera moved since calibration stands out.
-RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec, double tolerance_px = 1.0);
-
-// Renders a session of `rig` (intrinsics views per camera, the floor view with the board's first
-// corner at the world origin, and shared views between neighbouring cameras) into `dir`.
-void writeSyntheticSession(const Rig& rig, const BoardSpec& spec, const std::string& dir, int views_per_camera = 30,
-                           unsigned seed = 1, int shared_views = 6);
 
 }  // namespace voxcap
