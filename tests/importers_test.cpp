@@ -240,6 +240,9 @@ TEST_CASE("a recording with a missing frame and a camera offset imports the rest
       REQUIRE_FALSE(mine.empty());
       CHECK(maskIoU(mine, truth->loadSilhouette(c, f, problem)) > 0.95);
     }
+  cv::imwrite(dir.file("small.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0)));
+  rec.recordings[0].background = dir.file("small.png");
+  CHECK_THROWS_WITH(importRecording(rec), Catch::Contains("small.png: background is 10x10 but camera C1 is 656x490"));
   rec.recordings[1].source = dir.file("nothing");
   CHECK_THROWS_WITH(importRecording(rec), Catch::Contains("nothing: not found"));
   rec.recordings[1].camera = "C7";

@@ -97,11 +97,15 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
     cv::Mat background;
     const std::string& bg = imp.recordings[c].background;
     if (!bg.empty()) {
-      if (fs::is_regular_file(bg) && !cv::imread(bg).empty()) background = cv::imread(bg);
-      else {
+      if (fs::is_regular_file(bg)) background = cv::imread(bg, cv::IMREAD_COLOR);  // an image, else a video
+      if (background.empty()) {
         auto src = FrameSource::open(bg);
         background = medianOf(*src, 0, std::min(imp.median_frames, src->frameCount()), 1);
       }
+      if (background.cols != rig.cameras[c].width || background.rows != rig.cameras[c].height)
+        throw fileError(bg, "background is " + std::to_string(background.cols) + "x" + std::to_string(background.rows) +
+                                " but camera " + rig.cameras[c].name + " is " + std::to_string(rig.cameras[c].width) + "x" +
+                                std::to_string(rig.cameras[c].height));
     } else {
       const int stride = std::max(1, imp.median_stride);
       background = medianOf(*sources[c], imp.first_frame, std::min(imp.median_frames, (frames + stride - 1) / stride), stride);
