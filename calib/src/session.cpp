@@ -9,6 +9,7 @@
 #include <set>
 
 #include "detail.h"
+#include "voxcap/io/atomic_file.h"
 #include "voxcap/core/error.h"
 #include "voxcap/io/frame_source.h"
 
@@ -116,7 +117,7 @@ SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, co
       if (it == folder.floor.end()) continue;
       cv::Mat img = cv::imread(it->second, cv::IMREAD_COLOR);
       drawAxes(img, cam);
-      calib_detail::writeImage(fs::path(overlay_dir) / ("floor_axes_" + cam.name + ".png"), img);
+      writeImageFile((fs::path(overlay_dir) / ("floor_axes_" + cam.name + ".png")).string(), img);
     }
   return result;
 }

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "detail.h"
+#include "voxcap/io/atomic_file.h"
 #include "voxcap/calib/board_renderer.h"
 
 namespace fs = std::filesystem;
@@ -15,7 +16,6 @@ namespace voxcap {
 namespace {
 
 using calib_detail::compose;
-using calib_detail::writeImage;
 
 // The board's outline (with its border) inside the image, `margin` px from the edges?
 bool boardInView(const Camera& cam, const BoardSpec& spec, const Rigid3d& world_from_board, double margin) {
@@ -63,7 +63,7 @@ void writeSyntheticSession(const Rig& rig, const BoardSpec& spec, const std::str
         const Rigid3d world_from_board = compose(world_from_cam, cam_from_board);
         if (!boardInView(cam, spec, world_from_board, 4)) continue;
         std::snprintf(name, sizeof(name), "view_%02d.png", v);
-        writeImage(root / "intrinsics" / cam.name / name, renderBoard(cam, spec, world_from_board));
+        writeImageFile((root / "intrinsics" / cam.name / name).string(), renderBoard(cam, spec, world_from_board));
         break;
       }
     }
@@ -71,7 +71,7 @@ void writeSyntheticSession(const Rig& rig, const BoardSpec& spec, const std::str
   // The floor: the board face up with its first corner at the world origin, x along world x.
   Rigid3d floor;
   floor.rotation = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  for (const Camera& cam : rig.cameras) writeImage(root / "floor" / (cam.name + ".png"), renderBoard(cam, spec, floor));
+  for (const Camera& cam : rig.cameras) writeImageFile((root / "floor" / (cam.name + ".png")).string(), renderBoard(cam, spec, floor));
   // Shared views: the board upright near the middle of the volume, facing two neighbouring cameras.
   const int n = static_cast<int>(rig.cameras.size());
   for (int v = 0; v < shared_views && n > 1; ++v) {
@@ -90,7 +90,7 @@ void writeSyntheticSession(const Rig& rig, const BoardSpec& spec, const std::str
     std::snprintf(name, sizeof(name), "view_%02d", v);
     for (const Camera& cam : rig.cameras)
       if (boardInView(cam, spec, board, 1) && (board.inverse() * cam.centre()).z() < 0)  // in view, from the front
-        writeImage(root / "views" / name / (cam.name + ".png"), renderBoard(cam, spec, board));
+        writeImageFile((root / "views" / name / (cam.name + ".png")).string(), renderBoard(cam, spec, board));
   }
 }
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "voxcap/core/error.h"
+#include "voxcap/io/atomic_file.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/io/frame_source.h"
 #include "voxcap/io/rig_io.h"
@@ -17,10 +18,6 @@ namespace fs = std::filesystem;
 
 namespace voxcap {
 namespace {
-
-void write(const std::string& path, const cv::Mat& img) {
-  if (!cv::imwrite(path, img)) throw fileError(path, "cannot be written");
-}
 
 cv::Mat medianOf(FrameSource& source, int first, int count, int stride) {
   std::vector<cv::Mat> frames;
@@ -110,7 +107,7 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
       const int stride = std::max(1, imp.median_stride);
       background = medianOf(*sources[c], imp.first_frame, std::min(imp.median_frames, (frames + stride - 1) / stride), stride);
     }
-    write((dir / "background.png").string(), background);
+    writeImageFile((dir / "background.png").string(), background);
     extractors.emplace_back(imp.extract, background);
   }
 
@@ -125,8 +122,8 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
         continue;
       }
       const fs::path dir = fs::path(imp.out) / rig.cameras[c].name;
-      write((dir / "image" / frameFileName(i, ext)).string(), img);
-      if (imp.silhouettes) write((dir / "silhouette" / frameFileName(i)).string(), extractors[c].extract(img));
+      writeImageFile((dir / "image" / frameFileName(i, ext)).string(), img);
+      if (imp.silhouettes) writeImageFile((dir / "silhouette" / frameFileName(i)).string(), extractors[c].extract(img));
     }
     ++summary.frames;
     if (progress) progress(i + 1, frames);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <system_error>
 
 #include "voxcap/core/error.h"
@@ -42,6 +43,12 @@ void writeTextFile(const std::string& path, const std::string& text) {
     out.flush();
     if (!out) throw fileError(path, "cannot be written");
   }
+  file.commit();
+}
+
+void writeImageFile(const std::string& path, const cv::Mat& image) {
+  AtomicFile file(path);
+  if (!cv::imwrite(file.tempPath(), image)) throw fileError(path, "cannot be written");
   file.commit();
 }
 

@@ -13,12 +13,6 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-void writePng(const std::string& path, const cv::Mat& img) {
-  AtomicFile file(path);
-  if (!cv::imwrite(file.tempPath(), img)) throw fileError(path, "cannot be written");
-  file.commit();
-}
-
 std::string cameraFile(const std::string& dir, int frame, const std::string& camera, const std::string& suffix) {
   return (fs::path(dir) / (frameFileName(frame, "") + "_" + camera + suffix + ".png")).string();
 }
@@ -33,7 +27,7 @@ struct DumpVisitor {
       const cv::Mat& img = f.image(c).empty() ? f.silhouette(c) : f.image(c);
       if (img.empty()) continue;
       written.push_back(cameraFile(dir, f.frame(), rig.cameras[c].name, ""));
-      writePng(written.back(), img);
+      writeImageFile(written.back(), img);
     }
   }
   void operator()(const SilhouetteSet& s) {
@@ -41,11 +35,11 @@ struct DumpVisitor {
       const std::string cam = "cam" + std::to_string(c);
       if (!s.masks[c].empty()) {
         written.push_back(cameraFile(dir, s.frame, cam, ""));
-        writePng(written.back(), s.masks[c]);
+        writeImageFile(written.back(), s.masks[c]);
       }
       if (c < s.labels.size() && !s.labels[c].empty()) {
         written.push_back(cameraFile(dir, s.frame, cam, "_labels"));
-        writePng(written.back(), colouriseLabels(s.labels[c]));
+        writeImageFile(written.back(), colouriseLabels(s.labels[c]));
       }
     }
   }

@@ -9,6 +9,7 @@
 
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/error.h"
+#include "voxcap/io/atomic_file.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/io/rig_io.h"
@@ -51,10 +52,6 @@ cv::Vec3f clothing(int part) {
     case BodyPart::RLowerArm: return {115, 145, 200};
     default: return {60, 50, 45};  // trousers
   }
-}
-
-void writePng(const std::string& path, const cv::Mat& img) {
-  if (!cv::imwrite(path, img)) throw fileError(path, "cannot be written");
 }
 
 }  // namespace
@@ -111,7 +108,7 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
     if (opt.images) {
       fs::create_directories(fs::path(opt.out) / cam.name / "image");
       backgrounds.push_back(background(cam.width, cam.height, opt.seed * 7919u + static_cast<unsigned>(c)));
-      writePng((fs::path(opt.out) / cam.name / "background.png").string(), backgrounds.back());
+      writeImageFile((fs::path(opt.out) / cam.name / "background.png").string(), backgrounds.back());
     }
   }
 
@@ -145,13 +142,13 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
                                                 cv::saturate_cast<uchar>(base[2] * s));
           }
         applyImageNoise(noise, img, mask, hints, image_rng);
-        writePng((fs::path(opt.out) / cam.name / "image" / frameFileName(f)).string(), img);
+        writeImageFile((fs::path(opt.out) / cam.name / "image" / frameFileName(f)).string(), img);
       }
       if (!applyNoise(noise, mask, hints, static_cast<int>(c) == chunk_camera, rng)) {
         ++summary.camera_frames_dropped;
         continue;
       }
-      writePng((fs::path(opt.out) / cam.name / "silhouette" / frameFileName(f)).string(), mask);
+      writeImageFile((fs::path(opt.out) / cam.name / "silhouette" / frameFileName(f)).string(), mask);
     }
     truth.write(f, pose);
     ++summary.frames;

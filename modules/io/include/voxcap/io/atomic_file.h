@@ -4,6 +4,10 @@
 
 #include <string>
 
+namespace cv {
+class Mat;
+}
+
 namespace voxcap {
 
 class AtomicFile {
@@ -27,5 +31,8 @@ class AtomicFile {
 
 // Convenience: the whole text written atomically.
 void writeTextFile(const std::string& path, const std::string& text);
+// An image written atomically with cv::imwrite (the format from the extension); throws
+// voxcap::Error naming the file when it cannot be written.
+void writeImageFile(const std::string& path, const cv::Mat& image);
 
 }  // namespace voxcap
