@@ -17,8 +17,7 @@ using calib_detail::compose;
 
 RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec, double tolerance_px) {
   const CalibrationFolder folder = scanCalibrationFolder(dir);
-  std::vector<RigView> views{detectRigView("floor", folder.floor, spec)};
-  for (const auto& [name, images] : folder.views) views.push_back(detectRigView(name, images, spec));
+  const std::vector<RigView> views = detectRigViews(folder, spec);
   RigCheck check;
   std::map<std::string, std::pair<double, int>> sums;
   for (const RigView& v : views) {

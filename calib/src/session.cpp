@@ -18,18 +18,12 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-bool isImage(const fs::path& p) {
-  const std::string e = p.extension().string();
-  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".PNG" || e == ".JPG" || e == ".bmp" || e == ".tif";
-}
-
 std::map<std::string, std::string> imagesByCamera(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && isImage(e.path())) out[e.path().stem().string()] = e.path().string();
+    if (e.is_regular_file() && isImageFile(e.path().string())) out[e.path().stem().string()] = e.path().string();
   return out;
 }
-
 
 void drawAxes(cv::Mat& img, const Camera& cam) {
   const auto o = cam.project(Eigen::Vector3d::Zero());
@@ -82,6 +76,12 @@ RigView detectRigView(const std::string& name, const std::map<std::string, std::
   return view;
 }
 
+std::vector<RigView> detectRigViews(const CalibrationFolder& folder, const BoardSpec& spec) {
+  std::vector<RigView> views{detectRigView("floor", folder.floor, spec)};
+  for (const auto& [name, images] : folder.views) views.push_back(detectRigView(name, images, spec));
+  return views;
+}
+
 SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, const IntrinsicsOptions& options,
                                const std::vector<Camera>& known, const std::string& overlay_dir) {
   const CalibrationFolder folder = scanCalibrationFolder(dir);
@@ -107,10 +107,8 @@ SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, co
     result.intrinsics.push_back(calibrateIntrinsics(name, it->second, spec, options));
     cameras.push_back(result.intrinsics.back().camera);
   }
-  const RigView floor = detectRigView("floor", folder.floor, spec);
-  std::vector<RigView> views;
-  for (const auto& [name, images] : folder.views) views.push_back(detectRigView(name, images, spec));
-  result.rig = calibrateRig(cameras, floor, views, spec);
+  const std::vector<RigView> views = detectRigViews(folder, spec);
+  result.rig = calibrateRig(cameras, views.front(), {views.begin() + 1, views.end()}, spec);
   if (!overlay_dir.empty())
     for (const Camera& cam : result.rig.rig.cameras) {
       const auto it = folder.floor.find(cam.name);

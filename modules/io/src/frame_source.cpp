@@ -14,21 +14,6 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-bool isImageFile(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff" || ext == ".pgm" ||
-         ext == ".ppm";
-}
-
-cv::Mat toBgr(const cv::Mat& m) {
-  if (m.empty() || m.type() == CV_8UC3) return m;
-  cv::Mat out;
-  if (m.type() == CV_8UC1) cv::cvtColor(m, out, cv::COLOR_GRAY2BGR);
-  else if (m.type() == CV_8UC4) cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
-  return out;
-}
-
 // The number a file name ends with ("shot_0012.png" -> 12), or -1.
 long long trailingNumber(const std::string& stem) {
   std::size_t i = stem.size();
@@ -52,7 +37,7 @@ class FolderSource : public FrameSource {
     }
     cv::Mat m;
     try {
-      m = toBgr(cv::imread(files_[index], cv::IMREAD_UNCHANGED));
+      m = asBgr(cv::imread(files_[index], cv::IMREAD_UNCHANGED));
     } catch (const cv::Exception&) {
       m.release();
     }
@@ -93,7 +78,7 @@ class VideoSource : public FrameSource {
       problem = path() + ": frame " + std::to_string(index) + " cannot be decoded";
       return {};
     }
-    return toBgr(m);
+    return asBgr(m);
   }
 
  private:
@@ -104,10 +89,25 @@ class VideoSource : public FrameSource {
 
 }  // namespace
 
+bool isImageFile(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff" || ext == ".pgm" ||
+         ext == ".ppm";
+}
+
+cv::Mat asBgr(const cv::Mat& m) {
+  if (m.empty() || m.type() == CV_8UC3) return m;
+  cv::Mat out;
+  if (m.type() == CV_8UC1) cv::cvtColor(m, out, cv::COLOR_GRAY2BGR);
+  else if (m.type() == CV_8UC4) cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
+  return out;
+}
+
 std::vector<std::string> framesOfFolder(const std::string& dir) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && isImageFile(e.path())) files.push_back(e.path());
+    if (e.is_regular_file() && isImageFile(e.path().string())) files.push_back(e.path());
   std::sort(files.begin(), files.end());
   std::vector<long long> numbers;
   for (const fs::path& p : files) numbers.push_back(trailingNumber(p.stem().string()));

@@ -4,6 +4,7 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include "voxcap/core/error.h"
+#include "voxcap/io/frame_source.h"
 
 namespace voxcap {
 
@@ -14,19 +15,19 @@ ExtractMethod parseExtractMethod(const std::string& name) {
   throw Error("unknown silhouette method '" + name + "' (valid: static, mog2, knn)");
 }
 
-cv::Mat asBgr(const cv::Mat& frame) {
-  if (frame.type() == CV_8UC3) return frame;
-  if (frame.type() == CV_8UC1) {
-    cv::Mat bgr;
-    cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
-    return bgr;
-  }
-  throw Error("silhouette extraction needs 8-bit colour or grey frames");
+namespace {
+
+cv::Mat bgrOrThrow(const cv::Mat& frame) {
+  cv::Mat bgr = asBgr(frame);
+  if (bgr.empty()) throw Error("silhouette extraction needs 8-bit colour or grey frames");
+  return bgr;
 }
+
+}  // namespace
 
 SilhouetteExtractor::SilhouetteExtractor(const ExtractorOptions& options, const cv::Mat& background)
     : options_(options) {
-  if (!background.empty()) background_ = asBgr(background).clone();
+  if (!background.empty()) background_ = bgrOrThrow(background).clone();
   switch (options_.method) {
     case ExtractMethod::Static:
       if (background_.empty()) throw Error("the static silhouette model needs a background image");
@@ -54,7 +55,7 @@ SilhouetteExtractor::SilhouetteExtractor(SilhouetteExtractor&&) noexcept = defau
 SilhouetteExtractor& SilhouetteExtractor::operator=(SilhouetteExtractor&&) noexcept = default;
 
 cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
-  const cv::Mat bgr = asBgr(frame);
+  const cv::Mat bgr = bgrOrThrow(frame);
   cv::Mat raw;
   if (adaptive_) {
     adaptive_->apply(bgr, raw, learning_rate_);

@@ -31,6 +31,8 @@ CalibrationFolder scanCalibrationFolder(const std::string& dir);
 
 // The board's corners in each image of a simultaneous view (unfound boards leave a camera out).
 RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const BoardSpec& spec);
+// The floor view (named "floor", first) and then every shared view of a session, detected.
+std::vector<RigView> detectRigViews(const CalibrationFolder& folder, const BoardSpec& spec);
 
 struct SessionResult {
   std::vector<IntrinsicsResult> intrinsics;  // empty when the intrinsics came from a rig file

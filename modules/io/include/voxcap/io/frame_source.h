@@ -39,6 +39,12 @@ class FrameSource {
   int offset_;
 };
 
+// Whether a file name has an image extension OpenCV reads (png, jpg, jpeg, bmp, tif, tiff, pgm,
+// ppm; any case).
+bool isImageFile(const std::string& path);
+// An 8-bit frame as BGR: colour as it is, grey and BGRA converted; empty for other types.
+cv::Mat asBgr(const cv::Mat& frame);
+
 // The image files of a folder per frame. Where every name ends in a distinct number ("000012.png",
 // "shot_12.jpg"), frame i is the file numbered (smallest number + i) and a missing number is a gap
 // (""), so a dropped frame stays dropped; otherwise the files in name order.

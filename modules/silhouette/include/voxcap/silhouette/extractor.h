@@ -35,7 +35,7 @@ class SilhouetteExtractor {
   SilhouetteExtractor(SilhouetteExtractor&&) noexcept;
   SilhouetteExtractor& operator=(SilhouetteExtractor&&) noexcept;
 
-  // The cleaned silhouette (CV_8UC1 0/255) of a frame (CV_8UC3 BGR or CV_8UC1 grey) of this camera.
+  // The cleaned silhouette (CV_8UC1 0/255) of a frame (8-bit BGR, grey or BGRA) of this camera.
   // MOG2 / KNN learn from every frame given, so frames must come in order.
   cv::Mat extract(const cv::Mat& frame);
 
@@ -45,8 +45,5 @@ class SilhouetteExtractor {
   cv::Ptr<cv::BackgroundSubtractor> adaptive_;
   double learning_rate_ = -1.0;  // OpenCV's automatic rate until a background image is given
 };
-
-// A grey frame as BGR; a BGR frame as it is.
-cv::Mat asBgr(const cv::Mat& frame);
 
 }  // namespace voxcap
