@@ -13,25 +13,11 @@
 #include "voxcap/core/error.h"
 
 namespace voxcap {
-namespace {
 
+using calib_detail::appendResiduals;
 using calib_detail::compose;
 using calib_detail::meanPose;
 using calib_detail::refinePoses;
-
-void appendResiduals(const Camera& cam, const Rigid3d& world_from_board, const std::vector<cv::Point2f>& corners,
-                     const std::vector<cv::Point3f>& object, std::vector<double>& out) {
-  for (std::size_t i = 0; i < corners.size(); ++i) {
-    if (!cornerSeen(corners[i])) continue;
-    const Eigen::Vector3d x = world_from_board * Eigen::Vector3d(object[i].x, object[i].y, object[i].z);
-    const auto p = cam.project(x);
-    // voxcap's pixel centres are at +0.5 of OpenCV's (core/camera.h)
-    out.push_back(p ? p->x() - 0.5 - corners[i].x : 1e3);
-    out.push_back(p ? p->y() - 0.5 - corners[i].y : 1e3);
-  }
-}
-
-}  // namespace
 
 Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& corners, const BoardSpec& spec) {
   cv::Mat rvec, tvec;
@@ -138,15 +124,23 @@ RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigV
   std::vector<bool> fixed(poses.size(), false);
   fixed[nc] = true;  // the floor board is the world
   for (std::size_t v = 1; v < all.size(); ++v) fixed[nc + v] = seen[v].empty();
+  // Every (camera, view) observation, found once; the residuals are evaluated many times.
+  struct Observation {
+    int camera;
+    std::size_t view;
+    const std::vector<cv::Point2f>* corners;
+  };
+  std::vector<Observation> observations;
+  for (std::size_t v = 0; v < all.size(); ++v)
+    for (const auto& [name, corners] : all[v].corners)
+      if (!corners.empty()) observations.push_back({index(name), v, &corners});
+  std::vector<Camera> posed = cameras;
   auto residuals = [&](const std::vector<Rigid3d>& p, std::vector<double>& r) {
     r.clear();
-    for (std::size_t v = 0; v < all.size(); ++v)
-      for (const auto& [name, corners] : all[v].corners) {
-        if (corners.empty()) continue;
-        Camera cam = cameras[index(name)];
-        cam.cam_from_world = p[index(name)];
-        appendResiduals(cam, p[nc + v], corners, object, r);
-      }
+    for (const Observation& o : observations) {
+      posed[o.camera].cam_from_world = p[o.camera];
+      appendResiduals(posed[o.camera], p[nc + o.view], *o.corners, object, r);
+    }
   };
   if (refine) refinePoses(poses, fixed, residuals);
 

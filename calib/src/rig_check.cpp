@@ -19,6 +19,7 @@ RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec,
   const CalibrationFolder folder = scanCalibrationFolder(dir);
   const std::vector<RigView> views = detectRigViews(folder, spec);
   RigCheck check;
+  const std::vector<cv::Point3f> object = spec.objectPoints();
   std::map<std::string, std::pair<double, int>> sums;
   for (const RigView& v : views) {
     std::vector<std::pair<const Camera*, const std::vector<cv::Point2f>*>> obs;
@@ -35,7 +36,6 @@ RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec,
       check.warnings.push_back("view " + v.name + " is seen by camera " + obs[0].first->name + " only: not used");
     // Each camera against the board where the other cameras put it: a camera that moved cannot
     // pull the board towards itself.
-    const std::vector<cv::Point3f> object = spec.objectPoints();
     for (std::size_t k = 0; k < obs.size() && obs.size() > 1; ++k) {
       std::vector<std::pair<const Camera*, const std::vector<cv::Point2f>*>> others;
       for (std::size_t i = 0; i < obs.size(); ++i)
@@ -43,13 +43,7 @@ RigCheck checkRig(const Rig& rig, const std::string& dir, const BoardSpec& spec,
       std::vector<Rigid3d> pose{compose(others[0].first->cam_from_world.inverse(), boardPoseInCamera(*others[0].first, *others[0].second, spec))};
       calib_detail::refinePoses(pose, {false}, [&](const std::vector<Rigid3d>& p, std::vector<double>& r) {
         r.clear();
-        for (const auto& [cam, corners] : others)
-          for (std::size_t i = 0; i < corners->size(); ++i) {
-            if (!cornerSeen((*corners)[i])) continue;
-            const auto px = cam->project(p[0] * Eigen::Vector3d(object[i].x, object[i].y, object[i].z));
-            r.push_back(px ? px->x() - 0.5 - (*corners)[i].x : 1e3);
-            r.push_back(px ? px->y() - 0.5 - (*corners)[i].y : 1e3);
-          }
+        for (const auto& [cam, corners] : others) calib_detail::appendResiduals(*cam, p[0], *corners, object, r);
       });
       const double e = reprojectionRms(*obs[k].first, pose[0], *obs[k].second, spec);
       check.entries.push_back({v.name, obs[k].first->name, e});

@@ -19,11 +19,13 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-cv::Mat medianOf(FrameSource& source, int first, int count, int stride) {
+// The median of `count` frames `stride` apart among the `available` from `first` on
+// (medianFrameIndices, as silhouette.extract picks them).
+cv::Mat medianOf(FrameSource& source, int first, int available, int count, int stride) {
   std::vector<cv::Mat> frames;
-  for (int i = 0; i < count; ++i) {
+  for (int f : medianFrameIndices(available, count, std::max(1, stride))) {
     std::string problem;
-    cv::Mat m = source.read(first + i * stride, problem);
+    cv::Mat m = source.read(first + f, problem);
     if (!m.empty()) frames.push_back(m);
   }
   if (frames.empty()) throw fileError(source.path(), "no readable frames for a median background");
@@ -97,15 +99,14 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
       if (fs::is_regular_file(bg)) background = cv::imread(bg, cv::IMREAD_COLOR);  // an image, else a video
       if (background.empty()) {
         auto src = FrameSource::open(bg);
-        background = medianOf(*src, 0, std::min(imp.median_frames, src->frameCount()), 1);
+        background = medianOf(*src, 0, src->frameCount(), imp.median_frames, 1);
       }
       if (background.cols != rig.cameras[c].width || background.rows != rig.cameras[c].height)
         throw fileError(bg, "background is " + std::to_string(background.cols) + "x" + std::to_string(background.rows) +
                                 " but camera " + rig.cameras[c].name + " is " + std::to_string(rig.cameras[c].width) + "x" +
                                 std::to_string(rig.cameras[c].height));
     } else {
-      const int stride = std::max(1, imp.median_stride);
-      background = medianOf(*sources[c], imp.first_frame, std::min(imp.median_frames, (frames + stride - 1) / stride), stride);
+      background = medianOf(*sources[c], imp.first_frame, frames, imp.median_frames, imp.median_stride);
     }
     writeImageFile((dir / "background.png").string(), background);
     extractors.emplace_back(imp.extract, background);
