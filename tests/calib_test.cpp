@@ -42,7 +42,7 @@ double angleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 // the session's layout changes.
 const std::string& he4Session() {
   static const std::string path = [] {
-    const fs::path done = fs::absolute("calib-session-he4-seed7-v4");
+    const fs::path done = fs::absolute("calib-session-he4-seed7-v5");
     if (fs::exists(done / "complete")) return done.string();
     const fs::path tmp = done.string() + ".tmp" + std::to_string(::getpid());
     fs::remove_all(tmp);

@@ -224,7 +224,7 @@ cv::Mat boardImage(const BoardSpec& spec, int pps) {
   }
   for (int r = 0; r < h; ++r)
     for (int c = 0; c < w; ++c)
-      if ((r + c) % 2 == 1) img(cv::Rect((c + 1) * pps, (r + 1) * pps, pps, pps)).setTo(0);  // as board_renderer.cpp
+      if ((r + c) % 2 == 1) img(cv::Rect((c + 1) * pps, (r + 1) * pps, pps, pps)).setTo(0);
   return img;
 }
 

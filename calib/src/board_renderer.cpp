@@ -12,20 +12,13 @@ cv::Mat renderBoard(const Camera& cam, const BoardSpec& spec, const Rigid3d& wor
   const double s = spec.square_m;
   const cv::Rect2d o = spec.outline();
   const double x0 = o.x, y0 = o.y, x1 = o.x + o.width, y1 = o.y + o.height;
-  // A chessboard is drawn exactly; a ChArUco board from its printed image (square edges fall on
-  // texel edges, so they are exact too).
+  // The board as printed (boardImage): square edges fall on texel edges, so they are exact.
   const int pps = 100;
-  const cv::Mat texture = spec.type == BoardType::Charuco ? boardImage(spec, pps) : cv::Mat();
-  const double sx1 = spec.inner_corners.width * s, sy1 = spec.inner_corners.height * s;
+  const cv::Mat texture = boardImage(spec, pps);
   auto shade = [&](double bx, double by) -> double {
-    if (!texture.empty()) {
-      const int tx = std::clamp(static_cast<int>(std::floor((bx - x0) / s * pps)), 0, texture.cols - 1);
-      const int ty = std::clamp(static_cast<int>(std::floor((by - y0) / s * pps)), 0, texture.rows - 1);
-      return texture.at<uchar>(ty, tx) ? 235 : 20;
-    }
-    const bool border = bx < -s || by < -s || bx > sx1 || by > sy1;
-    const bool dark = !border && (static_cast<int>(std::floor(bx / s)) + static_cast<int>(std::floor(by / s))) % 2 != 0;
-    return dark ? 20 : 235;
+    const int tx = std::clamp(static_cast<int>(std::floor((bx - x0) / s * pps)), 0, texture.cols - 1);
+    const int ty = std::clamp(static_cast<int>(std::floor((by - y0) / s * pps)), 0, texture.rows - 1);
+    return texture.at<uchar>(ty, tx) ? 235 : 20;
   };
   // Only pixels near the board's image are cast: its outline projected (with a margin for distortion).
   const Rigid3d board_from_world = world_from_board.inverse();
