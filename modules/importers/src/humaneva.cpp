@@ -5,7 +5,6 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -17,14 +16,6 @@ namespace fs = std::filesystem;
 
 namespace voxcap {
 namespace {
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw fileError(path, "cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<double> numbers(const std::string& text, const std::string& path, std::size_t expected, const std::string& layout) {
   std::istringstream in(text);
@@ -90,7 +81,7 @@ BouguetCalibration parseBouguetCal(const std::string& text, const std::string& p
   return cal;
 }
 
-BouguetCalibration readBouguetCal(const std::string& path) { return parseBouguetCal(readText(path), path); }
+BouguetCalibration readBouguetCal(const std::string& path) { return parseBouguetCal(readTextFile(path, "cannot be read"), path); }
 
 Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name, int width, int height) {
   Camera cam;
@@ -124,7 +115,7 @@ SyncOffsets parseOfs(const std::string& text, const std::string& path) {
   return s;
 }
 
-SyncOffsets readOfs(const std::string& path) { return parseOfs(readText(path), path); }
+SyncOffsets readOfs(const std::string& path) { return parseOfs(readTextFile(path, "cannot be read"), path); }
 
 CameraSync synchroniseCameras(const std::vector<SyncOffsets>& sync, int first_image_index) {
   if (sync.empty()) throw Error("no cameras to synchronise");

@@ -46,6 +46,12 @@ void writeTextFile(const std::string& path, const std::string& text) {
   file.commit();
 }
 
+std::string readTextFile(const std::string& path, const std::string& problem) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw fileError(path, problem);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 void writeImageFile(const std::string& path, const cv::Mat& image) {
   AtomicFile file(path);
   if (!cv::imwrite(file.tempPath(), image)) throw fileError(path, "cannot be written");

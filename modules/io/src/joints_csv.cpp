@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "voxcap/core/error.h"
+#include "voxcap/io/atomic_file.h"
 
 namespace voxcap {
 namespace {
@@ -119,11 +120,7 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
 }
 
 std::vector<PoseRow> readJointsCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw fileError(path, "cannot be opened");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseJointsCsv(ss.str(), path);
+  return parseJointsCsv(readTextFile(path), path);
 }
 
 std::string jointsCsvHeader() {

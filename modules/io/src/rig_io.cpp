@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -209,9 +208,7 @@ Rig parseRigYaml(const std::string& text, const std::string& path) {
 
 Rig readRig(const std::string& path) {
   if (!std::filesystem::exists(path)) throw fileError(path, "file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw fileError(path, "cannot be read");
-  return parseRig(std::string(std::istreambuf_iterator<char>(in), {}), path);
+  return parseRig(readTextFile(path, "cannot be read"), path);
 }
 
 Rig parseRig(const std::string& text, const std::string& path) {

@@ -2,11 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "voxcap/core/error.h"
+#include "voxcap/io/atomic_file.h"
 
 namespace voxcap {
 
@@ -32,11 +31,7 @@ void setDump(PipelineStep& step, const std::string& value) {
 }  // namespace
 
 Pipeline Pipeline::load(const std::string& path, const StageRegistry& registry, const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw fileError(path, "pipeline file not found or unreadable");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, registry, overrides);
+  return parse(readTextFile(path, "pipeline file not found or unreadable"), path, registry, overrides);
 }
 
 Pipeline Pipeline::parse(const std::string& text, const std::string& name, const StageRegistry& registry,

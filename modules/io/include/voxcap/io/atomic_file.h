@@ -31,6 +31,8 @@ class AtomicFile {
 
 // Convenience: the whole text written atomically.
 void writeTextFile(const std::string& path, const std::string& text);
+// And read back whole; throws voxcap::Error("<path>: <problem>") when the file cannot be opened.
+std::string readTextFile(const std::string& path, const std::string& problem = "cannot be opened");
 // An image written atomically with cv::imwrite (the format from the extension); throws
 // voxcap::Error naming the file when it cannot be written.
 void writeImageFile(const std::string& path, const cv::Mat& image);
