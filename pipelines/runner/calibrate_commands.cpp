@@ -2,13 +2,13 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 
 #include "commands.h"
 #include "voxcap/calib/rig_check.h"
 #include "voxcap/calib/session.h"
 #include "voxcap/calib/synthetic_session.h"
 #include "voxcap/core/error.h"
+#include "voxcap/io/atomic_file.h"
 #include "voxcap/io/rig_io.h"
 #include "voxcap/synth/rig_presets.h"
 
@@ -64,7 +64,7 @@ int calibrateBoardCommand(const CalibrateArgs& args) {
   if (args.out.empty()) throw Error("voxcap calibrate board needs --out board.png");
   const BoardSpec spec = boardOf(args);
   const int pps = 200;
-  if (!cv::imwrite(args.out, boardImage(spec, pps))) throw fileError(args.out, "cannot be written");
+  writeImageFile(args.out, boardImage(spec, pps));
   std::printf("wrote %s: %s, %d px per square; print it so that one square is %.1f mm\n", args.out.c_str(), spec.text().c_str(),
               pps, spec.square_m * 1000);
   return 0;
