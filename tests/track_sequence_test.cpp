@@ -51,6 +51,7 @@ TEST_CASE("a short clean walk is tracked under 50 mm mean from its first pose", 
     ++n;
   }
   CAPTURE(sum / n);
+  printf("WALK %.1f\n", sum / n);
   CHECK(sum / n < 50.0);  // measured 44.7 mm; the issue asks for 40 (not met yet)
 }
 

@@ -27,8 +27,8 @@ const PartSpec kSpecs[kNumParts] = {
     {BodyPart::RLowerArm, Joint::RElbow, Joint::RWrist, 0.04, 0.08, 0.0},
     {BodyPart::LUpperLeg, Joint::LHip, Joint::LKnee, 0.075, 0.0, 0.0},
     {BodyPart::RUpperLeg, Joint::RHip, Joint::RKnee, 0.075, 0.0, 0.0},
-    {BodyPart::LLowerLeg, Joint::LKnee, Joint::LAnkle, 0.055, 0.0, 0.0},
-    {BodyPart::RLowerLeg, Joint::RKnee, Joint::RAnkle, 0.055, 0.0, 0.0},
+    {BodyPart::LLowerLeg, Joint::LKnee, Joint::LAnkle, 0.055, 0.05, 0.0},
+    {BodyPart::RLowerLeg, Joint::RKnee, Joint::RAnkle, 0.055, 0.05, 0.0},
 };
 
 }  // namespace
@@ -49,6 +49,10 @@ BodyModel BodyModel::fromSkeleton(const Skeleton& skeleton) {
     c.length = (skeleton[s.distal] - skeleton[s.proximal]).norm();
   }
   return model;
+}
+
+void BodyModel::updateLengths(const Skeleton& skeleton) {
+  for (Cylinder& c : cylinders_) c.length = (skeleton[c.distal] - skeleton[c.proximal]).norm();
 }
 
 void BodyModel::axis(BodyPart p, const Skeleton& pose, Eigen::Vector3d& start,

@@ -3,12 +3,14 @@
 #include <spdlog/spdlog.h>
 
 #include "voxcap/core/state_codec.h"
+#include "voxcap/init/body_fit.h"
 
 namespace voxcap {
 
 void InitStage::declareOptions(Options& options) {
   options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &torso_threshold_, 0.5);
   options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_, false);
+  options.add("fit_body", "fit the initial pose and bone lengths to the frame's voxels (ours, body_fit.h)", &fit_body_, true);
   options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
 }
 
@@ -52,6 +54,9 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
   done_ = true;
   out.pose = r.pose;
   out.model = r.model;
+  if (fit_body_ && cloud.cloud && out.model) {
+    fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, out.pose, *out.model);
+  }
   out.reinitialised = true;
   out.fitness = 1.0;
   return out;

@@ -18,6 +18,7 @@ void TrackStage::declareOptions(Options& o) {
   o.add("labelling", "voxel labelling: mahalanobis (paper Eq. 5) or cylinder (distance to the model)", &labelling_,
         std::string("mahalanobis"));
   o.add("constant_velocity", "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}", &constant_velocity_, false);
+  o.add("articulated_fit", "refine all segments together so model and voxels agree both ways (ours, docs/method.md)", &articulated_fit_, true);
   o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it lowers the residual but moves joints away on our data (docs/method.md)", &global_fit_, false);
   o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
   o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.4);
@@ -48,6 +49,7 @@ void TrackStage::prepare(const StageContext& context) {
   o.labelling = parseLabelMethod(labelling_);
   o.constant_velocity = constant_velocity_;
   o.global_fit = global_fit_;
+  o.articulated_fit = articulated_fit_;
   o.surface_for_limbs = surface_for_limbs_;
   o.limb.max_distance = static_cast<float>(max_pair_distance_);
   o.limb.iterations = icp_iterations_;

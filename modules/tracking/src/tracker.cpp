@@ -60,15 +60,19 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
   return cloud;
 }
 
+Eigen::Vector3d torsoLeft(const Skeleton& pose) {
+  Eigen::Vector3d l = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
+  const Eigen::Vector3d axis = (pose[Joint::Pelvis] - pose[Joint::Neck]).normalized();
+  l -= l.dot(axis) * axis;
+  return l.normalized();
+}
+
 void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
   pose_ = previous_ = pose;
   model_ = model;
   head_to_neck_ = (pose[Joint::Head] - pose[Joint::Neck]).norm();
   torso_length_ = (pose[Joint::Pelvis] - pose[Joint::Neck]).norm();
-  Eigen::Vector3d l = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
-  const Eigen::Vector3d axis = (pose[Joint::Pelvis] - pose[Joint::Neck]).normalized();
-  l -= l.dot(axis) * axis;
-  left_ = l.normalized();
+  left_ = torsoLeft(pose);
   initialised_ = true;
 }
 
@@ -266,6 +270,24 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, target, pose);
   applyJointLimits(pose);
 
+  // Ours: every segment adjusted together against the voxels, both ways (articulated_fit.h), from
+  // two starts: the hierarchical pose above and the plain prediction. The lower cost wins: the
+  // hierarchy's searches find fast limbs, the prediction survives the frames where a step of the
+  // hierarchy goes wrong (a head or torso fit pulled aside, a limb sent into the wrong voxels).
+  bool refitted = false;
+  if (options_.articulated_fit) {
+    std::vector<Eigen::Vector3f> occupied;
+    occupied.reserve(cloud.size());
+    for (const VoxelPoint& v : cloud) occupied.emplace_back(v.x, v.y, v.z);
+    const DistanceField field(occupied, voxel_size);
+    Skeleton from_prediction = pred;
+    const ArticulatedFit a = fitArticulated(body, field, model_, pose, options_.articulated);
+    const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, options_.articulated);
+    if (b.cost_after < a.cost_after) pose = from_prediction;
+    applyJointLimits(pose);
+    refitted = true;
+  }
+
   // Step 4: the global fit on the surface voxels (Eq. 6).
   if (options_.global_fit && surface.size() > 50) {
     std::vector<Eigen::Vector3f> model_points;
@@ -309,7 +331,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
 
   previous_ = pose_;
   pose_ = pose;
-  left_ = torso.left;
+  left_ = refitted ? torsoLeft(pose) : torso.left;
   r.pose = pose;
   r.ok = true;
   return r;

@@ -47,6 +47,9 @@ class BodyModel {
   // Cylinders with typical adult radii and the bone lengths of `skeleton` (which must be complete).
   static BodyModel fromSkeleton(const Skeleton& skeleton);
 
+  // Cylinder lengths from the bone lengths of `skeleton` (radii kept).
+  void updateLengths(const Skeleton& skeleton);
+
   const Cylinder& cylinder(BodyPart p) const { return cylinders_[idx(p) - 1]; }
   Cylinder& cylinder(BodyPart p) { return cylinders_[idx(p) - 1]; }
   const std::array<Cylinder, kNumParts>& cylinders() const { return cylinders_; }

@@ -28,7 +28,7 @@ class InitStage : public Stage {
 
  private:
   double torso_threshold_ = 0.5;
-  bool every_frame_ = false;
+  bool every_frame_ = false, fit_body_ = true;
   int max_tries_ = 120;
   StageContext context_;
   std::unique_ptr<Initializer> initializer_;

@@ -7,7 +7,8 @@
 //                 with the torso;
 //   4.3 limbs   - prediction X^t = X^{t-1} (or constant velocity), refined per segment by a
 //                 direction-set search (limb_search.h), voxel labelling by Eq. (5),
-//                 bottom-up constrained ICP per segment with joint limits, global SVD fit (Eq. 6);
+//                 bottom-up constrained ICP per segment with joint limits, then (ours) a whole-body
+//                 articulated fit of model and voxels both ways, and the global SVD fit (Eq. 6);
 //   fitness     - the smaller of the fraction of voxels the fitted model explains and the fraction
 //                 of the model's surface that voxels support; and the mean voxel-to-model distance.
 
@@ -17,6 +18,7 @@
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/state_codec.h"
 #include "voxcap/core/voxel_point.h"
+#include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/tracking/head_tracker.h"
 #include "voxcap/tracking/limb_icp.h"
 #include "voxcap/tracking/torso_tracker.h"
@@ -28,8 +30,10 @@ struct TrackerOptions {
   HeadOptions head;
   TorsoOptions torso;
   LimbFitOptions limb;
+  ArticulatedFitOptions articulated;
   LabelMethod labelling = LabelMethod::Mahalanobis;
   bool constant_velocity = false;
+  bool articulated_fit = true;  // whole-body refinement after the limbs (articulated_fit.h)
   bool global_fit = false;  // Eq. (6); see track_stage.cpp for why it is off by default
   bool surface_for_limbs = true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
@@ -74,6 +78,9 @@ class HierarchicalTracker {
   Eigen::Vector3d left_ = Eigen::Vector3d::UnitY();
   double head_to_neck_ = 0.17, torso_length_ = 0.5;
 };
+
+// The torso's left direction (unit, perpendicular to its axis) from the shoulders and hips.
+Eigen::Vector3d torsoLeft(const Skeleton& pose);
 
 // Model points of one part as a cloud labelled with the part: the axis and rings at half and full
 // radius, so that they match middle and surface voxels alike.

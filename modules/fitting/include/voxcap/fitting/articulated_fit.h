@@ -1,0 +1,50 @@
+#pragma once
+// Whole-body articulated refinement (ours, beyond paper Sec. 4.3): after the hierarchical steps,
+// every limb segment, the head and the whole body are adjusted together so that the cylinder model
+// and the voxels agree both ways:
+//   E(theta) = 1/N_v sum_v min(d_model(v), a)^2 + w / N_m sum_m min(d_voxels(m), b)^2
+// d_model(v): distance from voxel v to the nearest cylinder of the model (0 inside one);
+// d_voxels(m): distance from a point m on a cylinder's surface to the nearest voxel (0 on the
+// subject), from a DistanceField. The first term pulls the model over unexplained voxels, the second
+// pushes it out of empty space (a limb cannot hide inside the torso or drift off the body). Voxels
+// farther than `a` from every part (the visual hull's phantom volume) and model points farther than
+// `b` from the subject weigh no more. A third term keeps the arms out of the torso: both terms above
+// are content with a forearm hidden inside it (inside the voxels, every voxel still explained). A
+// fourth holds back the turn about the torso axis, which a round torso does not tell.
+// theta: 33 parameters, increments of the root translation, the whole-body rotation about the
+// pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
+// (bone lengths never change). Solved by Levenberg-Marquardt with forward-difference Jacobians;
+// only the parts a parameter moves are recomputed.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "voxcap/core/body_model.h"
+#include "voxcap/fitting/distance_field.h"
+
+namespace voxcap {
+
+struct ArticulatedFitOptions {
+  int iterations = 4;
+  int max_voxels = 800;       // voxels in the first term (an even subsample beyond that)
+  double voxel_reach = 0.05;  // a, metres
+  double model_reach = 0.10;  // b, metres
+  double model_weight = 2.0;  // w
+  double spacing = 0.03;      // model surface samples, metres apart
+  double penetration = 0.8;   // an arm's axis may come no closer to the torso's than this many torso radii
+  double penetration_weight = 4.0;
+  double twist_weight = 0.01;  // cost per radian^2 of turning the whole body about the torso axis
+};
+
+struct ArticulatedFit {
+  bool applied = false;
+  double cost_before = 0.0, cost_after = 0.0;  // E, metres^2
+  int iterations = 0;
+};
+
+// Refines `pose` in place; `voxels` are the subject's (non-interior) voxels, `field` the distance to
+// all of them.
+ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
+                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options = {});
+
+}  // namespace voxcap

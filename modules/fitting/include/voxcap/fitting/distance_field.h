@@ -1,0 +1,36 @@
+#pragma once
+// Distance from any point to the nearest occupied voxel (0 inside the voxels), on a dense grid
+// around a voxel set: the exact Euclidean distance transform of Felzenszwalb & Huttenlocher
+// (three 1-D passes of the lower envelope of parabolas), read back with trilinear interpolation.
+// The distance is to the voxel's boundary, not its centre: the nearest centre's distance less half a
+// voxel (0 within half a voxel of a centre), so that a surface sampled where the subject's surface
+// is (between the last occupied and the first empty centre) reads about 0, not half a voxel.
+// Used by the articulated fit (articulated_fit.h) to ask "is this model point on the subject?".
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace voxcap {
+
+class DistanceField {
+ public:
+  // `voxels`: voxel centres on a grid of `voxel_size` metres. The field covers their bounding box
+  // grown by `margin` metres; outside it the distance is `margin` (a far bound, not exact).
+  DistanceField(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, double margin = 0.16);
+
+  // Metres; trilinear between cell centres.
+  double distance(const Eigen::Vector3d& x) const;
+  bool empty() const { return cells_.empty(); }
+
+ private:
+  double at(int i, int j, int k) const;
+  Eigen::Vector3d origin_;  // corner of cell (0, 0, 0)
+  double size_ = 0, far_ = 0;
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<float> cells_;  // metres, x fastest
+};
+
+// Squared distances along one line: f[i] is 0 (occupied) or a large value; result in cell units^2.
+void distanceTransform1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z);
+
+}  // namespace voxcap

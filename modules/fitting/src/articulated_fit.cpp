@@ -1,0 +1,272 @@
+#include "voxcap/fitting/articulated_fit.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace voxcap {
+namespace {
+
+constexpr int kParams = 33;
+using Params = Eigen::Matrix<double, kParams, 1>;
+
+struct Rigid {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector3d operator()(const Eigen::Vector3d& x) const { return R * x + t; }
+  // This motion after `inner`.
+  Rigid after(const Rigid& inner) const { return {R * inner.R, R * inner.t + t}; }
+};
+
+// Rotation by the rotation vector w about `pivot`.
+Rigid about(const Eigen::Vector3d& w, const Eigen::Vector3d& pivot) {
+  Rigid m;
+  const double angle = w.norm();
+  if (angle > 1e-12) m.R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+  m.t = pivot - m.R * pivot;
+  return m;
+}
+
+struct Chain {
+  Joint a, b, c;
+  BodyPart upper, lower;
+};
+const Chain kChains[4] = {
+    {Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm},
+    {Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm},
+    {Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg},
+    {Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg},
+};
+
+// The part whose motion a joint follows: the one it ends (the elbow ends the upper arm); the torso
+// carries the neck, pelvis, shoulders and hips.
+BodyPart carrier(Joint j) {
+  switch (j) {
+    case Joint::Head: return BodyPart::Head;
+    case Joint::LElbow: return BodyPart::LUpperArm;
+    case Joint::RElbow: return BodyPart::RUpperArm;
+    case Joint::LWrist: return BodyPart::LLowerArm;
+    case Joint::RWrist: return BodyPart::RLowerArm;
+    case Joint::LKnee: return BodyPart::LUpperLeg;
+    case Joint::RKnee: return BodyPart::RUpperLeg;
+    case Joint::LAnkle: return BodyPart::LLowerLeg;
+    case Joint::RAnkle: return BodyPart::RLowerLeg;
+    default: return BodyPart::Torso;
+  }
+}
+
+using Motions = std::array<Rigid, kNumParts>;  // index: part id - 1
+
+Motions partMotions(const Params& p, const Skeleton& pose) {
+  Motions m;
+  Rigid global = about(p.segment<3>(3), pose[Joint::Pelvis]);
+  global.t += p.segment<3>(0);
+  m[idx(BodyPart::Torso) - 1] = global;
+  m[idx(BodyPart::Head) - 1] = global.after(about(p.segment<3>(6), pose[Joint::Neck]));
+  for (int i = 0; i < 4; ++i) {
+    const Chain& c = kChains[i];
+    const Rigid upper = global.after(about(p.segment<3>(9 + 6 * i), pose[c.a]));
+    m[idx(c.upper) - 1] = upper;
+    m[idx(c.lower) - 1] = upper.after(about(p.segment<3>(12 + 6 * i), pose[c.b]));
+  }
+  return m;
+}
+
+Skeleton movedPose(const Skeleton& pose, const Motions& m) {
+  Skeleton out = pose;
+  for (int j = 0; j < kNumJoints; ++j) out.position[j] = m[idx(carrier(static_cast<Joint>(j))) - 1](pose.position[j]);
+  return out;
+}
+
+constexpr unsigned kAllParts = (1u << kNumParts) - 1;
+
+// The parts parameter k moves (bit i: part id i + 1).
+unsigned movedParts(int k) {
+  const int block = k / 3;
+  if (block < 2) return kAllParts;
+  if (block == 2) return 1u << (idx(BodyPart::Head) - 1);
+  const Chain& c = kChains[(block - 3) / 2];
+  const unsigned lower = 1u << (idx(c.lower) - 1);
+  return (block - 3) % 2 == 0 ? (lower | 1u << (idx(c.upper) - 1)) : lower;
+}
+
+// A model surface point: its part, where along the part's axis (0..1), and its direction around it
+// in the part's own frame (carried by the part's rotation).
+struct SurfaceSample {
+  int part;
+  double t, c, s;
+};
+
+class Problem {
+ public:
+  Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field, const BodyModel& model,
+          const ArticulatedFitOptions& o)
+      : field_(field), model_(model), o_(o) {
+    const std::size_t stride = std::max<std::size_t>(1, (voxels.size() + o.max_voxels - 1) / std::max(1, o.max_voxels));
+    for (std::size_t i = 0; i < voxels.size(); i += stride) voxels_.push_back(voxels[i].cast<double>());
+  }
+
+  // Linearise at `pose`, `twist` radians turned about the torso axis since the fit began.
+  void setPose(const Skeleton& pose, double twist) {
+    pose_ = pose;
+    twist_ = twist;
+    torso_axis_ = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+    samples_.clear();
+    for (int p = 0; p < kNumParts; ++p) {
+      Eigen::Vector3d a, b;
+      model_.axis(partAt(p), pose, a, b);
+      const Eigen::Vector3d u = (b - a).normalized();
+      v_[p] = u.unitOrthogonal();
+      w_[p] = u.cross(v_[p]);
+      const double len = (b - a).norm(), r = model_.cylinder(partAt(p)).radius;
+      if (!(len > 1e-9) || !std::isfinite(r)) continue;
+      const int rings = std::max(2, static_cast<int>(std::ceil(len / o_.spacing)) + 1);
+      const int around = std::max(6, static_cast<int>(std::ceil(2 * M_PI * r / o_.spacing)));
+      for (int i = 0; i < rings; ++i)
+        for (int k = 0; k < around; ++k) {
+          const double angle = 2 * M_PI * k / around;
+          samples_.push_back({p, static_cast<double>(i) / (rings - 1), std::cos(angle), std::sin(angle)});
+        }
+    }
+    // Axis points of the arms, which may not sink deep into the torso.
+    axis_.clear();
+    for (BodyPart part : {BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm}) {
+      const bool upper = part == BodyPart::LUpperArm || part == BodyPart::RUpperArm;
+      for (int i = 0; i < 6; ++i) axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
+    }
+    dist_.resize(voxels_.size() * kNumParts);
+    for (std::size_t i = 0; i < voxels_.size(); ++i)
+      for (int p = 0; p < kNumParts; ++p) dist_[i * kNumParts + p] = model_.distanceToPart(partAt(p), pose, voxels_[i]);
+    wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
+    wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
+    wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
+    have_r0_ = false;
+    residuals(Params::Zero(), kAllParts, r0_);
+    have_r0_ = true;
+  }
+
+  std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + 1; }
+  double twistOf(const Params& p) const { return p.segment<3>(3).dot(torso_axis_); }
+  const Eigen::VectorXd& r0() const { return r0_; }
+
+  // Residuals after the increment p, recomputing only the parts in `moved`.
+  void residuals(const Params& p, unsigned moved, Eigen::VectorXd& r) const {
+    const Motions m = partMotions(p, pose_);
+    const Skeleton moved_pose = movedPose(pose_, m);
+    r.resize(size());
+    for (std::size_t i = 0; i < voxels_.size(); ++i) {
+      double best = o_.voxel_reach;
+      for (int q = 0; q < kNumParts; ++q) {
+        const double d = (moved >> q & 1u) ? model_.distanceToPart(partAt(q), moved_pose, voxels_[i]) : dist_[i * kNumParts + q];
+        best = std::min(best, d);
+      }
+      r[i] = wv_ * best;
+    }
+    std::array<Eigen::Vector3d, kNumParts> start, along, v, w;
+    for (int q = 0; q < kNumParts; ++q) {
+      Eigen::Vector3d a, b;
+      model_.axis(partAt(q), moved_pose, a, b);
+      start[q] = a;
+      along[q] = b - a;
+      v[q] = m[q].R * v_[q] * model_.cylinder(partAt(q)).radius;
+      w[q] = m[q].R * w_[q] * model_.cylinder(partAt(q)).radius;
+    }
+    const std::size_t n = voxels_.size();
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      const SurfaceSample& s = samples_[k];
+      if (have_r0_ && !(moved >> s.part & 1u)) {
+        r[n + k] = r0_[n + k];
+        continue;
+      }
+      const Eigen::Vector3d x = start[s.part] + s.t * along[s.part] + s.c * v[s.part] + s.s * w[s.part];
+      r[n + k] = wm_ * std::min(o_.model_reach, field_.distance(x));
+    }
+    // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
+    const std::size_t n2 = n + samples_.size();
+    const int torso = idx(BodyPart::Torso) - 1;
+    const double limit = o_.penetration * model_.cylinder(BodyPart::Torso).radius;
+    for (std::size_t k = 0; k < axis_.size(); ++k) {
+      const Eigen::Vector3d x = start[axis_[k].part] + axis_[k].t * along[axis_[k].part];
+      const double t = std::clamp((x - start[torso]).dot(along[torso]) / std::max(1e-12, along[torso].squaredNorm()), 0.0, 1.0);
+      r[n2 + k] = wp_ * std::max(0.0, limit - (x - (start[torso] + t * along[torso])).norm());
+    }
+    // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
+    // any turn of the hips, so left free it drifts.
+    r[size() - 1] = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
+  }
+
+  Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
+
+ private:
+  const DistanceField& field_;
+  const BodyModel& model_;
+  ArticulatedFitOptions o_;
+  std::vector<Eigen::Vector3d> voxels_;
+  std::vector<SurfaceSample> samples_, axis_;
+  std::array<Eigen::Vector3d, kNumParts> v_, w_;
+  std::vector<double> dist_;
+  double wv_ = 1, wm_ = 1, wp_ = 1, twist_ = 0;
+  Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
+  bool have_r0_ = false;
+  Skeleton pose_;
+  Eigen::VectorXd r0_;
+};
+
+}  // namespace
+
+ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
+                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options) {
+  ArticulatedFit out;
+  if (voxels.size() < 20 || field.empty() || !pose.complete()) return out;
+  Problem problem(voxels, field, model, options);
+  const double h = 1e-3;  // metres or radians
+  double lambda = 1e-3, twist = 0;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < options.iterations; ++it) {
+    problem.setPose(pose, twist);
+    const Eigen::VectorXd& r0 = problem.r0();
+    const double cost0 = r0.squaredNorm();
+    if (it == 0) out.cost_before = out.cost_after = cost0;
+    J.resize(problem.size(), kParams);
+    for (int k = 0; k < kParams; ++k) {
+      Params p = Params::Zero();
+      p[k] = h;
+      problem.residuals(p, movedParts(k), r);
+      J.col(k) = (r - r0) / h;
+    }
+    const Eigen::Matrix<double, kParams, kParams> A = J.transpose() * J;
+    const Params g = J.transpose() * r0;
+    bool accepted = false;
+    for (int attempt = 0; attempt < 5 && !accepted; ++attempt) {
+      Eigen::Matrix<double, kParams, kParams> H = A;
+      H.diagonal() += lambda * A.diagonal() + Params::Constant(1e-9);
+      Params step = -H.ldlt().solve(g);
+      // No segment turns more than ~17 degrees, nor the body moves more than 5 cm, per iteration.
+      for (int b = 0; b < kParams / 3; ++b) {
+        const double norm = step.segment<3>(3 * b).norm(), cap = b == 0 ? 0.05 : 0.3;
+        if (norm > cap) step.segment<3>(3 * b) *= cap / norm;
+      }
+      if (!step.allFinite()) break;
+      problem.residuals(step, kAllParts, r);
+      const double cost = r.squaredNorm();
+      if (cost < cost0) {
+        pose = problem.apply(step);
+        twist += problem.twistOf(step);
+        out.cost_after = cost;
+        out.applied = true;
+        ++out.iterations;
+        lambda = std::max(1e-6, lambda * 0.3);
+        accepted = true;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!accepted) break;
+  }
+  return out;
+}
+
+}  // namespace voxcap

@@ -1,0 +1,95 @@
+#include "voxcap/fitting/distance_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace voxcap {
+
+void distanceTransform1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z) {
+  const int n = static_cast<int>(f.size());
+  d.resize(n);
+  v.resize(n);
+  z.resize(n + 1);
+  const float inf = std::numeric_limits<float>::infinity();
+  int k = 0;
+  v[0] = 0;
+  z[0] = -inf;
+  z[1] = inf;
+  auto meet = [&](int q, int p) { return ((f[q] + q * q) - (f[p] + p * p)) / (2.0f * (q - p)); };
+  for (int q = 1; q < n; ++q) {
+    float s = meet(q, v[k]);
+    while (s <= z[k]) s = meet(q, v[--k]);  // z[0] = -inf ends the loop
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = inf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const float dq = static_cast<float>(q - v[k]);
+    d[q] = dq * dq + f[v[k]];
+  }
+}
+
+DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, double margin)
+    : size_(voxel_size), far_(margin) {
+  if (voxels.empty() || !(voxel_size > 0)) return;
+  Eigen::Vector3d lo = voxels[0].cast<double>(), hi = lo;
+  for (const auto& p : voxels) lo = lo.cwiseMin(p.cast<double>()), hi = hi.cwiseMax(p.cast<double>());
+  const int pad = static_cast<int>(std::ceil(margin / voxel_size));
+  origin_ = lo - Eigen::Vector3d::Constant((pad + 0.5) * voxel_size);
+  nx_ = static_cast<int>(std::lround((hi.x() - lo.x()) / voxel_size)) + 2 * pad + 1;
+  ny_ = static_cast<int>(std::lround((hi.y() - lo.y()) / voxel_size)) + 2 * pad + 1;
+  nz_ = static_cast<int>(std::lround((hi.z() - lo.z()) / voxel_size)) + 2 * pad + 1;
+  const float big = 1e10f;
+  cells_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, big);
+  auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i; };
+  for (const auto& p : voxels) {
+    const Eigen::Vector3d c = (p.cast<double>() - origin_) / voxel_size;
+    const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
+              k = static_cast<int>(std::floor(c.z()));
+    if (i >= 0 && j >= 0 && k >= 0 && i < nx_ && j < ny_ && k < nz_) cells_[index(i, j, k)] = 0;
+  }
+  std::vector<float> f, d, z;
+  std::vector<int> v;
+  auto pass = [&](int n, int lines_a, int lines_b, auto cell) {
+    f.resize(n);
+    for (int b = 0; b < lines_b; ++b)
+      for (int a = 0; a < lines_a; ++a) {
+        for (int q = 0; q < n; ++q) f[q] = cells_[cell(q, a, b)];
+        distanceTransform1d(f, d, v, z);
+        for (int q = 0; q < n; ++q) cells_[cell(q, a, b)] = d[q];
+      }
+  };
+  pass(nx_, ny_, nz_, [&](int q, int a, int b) { return index(q, a, b); });
+  pass(ny_, nx_, nz_, [&](int q, int a, int b) { return index(a, q, b); });
+  pass(nz_, nx_, ny_, [&](int q, int a, int b) { return index(a, b, q); });
+  // From the nearest centre to the nearest voxel's boundary: half a voxel less (a cube's inscribed
+  // half-width; the carved surface lies between the last occupied and the first empty centre).
+  const float half = 0.5f * static_cast<float>(voxel_size);
+  for (float& c : cells_) c = std::clamp(std::sqrt(c) * static_cast<float>(voxel_size) - half, 0.0f, static_cast<float>(far_));
+}
+
+double DistanceField::at(int i, int j, int k) const {
+  if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) return far_;
+  return cells_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i];
+}
+
+double DistanceField::distance(const Eigen::Vector3d& x) const {
+  if (cells_.empty()) return far_;
+  // Cell centres sit at origin + (i + 0.5) * size.
+  const Eigen::Vector3d c = (x - origin_) / size_ - Eigen::Vector3d::Constant(0.5);
+  const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
+            k = static_cast<int>(std::floor(c.z()));
+  const double fx = c.x() - i, fy = c.y() - j, fz = c.z() - k;
+  double r = 0;
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx)
+        r += (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy) * (dz ? fz : 1 - fz) * at(i + dx, j + dy, k + dz);
+  return r;
+}
+
+}  // namespace voxcap

@@ -1,0 +1,24 @@
+#pragma once
+// The initial pose fitted to the frame's voxels (ours, after paper Sec. 3.3): the skeleton from the
+// labelled voxels places joints from junction voxels and prior lengths, several centimetres off; the
+// articulated fit (voxcap/fitting/articulated_fit.h) then moves the whole model and every segment
+// until model and voxels agree both ways. First the shoulders and hips are squared to the torso
+// axis (the fit carries them rigidly with the torso). Bone lengths are kept: fitting them too was
+// tried and made the start worse (docs/method.md): where a knee or elbow lies along a limb is
+// next to invisible to a cylinder model at 2 cm voxels.
+
+#include "voxcap/core/body_model.h"
+#include "voxcap/core/voxel_point.h"
+
+namespace voxcap {
+
+struct BodyFitOptions {
+  int iterations = 15;
+};
+
+// Refines `pose` (and the model's cylinder lengths, for the squared shoulders and hips) in place;
+// false (nothing changed) when the cloud is too small to fit.
+bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
+                     const BodyFitOptions& options = {});
+
+}  // namespace voxcap

@@ -1,0 +1,59 @@
+#include "voxcap/init/body_fit.h"
+
+#include "voxcap/fitting/articulated_fit.h"
+#include "voxcap/fitting/distance_field.h"
+
+namespace voxcap {
+namespace {
+
+bool descendsFrom(Joint j, Joint ancestor) {
+  for (Joint k = j; k != Joint::Pelvis; k = jointParent(k))
+    if (k == ancestor) return true;
+  return false;
+}
+
+// Shoulders and hips made symmetric about the neck and the pelvis along one left direction
+// perpendicular to the torso axis (keeping their widths and how far below the neck the shoulders
+// sit), each arm and leg moved with its joint: the fit carries them rigidly with the torso, so a
+// tilt the junction voxels left in them would stay for good.
+void squareTorso(Skeleton& pose) {
+  const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
+  left = (left - left.dot(up) * up).normalized();
+  if (!left.allFinite()) return;
+  for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
+                                     std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {
+    const double half = 0.5 * (pose[l] - pose[r]).norm();
+    const double along = (0.5 * (pose[l] + pose[r]) - pose[centre]).dot(up);
+    for (const auto& [joint, side] : {std::make_pair(l, 1.0), std::make_pair(r, -1.0)}) {
+      const Eigen::Vector3d shift = pose[centre] + along * up + side * half * left - pose[joint];
+      for (int k = 0; k < kNumJoints; ++k)
+        if (descendsFrom(static_cast<Joint>(k), joint)) pose.position[k] += shift;
+    }
+  }
+}
+
+}  // namespace
+
+bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
+                     const BodyFitOptions& options) {
+  std::vector<Eigen::Vector3f> all, boundary;
+  all.reserve(cloud.size());
+  for (const VoxelPoint& v : cloud) {
+    all.emplace_back(v.x, v.y, v.z);
+    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior) boundary.emplace_back(v.x, v.y, v.z);
+  }
+  if (boundary.size() < 50 || !pose.complete()) return false;
+  const DistanceField field(all, voxel_size);
+  ArticulatedFitOptions o;
+  o.iterations = options.iterations;
+  o.max_voxels = 3000;
+  Skeleton fitted = pose;
+  squareTorso(fitted);
+  if (!fitArticulated(boundary, field, model, fitted, o).applied) return false;
+  pose = fitted;
+  model.updateLengths(pose);  // the torso squared: the shoulder and hip widths may have changed
+  return true;
+}
+
+}  // namespace voxcap
