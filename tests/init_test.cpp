@@ -4,6 +4,8 @@
 
 #include "scene.h"
 #include "voxcap/eval/pose_error.h"
+#include "voxcap/carving/carver.h"
+#include "voxcap/init/body_fit.h"
 #include "voxcap/init/initializer.h"
 #include "voxcap/init/region_model.h"
 #include "voxcap/init/skeleton2d.h"
@@ -11,6 +13,7 @@
 #include "voxcap/synth/procedural_body.h"
 #include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
+#include "voxcap/voxel_classes/voxel_classifier.h"
 
 using namespace voxcap;
 
@@ -117,4 +120,43 @@ TEST_CASE("the initial 3D pose of a walking frame is within 90 mm (Eq. 7) with t
   // Equal left and right bone lengths.
   CHECK(r.pose.boneLength(Joint::LKnee) == Approx(r.pose.boneLength(Joint::RKnee)));
   CHECK(r.pose.boneLength(Joint::LWrist) == Approx(r.pose.boneLength(Joint::RWrist)));
+}
+
+TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels", "[init]") {
+  // The generator's body at a walking frame, carved from the he4 rig; the start skews the torso the
+  // way junction voxels do (hips shifted aside, shoulders tilted) and swings the arms 15 degrees.
+  const Rig rig = rigPreset("he4");
+  const Skeleton truth = builtinMotion("walk", 60, 60).frames[20];
+  const VoxelGrid grid(captureVolume(rig), 0.02);
+  const LookupTable table = LookupTable::build(rig, grid);
+  std::vector<cv::Mat> masks(rig.cameras.size());
+  const auto body = proceduralBody(truth, BodyBuild{});
+  for (std::size_t c = 0; c < rig.cameras.size(); ++c) BodyRenderer(rig.cameras[c]).render(body, masks[c]);
+  LabelledCloud::Ptr carved(new LabelledCloud);
+  Carver(table).carve(masks, {}, 0, *carved);
+  VoxelClassifier classes;
+  classes.setInputCloud(carved);
+  classes.setVoxelSize(0.02);
+  LabelledCloud cloud;
+  classes.filter(cloud);
+
+  Skeleton start = truth;
+  const Eigen::Vector3d aside(0.0, 0.05, 0.0);
+  for (Joint j : {Joint::LHip, Joint::LKnee, Joint::LAnkle}) start.set(j, start[j] + aside);
+  for (Joint j : {Joint::LShoulder, Joint::LElbow, Joint::LWrist}) start.set(j, start[j] - Eigen::Vector3d(0, 0, 0.04));
+  for (const auto& [sh, el, wr] : {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+                                   std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(15 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    for (Joint j : {el, wr}) start.set(j, start[sh] + R * (start[j] - start[sh]));
+  }
+  BodyModel model = BodyModel::fromSkeleton(start);
+  Skeleton pose = start;
+  REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model));
+  CAPTURE(poseErrorMm(truth, start), poseErrorMm(truth, pose));
+  CHECK(poseErrorMm(truth, start) > 35.0);
+  CHECK(poseErrorMm(truth, pose) < 0.6 * poseErrorMm(truth, start));  // measured 42 -> 23 mm
+  // The shoulders and hips came out square to the torso axis.
+  const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  CHECK(std::abs((pose[Joint::LShoulder] - pose[Joint::RShoulder]).normalized().dot(up)) < 1e-6);
+  CHECK(std::abs((pose[Joint::LHip] - pose[Joint::RHip]).normalized().dot(up)) < 1e-6);
 }

@@ -21,7 +21,7 @@
 
 using namespace voxcap;
 
-TEST_CASE("a short clean walk is tracked under 50 mm mean from its first pose", "[track_sequence]") {
+TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", "[track_sequence]") {
   // The tracker alone (Sec. 4), started from the generator's first pose: initialisation is tested
   // on its own in init_test.cpp.
   const Rig rig = rigPreset("he4");
@@ -51,8 +51,7 @@ TEST_CASE("a short clean walk is tracked under 50 mm mean from its first pose", 
     ++n;
   }
   CAPTURE(sum / n);
-  printf("WALK %.1f\n", sum / n);
-  CHECK(sum / n < 50.0);  // measured 44.7 mm; the issue asks for 40 (not met yet)
+  CHECK(sum / n < 40.0);  // the issue's figure; measured 16.6 mm (44.7 before the articulated fit)
 }
 
 TEST_CASE("frames without the subject give empty rows and tracking resumes when it returns", "[track_sequence]") {

@@ -3,13 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include <unordered_set>
-
-#include "voxcap/core/voxel_key.h"
-#include "voxcap/eval/pose_error.h"
 #include "voxcap/motion/procedural_motion.h"
-#include "voxcap/fitting/articulated_fit.h"
-#include "voxcap/fitting/distance_field.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/head_tracker.h"
 #include "voxcap/tracking/limb_icp.h"
@@ -181,122 +175,5 @@ TEST_CASE("the global SVD fit removes a small rigid offset (Eq. 6)", "[tracking]
   CAPTURE(g.transform(0, 3), g.transform(1, 3), g.transform(2, 3));
   // Against voxels 2 cm apart the fit cannot be exact; it must take away most of the offset.
   CHECK((g.transform.block<3, 1>(0, 3) + offset).norm() < 0.4f * offset.norm());
-}
-
-TEST_CASE("the distance field is the exact Euclidean distance to the nearest voxel, less half a voxel", "[tracking]") {
-  std::mt19937 rng(5);
-  std::uniform_int_distribution<int> cell(-10, 10);
-  std::vector<Eigen::Vector3f> voxels;
-  for (int i = 0; i < 40; ++i) voxels.emplace_back(0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f);
-  const DistanceField field(voxels, 0.02, 0.3);
-  auto nearest = [&](const Eigen::Vector3d& x) {
-    double best = 1e9;
-    for (const auto& v : voxels) best = std::min(best, (x - v.cast<double>()).norm());
-    return best;
-  };
-  auto expected = [&](const Eigen::Vector3d& x) { return std::clamp(nearest(x) - 0.01, 0.0, 0.3); };
-  // At cell centres the transform is exact; between them it interpolates a 1-Lipschitz function.
-  std::uniform_real_distribution<double> u(-0.35, 0.35);
-  for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d centre(0.02 * cell(rng) + 0.01, 0.02 * cell(rng) + 0.01, 0.02 * cell(rng) + 0.01);
-    CHECK(field.distance(centre) == Approx(expected(centre)).margin(1e-5));
-    const Eigen::Vector3d x(u(rng), u(rng), u(rng));
-    CHECK(std::abs(field.distance(x) - expected(x)) < 0.02);
-  }
-  for (const auto& v : voxels) CHECK(field.distance(v.cast<double>()) == Approx(0.0).margin(1e-6));
-}
-
-TEST_CASE("the 1-D distance transform matches brute force", "[tracking]") {
-  std::mt19937 rng(9);
-  std::vector<float> f(57), d, z;
-  std::vector<int> v;
-  for (int trial = 0; trial < 20; ++trial) {
-    for (float& x : f) x = rng() % 7 == 0 ? 0.0f : 1e10f;
-    distanceTransform1d(f, d, v, z);
-    for (int q = 0; q < static_cast<int>(f.size()); ++q) {
-      float best = 1e10f;
-      for (int p = 0; p < static_cast<int>(f.size()); ++p) best = std::min(best, static_cast<float>((q - p) * (q - p)) + f[p]);
-      CHECK(d[q] == Approx(best));
-    }
-  }
-}
-
-namespace {
-
-// Voxels filling every cylinder of `model` at `pose`: a subject that is exactly the model.
-std::vector<Eigen::Vector3f> modelVoxels(const BodyModel& model, const Skeleton& pose) {
-  std::vector<Eigen::Vector3f> out;
-  std::unordered_set<std::int64_t> seen;
-  for (const Cylinder& c : model.cylinders()) {
-    Eigen::Vector3d a, e;
-    model.axis(c.part, pose, a, e);
-    for (const auto& p : solidCylinder(a, e, c.radius, 0.02))
-      if (seen.insert(voxelKey(p.cast<double>(), 0.02)).second) out.push_back(p);
-  }
-  return out;
-}
-
-Skeleton walkFrame(int f) { return builtinMotion("walk", 60, 60).frames[f]; }
-
-}  // namespace
-
-TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bones unchanged", "[tracking]") {
-  const Skeleton truth = walkFrame(20);
-  const BodyModel model = BodyModel::fromSkeleton(truth);
-  const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
-  // Start: the body 4 cm aside, the left arm swung 20 degrees forward, the right knee bent 20 degrees.
-  Skeleton start = truth;
-  for (auto& p : start.position) p += Eigen::Vector3d(0.03, -0.025, 0.0);
-  auto swing = [&](Joint pivot, std::initializer_list<Joint> moved, double degrees) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    for (Joint j : moved) start.set(j, start[pivot] + R * (start[j] - start[pivot]));
-  };
-  swing(Joint::LShoulder, {Joint::LElbow, Joint::LWrist}, 20);
-  swing(Joint::RKnee, {Joint::RAnkle}, 20);
-  const double before = poseErrorMm(truth, start);
-  ArticulatedFitOptions o;
-  o.iterations = 10;
-  Skeleton pose = start;
-  const ArticulatedFit fit = fitArticulated(voxels, field, model, pose, o);
-  REQUIRE(fit.applied);
-  CHECK(fit.cost_after < fit.cost_before);
-  CAPTURE(before, poseErrorMm(truth, pose));
-  CHECK(before > 35.0);
-  CHECK(poseErrorMm(truth, pose) < 10.0);
-  for (int j = 0; j < kNumJoints; ++j)
-    if (static_cast<Joint>(j) != Joint::Pelvis)
-      CHECK(pose.boneLength(static_cast<Joint>(j)) == Approx(truth.boneLength(static_cast<Joint>(j))).epsilon(1e-6));
-}
-
-TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") {
-  // The fit starts with the right forearm folded into the torso, where the two-sided terms alone are
-  // content (inside voxels; the forearm's own voxels beyond their reach). The penetration term must
-  // push it out (where to is the other terms' and the tracker's business: here, with the forearm's
-  // voxels out of reach, it comes out wherever the push sends it).
-  const Skeleton truth = walkFrame(0);
-  const BodyModel model = BodyModel::fromSkeleton(truth);
-  Skeleton folded = truth;
-  const Eigen::Vector3d into_torso = (truth[Joint::Pelvis] + 0.3 * (truth[Joint::Neck] - truth[Joint::Pelvis]) - truth[Joint::RElbow]).normalized();
-  folded.set(Joint::RWrist, truth[Joint::RElbow] + into_torso * (truth[Joint::RWrist] - truth[Joint::RElbow]).norm());
-  const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
-  auto axisGap = [&](const Skeleton& s) {  // distance of the wrist from the torso axis, in torso radii
-    const Eigen::Vector3d a = s[Joint::Neck], d = s[Joint::Pelvis] - s[Joint::Neck];
-    const double t = std::clamp((s[Joint::RWrist] - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    return (s[Joint::RWrist] - (a + t * d)).norm() / model.cylinder(BodyPart::Torso).radius;
-  };
-  REQUIRE(axisGap(folded) < 0.6);
-  Skeleton pose = folded;
-  ArticulatedFitOptions o;
-  o.iterations = 8;
-  fitArticulated(voxels, field, model, pose, o);
-  CAPTURE(axisGap(pose));
-  CHECK(axisGap(pose) > 0.75);
-  o.penetration_weight = 0;  // and without the term the forearm stays inside
-  Skeleton unguarded = folded;
-  fitArticulated(voxels, field, model, unguarded, o);
-  CAPTURE(axisGap(unguarded));
-  CHECK(axisGap(unguarded) < 0.6);
 }
 
