@@ -232,6 +232,10 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
     if (it == 0) out.cost_before = out.cost_after = cost0;
     J.resize(problem.size(), kParams);
     for (int k = 0; k < kParams; ++k) {
+      if (k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u)) {
+        J.col(k).setZero();  // a held limb: no step
+        continue;
+      }
       Params p = Params::Zero();
       p[k] = h;
       problem.residuals(p, movedParts(k), r);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "voxcap/init/body_fit.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
 #include "voxcap/plot/pose_overlay.h"
@@ -90,9 +91,18 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.reason);
     return out;
   }
-  tracker_->reset(r.pose, r.model);
-  out.pose = r.pose;
-  out.model = r.model;
+  // The subject stays who the first initialisation found: its bone lengths and radii are kept, the
+  // new pose taking only its directions from the initialiser; then fitted to the frame's voxels.
+  Skeleton pose = r.pose;
+  BodyModel model = r.model;
+  if (tracker_->initialised()) {
+    pose = withBoneLengths(r.pose, tracker_->pose());
+    model = tracker_->model();
+  }
+  if (const CloudPayload* cloud = frame.cloud(); cloud && cloud->cloud) fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model);
+  tracker_->reset(pose, model);
+  out.pose = pose;
+  out.model = model;
   out.reinitialised = true;
   out = refineInitial(out, frame);
   spdlog::info("track.hierarchical: frame {}: re-initialised (fitness {:.2f})", f, out.fitness);

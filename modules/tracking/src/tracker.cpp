@@ -74,6 +74,26 @@ void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
   torso_length_ = (pose[Joint::Pelvis] - pose[Joint::Neck]).norm();
   left_ = torsoLeft(pose);
   initialised_ = true;
+  consecutive_faults_ = 0;
+  recent_counts_.clear();
+}
+
+unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double reach) {
+  const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
+                              {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
+  unsigned missing = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& [a, b, c] = chains[i];
+    int near = 0, n = 0;
+    // The outer half of the upper segment and the whole lower one (the inner half is by the torso).
+    for (int k = 0; k <= 10; ++k, ++n) {
+      const double t = 0.5 + 0.05 * k;
+      near += field.distance(pose[a] + t * (pose[b] - pose[a])) <= reach;
+    }
+    for (int k = 0; k <= 10; ++k, ++n) near += field.distance(pose[b] + 0.1 * k * (pose[c] - pose[b])) <= reach;
+    if (near < 0.3 * n) missing |= 1u << i;
+  }
+  return missing;
 }
 
 void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
@@ -197,6 +217,23 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     r.note = "no subject in view (" + std::to_string(body.size()) + " voxels)";
     return r;
   }
+  // An input fault (silhouettes corrupted, half the subject lost): the voxel count far from its
+  // recent median. The frame is skipped and the state kept, for up to `fault_frames` frames in a
+  // row; a change that lasts longer is the subject's own (crouching, partly out of the volume).
+  if (recent_counts_.size() >= 10 && consecutive_faults_ < options_.fault_frames) {
+    std::vector<int> sorted(recent_counts_.begin(), recent_counts_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median = sorted[sorted.size() / 2], ratio = body.size() / median;
+    if (ratio < options_.fault_ratio || ratio > 1.0 / options_.fault_ratio) {
+      ++consecutive_faults_;
+      r.note = "input fault: " + std::to_string(body.size()) + " voxels against a recent median of " +
+               std::to_string(static_cast<int>(median)) + "; frame skipped";
+      return r;
+    }
+  }
+  consecutive_faults_ = 0;
+  recent_counts_.push_back(static_cast<int>(body.size()));
+  if (recent_counts_.size() > 30) recent_counts_.pop_front();
 
   // Step 1 of 4.3 (the prediction), used by every level below.
   // Constant velocity moves the whole body by the root's last displacement, keeping bone lengths.
@@ -274,15 +311,29 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // two starts: the hierarchical pose above and the plain prediction. The lower cost wins: the
   // hierarchy's searches find fast limbs, the prediction survives the frames where a step of the
   // hierarchy goes wrong (a head or torso fit pulled aside, a limb sent into the wrong voxels).
+  // A limb with no voxels near where it is predicted (lost from the silhouettes, cut off by the
+  // volume's edge) is held still relative to the torso rather than sent after whatever voxels are
+  // nearest, from which it would not come back.
   bool refitted = false;
   if (options_.articulated_fit) {
     std::vector<Eigen::Vector3f> occupied;
     occupied.reserve(cloud.size());
     for (const VoxelPoint& v : cloud) occupied.emplace_back(v.x, v.y, v.z);
     const DistanceField field(occupied, voxel_size);
+    ArticulatedFitOptions fit_options = options_.articulated;
+    fit_options.held_chains = missingLimbs(field, pred);
+    const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
+                                {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
+    for (int i = 0; i < 4; ++i)
+      if (fit_options.held_chains >> i & 1u) {
+        const auto& [a, b, c] = chains[i];
+        pose.set(b, pose[a] + (pred[b] - pred[a]));
+        pose.set(c, pose[a] + (pred[c] - pred[a]));
+        r.note += std::string(r.note.empty() ? "" : "; ") + jointName(c) + " limb held (no voxels near it)";
+      }
     Skeleton from_prediction = pred;
-    const ArticulatedFit a = fitArticulated(body, field, model_, pose, options_.articulated);
-    const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, options_.articulated);
+    const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options);
+    const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, fit_options);
     if (b.cost_after < a.cost_after) pose = from_prediction;
     applyJointLimits(pose);
     refitted = true;
@@ -339,6 +390,8 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
 
 void HierarchicalTracker::save(StateWriter& out) const {
   out.flag(initialised_).skeleton(pose_).skeleton(previous_).model(model_).vector3(left_).real(head_to_neck_).real(torso_length_);
+  out.integer(consecutive_faults_).integer(static_cast<long long>(recent_counts_.size()));
+  for (int n : recent_counts_) out.integer(n);
 }
 
 void HierarchicalTracker::restore(StateReader& in) {
@@ -349,6 +402,9 @@ void HierarchicalTracker::restore(StateReader& in) {
   left_ = in.vector3();
   head_to_neck_ = in.real();
   torso_length_ = in.real();
+  consecutive_faults_ = static_cast<int>(in.integer());
+  recent_counts_.clear();
+  for (long long k = in.integer(); k > 0; --k) recent_counts_.push_back(static_cast<int>(in.integer()));
 }
 
 }  // namespace voxcap

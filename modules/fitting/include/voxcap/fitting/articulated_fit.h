@@ -34,6 +34,9 @@ struct ArticulatedFitOptions {
   double penetration = 0.8;   // an arm's axis may come no closer to the torso's than this many torso radii
   double penetration_weight = 4.0;
   double twist_weight = 0.01;  // cost per radian^2 of turning the whole body about the torso axis
+  // Limb chains held still relative to the torso (bit i: left arm, right arm, left leg, right leg),
+  // for limbs whose voxels are missing this frame.
+  unsigned held_chains = 0;
 };
 
 struct ArticulatedFit {

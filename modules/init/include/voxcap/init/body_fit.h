@@ -21,4 +21,8 @@ struct BodyFitOptions {
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
                      const BodyFitOptions& options = {});
 
+// `pose` with the bone lengths of `lengths` (every bone keeps its direction; the root stays), for a
+// re-initialisation that keeps the subject's skeleton found at the first one.
+Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths);
+
 }  // namespace voxcap

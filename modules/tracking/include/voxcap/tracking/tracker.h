@@ -12,6 +12,7 @@
 //   fitness     - the smaller of the fraction of voxels the fitted model explains and the fraction
 //                 of the model's surface that voxels support; and the mean voxel-to-model distance.
 
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,8 @@ struct TrackerOptions {
   bool surface_for_limbs = true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
   int search_samples = 120;          // directions per limb segment in the direction-set search (0: off)
+  double fault_ratio = 0.6;          // a frame with under 0.6x or over 1/0.6x the recent median voxel count is an input fault
+  int fault_frames = 15;             // ... skipped, for at most this many frames in a row
   double search_angle = 0.8;         // radians around the predicted direction
 };
 
@@ -77,7 +80,13 @@ class HierarchicalTracker {
   BodyModel model_;
   Eigen::Vector3d left_ = Eigen::Vector3d::UnitY();
   double head_to_neck_ = 0.17, torso_length_ = 0.5;
+  std::deque<int> recent_counts_;  // voxel counts of the last accepted frames
+  int consecutive_faults_ = 0;
 };
+
+// Limb chains (bit i: left arm, right arm, left leg, right leg) with fewer than 30% of their axis
+// points (outer half of the upper segment, all of the lower) within `reach` of a voxel.
+unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double reach = 0.10);
 
 // The torso's left direction (unit, perpendicular to its axis) from the shoulders and hips.
 Eigen::Vector3d torsoLeft(const Skeleton& pose);
