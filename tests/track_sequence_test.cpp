@@ -141,10 +141,10 @@ double meanOver(const std::vector<double>& e, int from, int to, int* missing) {
 
 }  // namespace
 
-// Known shortfall (issue 9): the tracker drifts during a fault and does not recover, because its
-// fitness (about 0.5 on good and drifted poses alike) does not tell them apart, so no
-// re-initialisation is tried. These cases run and report in CI without failing it ([!mayfail]).
-TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[track_sequence][faults][!mayfail]") {
+// Faults during tracking (issue 9): each is compared with the same walk tracked without the fault.
+// Measured: dark camera 40.3 mm during (clean 37.3), 38.1 after (clean 38.3); corrupted silhouettes
+// 42.6 mm over frames 70-120 (clean 38.3).
+TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[track_sequence][faults]") {
   const CleanRun& clean = cleanRun();
   test::TempDir dir;
   makeWalk(dir.file("ds"));
@@ -167,7 +167,7 @@ TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[tr
 }
 
 TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers within 30 frames",
-          "[track_sequence][faults][!mayfail]") {
+          "[track_sequence][faults]") {
   const CleanRun& clean = cleanRun();
   test::TempDir dir;
   makeWalk(dir.file("ds"));
