@@ -99,6 +99,26 @@ struct SurfaceSample {
   double t, c, s;
 };
 
+// One part's solid as BodyModel::distanceToPart sees it, its axis worked out once for many points.
+struct Capsule {
+  Eigen::Vector3d start, along;
+  double len2 = 0, len = 0, radius = 0;
+  Capsule(const BodyModel& model, BodyPart part, const Skeleton& pose) : radius(model.cylinder(part).radius) {
+    Eigen::Vector3d end;
+    model.axis(part, pose, start, end);
+    along = end - start;
+    len2 = along.squaredNorm();
+    len = std::sqrt(len2);
+  }
+  // Distance from x to the solid, 0 inside (as BodyModel::distanceToPart).
+  double distance(const Eigen::Vector3d& x) const {
+    const double t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
+    const double radial = (x - (start + std::clamp(t, 0.0, 1.0) * along)).norm() - radius;
+    const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
+    return std::max({radial, beyond, 0.0});
+  }
+};
+
 class Problem {
  public:
   Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field, const BodyModel& model,
@@ -137,8 +157,10 @@ class Problem {
       for (int i = 0; i < 6; ++i) axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
     }
     dist_.resize(voxels_.size() * kNumParts);
-    for (std::size_t i = 0; i < voxels_.size(); ++i)
-      for (int p = 0; p < kNumParts; ++p) dist_[i * kNumParts + p] = model_.distanceToPart(partAt(p), pose, voxels_[i]);
+    for (int p = 0; p < kNumParts; ++p) {
+      const Capsule capsule(model_, partAt(p), pose);
+      for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
+    }
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
     wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
@@ -156,22 +178,25 @@ class Problem {
     const Motions m = partMotions(p, pose_);
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
+    std::array<Eigen::Vector3d, kNumParts> start, along, v, w;
+    std::vector<Capsule> capsules;
+    std::vector<int> moved_ids;
+    capsules.reserve(kNumParts);
+    for (int q = 0; q < kNumParts; ++q) {
+      capsules.emplace_back(model_, partAt(q), moved_pose);
+      start[q] = capsules[q].start;
+      along[q] = capsules[q].along;
+      v[q] = m[q].R * v_[q] * capsules[q].radius;
+      w[q] = m[q].R * w_[q] * capsules[q].radius;
+      if (moved >> q & 1u) moved_ids.push_back(q);
+    }
     for (std::size_t i = 0; i < voxels_.size(); ++i) {
       double best = o_.voxel_reach;
-      for (int q = 0; q < kNumParts; ++q) {
-        const double d = (moved >> q & 1u) ? model_.distanceToPart(partAt(q), moved_pose, voxels_[i]) : dist_[i * kNumParts + q];
-        best = std::min(best, d);
-      }
+      const double* cached = &dist_[i * kNumParts];
+      for (int q = 0; q < kNumParts; ++q)
+        if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
+      for (int q : moved_ids) best = std::min(best, capsules[q].distance(voxels_[i]));
       r[i] = wv_ * best;
-    }
-    std::array<Eigen::Vector3d, kNumParts> start, along, v, w;
-    for (int q = 0; q < kNumParts; ++q) {
-      Eigen::Vector3d a, b;
-      model_.axis(partAt(q), moved_pose, a, b);
-      start[q] = a;
-      along[q] = b - a;
-      v[q] = m[q].R * v_[q] * model_.cylinder(partAt(q)).radius;
-      w[q] = m[q].R * w_[q] * model_.cylinder(partAt(q)).radius;
     }
     const std::size_t n = voxels_.size();
     for (std::size_t k = 0; k < samples_.size(); ++k) {
