@@ -6,6 +6,7 @@
 #include <random>
 #include <unordered_set>
 
+#include "scene.h"
 #include "voxcap/core/voxel_key.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/fitting/articulated_fit.h"
@@ -16,21 +17,7 @@ using namespace voxcap;
 
 namespace {
 
-// Voxel centres (on a grid of `size`) inside a capped cylinder from a to b.
-std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size) {
-  std::vector<Eigen::Vector3f> out;
-  const Eigen::Vector3d lo = a.cwiseMin(b) - Eigen::Vector3d::Constant(r), hi = a.cwiseMax(b) + Eigen::Vector3d::Constant(r);
-  const Eigen::Vector3d d = b - a;
-  for (double z = std::floor(lo.z() / size) * size; z <= hi.z(); z += size)
-    for (double y = std::floor(lo.y() / size) * size; y <= hi.y(); y += size)
-      for (double x = std::floor(lo.x() / size) * size; x <= hi.x(); x += size) {
-        const Eigen::Vector3d p(x, y, z);
-        const double t = (p - a).dot(d) / d.squaredNorm();
-        if (t < 0 || t > 1) continue;
-        if ((p - (a + t * d)).norm() <= r) out.push_back(p.cast<float>());
-      }
-  return out;
-}
+using test::solidCylinder;
 
 }  // namespace
 

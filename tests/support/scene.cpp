@@ -174,4 +174,19 @@ std::string sharedDir() {
   return fs::is_directory(dir) ? dir : "";
 }
 
+std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size) {
+  std::vector<Eigen::Vector3f> out;
+  const Eigen::Vector3d lo = a.cwiseMin(b) - Eigen::Vector3d::Constant(r), hi = a.cwiseMax(b) + Eigen::Vector3d::Constant(r);
+  const Eigen::Vector3d d = b - a;
+  for (double z = std::floor(lo.z() / size) * size; z <= hi.z(); z += size)
+    for (double y = std::floor(lo.y() / size) * size; y <= hi.y(); y += size)
+      for (double x = std::floor(lo.x() / size) * size; x <= hi.x(); x += size) {
+        const Eigen::Vector3d p(x, y, z);
+        const double t = (p - a).dot(d) / d.squaredNorm();
+        if (t < 0 || t > 1) continue;
+        if ((p - (a + t * d)).norm() <= r) out.push_back(p.cast<float>());
+      }
+  return out;
+}
+
 }  // namespace voxcap::test

@@ -70,6 +70,9 @@ using Scene = std::vector<std::shared_ptr<Shape>>;
 cv::Mat renderMask(const Camera& camera, const Scene& scene);
 cv::Mat renderLabels(const Camera& camera, const Scene& scene);
 
+// Voxel centres (on a grid of `size` metres) inside the capped cylinder from a to b of radius r.
+std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size);
+
 // Writes a dataset per the spec: rig.yaml and <camera>/silhouette/NNNNNN.png for each frame.
 // masks[frame][camera]; an empty Mat leaves that file out (a dropped frame).
 void writeDataset(const std::string& dir, Rig rig, const std::vector<std::vector<cv::Mat>>& masks);
