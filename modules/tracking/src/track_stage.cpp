@@ -27,6 +27,8 @@ void TrackStage::declareOptions(Options& o) {
   o.add("icp_iterations", "ICP iterations per limb segment", &icp_iterations_, 12);
   o.add("head_search", "radius (metres) around the previous head searched for the crust template", &head_search_, 0.12);
   o.add("refine_passes", "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton", &refine_passes_, 3);
+  o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &fault_ratio_, 0.6);
+  o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &fault_frames_, 15);
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &torso_delta_, 0.10);
 }
 
@@ -42,6 +44,8 @@ void TrackStage::checkOptions() const {
   requirePositive("torso_delta", torso_delta_);
   if (icp_iterations_ < 1) throw optionError("icp_iterations", "must be at least 1");
   requireNonNegative("refine_passes", refine_passes_);
+  if (!(fault_ratio_ > 0 && fault_ratio_ <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
+  requireNonNegative("fault_frames", fault_frames_);
 }
 
 void TrackStage::prepare(const StageContext& context) {
@@ -56,6 +60,8 @@ void TrackStage::prepare(const StageContext& context) {
   o.limb.iterations = icp_iterations_;
   o.head.search_radius = head_search_;
   o.torso.delta = torso_delta_;
+  o.fault_ratio = fault_ratio_;
+  o.fault_frames = fault_frames_;
   tracker_ = std::make_unique<HierarchicalTracker>(o);
   initializer_.reset();
   lost_ = false;
