@@ -3,7 +3,11 @@
 #include <cmath>
 #include <random>
 
+#include <unordered_set>
+
 #include "scene.h"
+#include "voxcap/core/voxel_key.h"
+#include "voxcap/fitting/distance_field.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/head_tracker.h"
@@ -164,3 +168,62 @@ TEST_CASE("the global SVD fit removes a small rigid offset (Eq. 6)", "[tracking]
   CHECK((g.transform.block<3, 1>(0, 3) + offset).norm() < 0.4f * offset.norm());
 }
 
+
+namespace {
+
+// A subject that is exactly the cylinder model at `pose`, as a cloud (unclassified voxels count as
+// surface); parts in `leave_out` left out.
+LabelledCloud modelCloud(const BodyModel& model, const Skeleton& pose, std::initializer_list<BodyPart> leave_out = {}) {
+  LabelledCloud cloud;
+  std::unordered_set<std::int64_t> seen;
+  for (const Cylinder& c : model.cylinders()) {
+    if (std::find(leave_out.begin(), leave_out.end(), c.part) != leave_out.end()) continue;
+    Eigen::Vector3d a, e;
+    model.axis(c.part, pose, a, e);
+    for (const auto& p : solidCylinder(a, e, c.radius, 0.02))
+      if (seen.insert(voxelKey(p.cast<double>(), 0.02)).second) cloud.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
+  }
+  return cloud;
+}
+
+}  // namespace
+
+TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fault, the state kept", "[tracking]") {
+  const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  HierarchicalTracker tracker;
+  tracker.reset(pose, model);
+  const LabelledCloud whole = modelCloud(model, pose);
+  for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, 0.02).ok);
+  const Skeleton before = tracker.pose();
+  // Only head and torso: the limbs' voxels, over 40% of the subject, lost.
+  const LabelledCloud half = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg,
+                                                      BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm});
+  REQUIRE(half.size() < 0.6 * whole.size());
+  const TrackResult faulty = tracker.track(half, 0.02);
+  CHECK_FALSE(faulty.ok);
+  CHECK_THAT(faulty.note, Catch::Contains("input fault"));
+  for (int j = 0; j < kNumJoints; ++j) CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
+  CHECK(tracker.track(whole, 0.02).ok);
+  // A change that lasts (here: 15 frames) is taken as the subject's own.
+  TrackerOptions o;
+  o.fault_frames = 3;
+  HierarchicalTracker patient(o);
+  patient.reset(pose, model);
+  for (int f = 0; f < 12; ++f) REQUIRE(patient.track(whole, 0.02).ok);
+  for (int f = 0; f < 3; ++f) CHECK_FALSE(patient.track(half, 0.02).ok);
+  CHECK(patient.track(half, 0.02).ok);
+}
+
+TEST_CASE("a limb with no voxels near its predicted place is reported missing", "[tracking]") {
+  const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  std::vector<Eigen::Vector3f> voxels;
+  for (const VoxelPoint& v : modelCloud(model, pose)) voxels.emplace_back(v.x, v.y, v.z);
+  CHECK(missingLimbs(DistanceField(voxels, 0.02), pose) == 0u);
+  // The left leg's voxels gone; the right leg is more than 5 cm from where the left is predicted.
+  const LabelledCloud no_leg = modelCloud(model, pose, {BodyPart::LLowerLeg, BodyPart::LUpperLeg});
+  voxels.clear();
+  for (const VoxelPoint& v : no_leg) voxels.emplace_back(v.x, v.y, v.z);
+  CHECK(missingLimbs(DistanceField(voxels, 0.02), pose, 0.05) == (1u << 2));  // the left leg only
+}
