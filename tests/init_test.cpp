@@ -7,6 +7,7 @@
 #include "voxcap/carving/carver.h"
 #include "voxcap/init/body_fit.h"
 #include "voxcap/init/initializer.h"
+#include "voxcap/init/template_init.h"
 #include "voxcap/init/region_model.h"
 #include "voxcap/init/skeleton2d.h"
 #include "voxcap/motion/procedural_motion.h"
@@ -159,4 +160,32 @@ TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels"
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   CHECK(std::abs((pose[Joint::LShoulder] - pose[Joint::RShoulder]).normalized().dot(up)) < 1e-6);
   CHECK(std::abs((pose[Joint::LHip] - pose[Joint::RHip]).normalized().dot(up)) < 1e-6);
+}
+
+TEST_CASE("the template initialisation finds a subject whose arms stay by the body", "[init]") {
+  // A walking frame of the generator's body, arms by its sides: the paper's 2D skeleton needs them
+  // away from the torso. The template, placed and fitted, comes close, facing the right way.
+  const Rig rig = rigPreset("he4");
+  const Motion walk = builtinMotion("walk", 60, 60);
+  const VoxelGrid grid(captureVolume(rig), 0.02);
+  const LookupTable table = LookupTable::build(rig, grid);
+  for (int f : {5, 35}) {
+    const Skeleton& truth = walk.frames[f];
+    std::vector<cv::Mat> masks(rig.cameras.size());
+    const auto body = proceduralBody(truth, BodyBuild{});
+    for (std::size_t c = 0; c < rig.cameras.size(); ++c) BodyRenderer(rig.cameras[c]).render(body, masks[c]);
+    LabelledCloud::Ptr carved(new LabelledCloud);
+    Carver(table).carve(masks, {}, 0, *carved);
+    VoxelClassifier classes;
+    classes.setInputCloud(carved);
+    classes.setVoxelSize(0.02);
+    LabelledCloud cloud;
+    classes.filter(cloud);
+    const TemplateInit t = initFromTemplate(cloud, 0.02);
+    REQUIRE(t.ok);
+    CAPTURE(f, t.reason, poseErrorMm(truth, t.pose));
+    CHECK(poseErrorMm(truth, t.pose) < 60.0);
+    // Facing: the left shoulder is on the subject's left.
+    CHECK((t.pose[Joint::LShoulder] - truth[Joint::LShoulder]).norm() < (t.pose[Joint::LShoulder] - truth[Joint::RShoulder]).norm());
+  }
 }

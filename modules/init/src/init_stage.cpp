@@ -4,6 +4,7 @@
 
 #include "voxcap/core/state_codec.h"
 #include "voxcap/init/body_fit.h"
+#include "voxcap/init/template_init.h"
 
 namespace voxcap {
 
@@ -11,12 +12,14 @@ void InitStage::declareOptions(Options& options) {
   options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &torso_threshold_, 0.5);
   options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_, false);
   options.add("fit_body", "fit the initial pose and bone lengths to the frame's voxels (ours, body_fit.h)", &fit_body_, true);
+  options.add("template_after", "after this many unusable frames, initialise from a standing template fitted to the voxels (ours, template_init.h; 0: never)", &template_after_, 30);
   options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
 }
 
 void InitStage::checkOptions() const {
   if (!(torso_threshold_ > 0 && torso_threshold_ < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
+  if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
 }
 
 void InitStage::prepare(const StageContext& context) {
@@ -46,6 +49,21 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     ++tries_;
     if (!every_frame_) {
       spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, r.reason);
+      if (template_after_ > 0 && tries_ >= template_after_ && cloud.cloud) {
+        const TemplateInit t = initFromTemplate(*cloud.cloud, cloud.voxel_size, context_.rig.subject_height.value_or(0.0));
+        if (t.ok) {
+          spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
+                       "paper's initialisation could not use",
+                       cloud.frame, t.reason, tries_);
+          done_ = true;
+          out.pose = t.pose;
+          out.model = t.model;
+          out.reinitialised = true;
+          out.fitness = 1.0;
+          return out;
+        }
+        spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.reason);
+      }
       if (tries_ >= max_tries_) throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
     }
     return out;

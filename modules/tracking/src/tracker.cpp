@@ -16,6 +16,10 @@ Eigen::Vector3d transformPoint(const Eigen::Matrix4f& T, const Eigen::Vector3d& 
   return (T.topLeftCorner<3, 3>().cast<double>() * x + T.block<3, 1>(0, 3).cast<double>());
 }
 
+// The limb chains, proximal to distal, in the order of ArticulatedFitOptions::held_chains.
+const Joint kLimbChains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
+                                 {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
+
 // Rotation taking frame (a1, b1) to frame (a2, b2): both pairs orthonormalised.
 Eigen::Matrix3d frameRotation(const Eigen::Vector3d& a1, const Eigen::Vector3d& b1, const Eigen::Vector3d& a2,
                               const Eigen::Vector3d& b2) {
@@ -79,11 +83,9 @@ void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
 }
 
 unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double reach) {
-  const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
-                              {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
   unsigned missing = 0;
   for (int i = 0; i < 4; ++i) {
-    const auto& [a, b, c] = chains[i];
+    const auto& [a, b, c] = kLimbChains[i];
     int near = 0, n = 0;
     // The outer half of the upper segment and the whole lower one (the inner half is by the torso).
     for (int k = 0; k <= 10; ++k, ++n) {
@@ -322,11 +324,9 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     const DistanceField field(occupied, voxel_size);
     ArticulatedFitOptions fit_options = options_.articulated;
     fit_options.held_chains = missingLimbs(field, pred);
-    const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
-                                {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
     for (int i = 0; i < 4; ++i)
       if (fit_options.held_chains >> i & 1u) {
-        const auto& [a, b, c] = chains[i];
+        const auto& [a, b, c] = kLimbChains[i];
         pose.set(b, pose[a] + (pred[b] - pred[a]));
         pose.set(c, pose[a] + (pred[c] - pred[a]));
         r.note += std::string(r.note.empty() ? "" : "; ") + jointName(c) + " limb held (no voxels near it)";

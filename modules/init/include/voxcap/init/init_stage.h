@@ -29,7 +29,7 @@ class InitStage : public Stage {
  private:
   double torso_threshold_ = 0.5;
   bool every_frame_ = false, fit_body_ = true;
-  int max_tries_ = 120;
+  int max_tries_ = 120, template_after_ = 30;
   StageContext context_;
   std::unique_ptr<Initializer> initializer_;
   double voxel_size_ = 0;

@@ -1,0 +1,122 @@
+#include "voxcap/init/template_init.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "voxcap/fitting/articulated_fit.h"
+#include "voxcap/fitting/distance_field.h"
+#include "voxcap/motion/procedural_motion.h"
+
+namespace voxcap {
+namespace {
+
+Eigen::Vector2d centroidXY(const std::vector<Eigen::Vector3f>& pts) {
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& p : pts) c += p.head<2>().cast<double>();
+  return pts.empty() ? c : Eigen::Vector2d(c / pts.size());
+}
+
+}  // namespace
+
+TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height) {
+  TemplateInit out;
+  std::vector<Eigen::Vector3f> all, boundary;
+  double top = -1e9;
+  for (const VoxelPoint& v : cloud) {
+    all.emplace_back(v.x, v.y, v.z);
+    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior) boundary.emplace_back(v.x, v.y, v.z);
+    top = std::max(top, static_cast<double>(v.z));
+  }
+  if (boundary.size() < 200) {
+    out.reason = "too few voxels (" + std::to_string(boundary.size()) + ")";
+    return out;
+  }
+  const double H = height > 0 ? height : top + 0.5 * voxel_size;
+  if (H < 1.0 || H > 2.4) {
+    out.reason = "implausible subject height " + std::to_string(H) + " m";
+    return out;
+  }
+  auto band = [&](double lo, double hi) {
+    std::vector<Eigen::Vector3f> pts;
+    for (const auto& p : all)
+      if (p.z() >= lo * H && p.z() < hi * H) pts.push_back(p);
+    return pts;
+  };
+  const Eigen::Vector2d centre = centroidXY(band(0.45, 0.75));
+  // Left-right: the widest horizontal direction of the shoulder band.
+  const std::vector<Eigen::Vector3f> shoulders = band(0.72, 0.80);
+  if (shoulders.size() < 20) {
+    out.reason = "no shoulder band";
+    return out;
+  }
+  const Eigen::Vector2d sc = centroidXY(shoulders);
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : shoulders) {
+    const Eigen::Vector2d d = p.head<2>().cast<double>() - sc;
+    cov += d * d.transpose();
+  }
+  const Eigen::Vector2d across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+  const Eigen::Vector2d forward(-across.y(), across.x());
+
+  // Both facings fitted; the feet then tell which is right: the voxels of each foot (the lowest 6% of
+  // the height, within 20 cm of the fitted ankle) lie ahead of its ankle. The fit's cost decides
+  // only when the feet do not tell.
+  const DistanceField field(all, voxel_size);
+  const BodyDimensions dims = BodyDimensions::fromHeight(H);
+  const std::vector<Eigen::Vector3f> soles = band(-1.0, 0.06);
+  struct Candidate {
+    Skeleton pose;
+    BodyModel model;
+    double cost = 1e18, toes = 0;
+  };
+  std::vector<Candidate> candidates;
+  for (const Eigen::Vector2d& f : {forward, Eigen::Vector2d(-forward)}) {
+    KinematicPose kp;
+    kp.pelvis = Eigen::Vector3d(centre.x(), centre.y(), dims.pelvis_height);
+    kp.heading = std::atan2(f.y(), f.x());
+    for (int i = 0; i < 2; ++i) kp.shoulder_abd[i] = 0.15, kp.elbow[i] = 0.2, kp.hip_abd[i] = 0.05;
+    Candidate c;
+    c.pose = forwardKinematics(dims, kp);
+    c.model = BodyModel::fromSkeleton(c.pose);
+    ArticulatedFitOptions o;
+    o.iterations = 20;
+    o.max_voxels = 3000;
+    const ArticulatedFit fit = fitArticulated(boundary, field, c.model, c.pose, o);
+    if (!fit.applied) continue;
+    c.cost = fit.cost_after;
+    const Eigen::Vector3d left = (c.pose[Joint::LHip] - c.pose[Joint::RHip]) + (c.pose[Joint::LShoulder] - c.pose[Joint::RShoulder]);
+    const Eigen::Vector2d ahead = Eigen::Vector2d(left.y(), -left.x()).normalized();  // left x up
+    for (Joint ankle : {Joint::LAnkle, Joint::RAnkle}) {
+      const Eigen::Vector2d a = c.pose[ankle].head<2>();
+      std::vector<Eigen::Vector3f> foot;
+      for (const auto& p : soles)
+        if ((p.head<2>().cast<double>() - a).norm() < 0.2) foot.push_back(p);
+      if (foot.size() > 3) c.toes += (centroidXY(foot) - a).dot(ahead);
+    }
+    // ... and knees bend backwards: a shank ahead of its thigh's line says the facing is wrong.
+    for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+                                           std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+      const Eigen::Vector3d thigh = (c.pose[knee] - c.pose[hip]).normalized(), shank = c.pose[ankle] - c.pose[knee];
+      c.toes -= (shank - shank.dot(thigh) * thigh).head<2>().dot(ahead);
+    }
+    candidates.push_back(c);
+  }
+  if (candidates.size() == 2) {
+    const bool feet_tell = std::abs(candidates[0].toes - candidates[1].toes) > 0.03;
+    const int pick = feet_tell ? (candidates[0].toes > candidates[1].toes ? 0 : 1) : (candidates[0].cost <= candidates[1].cost ? 0 : 1);
+    out.ok = true;
+    out.pose = candidates[pick].pose;
+    out.model = candidates[pick].model;
+    out.reason = feet_tell ? "facing from the feet and knees" : "facing by the lower fit cost (feet and knees did not tell)";
+  } else if (candidates.size() == 1) {
+    out.ok = true;
+    out.pose = candidates[0].pose;
+    out.model = candidates[0].model;
+    out.reason = "one facing fitted";
+  }
+  if (!out.ok) out.reason = "the template did not fit the voxels";
+  return out;
+}
+
+}  // namespace voxcap
