@@ -35,6 +35,13 @@ const PartSpec kSpecs[kNumParts] = {
 
 const char* partName(BodyPart p) { return kPartNames[idx(p)]; }
 
+const LimbChain kLimbChains[4] = {
+    {Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm},
+    {Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm},
+    {Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg},
+    {Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg},
+};
+
 BodyModel BodyModel::fromSkeleton(const Skeleton& skeleton) {
   BodyModel model;
   for (int i = 0; i < kNumParts; ++i) {
@@ -67,15 +74,15 @@ void BodyModel::axis(BodyPart p, const Skeleton& pose, Eigen::Vector3d& start,
   end = b + c.distal_extension * u;
 }
 
-double BodyModel::distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const {
-  Eigen::Vector3d s, e;
-  axis(p, pose, s, e);
-  const Eigen::Vector3d d = e - s;
-  const double len2 = d.squaredNorm();
-  const double t = len2 > 0 ? (x - s).dot(d) / len2 : 0.0;
-  const double radial = (x - (s + std::clamp(t, 0.0, 1.0) * d)).norm() - cylinder(p).radius;
-  const double along = t < 0 ? -t * std::sqrt(len2) : (t > 1 ? (t - 1) * std::sqrt(len2) : 0.0);
-  return std::max({radial, along, 0.0});
+PartSolid BodyModel::solid(BodyPart p, const Skeleton& pose) const {
+  PartSolid out;
+  Eigen::Vector3d end;
+  axis(p, pose, out.start, end);
+  out.along = end - out.start;
+  out.len2 = out.along.squaredNorm();
+  out.len = std::sqrt(out.len2);
+  out.radius = cylinder(p).radius;
+  return out;
 }
 
 std::vector<ModelPoint> BodyModel::sampleSurface(const Skeleton& pose, double spacing) const {

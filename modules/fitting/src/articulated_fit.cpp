@@ -29,17 +29,6 @@ Rigid about(const Eigen::Vector3d& w, const Eigen::Vector3d& pivot) {
   return m;
 }
 
-struct Chain {
-  Joint a, b, c;
-  BodyPart upper, lower;
-};
-const Chain kChains[4] = {
-    {Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm},
-    {Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm},
-    {Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg},
-    {Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg},
-};
-
 // The part whose motion a joint follows: the one it ends (the elbow ends the upper arm); the torso
 // carries the neck, pelvis, shoulders and hips.
 BodyPart carrier(Joint j) {
@@ -66,7 +55,7 @@ Motions partMotions(const Params& p, const Skeleton& pose) {
   m[idx(BodyPart::Torso) - 1] = global;
   m[idx(BodyPart::Head) - 1] = global.after(about(p.segment<3>(6), pose[Joint::Neck]));
   for (int i = 0; i < 4; ++i) {
-    const Chain& c = kChains[i];
+    const LimbChain& c = kLimbChains[i];
     const Rigid upper = global.after(about(p.segment<3>(9 + 6 * i), pose[c.a]));
     m[idx(c.upper) - 1] = upper;
     m[idx(c.lower) - 1] = upper.after(about(p.segment<3>(12 + 6 * i), pose[c.b]));
@@ -87,7 +76,7 @@ unsigned movedParts(int k) {
   const int block = k / 3;
   if (block < 2) return kAllParts;
   if (block == 2) return 1u << (idx(BodyPart::Head) - 1);
-  const Chain& c = kChains[(block - 3) / 2];
+  const LimbChain& c = kLimbChains[(block - 3) / 2];
   const unsigned lower = 1u << (idx(c.lower) - 1);
   return (block - 3) % 2 == 0 ? (lower | 1u << (idx(c.upper) - 1)) : lower;
 }
@@ -97,26 +86,6 @@ unsigned movedParts(int k) {
 struct SurfaceSample {
   int part;
   double t, c, s;
-};
-
-// One part's solid as BodyModel::distanceToPart sees it, its axis worked out once for many points.
-struct Capsule {
-  Eigen::Vector3d start, along;
-  double len2 = 0, len = 0, radius = 0;
-  Capsule(const BodyModel& model, BodyPart part, const Skeleton& pose) : radius(model.cylinder(part).radius) {
-    Eigen::Vector3d end;
-    model.axis(part, pose, start, end);
-    along = end - start;
-    len2 = along.squaredNorm();
-    len = std::sqrt(len2);
-  }
-  // Distance from x to the solid, 0 inside (as BodyModel::distanceToPart).
-  double distance(const Eigen::Vector3d& x) const {
-    const double t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
-    const double radial = (x - (start + std::clamp(t, 0.0, 1.0) * along)).norm() - radius;
-    const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
-    return std::max({radial, beyond, 0.0});
-  }
 };
 
 class Problem {
@@ -158,7 +127,7 @@ class Problem {
     }
     dist_.resize(voxels_.size() * kNumParts);
     for (int p = 0; p < kNumParts; ++p) {
-      const Capsule capsule(model_, partAt(p), pose);
+      const PartSolid capsule = model_.solid(partAt(p), pose);
       for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
     }
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
@@ -179,11 +148,10 @@ class Problem {
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
     std::array<Eigen::Vector3d, kNumParts> start, along, v, w;
-    std::vector<Capsule> capsules;
+    std::array<PartSolid, kNumParts> capsules;
     std::vector<int> moved_ids;
-    capsules.reserve(kNumParts);
     for (int q = 0; q < kNumParts; ++q) {
-      capsules.emplace_back(model_, partAt(q), moved_pose);
+      capsules[q] = model_.solid(partAt(q), moved_pose);
       start[q] = capsules[q].start;
       along[q] = capsules[q].along;
       v[q] = m[q].R * v_[q] * capsules[q].radius;
@@ -240,6 +208,16 @@ class Problem {
 };
 
 }  // namespace
+
+FitVoxels fitVoxels(const LabelledCloud& cloud) {
+  FitVoxels out;
+  out.all.reserve(cloud.size());
+  for (const VoxelPoint& v : cloud) {
+    out.all.emplace_back(v.x, v.y, v.z);
+    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior) out.boundary.push_back(out.all.back());
+  }
+  return out;
+}
 
 ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
                               const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options) {

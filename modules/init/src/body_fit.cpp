@@ -50,20 +50,15 @@ Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
 
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
                      const BodyFitOptions& options) {
-  std::vector<Eigen::Vector3f> all, boundary;
-  all.reserve(cloud.size());
-  for (const VoxelPoint& v : cloud) {
-    all.emplace_back(v.x, v.y, v.z);
-    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior) boundary.emplace_back(v.x, v.y, v.z);
-  }
-  if (boundary.size() < 50 || !pose.complete()) return false;
-  const DistanceField field(all, voxel_size);
+  const FitVoxels voxels = fitVoxels(cloud);
+  if (voxels.boundary.size() < 50 || !pose.complete()) return false;
+  const DistanceField field(voxels.all, voxel_size);
   ArticulatedFitOptions o;
   o.iterations = options.iterations;
   o.max_voxels = 3000;
   Skeleton fitted = pose;
   squareTorso(fitted);
-  if (!fitArticulated(boundary, field, model, fitted, o).applied) return false;
+  if (!fitArticulated(voxels.boundary, field, model, fitted, o).applied) return false;
   pose = fitted;
   model.updateLengths(pose);  // the torso squared: the shoulder and hip widths may have changed
   return true;

@@ -21,13 +21,9 @@ Eigen::Vector2d centroidXY(const std::vector<Eigen::Vector3f>& pts) {
 
 TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height) {
   TemplateInit out;
-  std::vector<Eigen::Vector3f> all, boundary;
+  const auto [all, boundary] = fitVoxels(cloud);
   double top = -1e9;
-  for (const VoxelPoint& v : cloud) {
-    all.emplace_back(v.x, v.y, v.z);
-    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior) boundary.emplace_back(v.x, v.y, v.z);
-    top = std::max(top, static_cast<double>(v.z));
-  }
+  for (const auto& p : all) top = std::max(top, static_cast<double>(p.z()));
   if (boundary.size() < 200) {
     out.reason = "too few voxels (" + std::to_string(boundary.size()) + ")";
     return out;

@@ -16,10 +16,6 @@ Eigen::Vector3d transformPoint(const Eigen::Matrix4f& T, const Eigen::Vector3d& 
   return (T.topLeftCorner<3, 3>().cast<double>() * x + T.block<3, 1>(0, 3).cast<double>());
 }
 
-// The limb chains, proximal to distal, in the order of ArticulatedFitOptions::held_chains.
-const Joint kLimbChains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
-                                 {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
-
 // Rotation taking frame (a1, b1) to frame (a2, b2): both pairs orthonormalised.
 Eigen::Matrix3d frameRotation(const Eigen::Vector3d& a1, const Eigen::Vector3d& b1, const Eigen::Vector3d& a2,
                               const Eigen::Vector3d& b2) {
@@ -85,14 +81,14 @@ void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
 unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double reach) {
   unsigned missing = 0;
   for (int i = 0; i < 4; ++i) {
-    const auto& [a, b, c] = kLimbChains[i];
+    const LimbChain& ch = kLimbChains[i];
     int near = 0, n = 0;
     // The outer half of the upper segment and the whole lower one (the inner half is by the torso).
     for (int k = 0; k <= 10; ++k, ++n) {
       const double t = 0.5 + 0.05 * k;
-      near += field.distance(pose[a] + t * (pose[b] - pose[a])) <= reach;
+      near += field.distance(pose[ch.a] + t * (pose[ch.b] - pose[ch.a])) <= reach;
     }
-    for (int k = 0; k <= 10; ++k, ++n) near += field.distance(pose[b] + 0.1 * k * (pose[c] - pose[b])) <= reach;
+    for (int k = 0; k <= 10; ++k, ++n) near += field.distance(pose[ch.b] + 0.1 * k * (pose[ch.c] - pose[ch.b])) <= reach;
     if (near < 0.3 * n) missing |= 1u << i;
   }
   return missing;
@@ -200,11 +196,13 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     return r;
   }
   // Voxel sets: interior dropped; middle (+ surface) for tracking; surface for the global fit.
-  std::vector<Eigen::Vector3f> body, tracking, surface;
+  std::vector<Eigen::Vector3f> all_voxels, body, tracking, surface;  // all_voxels: for the distance field
+  all_voxels.reserve(cloud.size());
   for (const VoxelPoint& v : cloud) {
+    const Eigen::Vector3f p(v.x, v.y, v.z);
+    all_voxels.push_back(p);
     const auto c = static_cast<VoxelClass>(v.voxel_class);
     if (c == VoxelClass::Interior) continue;
-    const Eigen::Vector3f p(v.x, v.y, v.z);
     body.push_back(p);
     if (c == VoxelClass::Surface || c == VoxelClass::Unclassified) surface.push_back(p);
     if (c != VoxelClass::Surface || options_.surface_for_limbs) tracking.push_back(p);
@@ -318,18 +316,15 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // nearest, from which it would not come back.
   bool refitted = false;
   if (options_.articulated_fit) {
-    std::vector<Eigen::Vector3f> occupied;
-    occupied.reserve(cloud.size());
-    for (const VoxelPoint& v : cloud) occupied.emplace_back(v.x, v.y, v.z);
-    const DistanceField field(occupied, voxel_size);
+    const DistanceField field(all_voxels, voxel_size);
     ArticulatedFitOptions fit_options = options_.articulated;
     fit_options.held_chains = missingLimbs(field, pred);
     for (int i = 0; i < 4; ++i)
       if (fit_options.held_chains >> i & 1u) {
-        const auto& [a, b, c] = kLimbChains[i];
-        pose.set(b, pose[a] + (pred[b] - pred[a]));
-        pose.set(c, pose[a] + (pred[c] - pred[a]));
-        r.note += std::string(r.note.empty() ? "" : "; ") + jointName(c) + " limb held (no voxels near it)";
+        const LimbChain& ch = kLimbChains[i];
+        pose.set(ch.b, pose[ch.a] + (pred[ch.b] - pred[ch.a]));
+        pose.set(ch.c, pose[ch.a] + (pred[ch.c] - pred[ch.a]));
+        r.note += std::string(r.note.empty() ? "" : "; ") + jointName(ch.c) + " limb held (no voxels near it)";
       }
     Skeleton from_prediction = pred;
     const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options);

@@ -1,6 +1,7 @@
 #pragma once
 // The paper's body model (Sec. 3, Fig. 2): 10 cylinders hung on the 15-joint skeleton.
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -36,6 +37,27 @@ struct Cylinder {
   double proximal_inset = 0.0;
 };
 
+// One part's solid at one pose, its axis worked out once for many distance queries.
+struct PartSolid {
+  Eigen::Vector3d start, along;  // axis start and start-to-end vector
+  double len2 = 0, len = 0, radius = 0;
+  // Distance from x to the solid (0 inside): beyond the side surface or past either end.
+  double distance(const Eigen::Vector3d& x) const {
+    const double t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
+    const double radial = (x - (start + std::clamp(t, 0.0, 1.0) * along)).norm() - radius;
+    const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
+    return std::max({radial, beyond, 0.0});
+  }
+};
+
+// A limb chain, proximal to distal: shoulder-elbow-wrist or hip-knee-ankle and its two parts.
+struct LimbChain {
+  Joint a, b, c;
+  BodyPart upper, lower;
+};
+// Left arm, right arm, left leg, right leg.
+extern const LimbChain kLimbChains[4];
+
 // A point sampled on the model, with the part it belongs to.
 struct ModelPoint {
   Eigen::Vector3d position;
@@ -56,8 +78,9 @@ class BodyModel {
 
   // End points of a cylinder's axis for the joint positions of `pose`.
   void axis(BodyPart p, const Skeleton& pose, Eigen::Vector3d& start, Eigen::Vector3d& end) const;
+  PartSolid solid(BodyPart p, const Skeleton& pose) const;
   // Distance from x to the cylinder's solid (0 inside).
-  double distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const;
+  double distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const { return solid(p, pose).distance(x); }
   // Points on the side surfaces of every cylinder, about `spacing` metres apart.
   std::vector<ModelPoint> sampleSurface(const Skeleton& pose, double spacing) const;
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "voxcap/core/body_model.h"
+#include "voxcap/core/voxel_point.h"
 #include "voxcap/fitting/distance_field.h"
 
 namespace voxcap {
@@ -34,7 +35,7 @@ struct ArticulatedFitOptions {
   double penetration = 0.8;   // an arm's axis may come no closer to the torso's than this many torso radii
   double penetration_weight = 4.0;
   double twist_weight = 0.01;  // cost per radian^2 of turning the whole body about the torso axis
-  // Limb chains held still relative to the torso (bit i: left arm, right arm, left leg, right leg),
+  // Limb chains held still relative to the torso (bit i: kLimbChains[i] of body_model.h),
   // for limbs whose voxels are missing this frame.
   unsigned held_chains = 0;
 };
@@ -44,6 +45,13 @@ struct ArticulatedFit {
   double cost_before = 0.0, cost_after = 0.0;  // E, metres^2
   int iterations = 0;
 };
+
+// A cloud's voxel centres as the fit takes them: all of them (for the DistanceField) and the
+// non-interior ones (the first term's voxels).
+struct FitVoxels {
+  std::vector<Eigen::Vector3f> all, boundary;
+};
+FitVoxels fitVoxels(const LabelledCloud& cloud);
 
 // Refines `pose` in place; `voxels` are the subject's (non-interior) voxels, `field` the distance to
 // all of them.
