@@ -2,9 +2,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "carved_body.h"
 #include "scene.h"
 #include "voxcap/eval/pose_error.h"
-#include "voxcap/carving/carver.h"
 #include "voxcap/init/body_fit.h"
 #include "voxcap/init/initializer.h"
 #include "voxcap/init/template_init.h"
@@ -14,7 +14,6 @@
 #include "voxcap/synth/procedural_body.h"
 #include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
-#include "voxcap/voxel_classes/voxel_classifier.h"
 
 using namespace voxcap;
 
@@ -126,20 +125,8 @@ TEST_CASE("the initial 3D pose of a walking frame is within 90 mm (Eq. 7) with t
 TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels", "[init]") {
   // The generator's body at a walking frame, carved from the he4 rig; the start skews the torso the
   // way junction voxels do (hips shifted aside, shoulders tilted) and swings the arms 15 degrees.
-  const Rig rig = rigPreset("he4");
   const Skeleton truth = builtinMotion("walk", 60, 60).frames[20];
-  const VoxelGrid grid(captureVolume(rig), 0.02);
-  const LookupTable table = LookupTable::build(rig, grid);
-  std::vector<cv::Mat> masks(rig.cameras.size());
-  const auto body = proceduralBody(truth, BodyBuild{});
-  for (std::size_t c = 0; c < rig.cameras.size(); ++c) BodyRenderer(rig.cameras[c]).render(body, masks[c]);
-  LabelledCloud::Ptr carved(new LabelledCloud);
-  Carver(table).carve(masks, {}, 0, *carved);
-  VoxelClassifier classes;
-  classes.setInputCloud(carved);
-  classes.setVoxelSize(0.02);
-  LabelledCloud cloud;
-  classes.filter(cloud);
+  const LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
 
   Skeleton start = truth;
   const Eigen::Vector3d aside(0.0, 0.05, 0.0);
@@ -165,22 +152,11 @@ TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels"
 TEST_CASE("the template initialisation finds a subject whose arms stay by the body", "[init]") {
   // A walking frame of the generator's body, arms by its sides: the paper's 2D skeleton needs them
   // away from the torso. The template, placed and fitted, comes close, facing the right way.
-  const Rig rig = rigPreset("he4");
   const Motion walk = builtinMotion("walk", 60, 60);
-  const VoxelGrid grid(captureVolume(rig), 0.02);
-  const LookupTable table = LookupTable::build(rig, grid);
+  const test::CarvedBody capture(rigPreset("he4"));
   for (int f : {5, 35}) {
     const Skeleton& truth = walk.frames[f];
-    std::vector<cv::Mat> masks(rig.cameras.size());
-    const auto body = proceduralBody(truth, BodyBuild{});
-    for (std::size_t c = 0; c < rig.cameras.size(); ++c) BodyRenderer(rig.cameras[c]).render(body, masks[c]);
-    LabelledCloud::Ptr carved(new LabelledCloud);
-    Carver(table).carve(masks, {}, 0, *carved);
-    VoxelClassifier classes;
-    classes.setInputCloud(carved);
-    classes.setVoxelSize(0.02);
-    LabelledCloud cloud;
-    classes.filter(cloud);
+    const LabelledCloud cloud = capture.carve(truth);
     const TemplateInit t = initFromTemplate(cloud, 0.02);
     REQUIRE(t.ok);
     CAPTURE(f, t.reason, poseErrorMm(truth, t.pose));

@@ -6,46 +6,29 @@
 #include <opencv2/imgproc.hpp>
 
 #include "builtin_stages.h"
+#include "carved_body.h"
 #include "scene.h"
-#include "voxcap/carving/carver.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/synth/generator.h"
-#include "voxcap/synth/procedural_body.h"
-#include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/tracking/tracker.h"
-#include "voxcap/voxel_classes/voxel_classifier.h"
 
 using namespace voxcap;
 
 TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", "[track_sequence]") {
   // The tracker alone (Sec. 4), started from the generator's first pose: initialisation is tested
   // on its own in init_test.cpp.
-  const Rig rig = rigPreset("he4");
   const Motion motion = builtinMotion("walk", 60, 60);
-  std::vector<BodyRenderer> renderers;
-  for (const Camera& cam : rig.cameras) renderers.emplace_back(cam);
-  const VoxelGrid grid(captureVolume(rig), 0.02);
-  const LookupTable table = LookupTable::build(rig, grid);
+  const test::CarvedBody capture(rigPreset("he4"));
   HierarchicalTracker tracker;
   tracker.reset(motion.frames[0], BodyModel::fromSkeleton(motion.frames[0]));
   double sum = 0;
   int n = 0;
   for (int f = 1; f < motion.frameCount(); ++f) {
-    std::vector<cv::Mat> masks(rig.cameras.size());
-    const auto body = proceduralBody(motion.frames[f], BodyBuild{});
-    for (std::size_t c = 0; c < rig.cameras.size(); ++c) renderers[c].render(body, masks[c]);
-    LabelledCloud::Ptr cloud(new LabelledCloud);
-    Carver(table).carve(masks, {}, 0, *cloud);
-    VoxelClassifier classes;
-    classes.setInputCloud(cloud);
-    classes.setVoxelSize(0.02);
-    LabelledCloud classified;
-    classes.filter(classified);
-    const TrackResult r = tracker.track(classified, 0.02);
+    const TrackResult r = tracker.track(capture.carve(motion.frames[f]), 0.02);
     REQUIRE(r.ok);
     sum += poseErrorMm(motion.frames[f], r.pose);
     ++n;
