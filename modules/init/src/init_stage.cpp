@@ -11,7 +11,7 @@ namespace voxcap {
 void InitStage::declareOptions(Options& options) {
   options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &torso_threshold_, 0.5);
   options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_, false);
-  options.add("fit_body", "fit the initial pose and bone lengths to the frame's voxels (ours, body_fit.h)", &fit_body_, true);
+  options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)", &fit_body_, true);
   options.add("template_after", "after this many unusable frames, initialise from a standing template fitted to the voxels (ours, template_init.h; 0: never)", &template_after_, 30);
   options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
 }
@@ -55,12 +55,7 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
           spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
                        "paper's initialisation could not use",
                        cloud.frame, t.reason, tries_);
-          done_ = true;
-          out.pose = t.pose;
-          out.model = t.model;
-          out.reinitialised = true;
-          out.fitness = 1.0;
-          return out;
+          return initialised(cloud.frame, t.pose, t.model);
         }
         spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.reason);
       }
@@ -69,12 +64,18 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     return out;
   }
   if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
+  Skeleton pose = r.pose;
+  BodyModel model = r.model;
+  if (fit_body_ && cloud.cloud) fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model);
+  return initialised(cloud.frame, pose, model);
+}
+
+PosePayload InitStage::initialised(int frame, const Skeleton& pose, const BodyModel& model) {
   done_ = true;
-  out.pose = r.pose;
-  out.model = r.model;
-  if (fit_body_ && cloud.cloud && out.model) {
-    fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, out.pose, *out.model);
-  }
+  PosePayload out;
+  out.frame = frame;
+  out.pose = pose;
+  out.model = model;
   out.reinitialised = true;
   out.fitness = 1.0;
   return out;

@@ -27,6 +27,9 @@ class InitStage : public Stage {
   void restoreState(const std::string& state) override;
 
  private:
+  // The payload of a successful initialisation on `frame` (and no more tries after it).
+  PosePayload initialised(int frame, const Skeleton& pose, const BodyModel& model);
+
   double torso_threshold_ = 0.5;
   bool every_frame_ = false, fit_body_ = true;
   int max_tries_ = 120, template_after_ = 30;
