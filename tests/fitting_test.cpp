@@ -138,3 +138,38 @@ TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") 
   CHECK(axisGap(unguarded) < 0.6);
 }
 
+
+TEST_CASE("the articulated fit's cost tells crossed legs from the true ones, and leaves uncrossed legs alone",
+          "[tracking]") {
+  // Mid-stride the knees and ankles are far apart; swapped (each thigh reaching across to the other
+  // leg's knee) the legs still lie in leg voxels, and the two-sided terms hardly tell them apart.
+  const Skeleton truth = walkFrame(15);
+  const BodyModel model = BodyModel::fromSkeleton(truth);
+  const auto voxels = modelVoxels(model, truth);
+  const DistanceField field(voxels, 0.02);
+  Skeleton crossed = truth;
+  crossed.set(Joint::LKnee, truth[Joint::RKnee]);
+  crossed.set(Joint::RKnee, truth[Joint::LKnee]);
+  crossed.set(Joint::LAnkle, truth[Joint::RAnkle]);
+  crossed.set(Joint::RAnkle, truth[Joint::LAnkle]);
+  const Eigen::Vector3d left = (truth[Joint::LHip] - truth[Joint::RHip]).normalized();
+  const double knees = (truth[Joint::LKnee] - truth[Joint::RKnee]).dot(left);
+  const double ankles = (truth[Joint::LAnkle] - truth[Joint::RAnkle]).dot(left);
+  ArticulatedFitOptions defaults;
+  const double m = defaults.crossing_margin;  // crossing by less is allowed (feet set down on one line)
+  REQUIRE(knees > m + 0.03);  // the true legs are side by side, the left one on the left
+  REQUIRE(ankles > m + 0.03);
+  auto cost = [&](Skeleton pose, double weight) {
+    ArticulatedFitOptions o;
+    o.iterations = 1;
+    o.crossing_weight = weight;
+    return fitArticulated(voxels, field, model, pose, o).cost_before;
+  };
+  // The true pose pays nothing for the term.
+  CHECK(cost(truth, 4.0) == Approx(cost(truth, 0.0)).epsilon(1e-12));
+  // The crossed one pays for how far each joint lies across, beyond the margin.
+  const double penalty = cost(crossed, 4.0) - cost(crossed, 0.0);
+  CAPTURE(cost(truth, 0.0), cost(crossed, 0.0), penalty);
+  CHECK(penalty == Approx(4.0 * ((knees - m) * (knees - m) + (ankles - m) * (ankles - m))).epsilon(1e-6));
+  CHECK(cost(crossed, 4.0) > cost(truth, 4.0) + 0.5 * penalty);
+}

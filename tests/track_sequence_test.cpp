@@ -126,7 +126,7 @@ double meanOver(const std::vector<double>& e, int from, int to, int* missing) {
 
 // Faults during tracking (issue 9): each is compared with the same walk tracked without the fault.
 // Measured: dark camera 40.3 mm during (clean 37.3), 38.1 after (clean 38.3); corrupted silhouettes
-// 42.6 mm over frames 70-120 (clean 38.3).
+// (all 10 frames skipped, re-initialised on frame 40) 31.7 mm over frames 70-120 (clean 37.6).
 TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[track_sequence][faults]") {
   const CleanRun& clean = cleanRun();
   test::TempDir dir;
@@ -168,9 +168,20 @@ TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers wi
       cv::imwrite(path, m);
     }
   const std::vector<double> e = runTrack(dir.file("ds"), dir.file("out"));
+  // Only the corrupted frames are lost (skipped as input faults: empty rows).
+  for (int f = 0; f < 120; ++f) {
+    CAPTURE(f);
+    CHECK(std::isnan(e[f]) == (f >= 30 && f < 40));
+  }
+  // Within 30 frames of the last corrupted one the errors are the clean run's (or lower).
   int missing = 0;
   const double after = meanOver(e, 70, 120, &missing), clean_after = meanOver(clean.error_mm, 70, 120, &missing);
   CAPTURE(after, clean_after, missing);
   CHECK(missing == 0);
-  CHECK(after < clean_after + 15);
+  CHECK(after < clean_after + 2);
+  // ... and no frame between is far off.
+  for (int f = 40; f < 70; ++f) {
+    CAPTURE(f, e[f], clean.error_mm[f]);
+    CHECK(e[f] < clean.error_mm[f] + 40);
+  }
 }

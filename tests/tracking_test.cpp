@@ -215,6 +215,40 @@ TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fa
   CHECK(patient.track(half, 0.02).ok);
 }
 
+TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an input fault, whatever its count",
+          "[tracking]") {
+  // Half the subject lost from the silhouettes while false blobs make up the voxel count: the count
+  // check passes, the cover of the fitted body does not.
+  const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  HierarchicalTracker tracker;
+  tracker.reset(pose, model);
+  const LabelledCloud whole = modelCloud(model, pose);
+  for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, 0.02).ok);
+  const Skeleton before = tracker.pose();
+  LabelledCloud faulty = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg});
+  const Eigen::Vector3d blob = pose[Joint::Pelvis] + Eigen::Vector3d(1.2, 0.0, 0.0);  // a false blob 1.2 m aside
+  for (const auto& p : test::solidCylinder(blob, blob + Eigen::Vector3d(0, 0, 0.5), 0.12, 0.02))
+    faulty.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
+  CAPTURE(faulty.size(), whole.size());
+  REQUIRE(faulty.size() > 0.7 * whole.size());  // the count alone would let it through
+  const TrackResult r = tracker.track(faulty, 0.02);
+  CHECK_FALSE(r.ok);
+  CHECK_THAT(r.note, Catch::Contains("cover"));
+  for (int j = 0; j < kNumJoints; ++j) CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
+  // The next good frame is tracked and says how old its prediction was.
+  const TrackResult next = tracker.track(whole, 0.02);
+  CHECK(next.ok);
+  CHECK(next.after_faults == 1);
+  // The body's cover itself: complete on its own voxels, short by the legs without them.
+  std::vector<Eigen::Vector3f> all, legless;
+  for (const VoxelPoint& v : whole) all.emplace_back(v.x, v.y, v.z);
+  for (const VoxelPoint& v : modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg}))
+    legless.emplace_back(v.x, v.y, v.z);
+  CHECK(bodyCover(DistanceField(all, 0.02), model, pose, 0.08) > 0.99);
+  CHECK(bodyCover(DistanceField(legless, 0.02), model, pose, 0.08) < 0.8);
+}
+
 TEST_CASE("a limb with no voxels near its predicted place is reported missing", "[tracking]") {
   const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
   const BodyModel model = BodyModel::fromSkeleton(pose);

@@ -138,7 +138,7 @@ class Problem {
     have_r0_ = true;
   }
 
-  std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + 1; }
+  std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + 3; }
   double twistOf(const Params& p) const { return p.segment<3>(3).dot(torso_axis_); }
   const Eigen::VectorXd& r0() const { return r0_; }
 
@@ -185,6 +185,14 @@ class Problem {
       const double t = std::clamp((x - start[torso]).dot(along[torso]) / std::max(1e-12, along[torso].squaredNorm()), 0.0, 1.0);
       r[n2 + k] = wp_ * std::max(0.0, limit - (x - (start[torso] + t * along[torso])).norm());
     }
+    // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
+    // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
+    // as not; feet set down on one line cross a little, which is allowed.
+    const Eigen::Vector3d left = (moved_pose[Joint::LHip] - moved_pose[Joint::RHip]).normalized();
+    const double wc = std::sqrt(o_.crossing_weight);
+    auto crossing = [&](Joint l, Joint r) { return std::max(0.0, -(moved_pose[l] - moved_pose[r]).dot(left) - o_.crossing_margin); };
+    r[size() - 3] = wc * crossing(Joint::LKnee, Joint::RKnee);
+    r[size() - 2] = wc * crossing(Joint::LAnkle, Joint::RAnkle);
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
     // any turn of the hips, so left free it drifts.
     r[size() - 1] = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));

@@ -29,6 +29,8 @@ void TrackStage::declareOptions(Options& o) {
   o.add("refine_passes", "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton", &refine_passes_, 3);
   o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &fault_ratio_, 0.6);
   o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &fault_frames_, 15);
+  o.add("fault_cover", "a frame whose voxels lie within 8 cm of less than this fraction of the fitted body's surface is an input fault, skipped", &fault_cover_, 0.8);
+  o.add("reinit_after_faults", "re-initialise (keeping the better of the two) on the first good frame after this many input-fault frames: the prediction is that old", &reinit_after_faults_, 5);
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &torso_delta_, 0.10);
 }
 
@@ -46,6 +48,8 @@ void TrackStage::checkOptions() const {
   requireNonNegative("refine_passes", refine_passes_);
   if (!(fault_ratio_ > 0 && fault_ratio_ <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
   requireNonNegative("fault_frames", fault_frames_);
+  if (!(fault_cover_ >= 0 && fault_cover_ <= 1)) throw optionError("fault_cover", "must be in [0, 1]");
+  if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
 }
 
 void TrackStage::prepare(const StageContext& context) {
@@ -62,6 +66,7 @@ void TrackStage::prepare(const StageContext& context) {
   o.torso.delta = torso_delta_;
   o.fault_ratio = fault_ratio_;
   o.fault_frames = fault_frames_;
+  o.fault_cover = fault_cover_;
   tracker_ = std::make_unique<HierarchicalTracker>(o);
   initializer_.reset();
   lost_ = false;
@@ -141,10 +146,15 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   out.fitness = r.fitness;
   out.model = tracker_->model();
   out.pose = r.pose;
-  if (r.fitness < reinit_fitness_) {
-    // Re-initialise, but keep whichever of the two explains the voxels better.
-    spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
-                 reinit_fitness_);
+  const bool stale = r.after_faults >= reinit_after_faults_;
+  if (r.fitness < reinit_fitness_ || stale) {
+    // Re-initialise, but keep whichever of the two explains the voxels better. After a run of
+    // input faults the prediction is that many frames old, and tracking from it may lock on wrongly.
+    if (stale)
+      spdlog::info("track.hierarchical: frame {}: {} frames skipped before it, re-initialising", in.frame, r.after_faults);
+    else
+      spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
+                   reinit_fitness_);
     const HierarchicalTracker tracked = *tracker_;
     PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame);
     if (!re.pose.empty() && re.fitness > r.fitness) return re;

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <unordered_set>
 
 #include "voxcap/core/voxel_key.h"
@@ -92,6 +93,28 @@ unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double r
     if (near < 0.3 * n) missing |= 1u << i;
   }
   return missing;
+}
+
+double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach) {
+  int covered = 0, samples = 0;
+  for (const ModelPoint& m : model.sampleSurface(pose, 0.05)) {
+    ++samples;
+    covered += field.distance(m.position) <= reach;
+  }
+  return samples ? static_cast<double>(covered) / samples : 0.0;
+}
+
+bool HierarchicalTracker::faultChecksApply() const {
+  return recent_counts_.size() >= 10 && consecutive_faults_ < options_.fault_frames;
+}
+
+std::string HierarchicalTracker::countFault(std::size_t count) const {
+  if (!faultChecksApply()) return {};
+  std::vector<int> sorted(recent_counts_.begin(), recent_counts_.end());
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2], ratio = count / median;
+  if (ratio >= options_.fault_ratio && ratio <= 1.0 / options_.fault_ratio) return {};
+  return std::to_string(count) + " voxels against a recent median of " + std::to_string(static_cast<int>(median));
 }
 
 void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
@@ -220,20 +243,12 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // An input fault (silhouettes corrupted, half the subject lost): the voxel count far from its
   // recent median. The frame is skipped and the state kept, for up to `fault_frames` frames in a
   // row; a change that lasts longer is the subject's own (crouching, partly out of the volume).
-  if (recent_counts_.size() >= 10 && consecutive_faults_ < options_.fault_frames) {
-    std::vector<int> sorted(recent_counts_.begin(), recent_counts_.end());
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double median = sorted[sorted.size() / 2], ratio = body.size() / median;
-    if (ratio < options_.fault_ratio || ratio > 1.0 / options_.fault_ratio) {
-      ++consecutive_faults_;
-      r.note = "input fault: " + std::to_string(body.size()) + " voxels against a recent median of " +
-               std::to_string(static_cast<int>(median)) + "; frame skipped";
-      return r;
-    }
+  if (const std::string fault = countFault(body.size()); !fault.empty()) {
+    ++consecutive_faults_;
+    r.note = "input fault: " + fault + "; frame skipped";
+    return r;
   }
-  consecutive_faults_ = 0;
-  recent_counts_.push_back(static_cast<int>(body.size()));
-  if (recent_counts_.size() > 30) recent_counts_.pop_front();
+  const DistanceField field(all_voxels, voxel_size);
 
   // Step 1 of 4.3 (the prediction), used by every level below.
   // Constant velocity moves the whole body by the root's last displacement, keeping bone lengths.
@@ -316,7 +331,6 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // nearest, from which it would not come back.
   bool refitted = false;
   if (options_.articulated_fit) {
-    const DistanceField field(all_voxels, voxel_size);
     ArticulatedFitOptions fit_options = options_.articulated;
     fit_options.held_chains = missingLimbs(field, pred);
     for (int i = 0; i < 4; ++i)
@@ -374,6 +388,24 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   const double model_supported = samples ? static_cast<double>(supported) / samples : 0.0;
   r.fitness = std::min(voxels_explained, model_supported);
   r.residual = target->empty() ? 0.0 : sum / target->size();
+
+  // The second input-fault check, on the fitted body: with part of the subject gone from the
+  // silhouettes (and false blobs making up the count) even the best fit leaves much of the body
+  // where there are no voxels. Skipped and the state kept, as above.
+  const double cover = bodyCover(field, model_, pose, options_.fault_reach);
+  if (faultChecksApply() && cover < options_.fault_cover) {
+    ++consecutive_faults_;
+    char text[128];
+    std::snprintf(text, sizeof text, "input fault: voxels cover %.0f%% of the fitted body (under %.0f%%); frame skipped",
+                  100 * cover, 100 * options_.fault_cover);
+    r.note = text;
+    r.ok = false;
+    return r;
+  }
+  r.after_faults = consecutive_faults_;
+  consecutive_faults_ = 0;
+  recent_counts_.push_back(static_cast<int>(body.size()));
+  if (recent_counts_.size() > 30) recent_counts_.pop_front();
 
   previous_ = pose_;
   pose_ = pose;

@@ -10,7 +10,9 @@
 // farther than `a` from every part (the visual hull's phantom volume) and model points farther than
 // `b` from the subject weigh no more. A third term keeps the arms out of the torso: both terms above
 // are content with a forearm hidden inside it (inside the voxels, every voxel still explained). A
-// fourth holds back the turn about the torso axis, which a round torso does not tell.
+// fourth holds back the turn about the torso axis, which a round torso does not tell. A fifth keeps
+// the legs from crossing (left knee and ankle on the right one's side): side by side, two legs fit
+// their voxels swapped as well as not.
 // theta: 33 parameters, increments of the root translation, the whole-body rotation about the
 // pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
 // (bone lengths never change). Solved by Levenberg-Marquardt with forward-difference Jacobians;
@@ -35,6 +37,8 @@ struct ArticulatedFitOptions {
   double penetration = 0.8;   // an arm's axis may come no closer to the torso's than this many torso radii
   double penetration_weight = 4.0;
   double twist_weight = 0.01;  // cost per radian^2 of turning the whole body about the torso axis
+  double crossing_weight = 4.0;   // cost per metre^2 that a knee or ankle lies across on the other leg's side,
+  double crossing_margin = 0.02;  // ... beyond this many metres
   // Limb chains held still relative to the torso (bit i: kLimbChains[i] of body_model.h),
   // for limbs whose voxels are missing this frame.
   unsigned held_chains = 0;

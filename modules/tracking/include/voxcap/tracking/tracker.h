@@ -39,8 +39,10 @@ struct TrackerOptions {
   bool surface_for_limbs = true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
   int search_samples = 120;          // directions per limb segment in the direction-set search (0: off)
-  double fault_ratio = 0.6;          // a frame with under 0.6x or over 1/0.6x the recent median voxel count is an input fault
+  double fault_ratio = 0.6;          // a frame with under 0.6x or over 1/0.6x the recent median voxel count is an input fault,
   int fault_frames = 15;             // ... skipped, for at most this many frames in a row
+  double fault_cover = 0.8;          // ... and so is one whose fitted body is under 80% covered (bodyCover)
+  double fault_reach = 0.08;         // metres: a model surface point this close to a voxel is covered
   double search_angle = 0.8;         // radians around the predicted direction
 };
 
@@ -50,6 +52,7 @@ struct TrackResult {
   Skeleton pose;
   double fitness = 0.0;   // min(fraction of voxels the model explains, fraction of the model voxels support)
   double residual = 0.0;  // mean voxel-to-model distance, metres
+  int after_faults = 0;   // input-fault frames skipped just before this one (its prediction is that old)
   LabelledCloud labelled; // tracking voxels with their Eq. (5) part labels
 };
 
@@ -73,6 +76,11 @@ class HierarchicalTracker {
   void fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const LabelledCloud::Ptr& target,
                 Skeleton& pose) const;
   void applyJointLimits(Skeleton& pose) const;
+  // Whether a frame may be called an input fault: at least 10 accepted frames of history and fewer
+  // than `fault_frames` faults in a row.
+  bool faultChecksApply() const;
+  // Why a frame with `count` body voxels is an input fault, or empty when it is not.
+  std::string countFault(std::size_t count) const;
 
   TrackerOptions options_;
   bool initialised_ = false;
@@ -87,6 +95,9 @@ class HierarchicalTracker {
 // Limb chains (bit i: left arm, right arm, left leg, right leg) with fewer than 30% of their axis
 // points (outer half of the upper segment, all of the lower) within `reach` of a voxel.
 unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double reach = 0.10);
+
+// The fraction of the model's surface (sampled every 5 cm) within `reach` of a voxel.
+double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach);
 
 // The torso's left direction (unit, perpendicular to its axis) from the shoulders and hips.
 Eigen::Vector3d torsoLeft(const Skeleton& pose);
