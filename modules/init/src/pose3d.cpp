@@ -10,6 +10,13 @@
 namespace voxcap {
 namespace {
 
+// The torso/upper-arm junction runs down the side of the torso from the top of the shoulder to the
+// armpit (further still when the arm hangs by the body); the shoulder joint is near its top. Taken
+// as the centroid of the whole junction, the shoulders came out 6-8 cm low on the procedural body
+// and 3 cm low on the MakeHuman one; from its highest third, tracking errors fell (built-in combo
+// 43 -> 35 mm, MakeHuman combo 76 -> 58 mm; a half or a fifth did worse).
+constexpr double kShoulderJunctionTop = 1.0 / 3.0;
+
 BodyPart mirrorPart(BodyPart p) {
   switch (p) {
     case BodyPart::LUpperArm: return BodyPart::RUpperArm;
@@ -103,13 +110,13 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
       out.reason = std::string("too few voxels labelled ") + partName(static_cast<BodyPart>(p));
       return out;
     }
-  // Junction voxels: 26-neighbours with another label.
+  // Junction voxels: 26-neighbours with another label; a joint is their centroid, or that of the
+  // highest `top_fraction` of them (see kShoulderJunctionTop).
   std::unordered_map<std::int64_t, std::uint32_t> grid;
   auto key = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) { return voxelKey(p, voxel_size, dx, dy, dz); };
   for (const VoxelPoint& v : cloud) grid[key(Eigen::Vector3d(v.x, v.y, v.z), 0, 0, 0)] = v.label;
-  auto junction = [&](BodyPart a, BodyPart b) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
+  auto junction = [&](BodyPart a, BodyPart b, double top_fraction = 1.0) {
+    std::vector<Eigen::Vector3d> found;
     for (BodyPart self : {a, b}) {
       const BodyPart other = self == a ? b : a;
       for (const Eigen::Vector3d& p : parts.of(self)) {
@@ -120,15 +127,22 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
               const auto it = grid.find(key(p, dx, dy, dz));
               touches = it != grid.end() && it->second == static_cast<std::uint32_t>(idx(other));
             }
-        if (touches) sum += p, ++n;
+        if (touches) found.push_back(p);
       }
     }
-    return std::make_pair(n > 0 ? Eigen::Vector3d(sum / n) : Eigen::Vector3d::Zero(), n);
+    const int n = static_cast<int>(found.size());
+    if (n == 0) return std::make_pair(Eigen::Vector3d(Eigen::Vector3d::Zero()), 0);
+    const int keep = std::max(1, static_cast<int>(std::lround(top_fraction * n)));
+    std::nth_element(found.begin(), found.begin() + (keep - 1), found.end(),
+                     [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return x.z() > y.z(); });
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < keep; ++i) sum += found[i];
+    return std::make_pair(Eigen::Vector3d(sum / keep), n);
   };
 
   Skeleton& s = out.pose;
-  auto need = [&](BodyPart a, BodyPart b, Joint j) {
-    const auto [p, n] = junction(a, b);
+  auto need = [&](BodyPart a, BodyPart b, Joint j, double top_fraction = 1.0) {
+    const auto [p, n] = junction(a, b, top_fraction);
     if (n == 0) {
       out.reason = std::string("no junction between ") + partName(a) + " and " + partName(b);
       return false;
@@ -143,7 +157,7 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
               wr[2] = {Joint::LWrist, Joint::RWrist}, hp[2] = {Joint::LHip, Joint::RHip},
               kn[2] = {Joint::LKnee, Joint::RKnee}, an[2] = {Joint::LAnkle, Joint::RAnkle};
   for (int i = 0; i < 2; ++i) {
-    if (!need(BodyPart::Torso, ua[i], sh[i]) || !need(ua[i], la[i], el[i]) || !need(BodyPart::Torso, ul[i], hp[i]) ||
+    if (!need(BodyPart::Torso, ua[i], sh[i], kShoulderJunctionTop) || !need(ua[i], la[i], el[i]) || !need(BodyPart::Torso, ul[i], hp[i]) ||
         !need(ul[i], ll[i], kn[i]))
       return out;
     // The torso region reaches kPelvisBelowHips below the hip joints (region_model.h).

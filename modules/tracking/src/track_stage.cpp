@@ -157,7 +157,7 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
                    reinit_fitness_);
     const HierarchicalTracker tracked = *tracker_;
     PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame);
-    if (!re.pose.empty() && re.fitness > r.fitness) return re;
+    if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_))) return re;
     if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
                                        in.frame, r.fitness, re.fitness);
     *tracker_ = tracked;
