@@ -79,19 +79,22 @@ struct CleanRun {
   std::vector<double> error_mm;  // per frame, NaN where no pose
 };
 
+// Per frame of the truth, the estimate's error (NaN where it has no pose for that frame).
 std::vector<double> perFrameErrors(const std::string& truth_csv, const std::string& joints_csv) {
   const auto truth = readJointsCsv(truth_csv), est = readJointsCsv(joints_csv);
-  std::vector<double> e;
-  for (std::size_t f = 0; f < truth.size(); ++f)
-    e.push_back(f < est.size() && !est[f].pose.empty() ? poseErrorMm(truth[f].pose, est[f].pose) : std::nan(""));
+  std::vector<double> e(truth.size(), std::nan(""));
+  for (const PoseRow& row : est)
+    if (row.frame >= 0 && row.frame < static_cast<int>(truth.size()) && !row.pose.empty())
+      e[row.frame] = poseErrorMm(truth[row.frame].pose, row.pose);
   return e;
 }
 
-std::vector<double> runTrack(const std::string& dataset, const std::string& out) {
+std::vector<double> runTrack(const std::string& dataset, const std::string& out, int first_frame = 0) {
   Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages());
   RunOptions run;
   run.out_dir = out;
   run.progress = false;
+  run.first_frame = first_frame;
   runPipeline(p, Dataset::open(dataset), run);
   return perFrameErrors(dataset + "/joints.csv", out + "/joints.csv");
 }
@@ -173,14 +176,18 @@ TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers wi
     CAPTURE(f);
     CHECK(std::isnan(e[f]) == (f >= 30 && f < 40));
   }
-  // Within 30 frames of the last corrupted one the errors are back at the clean run's level: within
-  // 5 mm (the two runs start their tracking from different initialisations, frame 0 and frame 40,
-  // and settle a few mm apart, either way: 33.0 vs 38.4 mm before the shoulder change, 33.0 vs
-  // 29.7 after).
+  // Within 30 frames of the last corrupted one the errors are under those of the clean walk
+  // tracked from the same restart (initialised on frame 40, where the corrupted run re-initialises),
+  // and within 5 mm of the clean walk tracked from frame 0: which frame tracking starts from moves
+  // the settled error by a few mm either way (33.0 vs 38.4 mm before the shoulder change, 33.0 vs
+  // 29.7 after; the clean walk from frame 40: 36.0).
   int missing = 0;
   const double after = meanOver(e, 70, 120, &missing), clean_after = meanOver(clean.error_mm, 70, 120, &missing);
-  CAPTURE(after, clean_after, missing);
+  const std::vector<double> restarted = runTrack(clean.dir.file("ds"), dir.file("clean_from_40"), 40);
+  const double restarted_after = meanOver(restarted, 70, 120, &missing);
+  CAPTURE(after, clean_after, restarted_after, missing);
   CHECK(missing == 0);
+  CHECK(after < restarted_after);
   CHECK(after < clean_after + 5);
   // ... and no frame between is far off.
   for (int f = 40; f < 70; ++f) {
