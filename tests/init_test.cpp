@@ -142,7 +142,9 @@ TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels"
   REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model));
   CAPTURE(poseErrorMm(truth, start), poseErrorMm(truth, pose));
   CHECK(poseErrorMm(truth, start) > 35.0);
-  CHECK(poseErrorMm(truth, pose) < 0.6 * poseErrorMm(truth, start));  // measured 42 -> 23 mm
+  // Measured 42 -> 30 mm; 42 -> 23 with the fit's voxel term capped at 5 cm instead of 10, which
+  // tracked worse end to end (noisy combo 59 against 47 mm, docs/method.md).
+  CHECK(poseErrorMm(truth, pose) < 0.75 * poseErrorMm(truth, start));
   // The shoulders and hips came out square to the torso axis.
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   CHECK(std::abs((pose[Joint::LShoulder] - pose[Joint::RShoulder]).normalized().dot(up)) < 1e-6);

@@ -30,7 +30,7 @@ namespace voxcap {
 struct ArticulatedFitOptions {
   int iterations = 4;
   int max_voxels = 800;       // voxels in the first term (an even subsample beyond that)
-  double voxel_reach = 0.05;  // a, metres
+  double voxel_reach = 0.10;  // a, metres (5 cm until session 5: a forearm lost from its voxels cost too little)
   double model_reach = 0.10;  // b, metres
   double model_weight = 2.0;  // w
   double spacing = 0.03;      // model surface samples, metres apart
