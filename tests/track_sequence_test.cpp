@@ -128,8 +128,9 @@ double meanOver(const std::vector<double>& e, int from, int to, int* missing) {
 }  // namespace
 
 // Faults during tracking (issue 9): each is compared with the same walk tracked without the fault.
-// Measured: dark camera 26.3 mm during (clean 23.4), 27.5 after (clean 27.4); corrupted silhouettes
-// (all 10 frames skipped, re-initialised on frame 40) 33.0 mm over frames 70-120 (clean 29.7).
+// Measured: dark camera 30.8 mm during (clean 26.0), 30.2 after (clean 29.9); corrupted silhouettes
+// (all 10 frames skipped, re-initialised on frame 40) 34.0 mm over frames 70-120 (clean 31.5; clean
+// tracked from frame 40: 34.6).
 TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[track_sequence][faults]") {
   const CleanRun& clean = cleanRun();
   test::TempDir dir;
@@ -179,8 +180,9 @@ TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers wi
   // Within 30 frames of the last corrupted one the errors are under those of the clean walk
   // tracked from the same restart (initialised on frame 40, where the corrupted run re-initialises),
   // and within 5 mm of the clean walk tracked from frame 0: which frame tracking starts from moves
-  // the settled error by a few mm either way (33.0 vs 38.4 mm before the shoulder change, 33.0 vs
-  // 29.7 after; the clean walk from frame 40: 36.0).
+  // the settled error by a few mm either way (session 5: 33.0 vs 38.4 mm before the shoulder change,
+  // 33.0 vs 29.7 after it; the clean walk from frame 40: 36.0; with the 10 cm voxel reach 34.0 vs
+  // 31.5, from frame 40 34.6).
   int missing = 0;
   const double after = meanOver(e, 70, 120, &missing), clean_after = meanOver(clean.error_mm, 70, 120, &missing);
   const std::vector<double> restarted = runTrack(clean.dir.file("ds"), dir.file("clean_from_40"), 40);
