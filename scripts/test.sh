@@ -5,7 +5,9 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 "$root/scripts/setup.sh"
 extra=()
+timeout=600
 if [ "${1:-}" = "--sanitize" ]; then
+  timeout=1200  # the longest tracking tests take about 6 minutes each under ASan
   export VOXCAP_BUILD_DIR="$root/build-asan"
   extra=(-DVOXCAP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo)
 fi
@@ -13,4 +15,4 @@ build="${VOXCAP_BUILD_DIR:-$root/build}"
 "$root/scripts/build.sh" -DVOXCAP_BUILD_TESTS=ON "${extra[@]}"
 echo "[test] running ctest in $build"
 cd "$build"
-ctest --output-on-failure -j 2 --timeout 600
+ctest --output-on-failure -j 2 --timeout "$timeout"
