@@ -186,15 +186,27 @@ LabelledCloud modelCloud(const BodyModel& model, const Skeleton& pose, std::init
   return cloud;
 }
 
+// A walking pose, its model, and a tracker that has tracked the model's own voxels for 12 frames:
+// enough history for the input-fault checks.
+struct SteadyTracker {
+  Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
+  BodyModel model = BodyModel::fromSkeleton(pose);
+  LabelledCloud whole = modelCloud(model, pose);
+  HierarchicalTracker tracker;
+  explicit SteadyTracker(const TrackerOptions& options = {}) : tracker(options) {
+    tracker.reset(pose, model);
+    for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, 0.02).ok);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fault, the state kept", "[tracking]") {
-  const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
-  const BodyModel model = BodyModel::fromSkeleton(pose);
-  HierarchicalTracker tracker;
-  tracker.reset(pose, model);
-  const LabelledCloud whole = modelCloud(model, pose);
-  for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, 0.02).ok);
+  SteadyTracker steady;
+  const Skeleton& pose = steady.pose;
+  const BodyModel& model = steady.model;
+  const LabelledCloud& whole = steady.whole;
+  HierarchicalTracker& tracker = steady.tracker;
   const Skeleton before = tracker.pose();
   // Only head and torso: the limbs' voxels, over 40% of the subject, lost.
   const LabelledCloud half = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg,
@@ -208,9 +220,8 @@ TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fa
   // A change that lasts (here: 15 frames) is taken as the subject's own.
   TrackerOptions o;
   o.fault_frames = 3;
-  HierarchicalTracker patient(o);
-  patient.reset(pose, model);
-  for (int f = 0; f < 12; ++f) REQUIRE(patient.track(whole, 0.02).ok);
+  SteadyTracker patient_run(o);
+  HierarchicalTracker& patient = patient_run.tracker;
   for (int f = 0; f < 3; ++f) CHECK_FALSE(patient.track(half, 0.02).ok);
   CHECK(patient.track(half, 0.02).ok);
 }
@@ -219,14 +230,14 @@ TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an in
           "[tracking]") {
   // Half the subject lost from the silhouettes while false blobs make up the voxel count: the count
   // check passes, the cover of the fitted body does not.
-  const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
-  const BodyModel model = BodyModel::fromSkeleton(pose);
-  HierarchicalTracker tracker;
-  tracker.reset(pose, model);
-  const LabelledCloud whole = modelCloud(model, pose);
-  for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, 0.02).ok);
+  SteadyTracker steady;
+  const Skeleton& pose = steady.pose;
+  const BodyModel& model = steady.model;
+  const LabelledCloud& whole = steady.whole;
+  HierarchicalTracker& tracker = steady.tracker;
   const Skeleton before = tracker.pose();
-  LabelledCloud faulty = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg});
+  const LabelledCloud legless = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg});
+  LabelledCloud faulty = legless;
   const Eigen::Vector3d blob = pose[Joint::Pelvis] + Eigen::Vector3d(1.2, 0.0, 0.0);  // a false blob 1.2 m aside
   for (const auto& p : test::solidCylinder(blob, blob + Eigen::Vector3d(0, 0, 0.5), 0.12, 0.02))
     faulty.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
@@ -241,12 +252,9 @@ TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an in
   CHECK(next.ok);
   CHECK(next.after_faults == 1);
   // The body's cover itself: complete on its own voxels, short by the legs without them.
-  std::vector<Eigen::Vector3f> all, legless;
-  for (const VoxelPoint& v : whole) all.emplace_back(v.x, v.y, v.z);
-  for (const VoxelPoint& v : modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg}))
-    legless.emplace_back(v.x, v.y, v.z);
-  CHECK(bodyCover(DistanceField(all, 0.02), model, pose, 0.08) > 0.99);
-  CHECK(bodyCover(DistanceField(legless, 0.02), model, pose, 0.08) < 0.8);
+  auto field = [](const LabelledCloud& cloud) { return DistanceField(fitVoxels(cloud).all, 0.02); };
+  CHECK(bodyCover(field(whole), model, pose, 0.08) > 0.99);
+  CHECK(bodyCover(field(legless), model, pose, 0.08) < 0.8);
 }
 
 TEST_CASE("a limb with no voxels near its predicted place is reported missing", "[tracking]") {

@@ -30,7 +30,7 @@ void TrackStage::declareOptions(Options& o) {
   o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &fault_ratio_, 0.6);
   o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &fault_frames_, 15);
   o.add("fault_cover", "a frame whose voxels lie within 8 cm of less than this fraction of the fitted body's surface is an input fault, skipped", &fault_cover_, 0.8);
-  o.add("reinit_after_faults", "re-initialise (keeping the better of the two) on the first good frame after this many input-fault frames: the prediction is that old", &reinit_after_faults_, 5);
+  o.add("reinit_after_faults", "re-initialise on the first good frame after this many input-fault frames (the prediction is that old), keeping the re-initialisation if it succeeds", &reinit_after_faults_, 5);
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &torso_delta_, 0.10);
 }
 
@@ -148,8 +148,9 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   out.pose = r.pose;
   const bool stale = r.after_faults >= reinit_after_faults_;
   if (r.fitness < reinit_fitness_ || stale) {
-    // Re-initialise, but keep whichever of the two explains the voxels better. After a run of
-    // input faults the prediction is that many frames old, and tracking from it may lock on wrongly.
+    // Re-initialise, but keep whichever of the two explains the voxels better; after a run of input
+    // faults the re-initialisation, if it succeeds: the prediction is that many frames old, and
+    // tracking from it may lock on wrongly.
     if (stale)
       spdlog::info("track.hierarchical: frame {}: {} frames skipped before it, re-initialising", in.frame, r.after_faults);
     else

@@ -95,13 +95,14 @@ unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double r
   return missing;
 }
 
+double bodyCover(const DistanceField& field, const std::vector<ModelPoint>& surface, double reach) {
+  int covered = 0;
+  for (const ModelPoint& m : surface) covered += field.distance(m.position) <= reach;
+  return surface.empty() ? 0.0 : static_cast<double>(covered) / surface.size();
+}
+
 double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach) {
-  int covered = 0, samples = 0;
-  for (const ModelPoint& m : model.sampleSurface(pose, 0.05)) {
-    ++samples;
-    covered += field.distance(m.position) <= reach;
-  }
-  return samples ? static_cast<double>(covered) / samples : 0.0;
+  return bodyCover(field, model.sampleSurface(pose, 0.05), reach);
 }
 
 bool HierarchicalTracker::faultChecksApply() const {
@@ -372,10 +373,10 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   std::unordered_set<std::int64_t> occupied;
   auto key = [voxel_size](const Eigen::Vector3d& p) { return voxelKey(p, voxel_size); };
   for (const auto& p : body) occupied.insert(key(p.cast<double>()));
-  int supported = 0, samples = 0;
+  const std::vector<ModelPoint> surface_samples = model_.sampleSurface(pose, 0.05);  // also for the cover below
+  int supported = 0;
   const double reach = options_.explained_distance;
-  for (const ModelPoint& m : model_.sampleSurface(pose, 0.05)) {
-    ++samples;
+  for (const ModelPoint& m : surface_samples) {
     bool near = false;
     // The point and six points one explained-distance away along the axes.
     for (int k = 0; k < 7 && !near; ++k) {
@@ -385,14 +386,14 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     }
     supported += near;
   }
-  const double model_supported = samples ? static_cast<double>(supported) / samples : 0.0;
+  const double model_supported = surface_samples.empty() ? 0.0 : static_cast<double>(supported) / surface_samples.size();
   r.fitness = std::min(voxels_explained, model_supported);
   r.residual = target->empty() ? 0.0 : sum / target->size();
 
   // The second input-fault check, on the fitted body: with part of the subject gone from the
   // silhouettes (and false blobs making up the count) even the best fit leaves much of the body
   // where there are no voxels. Skipped and the state kept, as above.
-  const double cover = bodyCover(field, model_, pose, options_.fault_reach);
+  const double cover = bodyCover(field, surface_samples, options_.fault_reach);
   if (faultChecksApply() && cover < options_.fault_cover) {
     ++consecutive_faults_;
     char text[128];

@@ -96,8 +96,10 @@ class HierarchicalTracker {
 // points (outer half of the upper segment, all of the lower) within `reach` of a voxel.
 unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double reach = 0.10);
 
-// The fraction of the model's surface (sampled every 5 cm) within `reach` of a voxel.
+// The fraction of the model's surface (sampled every 5 cm) within `reach` of a voxel; or of the
+// given surface samples.
 double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach);
+double bodyCover(const DistanceField& field, const std::vector<ModelPoint>& surface, double reach);
 
 // The torso's left direction (unit, perpendicular to its axis) from the shoulders and hips.
 Eigen::Vector3d torsoLeft(const Skeleton& pose);
