@@ -12,6 +12,9 @@
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
 #include "voxcap/motion/procedural_motion.h"
+#include "voxcap/fitting/silhouette_rays.h"
+#include <opencv2/imgproc.hpp>
+#include <array>
 
 using namespace voxcap;
 
@@ -172,4 +175,126 @@ TEST_CASE("the articulated fit's cost tells crossed legs from the true ones, and
   CAPTURE(cost(truth, 0.0), cost(crossed, 0.0), penalty);
   CHECK(penalty == Approx(4.0 * ((knees - m) * (knees - m) + (ankles - m) * (ankles - m))).epsilon(1e-6));
   CHECK(cost(crossed, 4.0) > cost(truth, 4.0) + 0.5 * penalty);
+}
+
+TEST_CASE("the distance from a segment to a viewing ray matches dense sampling", "[tracking]") {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng));
+    // Every fifth segment is parallel to its ray (the closed form's degenerate case).
+    const Ray ray{Eigen::Vector3d(u(rng), u(rng), u(rng)), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()};
+    const Eigen::Vector3d b = trial % 5 == 0 ? Eigen::Vector3d(a + 0.7 * ray.direction) : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    double best = 1e9;
+    for (int k = 0; k <= 4000; ++k) {
+      const Eigen::Vector3d p = a + (k / 4000.0) * (b - a) - ray.origin;
+      best = std::min(best, (p - p.dot(ray.direction) * ray.direction).norm());
+    }
+    CHECK(segmentRayDistance(a, b, ray) == Approx(best).margin(2e-4));
+  }
+}
+
+TEST_CASE("silhouette rays pass through their masks' pixels, about max_rays of them, none from a camera left out",
+          "[tracking]") {
+  const Rig rig = test::ringRig(4);
+  const test::Scene scene{std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(0.1, -0.1), 0.25, 0.0, 1.8)};
+  std::vector<cv::Mat> masks;
+  for (const Camera& cam : rig.cameras) masks.push_back(test::renderMask(cam, scene));
+  masks[2] = cv::Mat();  // C3 left out
+  const std::vector<Ray> rays = silhouetteRays(rig.cameras, masks, 600);
+  CHECK(rays.size() > 400);
+  CHECK(rays.size() < 800);
+  std::array<int, 4> per_camera{};
+  for (const Ray& ray : rays) {
+    int owner = -1;
+    for (int c = 0; c < 4; ++c)
+      if ((ray.origin - rig.cameras[c].centre()).norm() < 1e-9) owner = c;
+    REQUIRE(owner >= 0);
+    ++per_camera[owner];
+    const auto px = rig.cameras[owner].project(ray.origin + 4.0 * ray.direction);
+    REQUIRE(px);
+    CHECK(masks[owner].at<std::uint8_t>(static_cast<int>(px->y()), static_cast<int>(px->x())) > 0);
+    CHECK(scene[0]->hit(ray) > 0);  // so the ray meets the cylinder itself
+  }
+  CHECK(per_camera[2] == 0);
+  for (int c : {0, 1, 3}) CHECK(per_camera[c] > 100);
+}
+
+TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the voxel terms prefer", "[tracking]") {
+  // A visual hull from few cameras has phantom volume beside the body. Here: the true body's voxels
+  // plus a phantom blob, thicker than a forearm, where the right forearm would be bent 50 degrees
+  // forward. The voxel terms rate the bent forearm better (it explains the blob and lies in voxels);
+  // the silhouettes (the true voxels' projections) are covered only by the straight one.
+  const Skeleton truth = walkFrame(0);
+  const BodyModel model = BodyModel::fromSkeleton(truth);
+  const Eigen::Vector3d up = (truth[Joint::Neck] - truth[Joint::Pelvis]).normalized();
+  const Eigen::Vector3d upper = truth[Joint::RElbow] - truth[Joint::RShoulder];
+  const Eigen::Vector3d axis = upper.cross(up).normalized();  // bends the forearm ahead of the body
+  Skeleton bent = truth;
+  bent.set(Joint::RWrist, truth[Joint::RElbow] + Eigen::AngleAxisd(50 * M_PI / 180, axis) *
+                                                     (truth[Joint::RWrist] - truth[Joint::RElbow]));
+  auto voxels = modelVoxels(model, truth);
+  const Rig rig = test::ringRig(4);
+  std::vector<cv::Mat> masks;
+  for (const Camera& cam : rig.cameras) {
+    cv::Mat m = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
+    for (const auto& v : voxels)
+      if (const auto px = cam.project(v.cast<double>()); px && cam.inImage(*px))
+        cv::circle(m, cv::Point(static_cast<int>(px->x()), static_cast<int>(px->y())),
+                   static_cast<int>(std::ceil(0.6 * cam.K(0, 0) * 0.02 / cam.toCamera(v.cast<double>()).z())), 255, cv::FILLED);
+    masks.push_back(m);
+  }
+  const double r = model.cylinder(BodyPart::RLowerArm).radius;
+  std::unordered_set<std::int64_t> seen;
+  for (const auto& v : voxels) seen.insert(voxelKey(v.cast<double>(), 0.02));
+  for (const auto& p : solidCylinder(bent[Joint::RElbow], bent[Joint::RWrist], 1.6 * r, 0.02))
+    if (seen.insert(voxelKey(p.cast<double>(), 0.02)).second) voxels.push_back(p);
+  const DistanceField field(voxels, 0.02);
+  const std::vector<Ray> rays = silhouetteRays(rig.cameras, masks);
+  REQUIRE(rays.size() > 500);
+  auto cost = [&](Skeleton pose, const std::vector<Ray>& with) {
+    ArticulatedFitOptions o;
+    o.iterations = 1;
+    return fitArticulated(voxels, field, model, pose, o, with).cost_before;
+  };
+  CAPTURE(cost(truth, {}), cost(bent, {}), cost(truth, rays), cost(bent, rays));
+  REQUIRE(cost(bent, {}) < cost(truth, {}));  // the premise: voxels alone prefer the phantom
+  CHECK(cost(truth, rays) < cost(bent, rays));
+  auto wristError = [&](const Skeleton& s) { return (s[Joint::RWrist] - truth[Joint::RWrist]).norm(); };
+  ArticulatedFitOptions o;
+  o.iterations = 25;
+  Skeleton with_rays = bent, without = bent;
+  fitArticulated(voxels, field, model, with_rays, o, rays);
+  fitArticulated(voxels, field, model, without, o);
+  CAPTURE(wristError(bent), wristError(with_rays), wristError(without));
+  CHECK(wristError(with_rays) < 0.03);
+  CHECK(wristError(without) > 0.10);
+}
+
+TEST_CASE("model points outside the carved volume are not asked to lie near voxels", "[tracking]") {
+  // The volume's edge cuts through the right forearm: its outer part has no voxels (none are carved
+  // there), which says nothing about where it is.
+  const Skeleton truth = walkFrame(10);
+  const BodyModel model = BodyModel::fromSkeleton(truth);
+  const Eigen::Vector3d elbow = truth[Joint::RElbow], wrist = truth[Joint::RWrist];
+  const int k = std::abs(wrist.x() - elbow.x()) > std::abs(wrist.y() - elbow.y()) ? 0 : 1;  // the axis it reaches along most
+  const double edge = 0.5 * (elbow[k] + wrist[k]);
+  const bool beyond_max = wrist[k] > elbow[k];
+  Box3d volume{Eigen::Vector3d::Constant(-10), Eigen::Vector3d::Constant(10)};
+  (beyond_max ? volume.max : volume.min)[k] = edge;
+  std::vector<Eigen::Vector3f> voxels;
+  for (const auto& v : modelVoxels(model, truth))
+    if (beyond_max ? v[k] <= edge : v[k] >= edge) voxels.push_back(v);
+  const DistanceField field(voxels, 0.02);
+  ArticulatedFitOptions o;
+  o.iterations = 10;
+  Skeleton exempt = truth, charged = truth;
+  ArticulatedFitOptions with_volume = o;
+  with_volume.volume = volume;
+  fitArticulated(voxels, field, model, exempt, with_volume);
+  fitArticulated(voxels, field, model, charged, o);
+  auto wristMoved = [&](const Skeleton& s) { return (s[Joint::RWrist] - wrist).norm(); };
+  CAPTURE(wristMoved(exempt), wristMoved(charged));
+  CHECK(wristMoved(exempt) < 0.02);
+  CHECK(wristMoved(charged) > 0.04);  // charged for the missing voxels, the forearm is pulled in
 }

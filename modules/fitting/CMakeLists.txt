@@ -1,3 +1,3 @@
 voxcap_add_module(fitting
-  SOURCES src/distance_field.cpp src/articulated_fit.cpp
-  DEPS voxcap::core)
+  SOURCES src/distance_field.cpp src/articulated_fit.cpp src/silhouette_rays.cpp
+  DEPS voxcap::core opencv_core)

@@ -83,6 +83,11 @@ unsigned movedParts(int k) {
 
 // A model surface point: its part, where along the part's axis (0..1), and its direction around it
 // in the part's own frame (carried by the part's rotation).
+// How far a ray passes outside a part's capsule (0 when it crosses it).
+double rayGap(const PartSolid& capsule, const Ray& ray) {
+  return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
+}
+
 struct SurfaceSample {
   int part;
   double t, c, s;
@@ -91,8 +96,8 @@ struct SurfaceSample {
 class Problem {
  public:
   Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field, const BodyModel& model,
-          const ArticulatedFitOptions& o)
-      : field_(field), model_(model), o_(o) {
+          const ArticulatedFitOptions& o, const std::vector<Ray>& rays)
+      : field_(field), model_(model), o_(o), rays_(o.silhouette_weight > 0 ? rays : std::vector<Ray>{}) {
     const std::size_t stride = std::max<std::size_t>(1, (voxels.size() + o.max_voxels - 1) / std::max(1, o.max_voxels));
     for (std::size_t i = 0; i < voxels.size(); i += stride) voxels_.push_back(voxels[i].cast<double>());
   }
@@ -130,6 +135,12 @@ class Problem {
       const PartSolid capsule = model_.solid(partAt(p), pose);
       for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
     }
+    ray_dist_.resize(rays_.size() * kNumParts);
+    for (int p = 0; p < kNumParts; ++p) {
+      const PartSolid capsule = model_.solid(partAt(p), pose);
+      for (std::size_t k = 0; k < rays_.size(); ++k) ray_dist_[k * kNumParts + p] = rayGap(capsule, rays_[k]);
+    }
+    ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
     wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
@@ -138,7 +149,7 @@ class Problem {
     have_r0_ = true;
   }
 
-  std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + 3; }
+  std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + rays_.size() + 3; }
   double twistOf(const Params& p) const { return p.segment<3>(3).dot(torso_axis_); }
   const Eigen::VectorXd& r0() const { return r0_; }
 
@@ -174,7 +185,8 @@ class Problem {
         continue;
       }
       const Eigen::Vector3d x = start[s.part] + s.t * along[s.part] + s.c * v[s.part] + s.s * w[s.part];
-      r[n + k] = wm_ * std::min(o_.model_reach, field_.distance(x));
+      // Outside the carved volume there are no voxels to be near: no evidence either way.
+      r[n + k] = outside(x) ? 0.0 : wm_ * std::min(o_.model_reach, field_.distance(x));
     }
     // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
     const std::size_t n2 = n + samples_.size();
@@ -184,6 +196,16 @@ class Problem {
       const Eigen::Vector3d x = start[axis_[k].part] + axis_[k].t * along[axis_[k].part];
       const double t = std::clamp((x - start[torso]).dot(along[torso]) / std::max(1e-12, along[torso].squaredNorm()), 0.0, 1.0);
       r[n2 + k] = wp_ * std::max(0.0, limit - (x - (start[torso] + t * along[torso])).norm());
+    }
+    // Silhouettes: every ray is to cross some part of the model (silhouette_rays.h).
+    const std::size_t n3 = n2 + axis_.size();
+    for (std::size_t k = 0; k < rays_.size(); ++k) {
+      double best = o_.silhouette_reach;
+      const double* cached = &ray_dist_[k * kNumParts];
+      for (int q = 0; q < kNumParts; ++q)
+        if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
+      for (int q : moved_ids) best = std::min(best, rayGap(capsules[q], rays_[k]));
+      r[n3 + k] = ws_ * best;
     }
     // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
     // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
@@ -198,6 +220,10 @@ class Problem {
     r[size() - 1] = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
   }
 
+  bool outside(const Eigen::Vector3d& x) const {
+    return o_.volume.valid() && ((x.array() < o_.volume.min.array()).any() || (x.array() > o_.volume.max.array()).any());
+  }
+
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
 
  private:
@@ -207,8 +233,9 @@ class Problem {
   std::vector<Eigen::Vector3d> voxels_;
   std::vector<SurfaceSample> samples_, axis_;
   std::array<Eigen::Vector3d, kNumParts> v_, w_;
-  std::vector<double> dist_;
-  double wv_ = 1, wm_ = 1, wp_ = 1, twist_ = 0;
+  std::vector<double> dist_, ray_dist_;
+  std::vector<Ray> rays_;
+  double wv_ = 1, wm_ = 1, wp_ = 1, ws_ = 1, twist_ = 0;
   Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
   bool have_r0_ = false;
   Skeleton pose_;
@@ -228,10 +255,11 @@ FitVoxels fitVoxels(const LabelledCloud& cloud) {
 }
 
 ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
-                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options) {
+                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options,
+                              const std::vector<Ray>& rays) {
   ArticulatedFit out;
   if (voxels.size() < 20 || field.empty() || !pose.complete()) return out;
-  Problem problem(voxels, field, model, options);
+  Problem problem(voxels, field, model, options, rays);
   const double h = 1e-3;  // metres or radians
   double lambda = 1e-3, twist = 0;
   Eigen::VectorXd r;

@@ -49,16 +49,17 @@ Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
 }
 
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
-                     const BodyFitOptions& options) {
+                     const BodyFitOptions& options, const std::vector<Ray>& rays) {
   const FitVoxels voxels = fitVoxels(cloud);
   if (voxels.boundary.size() < 50 || !pose.complete()) return false;
   const DistanceField field(voxels.all, voxel_size);
   ArticulatedFitOptions o;
   o.iterations = options.iterations;
   o.max_voxels = 3000;
+  o.volume = options.volume;
   Skeleton fitted = pose;
   squareTorso(fitted);
-  if (!fitArticulated(voxels.boundary, field, model, fitted, o).applied) return false;
+  if (!fitArticulated(voxels.boundary, field, model, fitted, o, rays).applied) return false;
   pose = fitted;
   model.updateLengths(pose);  // the torso squared: the shoulder and hip widths may have changed
   return true;

@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "voxcap/carving/voxel_grid.h"
 #include "voxcap/core/state_codec.h"
+#include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/init/body_fit.h"
 #include "voxcap/init/template_init.h"
 
@@ -24,6 +26,7 @@ void InitStage::checkOptions() const {
 
 void InitStage::prepare(const StageContext& context) {
   context_ = context;
+  volume_ = captureVolume(context.rig);
   initializer_.reset();
   done_ = false;
   tries_ = 0;
@@ -66,7 +69,12 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
   if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
   Skeleton pose = r.pose;
   BodyModel model = r.model;
-  if (fit_body_ && cloud.cloud) fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model);
+  if (fit_body_ && cloud.cloud) {
+    BodyFitOptions o;
+    o.volume = volume_;
+    const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
+    fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
+  }
   return initialised(cloud.frame, pose, model);
 }
 

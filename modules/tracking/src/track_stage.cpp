@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "voxcap/carving/voxel_grid.h"
 #include "voxcap/init/body_fit.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
@@ -67,9 +68,15 @@ void TrackStage::prepare(const StageContext& context) {
   o.fault_ratio = fault_ratio_;
   o.fault_frames = fault_frames_;
   o.fault_cover = fault_cover_;
+  o.articulated.volume = captureVolume(context.rig);
   tracker_ = std::make_unique<HierarchicalTracker>(o);
   initializer_.reset();
   lost_ = false;
+}
+
+std::vector<Ray> TrackStage::rays(const FrameContext& frame) const {
+  const SilhouetteSet* sil = frame.silhouettes();
+  return sil ? silhouetteRays(context_.rig.cameras, sil->masks) : std::vector<Ray>{};
 }
 
 PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameContext& frame) {
@@ -78,7 +85,7 @@ PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameCon
   PosePayload out = initial;
   if (!cloud || !cloud->cloud) return out;
   for (int pass = 0; pass < refine_passes_; ++pass) {
-    const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size);
+    const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, rays(frame));
     if (!r.ok) break;
     out.pose = r.pose;
     out.fitness = r.fitness;
@@ -110,7 +117,11 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     pose = withBoneLengths(r.pose, tracker_->pose());
     model = tracker_->model();
   }
-  if (const CloudPayload* cloud = frame.cloud(); cloud && cloud->cloud) fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model);
+  if (const CloudPayload* cloud = frame.cloud(); cloud && cloud->cloud) {
+    BodyFitOptions o;
+    o.volume = tracker_->options().articulated.volume;
+    fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays(frame));
+  }
   tracker_->reset(pose, model);
   out.pose = pose;
   out.model = model;
@@ -136,7 +147,7 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
     lost_ = out.pose.empty();
     return out;
   }
-  const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size);
+  const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, rays(frame));
   if (!dumpDir().empty()) dumpFrame(r, frame, r.ok ? r.pose : Skeleton(), in.frame);
   if (!r.ok) {
     spdlog::info("track.hierarchical: frame {}: {}", in.frame, r.note);

@@ -213,7 +213,7 @@ void HierarchicalTracker::applyJointLimits(Skeleton& pose) const {
   }
 }
 
-TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_size) {
+TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_size, const std::vector<Ray>& rays) {
   TrackResult r;
   if (!initialised_) {
     r.note = "not initialised";
@@ -342,8 +342,8 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
         r.note += std::string(r.note.empty() ? "" : "; ") + jointName(ch.c) + " limb held (no voxels near it)";
       }
     Skeleton from_prediction = pred;
-    const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options);
-    const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, fit_options);
+    const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options, rays);
+    const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, fit_options, rays);
     if (b.cost_after < a.cost_after) pose = from_prediction;
     applyJointLimits(pose);
     refitted = true;

@@ -12,7 +12,12 @@
 // are content with a forearm hidden inside it (inside the voxels, every voxel still explained). A
 // fourth holds back the turn about the torso axis, which a round torso does not tell. A fifth keeps
 // the legs from crossing (left knee and ankle on the right one's side): side by side, two legs fit
-// their voxels swapped as well as not.
+// their voxels swapped as well as not. A sixth asks the model to cover every camera's silhouette:
+//   + s / N_r sum_r min(d_model(r), c)^2
+// d_model(r): how far the viewing ray r of a silhouette pixel passes outside the model's nearest
+// capsule (0 when it crosses one); silhouette_rays.h says why voxels alone are not enough.
+// Model points outside the carved volume, where there can be no voxels, are exempt from the
+// second term.
 // theta: 33 parameters, increments of the root translation, the whole-body rotation about the
 // pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
 // (bone lengths never change). Solved by Levenberg-Marquardt with forward-difference Jacobians;
@@ -24,6 +29,7 @@
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/voxel_point.h"
 #include "voxcap/fitting/distance_field.h"
+#include "voxcap/fitting/silhouette_rays.h"
 
 namespace voxcap {
 
@@ -39,6 +45,11 @@ struct ArticulatedFitOptions {
   double twist_weight = 0.01;  // cost per radian^2 of turning the whole body about the torso axis
   double crossing_weight = 4.0;   // cost per metre^2 that a knee or ankle lies across on the other leg's side,
   double crossing_margin = 0.02;  // ... beyond this many metres
+  double silhouette_weight = 3.0;   // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
+  double silhouette_reach = 0.10;   // c, metres: a ray farther than this from the model weighs no more
+  // The carved volume, if known: model points outside it are not asked to lie near voxels (a hand
+  // reaching past the volume's edge has none).
+  Box3d volume;
   // Limb chains held still relative to the torso (bit i: kLimbChains[i] of body_model.h),
   // for limbs whose voxels are missing this frame.
   unsigned held_chains = 0;
@@ -60,6 +71,7 @@ FitVoxels fitVoxels(const LabelledCloud& cloud);
 // Refines `pose` in place; `voxels` are the subject's (non-interior) voxels, `field` the distance to
 // all of them.
 ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
-                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options = {});
+                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options = {},
+                              const std::vector<Ray>& rays = {});
 
 }  // namespace voxcap

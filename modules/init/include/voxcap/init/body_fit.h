@@ -7,19 +7,24 @@
 // tried and made the start worse (docs/method.md): where a knee or elbow lies along a limb is
 // next to invisible to a cylinder model at 2 cm voxels.
 
+#include <vector>
+
 #include "voxcap/core/body_model.h"
+#include "voxcap/core/camera.h"
 #include "voxcap/core/voxel_point.h"
 
 namespace voxcap {
 
 struct BodyFitOptions {
   int iterations = 15;
+  Box3d volume;  // the carved volume, if known (articulated_fit.h)
 };
 
 // Refines `pose` (and the model's cylinder lengths, for the squared shoulders and hips) in place;
 // false (nothing changed) when the cloud is too small to fit.
+// `rays`: the frame's silhouette rays (silhouette_rays.h), for the fit's silhouette term.
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
-                     const BodyFitOptions& options = {});
+                     const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
 
 // `pose` with the bone lengths of `lengths` (every bone keeps its direction; the root stays), for a
 // re-initialisation that keeps the subject's skeleton found at the first one.

@@ -34,6 +34,7 @@ class InitStage : public Stage {
   bool every_frame_ = false, fit_body_ = true;
   int max_tries_ = 120, template_after_ = 30;
   StageContext context_;
+  Box3d volume_;  // the carved volume, for the body fit
   std::unique_ptr<Initializer> initializer_;
   double voxel_size_ = 0;
   bool done_ = false;

@@ -27,6 +27,8 @@ class TrackStage : public Stage {
   void restoreState(const std::string& state) override;
 
  private:
+  // The frame's silhouette rays for the articulated fit (silhouette_rays.h).
+  std::vector<Ray> rays(const FrameContext& frame) const;
   PosePayload refineInitial(const PosePayload& initial, const FrameContext& frame);
   PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index);
   void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose, int frame_index) const;

@@ -63,8 +63,10 @@ class HierarchicalTracker {
   bool initialised() const { return initialised_; }
   const Skeleton& pose() const { return pose_; }
   const BodyModel& model() const { return model_; }
-
-  TrackResult track(const LabelledCloud& cloud, double voxel_size);
+  const TrackerOptions& options() const { return options_; }
+  // `rays`: the frame's silhouette rays, for the articulated fit's silhouette term (silhouette_rays.h;
+  // none: the term is off).
+  TrackResult track(const LabelledCloud& cloud, double voxel_size, const std::vector<Ray>& rays = {});
 
   // Everything track() carries to the next frame, exactly (for --resume).
   void save(StateWriter& out) const;
