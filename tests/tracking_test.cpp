@@ -224,6 +224,12 @@ TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fa
   HierarchicalTracker& patient = patient_run.tracker;
   for (int f = 0; f < 3; ++f) CHECK_FALSE(patient.track(half, 0.02).ok);
   CHECK(patient.track(half, 0.02).ok);
+  // ... and so are the frames after it: the recent counts start again from the new level, rather than
+  // one frame in four getting through against the old median.
+  for (int f = 0; f < 6; ++f) {
+    CAPTURE(f);
+    CHECK(patient.track(half, 0.02).ok);
+  }
 }
 
 TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an input fault, whatever its count",

@@ -53,7 +53,8 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     if (!every_frame_) {
       spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, r.reason);
       if (template_after_ > 0 && tries_ >= template_after_ && cloud.cloud) {
-        const TemplateInit t = initFromTemplate(*cloud.cloud, cloud.voxel_size, context_.rig.subject_height.value_or(0.0));
+        const TemplateInit t = initFromTemplate(*cloud.cloud, cloud.voxel_size, context_.rig.subject_height.value_or(0.0),
+                                                silhouetteRays(context_.rig.cameras, sil->masks), volume_);
         if (t.ok) {
           spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
                        "paper's initialisation could not use",

@@ -19,7 +19,8 @@ Eigen::Vector2d centroidXY(const std::vector<Eigen::Vector3f>& pts) {
 
 }  // namespace
 
-TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height) {
+TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height, const std::vector<Ray>& rays,
+                              const Box3d& volume) {
   TemplateInit out;
   const auto [all, boundary] = fitVoxels(cloud);
   double top = -1e9;
@@ -78,7 +79,8 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     ArticulatedFitOptions o;
     o.iterations = 20;
     o.max_voxels = 3000;
-    const ArticulatedFit fit = fitArticulated(boundary, field, c.model, c.pose, o);
+    o.volume = volume;
+    const ArticulatedFit fit = fitArticulated(boundary, field, c.model, c.pose, o, rays);
     if (!fit.applied) continue;
     c.cost = fit.cost_after;
     const Eigen::Vector3d left = (c.pose[Joint::LHip] - c.pose[Joint::RHip]) + (c.pose[Joint::LShoulder] - c.pose[Joint::RShoulder]);

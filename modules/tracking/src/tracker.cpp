@@ -404,6 +404,10 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     return r;
   }
   r.after_faults = consecutive_faults_;
+  // A change that outlasted `fault_frames` is the subject's own (coming into the volume, crouching):
+  // the recent counts start again from it. Kept, the old median would turn back every frame after
+  // this one for another `fault_frames`.
+  if (consecutive_faults_ >= options_.fault_frames) recent_counts_.clear();
   consecutive_faults_ = 0;
   recent_counts_.push_back(static_cast<int>(body.size()));
   if (recent_counts_.size() > 30) recent_counts_.pop_front();

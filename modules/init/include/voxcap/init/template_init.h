@@ -11,8 +11,10 @@
 //    do not tell, the lower fit cost wins.
 
 #include <string>
+#include <vector>
 
 #include "voxcap/core/body_model.h"
+#include "voxcap/core/camera.h"
 #include "voxcap/core/voxel_point.h"
 
 namespace voxcap {
@@ -24,7 +26,9 @@ struct TemplateInit {
   BodyModel model;
 };
 
-// `height` 0: from the voxels.
-TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height = 0);
+// `height` 0: from the voxels. `rays` and `volume`: the frame's silhouette rays and the carved volume,
+// for the fit (articulated_fit.h; none: not used).
+TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height = 0,
+                              const std::vector<Ray>& rays = {}, const Box3d& volume = {});
 
 }  // namespace voxcap
