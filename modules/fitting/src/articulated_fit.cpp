@@ -81,13 +81,13 @@ unsigned movedParts(int k) {
   return (block - 3) % 2 == 0 ? (lower | 1u << (idx(c.upper) - 1)) : lower;
 }
 
-// A model surface point: its part, where along the part's axis (0..1), and its direction around it
-// in the part's own frame (carried by the part's rotation).
 // How far a ray passes outside a part's capsule (0 when it crosses it).
 double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
 }
 
+// A model surface point: its part, where along the part's axis (0..1), and its direction around it
+// in the part's own frame (carried by the part's rotation).
 struct SurfaceSample {
   int part;
   double t, c, s;
@@ -130,14 +130,12 @@ class Problem {
       const bool upper = part == BodyPart::LUpperArm || part == BodyPart::RUpperArm;
       for (int i = 0; i < 6; ++i) axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
     }
+    // Each voxel's and each ray's distance to every part at this pose, for the parts a step leaves.
     dist_.resize(voxels_.size() * kNumParts);
-    for (int p = 0; p < kNumParts; ++p) {
-      const PartSolid capsule = model_.solid(partAt(p), pose);
-      for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
-    }
     ray_dist_.resize(rays_.size() * kNumParts);
     for (int p = 0; p < kNumParts; ++p) {
       const PartSolid capsule = model_.solid(partAt(p), pose);
+      for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
       for (std::size_t k = 0; k < rays_.size(); ++k) ray_dist_[k * kNumParts + p] = rayGap(capsule, rays_[k]);
     }
     ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
