@@ -2,7 +2,9 @@
 // of the cylinder model, on voxels made from the model itself (the truth is the pose they were made at).
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <unordered_set>
 
@@ -11,10 +13,8 @@
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
-#include "voxcap/motion/procedural_motion.h"
 #include "voxcap/fitting/silhouette_rays.h"
-#include <opencv2/imgproc.hpp>
-#include <array>
+#include "voxcap/motion/procedural_motion.h"
 
 using namespace voxcap;
 

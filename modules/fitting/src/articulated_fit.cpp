@@ -81,6 +81,8 @@ unsigned movedParts(int k) {
   return (block - 3) % 2 == 0 ? (lower | 1u << (idx(c.upper) - 1)) : lower;
 }
 
+const std::vector<Ray> kNoRays;
+
 // How far a ray passes outside a part's capsule (0 when it crosses it).
 double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
@@ -97,7 +99,7 @@ class Problem {
  public:
   Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field, const BodyModel& model,
           const ArticulatedFitOptions& o, const std::vector<Ray>& rays)
-      : field_(field), model_(model), o_(o), rays_(o.silhouette_weight > 0 ? rays : std::vector<Ray>{}) {
+      : field_(field), model_(model), o_(o), rays_(o.silhouette_weight > 0 ? rays : kNoRays) {
     const std::size_t stride = std::max<std::size_t>(1, (voxels.size() + o.max_voxels - 1) / std::max(1, o.max_voxels));
     for (std::size_t i = 0; i < voxels.size(); i += stride) voxels_.push_back(voxels[i].cast<double>());
   }
@@ -232,7 +234,7 @@ class Problem {
   std::vector<SurfaceSample> samples_, axis_;
   std::array<Eigen::Vector3d, kNumParts> v_, w_;
   std::vector<double> dist_, ray_dist_;
-  std::vector<Ray> rays_;
+  const std::vector<Ray>& rays_;  // the caller's, or none with the term off
   double wv_ = 1, wm_ = 1, wp_ = 1, ws_ = 1, twist_ = 0;
   Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
   bool have_r0_ = false;

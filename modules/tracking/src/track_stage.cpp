@@ -79,13 +79,13 @@ std::vector<Ray> TrackStage::rays(const FrameContext& frame) const {
   return sil ? silhouetteRays(context_.rig.cameras, sil->masks) : std::vector<Ray>{};
 }
 
-PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameContext& frame) {
+PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameContext& frame, const std::vector<Ray>& rays) {
   // The initial skeleton corrected against the same frame's voxels: a few tracking passes.
   const CloudPayload* cloud = frame.cloud();
   PosePayload out = initial;
   if (!cloud || !cloud->cloud) return out;
   for (int pass = 0; pass < refine_passes_; ++pass) {
-    const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, rays(frame));
+    const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, rays);
     if (!r.ok) break;
     out.pose = r.pose;
     out.fitness = r.fitness;
@@ -93,7 +93,7 @@ PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameCon
   return out;
 }
 
-PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_size, int f) {
+PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_size, int f, const std::vector<Ray>& rays) {
   PosePayload out;
   out.frame = f;
   const SilhouetteSet* sil = frame.silhouettes();
@@ -120,13 +120,13 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
   if (const CloudPayload* cloud = frame.cloud(); cloud && cloud->cloud) {
     BodyFitOptions o;
     o.volume = tracker_->options().articulated.volume;
-    fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays(frame));
+    fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
   }
   tracker_->reset(pose, model);
   out.pose = pose;
   out.model = model;
   out.reinitialised = true;
-  out = refineInitial(out, frame);
+  out = refineInitial(out, frame, rays);
   spdlog::info("track.hierarchical: frame {}: re-initialised (fitness {:.2f})", f, out.fitness);
   return out;
 }
@@ -136,18 +136,19 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   if (in.reinitialised && !in.pose.empty() && in.model) {
     tracker_->reset(in.pose, *in.model);
     lost_ = false;
-    return refineInitial(in, frame);
+    return refineInitial(in, frame, rays(frame));
   }
   PosePayload out;
   out.frame = in.frame;
   const CloudPayload* cloud = frame.cloud();
   if (!tracker_->initialised() || !cloud || !cloud->cloud) return out;
+  const std::vector<Ray> frame_rays = rays(frame);  // once a frame, for every fit below
   if (lost_) {
-    out = reinitialise(frame, cloud->voxel_size, in.frame);
+    out = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays);
     lost_ = out.pose.empty();
     return out;
   }
-  const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, rays(frame));
+  const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, frame_rays);
   if (!dumpDir().empty()) dumpFrame(r, frame, r.ok ? r.pose : Skeleton(), in.frame);
   if (!r.ok) {
     spdlog::info("track.hierarchical: frame {}: {}", in.frame, r.note);
@@ -168,7 +169,7 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
       spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
                    reinit_fitness_);
     const HierarchicalTracker tracked = *tracker_;
-    PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame);
+    PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays);
     if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_))) return re;
     if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
                                        in.frame, r.fitness, re.fitness);

@@ -29,8 +29,9 @@ class TrackStage : public Stage {
  private:
   // The frame's silhouette rays for the articulated fit (silhouette_rays.h).
   std::vector<Ray> rays(const FrameContext& frame) const;
-  PosePayload refineInitial(const PosePayload& initial, const FrameContext& frame);
-  PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index);
+  // `rays`: the frame's silhouette rays, computed once a frame.
+  PosePayload refineInitial(const PosePayload& initial, const FrameContext& frame, const std::vector<Ray>& rays);
+  PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index, const std::vector<Ray>& rays);
   void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose, int frame_index) const;
 
   std::string labelling_;
