@@ -120,6 +120,10 @@ TEST_CASE("the initial 3D pose of a walking frame is within 90 mm (Eq. 7) with t
   // Equal left and right bone lengths.
   CHECK(r.pose.boneLength(Joint::LKnee) == Approx(r.pose.boneLength(Joint::RKnee)));
   CHECK(r.pose.boneLength(Joint::LWrist) == Approx(r.pose.boneLength(Joint::RWrist)));
+  // Thigh and shin within 2 cm of the generator's (the labelled junction alone put the knees
+  // 4 cm low: thigh 47 cm against 43).
+  CHECK(std::fabs(r.pose.boneLength(Joint::LKnee) - truth.boneLength(Joint::LKnee)) < 0.02);
+  CHECK(std::fabs(r.pose.boneLength(Joint::LAnkle) - truth.boneLength(Joint::LAnkle)) < 0.02);
 }
 
 TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels", "[init]") {

@@ -17,6 +17,11 @@ namespace {
 // 43 -> 35 mm, MakeHuman combo 76 -> 58 mm; a half or a fifth did worse).
 constexpr double kShoulderJunctionTop = 1.0 / 3.0;
 
+// Thigh over thigh plus shin: 0.245 H and 0.246 H in Drillis & Contini's proportions. Measured as
+// the junction between the labelled thigh and shin voxels, the split came out 0.55 on both
+// synthetic bodies (truth 0.50): the knees 3-6 cm low.
+constexpr double kThighShareOfLeg = 0.245 / 0.491;
+
 BodyPart mirrorPart(BodyPart p) {
   switch (p) {
     case BodyPart::LUpperArm: return BodyPart::RUpperArm;
@@ -218,7 +223,8 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
   }
   const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
                               {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
-  for (int c = 0; c < 4; c += 2)
+  for (int c = 0; c < 4; c += 2) {
+    double lengths[3] = {0, 0, 0};
     for (int k = 1; k < 3; ++k) {
       const auto [raw, len] = clampedLength(chains[c][k], chains[c + 1][k]);
       const auto [lo, hi] = boneLengthRange(chains[c][k]);
@@ -226,8 +232,19 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
         out.reason = std::string("implausible ") + jointName(chains[c][k]) + " bone length " + std::to_string(raw) + " m";
         return out;
       }
-      for (int side = 0; side < 2; ++side) place(chains[c + side][k - 1], chains[c + side][k], len);
+      lengths[k] = len;
     }
+    // The legs: the whole leg's length is well measured (hip junction to ankle), the knee's place
+    // along it is not (a straight leg has no corner, and the 2D knee follows the 2D hip, which the
+    // rectangle constraint puts low). Thigh and shin share it in the Drillis & Contini ratio.
+    if (c == 2) {
+      const double leg = lengths[1] + lengths[2];
+      lengths[1] = kThighShareOfLeg * leg;
+      lengths[2] = leg - lengths[1];
+    }
+    for (int k = 1; k < 3; ++k)
+      for (int side = 0; side < 2; ++side) place(chains[c + side][k - 1], chains[c + side][k], lengths[k]);
+  }
   // Sanity of the result: an upright body with its head at the top of the voxels and a foot on the
   // floor. A wrong 2D skeleton gives something else; the frame is then refused.
   double top = -1e9;
