@@ -100,7 +100,7 @@ TEST_CASE("out-of-range option values fail at initialisation, naming the stage",
                     Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 (got 0)"));
 }
 
-TEST_CASE("the built-in stages refuse a zero voxel size and a negative radius, naming both", "[pipeline]") {
+TEST_CASE("the built-in stages refuse a zero voxel size, a negative radius and an unknown limb estimator, naming each", "[pipeline]") {
   const std::string path = test::sourceDir() + "/pipelines/track.yaml";
   Pipeline zero = Pipeline::load(path, builtinStages(), {parseOverride("--carve.sfs.voxel_size=0")});
   CHECK_THROWS_WITH(zero.initialize(StageContext{}),
@@ -108,6 +108,9 @@ TEST_CASE("the built-in stages refuse a zero voxel size and a negative radius, n
   Pipeline negative = Pipeline::load(path, builtinStages(), {parseOverride("--track.hierarchical.head_search=-0.1")});
   CHECK_THROWS_WITH(negative.initialize(StageContext{}), Catch::Contains("track.hierarchical") &&
                                                              Catch::Contains("head_search") && Catch::Contains("> 0"));
+  Pipeline estimator = Pipeline::load(path, builtinStages(), {parseOverride("--track.hierarchical.limb_estimator=gauss")});
+  CHECK_THROWS_WITH(estimator.initialize(StageContext{}),
+                    Catch::Contains("limb_estimator") && Catch::Contains("svd or lm") && Catch::Contains("gauss"));
 }
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {

@@ -82,7 +82,31 @@ TEST_CASE("the label-distance rejector drops pairs of other parts or too far apa
   CHECK(out[0].index_query == 0);
 }
 
+TEST_CASE("the pivot estimation finds a rotation about its pivot exactly, in closed form", "[tracking]") {
+  const Eigen::Vector3f pivot(0.3f, -0.2f, 1.1f);
+  const Eigen::Matrix3f R = Eigen::AngleAxisf(0.6f, Eigen::Vector3f(0.2f, -1.0f, 0.5f).normalized()).toRotationMatrix();
+  pcl::PointCloud<VoxelPoint> src, tgt;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  pcl::Correspondences pairs;
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3f p = pivot + Eigen::Vector3f(u(rng), u(rng), u(rng));
+    const Eigen::Vector3f q = pivot + R * (p - pivot);
+    src.push_back(VoxelPoint(p.x(), p.y(), p.z()));
+    tgt.push_back(VoxelPoint(q.x(), q.y(), q.z()));
+    pairs.emplace_back(i, 39 - i, 0.0f);  // the target stored in reverse: pairs, not positions, decide
+  }
+  std::reverse(tgt.begin(), tgt.end());
+  PivotRotationEstimation estimation(pivot);
+  Eigen::Matrix4f T;
+  estimation.estimateRigidTransformation(src, tgt, pairs, T);
+  CHECK(T.topLeftCorner<3, 3>().isApprox(R, 1e-4f));
+  CHECK((T.topLeftCorner<3, 3>() * pivot + T.block<3, 1>(0, 3) - pivot).norm() < 1e-5f);  // the pivot stays
+}
+
 TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constrained ICP", "[tracking]") {
+  const LimbEstimator estimator = GENERATE(LimbEstimator::PivotSvd, LimbEstimator::LM);
+  CAPTURE(estimator == LimbEstimator::LM ? "lm" : "svd");
   const Eigen::Vector3d shoulder(0.2, 0.0, 1.4), elbow(0.2, 0.0, 1.12);
   const Eigen::Vector3d axis = Eigen::Vector3d(1, 0.4, 0).normalized();
   const Eigen::Matrix3d R = Eigen::AngleAxisd(20.0 * M_PI / 180, axis).toRotationMatrix();
@@ -95,7 +119,7 @@ TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constr
   pose.set(Joint::LElbow, elbow);
   BodyModel model = BodyModel::fromSkeleton(pose);
   const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), target, shoulder.cast<float>(),
-                                     LimbFitOptions{30, 0.12f});
+                                     LimbFitOptions{30, 0.12f, estimator});
   REQUIRE(fit.ok);
   const Eigen::Vector3d got = fit.transform.topLeftCorner<3, 3>().cast<double>() * elbow + fit.transform.block<3, 1>(0, 3).cast<double>();
   INFO("recovered elbow " << got.transpose() << ", truth " << moved.transpose());

@@ -83,6 +83,12 @@ unsigned movedParts(int k) {
 
 const std::vector<Ray> kNoRays;
 
+// The forward-difference step of the Jacobian (metres or radians), and how far it can move any
+// point of a part it moves: a turn of kStep about a joint moves a point L metres away by kStep * L,
+// and no part reaches 2.5 m from the joint it turns about.
+constexpr double kStep = 1e-3;
+constexpr double kJacobianReach = kStep * 2.5;
+
 // How far a ray passes outside a part's capsule (0 when it crosses it).
 double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
@@ -140,6 +146,8 @@ class Problem {
       for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
       for (std::size_t k = 0; k < rays_.size(); ++k) ray_dist_[k * kNumParts + p] = rayGap(capsule, rays_[k]);
     }
+    nearList(dist_, voxels_.size(), o_.voxel_reach, near_voxels_);
+    nearList(ray_dist_, rays_.size(), o_.silhouette_reach, near_rays_);
     ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
@@ -169,13 +177,23 @@ class Problem {
       w[q] = m[q].R * w_[q] * capsules[q].radius;
       if (moved >> q & 1u) moved_ids.push_back(q);
     }
-    for (std::size_t i = 0; i < voxels_.size(); ++i) {
+    // A Jacobian column's step moves a few parts by at most kJacobianReach: only the voxels and rays
+    // on their near lists can change (setPose); the others keep their r0 values.
+    const bool partial = have_r0_ && moved != kAllParts;
+    if (partial) r = r0_;
+    auto voxelResidual = [&](std::size_t i) {
       double best = o_.voxel_reach;
       const double* cached = &dist_[i * kNumParts];
       for (int q = 0; q < kNumParts; ++q)
         if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
       for (int q : moved_ids) best = std::min(best, capsules[q].distance(voxels_[i]));
       r[i] = wv_ * best;
+    };
+    if (partial) {
+      for (int q : moved_ids)
+        for (int i : near_voxels_[q]) voxelResidual(static_cast<std::size_t>(i));
+    } else {
+      for (std::size_t i = 0; i < voxels_.size(); ++i) voxelResidual(i);
     }
     const std::size_t n = voxels_.size();
     for (std::size_t k = 0; k < samples_.size(); ++k) {
@@ -199,13 +217,19 @@ class Problem {
     }
     // Silhouettes: every ray is to cross some part of the model (silhouette_rays.h).
     const std::size_t n3 = n2 + axis_.size();
-    for (std::size_t k = 0; k < rays_.size(); ++k) {
+    auto rayResidual = [&](std::size_t k) {
       double best = o_.silhouette_reach;
       const double* cached = &ray_dist_[k * kNumParts];
       for (int q = 0; q < kNumParts; ++q)
         if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
       for (int q : moved_ids) best = std::min(best, rayGap(capsules[q], rays_[k]));
       r[n3 + k] = ws_ * best;
+    };
+    if (partial) {
+      for (int q : moved_ids)
+        for (int k : near_rays_[q]) rayResidual(static_cast<std::size_t>(k));
+    } else {
+      for (std::size_t k = 0; k < rays_.size(); ++k) rayResidual(k);
     }
     // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
     // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
@@ -218,6 +242,29 @@ class Problem {
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
     // any turn of the hips, so left free it drifts.
     r[size() - 1] = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
+  }
+
+  // For every part, the items (voxels or rays; `dist` holds each one's distance to every part) whose
+  // residual a move of that part by up to kJacobianReach could change: those where the part, so
+  // moved, could come nearer than the nearest other part and the reach. Distances to a capsule
+  // change by no more than its points move, so an item on no moved part's list keeps its residual
+  // exactly (when several parts move, the nearest of them is on its own list whenever it matters).
+  static void nearList(const std::vector<double>& dist, std::size_t n, double reach,
+                       std::array<std::vector<int>, kNumParts>& lists) {
+    for (auto& l : lists) l.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* d = &dist[i * kNumParts];
+      int first = 0;
+      for (int q = 1; q < kNumParts; ++q)
+        if (d[q] < d[first]) first = q;
+      double second = reach;
+      for (int q = 0; q < kNumParts; ++q)
+        if (q != first) second = std::min(second, d[q]);
+      for (int q = 0; q < kNumParts; ++q) {
+        const double others = std::min(reach, q == first ? second : d[first]);
+        if (d[q] - kJacobianReach < others) lists[q].push_back(static_cast<int>(i));
+      }
+    }
   }
 
   bool outside(const Eigen::Vector3d& x) const {
@@ -234,6 +281,7 @@ class Problem {
   std::vector<SurfaceSample> samples_, axis_;
   std::array<Eigen::Vector3d, kNumParts> v_, w_;
   std::vector<double> dist_, ray_dist_;
+  std::array<std::vector<int>, kNumParts> near_voxels_, near_rays_;  // nearList
   const std::vector<Ray>& rays_;  // the caller's, or none with the term off
   double wv_ = 1, wm_ = 1, wp_ = 1, ws_ = 1, twist_ = 0;
   Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
@@ -260,7 +308,7 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
   ArticulatedFit out;
   if (voxels.size() < 20 || field.empty() || !pose.complete()) return out;
   Problem problem(voxels, field, model, options, rays);
-  const double h = 1e-3;  // metres or radians
+  const double h = kStep;
   double lambda = 1e-3, twist = 0;
   Eigen::VectorXd r;
   Eigen::MatrixXd J;

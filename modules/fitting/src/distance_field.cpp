@@ -58,7 +58,9 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double 
     f.resize(n);
     for (int b = 0; b < lines_b; ++b)
       for (int a = 0; a < lines_a; ++a) {
-        for (int q = 0; q < n; ++q) f[q] = cells_[cell(q, a, b)];
+        bool any = false;
+        for (int q = 0; q < n; ++q) any |= (f[q] = cells_[cell(q, a, b)]) < big;
+        if (!any) continue;  // a line far from every voxel stays so (most lines of the first passes)
         distanceTransform1d(f, d, v, z);
         for (int q = 0; q < n; ++q) cells_[cell(q, a, b)] = d[q];
       }

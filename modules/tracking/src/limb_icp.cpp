@@ -6,6 +6,7 @@
 #include <pcl/registration/transformation_estimation_lm.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 namespace voxcap {
 
@@ -17,6 +18,60 @@ void WarpPointPivot::setParam(const VectorX& p) {
   transform_matrix_.setIdentity();
   transform_matrix_.topLeftCorner<3, 3>() = R;
   transform_matrix_.block<3, 1>(0, 3) = pivot_ - R * pivot_;
+}
+
+namespace {
+
+// Kabsch about a fixed pivot: R minimising sum |R (p - c) - (q - c)|^2, as x -> R x + (c - R c).
+template <typename PairAt>
+Eigen::Matrix4f pivotRotation(const Eigen::Vector3f& c, std::size_t n, PairAt pair) {
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::pair<Eigen::Vector3f, Eigen::Vector3f> pq = pair(i);
+    const Eigen::Vector3d p = (pq.first - c).cast<double>(), q = (pq.second - c).cast<double>();
+    H += p * q.transpose();
+  }
+  Eigen::Matrix4f T = Eigen::Matrix4f::Identity();
+  if (n < 2) return T;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;  // no reflection
+  const Eigen::Matrix3f R = (svd.matrixV() * D * svd.matrixU().transpose()).cast<float>();
+  T.topLeftCorner<3, 3>() = R;
+  T.block<3, 1>(0, 3) = c - R * c;
+  return T;
+}
+
+}  // namespace
+
+void PivotRotationEstimation::estimateRigidTransformation(const Cloud& src, const Cloud& tgt, Matrix4& T) const {
+  const std::size_t n = std::min(src.size(), tgt.size());
+  T = pivotRotation(pivot_, n, [&](std::size_t i) {
+    return std::make_pair(src[i].getVector3fMap().eval(), tgt[i].getVector3fMap().eval());
+  });
+}
+
+void PivotRotationEstimation::estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt,
+                                                          Matrix4& T) const {
+  const std::size_t n = std::min(src_idx.size(), tgt.size());
+  T = pivotRotation(pivot_, n, [&](std::size_t i) {
+    return std::make_pair(src[src_idx[i]].getVector3fMap().eval(), tgt[i].getVector3fMap().eval());
+  });
+}
+
+void PivotRotationEstimation::estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt,
+                                                          const pcl::Indices& tgt_idx, Matrix4& T) const {
+  const std::size_t n = std::min(src_idx.size(), tgt_idx.size());
+  T = pivotRotation(pivot_, n, [&](std::size_t i) {
+    return std::make_pair(src[src_idx[i]].getVector3fMap().eval(), tgt[tgt_idx[i]].getVector3fMap().eval());
+  });
+}
+
+void PivotRotationEstimation::estimateRigidTransformation(const Cloud& src, const Cloud& tgt,
+                                                          const pcl::Correspondences& pairs, Matrix4& T) const {
+  T = pivotRotation(pivot_, pairs.size(), [&](std::size_t i) {
+    return std::make_pair(src[pairs[i].index_query].getVector3fMap().eval(), tgt[pairs[i].index_match].getVector3fMap().eval());
+  });
 }
 
 void LabelDistanceRejector::applyRejection(pcl::Correspondences& correspondences) {
@@ -34,10 +89,16 @@ void LabelDistanceRejector::getRemainingCorrespondences(const pcl::Correspondenc
   }
 }
 
-LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledCloud::ConstPtr& target,
-                       const Eigen::Vector3f& pivot, const LimbFitOptions& opt) {
+LimbTarget::LimbTarget(LabelledCloud::ConstPtr c) : cloud(std::move(c)) {
+  if (!cloud || cloud->size() < 3) return;
+  tree.reset(new pcl::search::KdTree<VoxelPoint>);
+  tree->setInputCloud(cloud);
+}
+
+LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& target, const Eigen::Vector3f& pivot,
+                       const LimbFitOptions& opt) {
   LimbFit fit;
-  if (!source || !target || source->size() < 3 || target->size() < 3) return fit;
+  if (!source || !target.tree || source->size() < 3) return fit;
   // Too few pairs after rejection is an ordinary outcome here (fit.ok says so): keep PCL quiet about it.
   static const bool quiet = [] {
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
@@ -45,11 +106,15 @@ LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledClou
   }();
   (void)quiet;
   pcl::IterativeClosestPoint<VoxelPoint, VoxelPoint> icp;
-  auto estimation = std::make_shared<pcl::registration::TransformationEstimationLM<VoxelPoint, VoxelPoint, float>>();
-  estimation->setWarpFunction(std::make_shared<WarpPointPivot>(pivot));
-  icp.setTransformationEstimation(estimation);
+  if (opt.estimator == LimbEstimator::LM) {
+    auto lm = std::make_shared<pcl::registration::TransformationEstimationLM<VoxelPoint, VoxelPoint, float>>();
+    lm->setWarpFunction(std::make_shared<WarpPointPivot>(pivot));
+    icp.setTransformationEstimation(lm);
+  } else {
+    icp.setTransformationEstimation(std::make_shared<PivotRotationEstimation>(pivot));
+  }
   auto rejector = std::make_shared<LabelDistanceRejector>();
-  rejector->setClouds(source, target);
+  rejector->setClouds(source, target.cloud);
   rejector->setMaxDistance(opt.max_distance);
   icp.addCorrespondenceRejector(rejector);
   icp.setMaxCorrespondenceDistance(opt.max_distance);
@@ -57,7 +122,8 @@ LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledClou
   icp.setTransformationEpsilon(1e-7);
   icp.setEuclideanFitnessEpsilon(1e-7);
   icp.setInputSource(source);
-  icp.setInputTarget(target);
+  icp.setInputTarget(target.cloud);
+  icp.setSearchMethodTarget(target.tree, true);  // built once for the chain (LimbTarget)
   LabelledCloud aligned;
   icp.align(aligned);
   fit.transform = icp.getFinalTransformation();

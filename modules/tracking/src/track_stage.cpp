@@ -26,6 +26,8 @@ void TrackStage::declareOptions(Options& o) {
   o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.4);
   o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
   o.add("icp_iterations", "ICP iterations per limb segment", &icp_iterations_, 12);
+  o.add("limb_estimator", "the limb ICP's rotation about the joint: svd (closed form) or lm (pcl's TransformationEstimationLM with a pivot warp)",
+        &limb_estimator_, std::string("svd"));
   o.add("head_search", "radius (metres) around the previous head searched for the crust template", &head_search_, 0.12);
   o.add("refine_passes", "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton", &refine_passes_, 3);
   o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &fault_ratio_, 0.6);
@@ -46,6 +48,8 @@ void TrackStage::checkOptions() const {
   requirePositive("head_search", head_search_);
   requirePositive("torso_delta", torso_delta_);
   if (icp_iterations_ < 1) throw optionError("icp_iterations", "must be at least 1");
+  if (limb_estimator_ != "svd" && limb_estimator_ != "lm")
+    throw optionError("limb_estimator", "must be svd or lm, not '" + limb_estimator_ + "'");
   requireNonNegative("refine_passes", refine_passes_);
   if (!(fault_ratio_ > 0 && fault_ratio_ <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
   requireNonNegative("fault_frames", fault_frames_);
@@ -63,6 +67,7 @@ void TrackStage::prepare(const StageContext& context) {
   o.surface_for_limbs = surface_for_limbs_;
   o.limb.max_distance = static_cast<float>(max_pair_distance_);
   o.limb.iterations = icp_iterations_;
+  o.limb.estimator = limb_estimator_ == "lm" ? LimbEstimator::LM : LimbEstimator::PivotSvd;
   o.head.search_radius = head_search_;
   o.torso.delta = torso_delta_;
   o.fault_ratio = fault_ratio_;

@@ -170,12 +170,13 @@ void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, Bo
         v.label == static_cast<std::uint32_t>(idx(BodyPart::Torso)))
       target->push_back(v);
   // Upper segment about its proximal joint; the child and grandchild follow: x = R x + T.
-  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), target, pose[a].cast<float>(), options_.limb);
+  const LimbTarget voxels(target);
+  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), voxels, pose[a].cast<float>(), options_.limb);
   if (fit.ok) {
     pose.set(b, transformPoint(fit.transform, pose[b]));
     pose.set(c, transformPoint(fit.transform, pose[c]));
   }
-  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), target, pose[b].cast<float>(), options_.limb);
+  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), voxels, pose[b].cast<float>(), options_.limb);
   if (fit.ok) pose.set(c, transformPoint(fit.transform, pose[c]));
 }
 

@@ -1,15 +1,21 @@
 #pragma once
 // Paper Sec. 4.3, Step 3: a limb segment fitted to its voxels with pcl::IterativeClosestPoint,
 // customised by composition rather than copied:
+//  - PivotRotationEstimation (the default): a pcl::registration::TransformationEstimation that
+//    finds the rotation about a fixed pivot (the segment's proximal joint) in closed form, so the
+//    segment stays attached: with both point sets taken relative to the pivot, the least-squares
+//    rotation is Kabsch's, from the SVD of their 3x3 cross-covariance. Same objective as the LM
+//    route below, its exact minimum, in a fraction of the time (docs/method.md).
 //  - WarpPointPivot: a pcl::registration::WarpPointRigid whose 3 parameters are a rotation vector
-//    about a fixed pivot (the segment's proximal joint), so the segment stays attached; solved by
-//    pcl::registration::TransformationEstimationLM;
+//    about the pivot, solved by pcl::registration::TransformationEstimationLM (LimbEstimator::LM);
 //  - LabelDistanceRejector: a pcl::registration::CorrespondenceRejector that drops pairs whose labels
 //    differ or that lie farther apart than a bound.
 // The distal joint then follows the paper: x_child^t = R x_child^{t-1} + T.
 
 #include <pcl/registration/correspondence_rejection.h>
+#include <pcl/registration/transformation_estimation.h>
 #include <pcl/registration/warp_point_rigid.h>
+#include <pcl/search/kdtree.h>
 
 #include <Eigen/Core>
 
@@ -23,6 +29,21 @@ class WarpPointPivot : public pcl::registration::WarpPointRigid<VoxelPoint, Voxe
   explicit WarpPointPivot(const Eigen::Vector3f& pivot) : Base(3), pivot_(pivot) { setParam(VectorX::Zero(3)); }
   // p: rotation vector (axis * angle, radians) about the pivot.
   void setParam(const VectorX& p) override;
+
+ private:
+  Eigen::Vector3f pivot_;
+};
+
+class PivotRotationEstimation : public pcl::registration::TransformationEstimation<VoxelPoint, VoxelPoint, float> {
+ public:
+  using Cloud = pcl::PointCloud<VoxelPoint>;
+  explicit PivotRotationEstimation(const Eigen::Vector3f& pivot) : pivot_(pivot) {}
+  void estimateRigidTransformation(const Cloud& src, const Cloud& tgt, Matrix4& T) const override;
+  void estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt, Matrix4& T) const override;
+  void estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt,
+                                   const pcl::Indices& tgt_idx, Matrix4& T) const override;
+  void estimateRigidTransformation(const Cloud& src, const Cloud& tgt, const pcl::Correspondences& pairs,
+                                   Matrix4& T) const override;
 
  private:
   Eigen::Vector3f pivot_;
@@ -46,9 +67,19 @@ class LabelDistanceRejector : public pcl::registration::CorrespondenceRejector {
   float max_distance_ = 0.08f;
 };
 
+enum class LimbEstimator { PivotSvd, LM };
+
 struct LimbFitOptions {
   int iterations = 12;
   float max_distance = 0.08f;  // metres, for the rejector
+  LimbEstimator estimator = LimbEstimator::PivotSvd;
+};
+
+// The target of one limb chain's fits, with its search tree built once for all its segments.
+struct LimbTarget {
+  LabelledCloud::ConstPtr cloud;
+  pcl::search::KdTree<VoxelPoint>::Ptr tree;
+  explicit LimbTarget(LabelledCloud::ConstPtr c);
 };
 
 struct LimbFit {
@@ -59,7 +90,11 @@ struct LimbFit {
 
 // Fits `source` (model points of one part, label = part id) to `target` (voxels with labels), rotating
 // about `pivot` only.
-LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledCloud::ConstPtr& target,
-                       const Eigen::Vector3f& pivot, const LimbFitOptions& options = {});
+LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& target, const Eigen::Vector3f& pivot,
+                       const LimbFitOptions& options = {});
+inline LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledCloud::ConstPtr& target,
+                              const Eigen::Vector3f& pivot, const LimbFitOptions& options = {}) {
+  return fitLimbSegment(source, LimbTarget(target), pivot, options);
+}
 
 }  // namespace voxcap

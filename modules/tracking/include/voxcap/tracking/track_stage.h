@@ -34,7 +34,7 @@ class TrackStage : public Stage {
   PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index, const std::vector<Ray>& rays);
   void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose, int frame_index) const;
 
-  std::string labelling_;
+  std::string labelling_, limb_estimator_;
   bool constant_velocity_ = false, global_fit_ = false, articulated_fit_ = true, surface_for_limbs_ = true;
   double fault_ratio_ = 0.6, fault_cover_ = 0.8;
   int fault_frames_ = 15, reinit_after_faults_ = 5;
