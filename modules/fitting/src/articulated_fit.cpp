@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace voxcap {
 namespace {
@@ -94,6 +95,63 @@ double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
 }
 
+// For the Jacobian's columns: which parts can decide each item's residual (a voxel's or a ray's
+// nearest part, capped at the reach) when the parts move by at most kJacobianReach. Distances to a
+// capsule change by no more than its points move, so only the parts q with
+//   d_q - kJacobianReach < min(reach, d_nearest + kJacobianReach)
+// can be the nearest after the move; an item none of whose candidates moves keeps its residual.
+// Exact, and a column then costs a few distances per item instead of one per part (or none).
+class Candidates {
+ public:
+  void build(const std::vector<double>& dist, std::size_t n, double reach) {
+    parts_.assign(n * kNumParts, 0);
+    count_.assign(n, 0);
+    mask_.assign(n, 0u);
+    for (auto& l : items_) l.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double* d = &dist[i * kNumParts];
+      const double nearest = *std::min_element(d, d + kNumParts);
+      const double bound = std::min(reach, nearest + kJacobianReach);
+      for (int q = 0; q < kNumParts; ++q)
+        if (d[q] - kJacobianReach < bound) {
+          parts_[i * kNumParts + count_[i]++] = static_cast<std::uint8_t>(q);
+          mask_[i] |= 1u << q;
+          items_[q].push_back(static_cast<int>(i));
+        }
+    }
+  }
+  // Calls set(i, min(reach, min over i's candidates q of (moved q ? moved_distance(i, q) : dist))) for
+  // every item with a moved candidate (each once).
+  template <typename MovedDistance, typename Set>
+  void visit(unsigned moved, const std::vector<double>& dist, double reach, MovedDistance moved_distance, Set set) const {
+    auto one = [&](std::size_t i) {
+      double best = reach;
+      for (int j = 0; j < count_[i]; ++j) {
+        const int q = parts_[i * kNumParts + j];
+        best = std::min(best, moved >> q & 1u ? moved_distance(i, q) : dist[i * kNumParts + q]);
+      }
+      set(i, best);
+    };
+    if (moved == kAllParts) {
+      for (std::size_t i = 0; i < count_.size(); ++i)
+        if (count_[i]) one(i);
+      return;
+    }
+    // Items on several moved parts' lists are visited once: by the first moved part they list.
+    for (int q = 0; q < kNumParts; ++q) {
+      if (!(moved >> q & 1u)) continue;
+      const unsigned earlier = moved & ((1u << q) - 1u);
+      for (int i : items_[q])
+        if (!(mask_[i] & earlier)) one(static_cast<std::size_t>(i));
+    }
+  }
+
+ private:
+  std::vector<std::uint8_t> parts_, count_;
+  std::vector<unsigned> mask_;
+  std::array<std::vector<int>, kNumParts> items_;
+};
+
 // A model surface point: its part, where along the part's axis (0..1), and its direction around it
 // in the part's own frame (carried by the part's rotation).
 struct SurfaceSample {
@@ -146,8 +204,8 @@ class Problem {
       for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
       for (std::size_t k = 0; k < rays_.size(); ++k) ray_dist_[k * kNumParts + p] = rayGap(capsule, rays_[k]);
     }
-    nearList(dist_, voxels_.size(), o_.voxel_reach, near_voxels_);
-    nearList(ray_dist_, rays_.size(), o_.silhouette_reach, near_rays_);
+    voxel_candidates_.build(dist_, voxels_.size(), o_.voxel_reach);
+    ray_candidates_.build(ray_dist_, rays_.size(), o_.silhouette_reach);
     ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
@@ -161,8 +219,11 @@ class Problem {
   double twistOf(const Params& p) const { return p.segment<3>(3).dot(torso_axis_); }
   const Eigen::VectorXd& r0() const { return r0_; }
 
-  // Residuals after the increment p, recomputing only the parts in `moved`.
-  void residuals(const Params& p, unsigned moved, Eigen::VectorXd& r) const {
+  // Residuals after the increment p, recomputing only the parts in `moved`. `jacobian`: p is one
+  // forward-difference step (kStep in one parameter), which moves no point by more than
+  // kJacobianReach: only the items on a moved part's candidate list can change, and only through
+  // their candidate parts (Candidates).
+  void residuals(const Params& p, unsigned moved, Eigen::VectorXd& r, bool jacobian = false) const {
     const Motions m = partMotions(p, pose_);
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
@@ -177,23 +238,20 @@ class Problem {
       w[q] = m[q].R * w_[q] * capsules[q].radius;
       if (moved >> q & 1u) moved_ids.push_back(q);
     }
-    // A Jacobian column's step moves a few parts by at most kJacobianReach: only the voxels and rays
-    // on their near lists can change (setPose); the others keep their r0 values.
-    const bool partial = have_r0_ && moved != kAllParts;
+    const bool partial = jacobian && have_r0_;
     if (partial) r = r0_;
-    auto voxelResidual = [&](std::size_t i) {
-      double best = o_.voxel_reach;
-      const double* cached = &dist_[i * kNumParts];
-      for (int q = 0; q < kNumParts; ++q)
-        if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
-      for (int q : moved_ids) best = std::min(best, capsules[q].distance(voxels_[i]));
-      r[i] = wv_ * best;
-    };
     if (partial) {
-      for (int q : moved_ids)
-        for (int i : near_voxels_[q]) voxelResidual(static_cast<std::size_t>(i));
+      voxel_candidates_.visit(moved, dist_, o_.voxel_reach, [&](std::size_t i, int q) { return capsules[q].distance(voxels_[i]); },
+                              [&](std::size_t i, double best) { r[i] = wv_ * best; });
     } else {
-      for (std::size_t i = 0; i < voxels_.size(); ++i) voxelResidual(i);
+      for (std::size_t i = 0; i < voxels_.size(); ++i) {
+        double best = o_.voxel_reach;
+        const double* cached = &dist_[i * kNumParts];
+        for (int q = 0; q < kNumParts; ++q)
+          if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
+        for (int q : moved_ids) best = std::min(best, capsules[q].distance(voxels_[i]));
+        r[i] = wv_ * best;
+      }
     }
     const std::size_t n = voxels_.size();
     for (std::size_t k = 0; k < samples_.size(); ++k) {
@@ -217,19 +275,18 @@ class Problem {
     }
     // Silhouettes: every ray is to cross some part of the model (silhouette_rays.h).
     const std::size_t n3 = n2 + axis_.size();
-    auto rayResidual = [&](std::size_t k) {
-      double best = o_.silhouette_reach;
-      const double* cached = &ray_dist_[k * kNumParts];
-      for (int q = 0; q < kNumParts; ++q)
-        if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
-      for (int q : moved_ids) best = std::min(best, rayGap(capsules[q], rays_[k]));
-      r[n3 + k] = ws_ * best;
-    };
     if (partial) {
-      for (int q : moved_ids)
-        for (int k : near_rays_[q]) rayResidual(static_cast<std::size_t>(k));
+      ray_candidates_.visit(moved, ray_dist_, o_.silhouette_reach, [&](std::size_t k, int q) { return rayGap(capsules[q], rays_[k]); },
+                            [&](std::size_t k, double best) { r[n3 + k] = ws_ * best; });
     } else {
-      for (std::size_t k = 0; k < rays_.size(); ++k) rayResidual(k);
+      for (std::size_t k = 0; k < rays_.size(); ++k) {
+        double best = o_.silhouette_reach;
+        const double* cached = &ray_dist_[k * kNumParts];
+        for (int q = 0; q < kNumParts; ++q)
+          if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
+        for (int q : moved_ids) best = std::min(best, rayGap(capsules[q], rays_[k]));
+        r[n3 + k] = ws_ * best;
+      }
     }
     // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
     // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
@@ -242,29 +299,6 @@ class Problem {
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
     // any turn of the hips, so left free it drifts.
     r[size() - 1] = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
-  }
-
-  // For every part, the items (voxels or rays; `dist` holds each one's distance to every part) whose
-  // residual a move of that part by up to kJacobianReach could change: those where the part, so
-  // moved, could come nearer than the nearest other part and the reach. Distances to a capsule
-  // change by no more than its points move, so an item on no moved part's list keeps its residual
-  // exactly (when several parts move, the nearest of them is on its own list whenever it matters).
-  static void nearList(const std::vector<double>& dist, std::size_t n, double reach,
-                       std::array<std::vector<int>, kNumParts>& lists) {
-    for (auto& l : lists) l.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double* d = &dist[i * kNumParts];
-      int first = 0;
-      for (int q = 1; q < kNumParts; ++q)
-        if (d[q] < d[first]) first = q;
-      double second = reach;
-      for (int q = 0; q < kNumParts; ++q)
-        if (q != first) second = std::min(second, d[q]);
-      for (int q = 0; q < kNumParts; ++q) {
-        const double others = std::min(reach, q == first ? second : d[first]);
-        if (d[q] - kJacobianReach < others) lists[q].push_back(static_cast<int>(i));
-      }
-    }
   }
 
   bool outside(const Eigen::Vector3d& x) const {
@@ -281,7 +315,7 @@ class Problem {
   std::vector<SurfaceSample> samples_, axis_;
   std::array<Eigen::Vector3d, kNumParts> v_, w_;
   std::vector<double> dist_, ray_dist_;
-  std::array<std::vector<int>, kNumParts> near_voxels_, near_rays_;  // nearList
+  Candidates voxel_candidates_, ray_candidates_;
   const std::vector<Ray>& rays_;  // the caller's, or none with the term off
   double wv_ = 1, wm_ = 1, wp_ = 1, ws_ = 1, twist_ = 0;
   Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
@@ -325,7 +359,7 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
       }
       Params p = Params::Zero();
       p[k] = h;
-      problem.residuals(p, movedParts(k), r);
+      problem.residuals(p, movedParts(k), r, true);
       J.col(k) = (r - r0) / h;
     }
     const Eigen::Matrix<double, kParams, kParams> A = J.transpose() * J;

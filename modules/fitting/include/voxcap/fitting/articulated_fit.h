@@ -21,7 +21,8 @@
 // theta: 33 parameters, increments of the root translation, the whole-body rotation about the
 // pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
 // (bone lengths never change). Solved by Levenberg-Marquardt with forward-difference Jacobians;
-// only the parts a parameter moves are recomputed.
+// a column recomputes only the voxels and rays whose nearest part the parameter could change, and
+// only their distances to the parts that could become the nearest (exact; articulated_fit.cpp).
 
 #include <Eigen/Core>
 #include <vector>
