@@ -86,6 +86,17 @@ double DistanceField::distance(const Eigen::Vector3d& x) const {
   const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
             k = static_cast<int>(std::floor(c.z()));
   const double fx = c.x() - i, fy = c.y() - j, fz = c.z() - k;
+  if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx_ && j + 1 < ny_ && k + 1 < nz_) {
+    // All eight corners inside the grid (nearly always): read them without bounds checks.
+    const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * ny_;
+    const float* p = &cells_[k * sz + j * sy + i];
+    double r = 0;  // the same sum, in the same order, as below
+    for (int dz = 0; dz < 2; ++dz)
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx)
+          r += (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy) * (dz ? fz : 1 - fz) * static_cast<double>(p[dz * sz + dy * sy + dx]);
+    return r;
+  }
   double r = 0;
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy)

@@ -128,7 +128,6 @@ LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& 
   icp.align(aligned);
   fit.transform = icp.getFinalTransformation();
   fit.ok = icp.hasConverged();
-  fit.fitness = icp.getFitnessScore(opt.max_distance);
   return fit;
 }
 

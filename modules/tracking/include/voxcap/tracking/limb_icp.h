@@ -85,7 +85,6 @@ struct LimbTarget {
 struct LimbFit {
   bool ok = false;
   Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();  // rotation about the pivot (R, T)
-  double fitness = 0.0;                                     // mean squared distance of kept pairs
 };
 
 // Fits `source` (model points of one part, label = part id) to `target` (voxels with labels), rotating
