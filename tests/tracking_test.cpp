@@ -11,6 +11,7 @@
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/head_tracker.h"
+#include "voxcap/tracking/joint_limits.h"
 #include "voxcap/tracking/limb_icp.h"
 #include "voxcap/tracking/torso_tracker.h"
 #include "voxcap/tracking/tracker.h"
@@ -125,6 +126,40 @@ TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constr
   INFO("recovered elbow " << got.transpose() << ", truth " << moved.transpose());
   CHECK(angleBetween(got - shoulder, moved - shoulder) < 3.0);
   CHECK((got - shoulder).norm() == Approx((elbow - shoulder).norm()).epsilon(1e-4));  // stays attached
+}
+
+TEST_CASE("joint limits straighten a hyper-extended knee and leave a lunge and bent limbs alone", "[tracking]") {
+  // Facing +X, left +Y.
+  Skeleton s;
+  s.set(Joint::Pelvis, {0, 0, 0.9});
+  s.set(Joint::Neck, {0, 0, 1.45});
+  s.set(Joint::Head, {0, 0, 1.62});
+  for (const double side : {1.0, -1.0}) {
+    const bool l = side > 0;
+    s.set(l ? Joint::LShoulder : Joint::RShoulder, {0, side * 0.18, 1.4});
+    s.set(l ? Joint::LElbow : Joint::RElbow, {0, side * 0.2, 1.1});
+    s.set(l ? Joint::LWrist : Joint::RWrist, {0.1, side * 0.2, 0.86});  // forearm forward: a normal bend
+    s.set(l ? Joint::LHip : Joint::RHip, {0, side * 0.1, 0.9});
+  }
+  // Left leg: a deep lunge, the thigh forward and a little above the horizontal, the shin straight down.
+  s.set(Joint::LKnee, {0.42, 0.1, 0.93});
+  s.set(Joint::LAnkle, {0.42, 0.1, 0.51});
+  // Right leg: standing, the shin swung 20 degrees ahead of the thigh's line.
+  s.set(Joint::RKnee, {0, -0.1, 0.47});
+  s.set(Joint::RAnkle, {0.43 * std::sin(20 * M_PI / 180), -0.1, 0.47 - 0.43 * std::cos(20 * M_PI / 180)});
+  const Skeleton before = s;
+  applyJointLimits(s, Eigen::Vector3d::UnitY());
+  CHECK((s[Joint::LAnkle] - before[Joint::LAnkle]).norm() < 1e-9);  // the lunge stays
+  CHECK((s[Joint::LWrist] - before[Joint::LWrist]).norm() < 1e-9);  // so do the bent elbows
+  CHECK((s[Joint::RWrist] - before[Joint::RWrist]).norm() < 1e-9);
+  // The hyper-extended knee: straightened to the thigh's line, the shin's length kept.
+  CHECK(s[Joint::RAnkle].x() == Approx(0.0).margin(1e-6));
+  CHECK((s[Joint::RAnkle] - s[Joint::RKnee]).norm() == Approx(0.43));
+  // A knee bent the right way (the foot behind) is left alone.
+  s.set(Joint::RAnkle, {-0.2, -0.1, 0.1});
+  const Eigen::Vector3d bent = s[Joint::RAnkle];
+  applyJointLimits(s, Eigen::Vector3d::UnitY());
+  CHECK((s[Joint::RAnkle] - bent).norm() < 1e-9);
 }
 
 TEST_CASE("the head is found within 1 cm after a 10 cm move", "[tracking]") {

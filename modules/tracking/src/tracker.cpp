@@ -8,6 +8,7 @@
 
 #include "voxcap/core/voxel_key.h"
 #include "voxcap/tracking/global_fit.h"
+#include "voxcap/tracking/joint_limits.h"
 #include "voxcap/tracking/limb_search.h"
 
 namespace voxcap {
@@ -180,40 +181,6 @@ void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, Bo
   if (fit.ok) pose.set(c, transformPoint(fit.transform, pose[c]));
 }
 
-void HierarchicalTracker::applyJointLimits(Skeleton& pose) const {
-  // Facing direction from the torso frame: forward = left x up.
-  const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
-  const Eigen::Vector3d forward = left_.cross(up).normalized();
-  // Knees bend backwards only: the shank may not swing ahead of the thigh's line.
-  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-    const Eigen::Vector3d thigh = (pose[knee] - pose[hip]).normalized();
-    Eigen::Vector3d shank = pose[ankle] - pose[knee];
-    const double len = shank.norm();
-    const Eigen::Vector3d perp = shank - shank.dot(thigh) * thigh;
-    const Eigen::Vector3d allowed = (forward - forward.dot(thigh) * thigh);
-    if (allowed.norm() > 1e-6 && perp.dot(allowed.normalized()) > 0.05 * len) {
-      // Hyper-extended: drop the forward component (straighten), keep the sideways one.
-      shank -= perp.dot(allowed.normalized()) * allowed.normalized();
-      pose.set(ankle, pose[knee] + shank.normalized() * len);
-    }
-  }
-  // Elbows do not bend backwards while the upper arm hangs down.
-  for (const auto& [sh, el, wr] : {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
-                                   std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
-    const Eigen::Vector3d upper = (pose[el] - pose[sh]).normalized();
-    if (upper.dot(-up) < 0.5) continue;
-    Eigen::Vector3d fore = pose[wr] - pose[el];
-    const double len = fore.norm();
-    const Eigen::Vector3d ahead = (forward - forward.dot(upper) * upper).normalized();
-    const double back = fore.dot(ahead);
-    if (back < -0.1 * len) {
-      fore -= (back + 0.1 * len) * ahead;
-      pose.set(wr, pose[el] + fore.normalized() * len);
-    }
-  }
-}
-
 TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_size, const std::vector<Ray>& rays) {
   TrackResult r;
   if (!initialised_) {
@@ -306,7 +273,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     searchChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, free_voxels, pose);
     searchChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, free_voxels, pose);
     searchChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, free_voxels, pose);
-    applyJointLimits(pose);
+    applyJointLimits(pose, left_);
   }
 
   // 4.3 Step 2: label the tracking voxels by Eq. (5).
@@ -322,7 +289,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, target, pose);
   fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, target, pose);
   fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, target, pose);
-  applyJointLimits(pose);
+  applyJointLimits(pose, left_);
 
   // Ours: every segment adjusted together against the voxels, both ways (articulated_fit.h), from
   // two starts: the hierarchical pose above and the plain prediction. The lower cost wins: the
@@ -346,7 +313,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options, rays);
     const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, fit_options, rays);
     if (b.cost_after < a.cost_after) pose = from_prediction;
-    applyJointLimits(pose);
+    applyJointLimits(pose, left_);
     refitted = true;
   }
 

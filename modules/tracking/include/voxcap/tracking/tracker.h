@@ -77,7 +77,6 @@ class HierarchicalTracker {
                    std::vector<Eigen::Vector3f>& free_voxels, Skeleton& pose) const;
   void fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const LabelledCloud::Ptr& target,
                 Skeleton& pose) const;
-  void applyJointLimits(Skeleton& pose) const;
   // Whether a frame may be called an input fault: at least 10 accepted frames of history and fewer
   // than `fault_frames` faults in a row.
   bool faultChecksApply() const;

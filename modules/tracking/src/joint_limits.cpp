@@ -1,0 +1,45 @@
+#include "voxcap/tracking/joint_limits.h"
+
+#include <Eigen/Geometry>
+
+namespace voxcap {
+
+void applyJointLimits(Skeleton& pose, const Eigen::Vector3d& left) {
+  const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  const Eigen::Vector3d forward = left.cross(up).normalized();
+  // Knees: the direction "ahead of the thigh's line" is thigh x hip_left, whatever way the thigh
+  // points (down and back in a stride, forwards and up in a lunge).
+  Eigen::Vector3d hip_left = pose[Joint::LHip] - pose[Joint::RHip];
+  hip_left = hip_left.norm() > 0.05 ? Eigen::Vector3d(hip_left.normalized()) : left;
+  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d thigh = (pose[knee] - pose[hip]).normalized();
+    const Eigen::Vector3d ahead_dir = thigh.cross(hip_left);
+    if (ahead_dir.norm() < 1e-6) continue;  // a thigh along the hips: no bending plane
+    const Eigen::Vector3d ahead = ahead_dir.normalized();
+    Eigen::Vector3d shank = pose[ankle] - pose[knee];
+    const double len = shank.norm();
+    const double over = shank.dot(ahead);
+    if (over > 0.05 * len) {
+      // Hyper-extended: drop the component ahead (straighten), keep the sideways one.
+      shank -= over * ahead;
+      pose.set(ankle, pose[knee] + shank.normalized() * len);
+    }
+  }
+  // Elbows do not bend backwards while the upper arm hangs down.
+  for (const auto& [sh, el, wr] : {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+                                   std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+    const Eigen::Vector3d upper = (pose[el] - pose[sh]).normalized();
+    if (upper.dot(-up) < 0.5) continue;
+    Eigen::Vector3d fore = pose[wr] - pose[el];
+    const double len = fore.norm();
+    const Eigen::Vector3d ahead = (forward - forward.dot(upper) * upper).normalized();
+    const double back = fore.dot(ahead);
+    if (back < -0.1 * len) {
+      fore -= (back + 0.1 * len) * ahead;
+      pose.set(wr, pose[el] + fore.normalized() * len);
+    }
+  }
+}
+
+}  // namespace voxcap
