@@ -8,6 +8,7 @@
 
 #include "voxcap/carving/voxel_grid.h"
 #include "voxcap/init/body_fit.h"
+#include "voxcap/init/template_init.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
 #include "voxcap/plot/pose_overlay.h"
@@ -98,7 +99,8 @@ PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameCon
   return out;
 }
 
-PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_size, int f, const std::vector<Ray>& rays) {
+PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_size, int f, const std::vector<Ray>& rays,
+                                     bool from_template) {
   PosePayload out;
   out.frame = f;
   const SilhouetteSet* sil = frame.silhouettes();
@@ -110,19 +112,35 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     initializer_ = std::make_unique<Initializer>(context_.rig, o, context_.cache_dir);
   }
   const InitResult r = initializer_->run(*sil);
+  const CloudPayload* cloud = frame.cloud();
+  Skeleton pose = r.pose;
+  BodyModel model = r.model;
   if (!r.ok) {
-    spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.reason);
-    return out;
+    // After a run of input faults (the prediction that many frames old), as at the start
+    // (init.silhouette's template_after): where the paper's initialisation finds no usable view (the
+    // arms by the body), a standing template fitted to the voxels. MakeHuman 12_03 (the subject
+    // walks into the volume, 15 frames skipped): 87.2 -> 83.3 mm, no frame over 150 mm (3 before).
+    // Not on every low-fitness frame: on the noisy combo the templates explained the voxels better
+    // than the tracked poses and were worse (35.6 -> 40.7 mm).
+    const TemplateInit t = from_template && cloud && cloud->cloud && tracker_->initialised()
+                               ? initFromTemplate(*cloud->cloud, voxel_size, context_.rig.subject_height.value_or(0.0), rays,
+                                                  tracker_->options().articulated.volume)
+                               : TemplateInit{};
+    if (!t.ok) {
+      spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.reason);
+      return out;
+    }
+    spdlog::info("track.hierarchical: frame {}: re-initialising from a standing template (the paper's: {})", f, r.reason);
+    pose = t.pose;
+    model = t.model;
   }
   // The subject stays who the first initialisation found: its bone lengths and radii are kept, the
   // new pose taking only its directions from the initialiser; then fitted to the frame's voxels.
-  Skeleton pose = r.pose;
-  BodyModel model = r.model;
   if (tracker_->initialised()) {
-    pose = withBoneLengths(r.pose, tracker_->pose());
+    pose = withBoneLengths(pose, tracker_->pose());
     model = tracker_->model();
   }
-  if (const CloudPayload* cloud = frame.cloud(); cloud && cloud->cloud) {
+  if (cloud && cloud->cloud) {
     BodyFitOptions o;
     o.volume = tracker_->options().articulated.volume;
     fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
@@ -174,7 +192,7 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
       spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
                    reinit_fitness_);
     const HierarchicalTracker tracked = *tracker_;
-    PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays);
+    PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays, stale);
     if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_))) return re;
     if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
                                        in.frame, r.fitness, re.fitness);

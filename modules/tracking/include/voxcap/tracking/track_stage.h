@@ -31,7 +31,9 @@ class TrackStage : public Stage {
   std::vector<Ray> rays(const FrameContext& frame) const;
   // `rays`: the frame's silhouette rays, computed once a frame.
   PosePayload refineInitial(const PosePayload& initial, const FrameContext& frame, const std::vector<Ray>& rays);
-  PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index, const std::vector<Ray>& rays);
+  // `from_template`: when the paper's initialisation fails, try the standing template (template_init.h).
+  PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index, const std::vector<Ray>& rays,
+                           bool from_template = false);
   void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose, int frame_index) const;
 
   std::string labelling_, limb_estimator_;
