@@ -95,6 +95,14 @@ double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
 }
 
+// An item's distance to its nearest part, capped at `reach`; `distance(q)`: to part q.
+template <typename Distance>
+double nearestPart(double reach, Distance distance) {
+  double best = reach;
+  for (int q = 0; q < kNumParts; ++q) best = std::min(best, distance(q));
+  return best;
+}
+
 // For the Jacobian's columns: which parts can decide each item's residual (a voxel's or a ray's
 // nearest part, capped at the reach) when the parts move by at most kJacobianReach. Distances to a
 // capsule change by no more than its points move, so only the parts q with
@@ -210,53 +218,43 @@ class Problem {
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
     wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
-    have_r0_ = false;
-    residuals(Params::Zero(), kAllParts, r0_);
-    have_r0_ = true;
+    residuals(Params::Zero(), r0_);
   }
 
   std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + rays_.size() + 3; }
   double twistOf(const Params& p) const { return p.segment<3>(3).dot(torso_axis_); }
   const Eigen::VectorXd& r0() const { return r0_; }
 
-  // Residuals after the increment p, recomputing only the parts in `moved`. `jacobian`: p is one
-  // forward-difference step (kStep in one parameter), which moves no point by more than
-  // kJacobianReach: only the items on a moved part's candidate list can change, and only through
-  // their candidate parts (Candidates).
-  void residuals(const Params& p, unsigned moved, Eigen::VectorXd& r, bool jacobian = false) const {
+  // Residuals after the increment p, every part recomputed. For one Jacobian column, `moved` is the
+  // parts its step (kStep in one parameter) moves, by no more than kJacobianReach: then only the
+  // items on a moved part's candidate list can change, and only through their candidate parts
+  // (Candidates); the rest keep their r0 values.
+  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0) const {
     const Motions m = partMotions(p, pose_);
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
     std::array<Eigen::Vector3d, kNumParts> start, along, v, w;
     std::array<PartSolid, kNumParts> capsules;
-    std::vector<int> moved_ids;
     for (int q = 0; q < kNumParts; ++q) {
       capsules[q] = model_.solid(partAt(q), moved_pose);
       start[q] = capsules[q].start;
       along[q] = capsules[q].along;
       v[q] = m[q].R * v_[q] * capsules[q].radius;
       w[q] = m[q].R * w_[q] * capsules[q].radius;
-      if (moved >> q & 1u) moved_ids.push_back(q);
     }
-    const bool partial = jacobian && have_r0_;
+    const bool partial = moved != 0;  // a column: after setPose, so r0_ is this pose's
     if (partial) r = r0_;
     if (partial) {
       voxel_candidates_.visit(moved, dist_, o_.voxel_reach, [&](std::size_t i, int q) { return capsules[q].distance(voxels_[i]); },
                               [&](std::size_t i, double best) { r[i] = wv_ * best; });
     } else {
-      for (std::size_t i = 0; i < voxels_.size(); ++i) {
-        double best = o_.voxel_reach;
-        const double* cached = &dist_[i * kNumParts];
-        for (int q = 0; q < kNumParts; ++q)
-          if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
-        for (int q : moved_ids) best = std::min(best, capsules[q].distance(voxels_[i]));
-        r[i] = wv_ * best;
-      }
+      for (std::size_t i = 0; i < voxels_.size(); ++i)
+        r[i] = wv_ * nearestPart(o_.voxel_reach, [&](int q) { return capsules[q].distance(voxels_[i]); });
     }
     const std::size_t n = voxels_.size();
     for (std::size_t k = 0; k < samples_.size(); ++k) {
       const SurfaceSample& s = samples_[k];
-      if (have_r0_ && !(moved >> s.part & 1u)) {
+      if (partial && !(moved >> s.part & 1u)) {
         r[n + k] = r0_[n + k];
         continue;
       }
@@ -279,14 +277,8 @@ class Problem {
       ray_candidates_.visit(moved, ray_dist_, o_.silhouette_reach, [&](std::size_t k, int q) { return rayGap(capsules[q], rays_[k]); },
                             [&](std::size_t k, double best) { r[n3 + k] = ws_ * best; });
     } else {
-      for (std::size_t k = 0; k < rays_.size(); ++k) {
-        double best = o_.silhouette_reach;
-        const double* cached = &ray_dist_[k * kNumParts];
-        for (int q = 0; q < kNumParts; ++q)
-          if (!(moved >> q & 1u)) best = std::min(best, cached[q]);
-        for (int q : moved_ids) best = std::min(best, rayGap(capsules[q], rays_[k]));
-        r[n3 + k] = ws_ * best;
-      }
+      for (std::size_t k = 0; k < rays_.size(); ++k)
+        r[n3 + k] = ws_ * nearestPart(o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); });
     }
     // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
     // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
@@ -319,7 +311,6 @@ class Problem {
   const std::vector<Ray>& rays_;  // the caller's, or none with the term off
   double wv_ = 1, wm_ = 1, wp_ = 1, ws_ = 1, twist_ = 0;
   Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
-  bool have_r0_ = false;
   Skeleton pose_;
   Eigen::VectorXd r0_;
 };
@@ -359,7 +350,7 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
       }
       Params p = Params::Zero();
       p[k] = h;
-      problem.residuals(p, movedParts(k), r, true);
+      problem.residuals(p, r, movedParts(k));
       J.col(k) = (r - r0) / h;
     }
     const Eigen::Matrix<double, kParams, kParams> A = J.transpose() * J;
@@ -375,7 +366,7 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
         if (norm > cap) step.segment<3>(3 * b) *= cap / norm;
       }
       if (!step.allFinite()) break;
-      problem.residuals(step, kAllParts, r);
+      problem.residuals(step, r);
       const double cost = r.squaredNorm();
       if (cost < cost0) {
         pose = problem.apply(step);
