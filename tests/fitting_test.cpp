@@ -79,6 +79,20 @@ std::vector<Eigen::Vector3f> modelVoxels(const BodyModel& model, const Skeleton&
 
 Skeleton walkFrame(int f) { return builtinMotion("walk", 60, 60).frames[f]; }
 
+// Each camera's silhouette of 2 cm voxels: a disc per voxel, its projected size.
+std::vector<cv::Mat> voxelMasks(const Rig& rig, const std::vector<Eigen::Vector3f>& voxels) {
+  std::vector<cv::Mat> masks;
+  for (const Camera& cam : rig.cameras) {
+    cv::Mat m = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
+    for (const auto& v : voxels)
+      if (const auto px = cam.project(v.cast<double>()); px && cam.inImage(*px))
+        cv::circle(m, cv::Point(static_cast<int>(px->x()), static_cast<int>(px->y())),
+                   static_cast<int>(std::ceil(0.6 * cam.K(0, 0) * 0.02 / cam.toCamera(v.cast<double>()).z())), 255, cv::FILLED);
+    masks.push_back(m);
+  }
+  return masks;
+}
+
 }  // namespace
 
 TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bones unchanged", "[tracking]") {
@@ -235,15 +249,7 @@ TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the vo
                                                      (truth[Joint::RWrist] - truth[Joint::RElbow]));
   auto voxels = modelVoxels(model, truth);
   const Rig rig = test::ringRig(4);
-  std::vector<cv::Mat> masks;
-  for (const Camera& cam : rig.cameras) {
-    cv::Mat m = cv::Mat::zeros(cam.height, cam.width, CV_8UC1);
-    for (const auto& v : voxels)
-      if (const auto px = cam.project(v.cast<double>()); px && cam.inImage(*px))
-        cv::circle(m, cv::Point(static_cast<int>(px->x()), static_cast<int>(px->y())),
-                   static_cast<int>(std::ceil(0.6 * cam.K(0, 0) * 0.02 / cam.toCamera(v.cast<double>()).z())), 255, cv::FILLED);
-    masks.push_back(m);
-  }
+  const std::vector<cv::Mat> masks = voxelMasks(rig, voxels);
   const double r = model.cylinder(BodyPart::RLowerArm).radius;
   std::unordered_set<std::int64_t> seen;
   for (const auto& v : voxels) seen.insert(voxelKey(v.cast<double>(), 0.02));
@@ -297,4 +303,103 @@ TEST_CASE("model points outside the carved volume are not asked to lie near voxe
   CAPTURE(wristMoved(exempt), wristMoved(charged));
   CHECK(wristMoved(exempt) < 0.02);
   CHECK(wristMoved(charged) > 0.04);  // charged for the missing voxels, the forearm is pulled in
+}
+
+TEST_CASE("the distance field's gradient is its interpolant's", "[tracking]") {
+  const Skeleton truth = walkFrame(5);
+  const auto voxels = modelVoxels(BodyModel::fromSkeleton(truth), truth);
+  const DistanceField field(voxels, 0.02);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> offset(-0.15, 0.15);
+  int compared = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d x = voxels[rng() % voxels.size()].cast<double>() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    Eigen::Vector3d gradient;
+    const double d = field.distance(x, &gradient);
+    CHECK(d == field.distance(x));
+    Eigen::Vector3d central;
+    const double h = 1e-5;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d e = h * Eigen::Vector3d::Unit(k);
+      central[k] = (field.distance(x + e) - field.distance(x - e)) / (2 * h);
+    }
+    // Away from the cells' faces, where the interpolant is smooth (its kinks are at the faces).
+    const Eigen::Vector3d c = (x / 0.02).array() - (x / 0.02).array().floor();
+    if (((c.array() - 0.5).abs() > 0.49).any()) continue;
+    ++compared;
+    CAPTURE(x.transpose(), gradient.transpose(), central.transpose());
+    CHECK((gradient - central).norm() < 1e-4);
+  }
+  CHECK(compared > 100);
+}
+
+TEST_CASE("the segment-to-ray distance's gradient moves its closest point away from the ray", "[tracking]") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    Ray ray;
+    ray.origin = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 3;
+    ray.direction = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    Eigen::Vector3d closest, away;
+    const double d = segmentRayDistance(a, b, ray, &closest, &away);
+    // The closest point lies on the segment at that distance from the line.
+    const Eigen::Vector3d rel = closest - ray.origin;
+    CHECK((rel - rel.dot(ray.direction) * ray.direction).norm() == Approx(d).margin(1e-9));
+    CHECK(((closest - a).cross(b - a)).norm() < 1e-9);
+    // Moving the whole segment by a small step s changes the distance by about away . s.
+    const Eigen::Vector3d s = 1e-6 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    CHECK((segmentRayDistance(a + s, b + s, ray) - d) == Approx(away.dot(s)).margin(1e-11));
+  }
+}
+
+TEST_CASE("one step with the analytic Jacobian moves the model as the forward-difference one does", "[tracking]") {
+  // Every term active: voxels, model samples, silhouette rays, an arm in the torso (penetration),
+  // crossed knees and the twist; a limb held.
+  const Skeleton truth = walkFrame(20);
+  const BodyModel model = BodyModel::fromSkeleton(truth);
+  const auto voxels = modelVoxels(model, truth);
+  const DistanceField field(voxels, 0.02);
+  const Rig rig = test::ringRig(4);
+  const std::vector<Ray> rays = silhouetteRays(rig.cameras, voxelMasks(rig, voxels));
+  Skeleton start = truth;
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (auto& p : start.position) p = truth[Joint::Pelvis] + turn * (p - truth[Joint::Pelvis]) + Eigen::Vector3d(0.03, -0.02, 0.01);
+  auto swing = [&](Joint pivot, std::initializer_list<Joint> moved, double degrees, const Eigen::Vector3d& axis) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
+    for (Joint j : moved) start.set(j, start[pivot] + R * (start[j] - start[pivot]));
+  };
+  swing(Joint::LShoulder, {Joint::LElbow, Joint::LWrist}, 25, Eigen::Vector3d::UnitY());
+  swing(Joint::RElbow, {Joint::RWrist}, 100, Eigen::Vector3d::UnitZ());  // towards the torso
+  swing(Joint::RHip, {Joint::RKnee, Joint::RAnkle}, 20, Eigen::Vector3d::UnitX());
+  swing(Joint::Neck, {Joint::Head}, 15, Eigen::Vector3d::UnitX());
+  ArticulatedFitOptions analytic;
+  analytic.iterations = 1;
+  analytic.held_chains = 1u << 3;  // the right leg
+  ArticulatedFitOptions numeric = analytic;
+  numeric.analytic_jacobian = false;
+  Skeleton a = start, n = start;
+  const ArticulatedFit fa = fitArticulated(voxels, field, model, a, analytic, rays);
+  const ArticulatedFit fn = fitArticulated(voxels, field, model, n, numeric, rays);
+  REQUIRE(fa.applied);
+  REQUIRE(fn.applied);
+  CHECK(fa.cost_before == Approx(fn.cost_before).epsilon(1e-12));
+  double moved = 0, apart = 0;
+  for (int j = 0; j < kNumJoints; ++j) {
+    moved = std::max(moved, (n.position[j] - start.position[j]).norm());
+    apart = std::max(apart, (a.position[j] - n.position[j]).norm());
+  }
+  CAPTURE(moved, apart, fa.cost_after, fn.cost_after);
+  CHECK(moved > 0.02);   // a real step, not a standstill
+  CHECK(apart < 0.05 * moved);  // the same step, to a few per cent (the min over parts has kinks)
+  CHECK(fa.cost_after == Approx(fn.cost_after).epsilon(0.05));
+  // The held leg turns only with the body: its angles to the torso axis and at the knee stay.
+  auto angle = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v) { return std::acos(u.normalized().dot(v.normalized())); };
+  for (const Skeleton* s : {&a, &n}) {
+    const Skeleton& p = *s;
+    CHECK(angle(p[Joint::RKnee] - p[Joint::RHip], p[Joint::Neck] - p[Joint::Pelvis]) ==
+          Approx(angle(start[Joint::RKnee] - start[Joint::RHip], start[Joint::Neck] - start[Joint::Pelvis])).margin(1e-6));
+    CHECK(angle(p[Joint::RAnkle] - p[Joint::RKnee], p[Joint::RKnee] - p[Joint::RHip]) ==
+          Approx(angle(start[Joint::RAnkle] - start[Joint::RKnee], start[Joint::RKnee] - start[Joint::RHip])).margin(1e-6));
+  }
 }

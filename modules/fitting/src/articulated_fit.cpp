@@ -95,11 +95,17 @@ double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
 }
 
-// An item's distance to its nearest part, capped at `reach`; `distance(q)`: to part q.
+// An item's distance to its nearest part, capped at `reach`; `distance(q)`: to part q. `which`:
+// that part, or -1 when none is nearer than `reach`.
 template <typename Distance>
-double nearestPart(double reach, Distance distance) {
+double nearestPart(double reach, Distance distance, int* which = nullptr) {
   double best = reach;
-  for (int q = 0; q < kNumParts; ++q) best = std::min(best, distance(q));
+  int part = -1;
+  for (int q = 0; q < kNumParts; ++q) {
+    const double d = distance(q);
+    if (d < best) best = d, part = q;
+  }
+  if (which) *which = part;
   return best;
 }
 
@@ -160,6 +166,18 @@ class Candidates {
   std::array<std::vector<int>, kNumParts> items_;
 };
 
+// One row of the Jacobian at theta = 0, for a residual that depends on a point x moving with one
+// part, through its gradient g with respect to x. Every parameter moves x by a translation or by a
+// turn w about a pivot c (x -> x + w x (x - c) to first order: the part and all its ancestors turn
+// about their own joints), so the row holds g in the translation's three columns and
+// (x - c) x g in each turn's (d/dw of g . (w x (x - c))). At most four blocks of three columns:
+// translation, whole-body turn, and the head's or the limb segments' turns.
+struct RowBlocks {
+  int count = 0;
+  std::array<int, 4> column{};
+  std::array<Eigen::Vector3d, 4> value;
+};
+
 // A model surface point: its part, where along the part's axis (0..1), and its direction around it
 // in the part's own frame (carried by the part's rotation).
 struct SurfaceSample {
@@ -204,7 +222,23 @@ class Problem {
       const bool upper = part == BodyPart::LUpperArm || part == BodyPart::RUpperArm;
       for (int i = 0; i < 6; ++i) axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
     }
-    // Each voxel's and each ray's distance to every part at this pose, for the parts a step leaves.
+    ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
+    wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
+    wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
+    wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
+    // The turns each part follows, for the analytic rows (RowBlocks); held limbs' left out.
+    for (int q = 0; q < kNumParts; ++q) turns_[q].clear();
+    for (int q = 0; q < kNumParts; ++q) turns_[q].push_back({3, pose[Joint::Pelvis]});
+    turns_[idx(BodyPart::Head) - 1].push_back({6, pose[Joint::Neck]});
+    for (int i = 0; i < 4; ++i) {
+      if (o_.held_chains >> i & 1u) continue;
+      const LimbChain& c = kLimbChains[i];
+      for (BodyPart part : {c.upper, c.lower}) turns_[idx(part) - 1].push_back({9 + 6 * i, pose[c.a]});
+      turns_[idx(c.lower) - 1].push_back({12 + 6 * i, pose[c.b]});
+    }
+    if (o_.analytic_jacobian) return;
+    // For the forward-difference columns: each voxel's and each ray's distance to every part at
+    // this pose, for the parts a step leaves.
     dist_.resize(voxels_.size() * kNumParts);
     ray_dist_.resize(rays_.size() * kNumParts);
     for (int p = 0; p < kNumParts; ++p) {
@@ -214,22 +248,20 @@ class Problem {
     }
     voxel_candidates_.build(dist_, voxels_.size(), o_.voxel_reach);
     ray_candidates_.build(ray_dist_, rays_.size(), o_.silhouette_reach);
-    ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
-    wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
-    wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
-    wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
     residuals(Params::Zero(), r0_);
   }
 
-  std::size_t size() const { return voxels_.size() + samples_.size() + axis_.size() + rays_.size() + 3; }
+  std::size_t size() const { return voxels_.size() + samples_.size() + rays_.size() + tailSize(); }
   double twistOf(const Params& p) const { return p.segment<3>(3).dot(torso_axis_); }
   const Eigen::VectorXd& r0() const { return r0_; }
 
-  // Residuals after the increment p, every part recomputed. For one Jacobian column, `moved` is the
-  // parts its step (kStep in one parameter) moves, by no more than kJacobianReach: then only the
-  // items on a moved part's candidate list can change, and only through their candidate parts
-  // (Candidates); the rest keep their r0 values.
-  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0) const {
+  // Residuals after the increment p, every part recomputed. Rows: voxels, model samples, rays,
+  // then the few of tailResiduals. For one forward-difference column, `moved` is the parts its step
+  // (kStep in one parameter) moves, by no more than kJacobianReach: then only the items on a moved
+  // part's candidate list can change, and only through their candidate parts (Candidates); the rest
+  // keep their r0 values. `nearest` (full evaluations): each voxel's and ray's nearest part, -1
+  // for none within reach.
+  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0, std::vector<int>* nearest = nullptr) const {
     const Motions m = partMotions(p, pose_);
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
@@ -244,12 +276,14 @@ class Problem {
     }
     const bool partial = moved != 0;  // a column: after setPose, so r0_ is this pose's
     if (partial) r = r0_;
+    if (nearest) nearest->assign(voxels_.size() + rays_.size(), -1);
     if (partial) {
       voxel_candidates_.visit(moved, dist_, o_.voxel_reach, [&](std::size_t i, int q) { return capsules[q].distance(voxels_[i]); },
                               [&](std::size_t i, double best) { r[i] = wv_ * best; });
     } else {
       for (std::size_t i = 0; i < voxels_.size(); ++i)
-        r[i] = wv_ * nearestPart(o_.voxel_reach, [&](int q) { return capsules[q].distance(voxels_[i]); });
+        r[i] = wv_ * nearestPart(o_.voxel_reach, [&](int q) { return capsules[q].distance(voxels_[i]); },
+                                 nearest ? &(*nearest)[i] : nullptr);
     }
     const std::size_t n = voxels_.size();
     for (std::size_t k = 0; k < samples_.size(); ++k) {
@@ -262,35 +296,91 @@ class Problem {
       // Outside the carved volume there are no voxels to be near: no evidence either way.
       r[n + k] = outside(x) ? 0.0 : wm_ * std::min(o_.model_reach, field_.distance(x));
     }
-    // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
-    const std::size_t n2 = n + samples_.size();
-    const int torso = idx(BodyPart::Torso) - 1;
-    const double limit = o_.penetration * model_.cylinder(BodyPart::Torso).radius;
-    for (std::size_t k = 0; k < axis_.size(); ++k) {
-      const Eigen::Vector3d x = start[axis_[k].part] + axis_[k].t * along[axis_[k].part];
-      const double t = std::clamp((x - start[torso]).dot(along[torso]) / std::max(1e-12, along[torso].squaredNorm()), 0.0, 1.0);
-      r[n2 + k] = wp_ * std::max(0.0, limit - (x - (start[torso] + t * along[torso])).norm());
-    }
     // Silhouettes: every ray is to cross some part of the model (silhouette_rays.h).
-    const std::size_t n3 = n2 + axis_.size();
+    const std::size_t n2 = n + samples_.size();
     if (partial) {
       ray_candidates_.visit(moved, ray_dist_, o_.silhouette_reach, [&](std::size_t k, int q) { return rayGap(capsules[q], rays_[k]); },
-                            [&](std::size_t k, double best) { r[n3 + k] = ws_ * best; });
+                            [&](std::size_t k, double best) { r[n2 + k] = ws_ * best; });
     } else {
       for (std::size_t k = 0; k < rays_.size(); ++k)
-        r[n3 + k] = ws_ * nearestPart(o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); });
+        r[n2 + k] = ws_ * nearestPart(o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); },
+                                      nearest ? &(*nearest)[n + k] : nullptr);
     }
-    // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
-    // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
-    // as not; feet set down on one line cross a little, which is allowed.
-    const Eigen::Vector3d left = (moved_pose[Joint::LHip] - moved_pose[Joint::RHip]).normalized();
-    const double wc = std::sqrt(o_.crossing_weight);
-    auto crossing = [&](Joint l, Joint r) { return std::max(0.0, -(moved_pose[l] - moved_pose[r]).dot(left) - o_.crossing_margin); };
-    r[size() - 3] = wc * crossing(Joint::LKnee, Joint::RKnee);
-    r[size() - 2] = wc * crossing(Joint::LAnkle, Joint::RAnkle);
-    // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
-    // any turn of the hips, so left free it drifts.
-    r[size() - 1] = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
+    tailResiduals(p, moved_pose, capsules, &r[n2 + rays_.size()]);
+  }
+
+  // The analytic linearisation at theta = 0: returns the cost E and sets A = J^T J, g = J^T r.
+  // Voxel, sample and ray rows each depend on one point of one part (RowBlocks); a voxel's
+  // residual moves as its nearest capsule does (gradient: minus the capsule distance's at the voxel),
+  // a sample's by the distance field's gradient, a ray's as the nearest part's closest axis point
+  // does. The rest (tailResiduals: a few dozen rows) by forward differences.
+  double linearise(Eigen::Matrix<double, kParams, kParams>& A, Params& g) const {
+    Eigen::VectorXd r;
+    std::vector<int> nearest;
+    residuals(Params::Zero(), r, 0, &nearest);
+    A.setZero();
+    g.setZero();
+    auto add = [&](int part, const Eigen::Vector3d& x, const Eigen::Vector3d& gradient, double residual) {
+      RowBlocks row;
+      row.column[0] = 0;
+      row.value[0] = gradient;
+      row.count = 1;
+      for (const Turn& turn : turns_[part]) {
+        row.column[row.count] = turn.column;
+        row.value[row.count++] = (x - turn.pivot).cross(gradient);
+      }
+      for (int a = 0; a < row.count; ++a) {
+        g.segment<3>(row.column[a]) += residual * row.value[a];
+        for (int b = a; b < row.count; ++b) A.block<3, 3>(row.column[a], row.column[b]) += row.value[a] * row.value[b].transpose();
+      }
+    };
+    const std::size_t n = voxels_.size(), n2 = n + samples_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int q = nearest[i];
+      if (q < 0 || !(r[i] > 0)) continue;  // beyond the reach, or inside a part: flat
+      add(q, voxels_[i], -wv_ * model_.solid(partAt(q), pose_).gradient(voxels_[i]), r[i]);
+    }
+    std::array<PartSolid, kNumParts> capsules;
+    for (int q = 0; q < kNumParts; ++q) capsules[q] = model_.solid(partAt(q), pose_);
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+      const SurfaceSample& s = samples_[k];
+      if (!(r[n + k] > 0) || r[n + k] >= wm_ * o_.model_reach) continue;  // on the voxels, capped, or outside the volume
+      const PartSolid& c = capsules[s.part];
+      const Eigen::Vector3d x = c.start + s.t * c.along + c.radius * (s.c * v_[s.part] + s.s * w_[s.part]);
+      Eigen::Vector3d gradient;
+      field_.distance(x, &gradient);
+      add(s.part, x, wm_ * gradient, r[n + k]);
+    }
+    for (std::size_t k = 0; k < rays_.size(); ++k) {
+      const int q = nearest[n + k];
+      if (q < 0 || !(r[n2 + k] > 0)) continue;  // beyond the reach, or crossing a part
+      Eigen::Vector3d closest, away;
+      segmentRayDistance(capsules[q].start, capsules[q].start + capsules[q].along, rays_[k], &closest, &away);
+      add(q, closest, ws_ * away, r[n2 + k]);
+    }
+    // The tail by forward differences: a few partMotions each.
+    Eigen::Matrix<double, Eigen::Dynamic, kParams> Jt(tailSize(), kParams);
+    Eigen::VectorXd t0(tailSize()), t1(tailSize());
+    const std::size_t tail = n2 + rays_.size();
+    t0 = r.segment(tail, tailSize());
+    for (int k = 0; k < kParams; ++k) {
+      Params p = Params::Zero();
+      p[k] = kStep;
+      const Motions m = partMotions(p, pose_);
+      const Skeleton moved_pose = movedPose(pose_, m);
+      std::array<PartSolid, kNumParts> moved;
+      for (int q = 0; q < kNumParts; ++q) moved[q] = model_.solid(partAt(q), moved_pose);
+      tailResiduals(p, moved_pose, moved, t1.data());
+      Jt.col(k) = (t1 - t0) / kStep;
+    }
+    for (int i = 0; i < 4; ++i)
+      if (o_.held_chains >> i & 1u) Jt.middleCols<6>(9 + 6 * i).setZero();
+    A.noalias() += Jt.transpose() * Jt;
+    g.noalias() += Jt.transpose() * t0;
+    // Mirror the upper triangle (blocks were added above the diagonal only).
+    for (int i = 0; i < kParams; ++i)
+      for (int j = 0; j < i; ++j) A(i, j) = A(j, i);
+    return r.squaredNorm();
   }
 
   bool outside(const Eigen::Vector3d& x) const {
@@ -300,12 +390,46 @@ class Problem {
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
 
  private:
+  std::size_t tailSize() const { return axis_.size() + 3; }
+
+  // The rows after the rays, at the increment p (its moved pose and capsules given):
+  // penetration, crossed legs and twist.
+  void tailResiduals(const Params& p, const Skeleton& moved_pose, const std::array<PartSolid, kNumParts>& capsules,
+                     double* out) const {
+    // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
+    const PartSolid& torso = capsules[idx(BodyPart::Torso) - 1];
+    const double limit = o_.penetration * model_.cylinder(BodyPart::Torso).radius;
+    for (std::size_t k = 0; k < axis_.size(); ++k) {
+      const PartSolid& arm = capsules[axis_[k].part];
+      const Eigen::Vector3d x = arm.start + axis_[k].t * arm.along;
+      const double t = std::clamp((x - torso.start).dot(torso.along) / std::max(1e-12, torso.along.squaredNorm()), 0.0, 1.0);
+      *out++ = wp_ * std::max(0.0, limit - (x - (torso.start + t * torso.along)).norm());
+    }
+    // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
+    // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
+    // as not; feet set down on one line cross a little, which is allowed.
+    const Eigen::Vector3d left = (moved_pose[Joint::LHip] - moved_pose[Joint::RHip]).normalized();
+    const double wc = std::sqrt(o_.crossing_weight);
+    auto crossing = [&](Joint l, Joint r) { return std::max(0.0, -(moved_pose[l] - moved_pose[r]).dot(left) - o_.crossing_margin); };
+    *out++ = wc * crossing(Joint::LKnee, Joint::RKnee);
+    *out++ = wc * crossing(Joint::LAnkle, Joint::RAnkle);
+    // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
+    // any turn of the hips, so left free it drifts.
+    *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
+  }
+
+  struct Turn {
+    int column;
+    Eigen::Vector3d pivot;
+  };
+
   const DistanceField& field_;
   const BodyModel& model_;
   ArticulatedFitOptions o_;
   std::vector<Eigen::Vector3d> voxels_;
   std::vector<SurfaceSample> samples_, axis_;
   std::array<Eigen::Vector3d, kNumParts> v_, w_;
+  std::array<std::vector<Turn>, kNumParts> turns_;
   std::vector<double> dist_, ray_dist_;
   Candidates voxel_candidates_, ray_candidates_;
   const std::vector<Ray>& rays_;  // the caller's, or none with the term off
@@ -339,22 +463,29 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
   Eigen::MatrixXd J;
   for (int it = 0; it < options.iterations; ++it) {
     problem.setPose(pose, twist);
-    const Eigen::VectorXd& r0 = problem.r0();
-    const double cost0 = r0.squaredNorm();
-    if (it == 0) out.cost_before = out.cost_after = cost0;
-    J.resize(problem.size(), kParams);
-    for (int k = 0; k < kParams; ++k) {
-      if (k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u)) {
-        J.col(k).setZero();  // a held limb: no step
-        continue;
+    Eigen::Matrix<double, kParams, kParams> A;
+    Params g;
+    double cost0;
+    if (options.analytic_jacobian) {
+      cost0 = problem.linearise(A, g);
+    } else {
+      const Eigen::VectorXd& r0 = problem.r0();
+      cost0 = r0.squaredNorm();
+      J.resize(problem.size(), kParams);
+      for (int k = 0; k < kParams; ++k) {
+        if (k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u)) {
+          J.col(k).setZero();  // a held limb: no step
+          continue;
+        }
+        Params p = Params::Zero();
+        p[k] = h;
+        problem.residuals(p, r, movedParts(k));
+        J.col(k) = (r - r0) / h;
       }
-      Params p = Params::Zero();
-      p[k] = h;
-      problem.residuals(p, r, movedParts(k));
-      J.col(k) = (r - r0) / h;
+      A = J.transpose() * J;
+      g = J.transpose() * r0;
     }
-    const Eigen::Matrix<double, kParams, kParams> A = J.transpose() * J;
-    const Params g = J.transpose() * r0;
+    if (it == 0) out.cost_before = out.cost_after = cost0;
     bool accepted = false;
     for (int attempt = 0; attempt < 5 && !accepted; ++attempt) {
       Eigen::Matrix<double, kParams, kParams> H = A;

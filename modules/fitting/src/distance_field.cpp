@@ -79,29 +79,29 @@ double DistanceField::at(int i, int j, int k) const {
   return cells_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i];
 }
 
-double DistanceField::distance(const Eigen::Vector3d& x) const {
+double DistanceField::distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+  if (gradient) gradient->setZero();
   if (cells_.empty()) return far_;
   // Cell centres sit at origin + (i + 0.5) * size.
   const Eigen::Vector3d c = (x - origin_) / size_ - Eigen::Vector3d::Constant(0.5);
   const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
             k = static_cast<int>(std::floor(c.z()));
   const double fx = c.x() - i, fy = c.y() - j, fz = c.z() - k;
-  if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx_ && j + 1 < ny_ && k + 1 < nz_) {
-    // All eight corners inside the grid (nearly always): read them without bounds checks.
-    const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * ny_;
-    const float* p = &cells_[k * sz + j * sy + i];
-    double r = 0;  // the same sum, in the same order, as below
-    for (int dz = 0; dz < 2; ++dz)
-      for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx)
-          r += (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy) * (dz ? fz : 1 - fz) * static_cast<double>(p[dz * sz + dy * sy + dx]);
-    return r;
-  }
+  const bool inside = i >= 0 && j >= 0 && k >= 0 && i + 1 < nx_ && j + 1 < ny_ && k + 1 < nz_;
+  // All eight corners inside the grid (nearly always): read them without bounds checks.
+  const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * ny_;
+  const float* p = inside ? &cells_[k * sz + j * sy + i] : nullptr;
   double r = 0;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();  // per cell unit
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy)
-      for (int dx = 0; dx < 2; ++dx)
-        r += (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy) * (dz ? fz : 1 - fz) * at(i + dx, j + dy, k + dz);
+      for (int dx = 0; dx < 2; ++dx) {
+        const double v = p ? static_cast<double>(p[dz * sz + dy * sy + dx]) : at(i + dx, j + dy, k + dz);
+        const double wx = dx ? fx : 1 - fx, wy = dy ? fy : 1 - fy, wz = dz ? fz : 1 - fz;
+        r += wx * wy * wz * v;
+        if (gradient) g += v * Eigen::Vector3d((dx ? 1 : -1) * wy * wz, wx * (dy ? 1 : -1) * wz, wx * wy * (dz ? 1 : -1));
+      }
+  if (gradient) *gradient = g / size_;
   return r;
 }
 

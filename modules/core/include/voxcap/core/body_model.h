@@ -48,6 +48,16 @@ struct PartSolid {
     const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
     return std::max({radial, beyond, 0.0});
   }
+  // The distance's gradient with respect to x (unit, or zero inside the solid).
+  Eigen::Vector3d gradient(const Eigen::Vector3d& x) const {
+    const double t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
+    const Eigen::Vector3d off = x - (start + std::clamp(t, 0.0, 1.0) * along);
+    const double radial = off.norm() - radius;
+    const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
+    if (std::max(radial, beyond) <= 0) return Eigen::Vector3d::Zero();
+    if (radial >= beyond) return off / off.norm();
+    return (t < 0 ? -1.0 : 1.0) * along / len;
+  }
 };
 
 // A limb chain, proximal to distal: shoulder-elbow-wrist or hip-knee-ankle and its two parts.

@@ -20,9 +20,11 @@
 // second term.
 // theta: 33 parameters, increments of the root translation, the whole-body rotation about the
 // pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
-// (bone lengths never change). Solved by Levenberg-Marquardt with forward-difference Jacobians;
-// a column recomputes only the voxels and rays whose nearest part the parameter could change, and
-// only their distances to the parts that could become the nearest (exact; articulated_fit.cpp).
+// (bone lengths never change). Solved by Levenberg-Marquardt. The Jacobian is analytic for the
+// voxel, model-sample and ray rows (each a point on one part, moved by the turns above it) and by
+// forward differences for the few others; a forward-difference Jacobian of every row is kept as an
+// option (analytic_jacobian = false), in which a column recomputes only the voxels and rays whose
+// nearest part the parameter could change (exact; articulated_fit.cpp).
 
 #include <Eigen/Core>
 #include <vector>
@@ -51,6 +53,9 @@ struct ArticulatedFitOptions {
   // The carved volume, if known: model points outside it are not asked to lie near voxels (a hand
   // reaching past the volume's edge has none).
   Box3d volume;
+  // The Jacobian: analytic (the voxel, model-sample and ray rows from their points' gradients), or
+  // by forward differences (every column recomputed; kept to check the analytic one against).
+  bool analytic_jacobian = true;
   // Limb chains held still relative to the torso (bit i: kLimbChains[i] of body_model.h),
   // for limbs whose voxels are missing this frame.
   unsigned held_chains = 0;

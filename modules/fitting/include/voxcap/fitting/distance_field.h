@@ -18,8 +18,9 @@ class DistanceField {
   // grown by `margin` metres; outside it the distance is `margin` (a far bound, not exact).
   DistanceField(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, double margin = 0.16);
 
-  // Metres; trilinear between cell centres.
-  double distance(const Eigen::Vector3d& x) const;
+  // Metres; trilinear between cell centres. With `gradient`, also the interpolant's gradient
+  // there (zero outside the grid, where the distance is the constant far bound).
+  double distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradient = nullptr) const;
   bool empty() const { return cells_.empty(); }
 
  private:

@@ -24,7 +24,10 @@ namespace voxcap {
 std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& masks, int max_rays = 800);
 
 // Distance between the segment [a, b] and the whole line through ray.origin along ray.direction
-// (unit).
-double segmentRayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Ray& ray);
+// (unit). With `closest`, also the segment's point nearest the line, and with `away` the unit
+// vector from the line to it, square to the line: the distance's gradient with respect to where
+// that segment point is (zero where segment and line meet).
+double segmentRayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Ray& ray,
+                          Eigen::Vector3d* closest = nullptr, Eigen::Vector3d* away = nullptr);
 
 }  // namespace voxcap
