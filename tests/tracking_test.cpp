@@ -16,6 +16,7 @@
 #include "voxcap/tracking/torso_tracker.h"
 #include "voxcap/tracking/tracker.h"
 #include "voxcap/tracking/voxel_labelling.h"
+#include "voxcap/tracking/voxel_lattice.h"
 
 using namespace voxcap;
 
@@ -105,6 +106,53 @@ TEST_CASE("the pivot estimation finds a rotation about its pivot exactly, in clo
   CHECK((T.topLeftCorner<3, 3>() * pivot + T.block<3, 1>(0, 3) - pivot).norm() < 1e-5f);  // the pivot stays
 }
 
+TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as brute force does", "[tracking]") {
+  // Voxels of three parts on a 2 cm grid (an offset origin, as carved), queried anywhere around them.
+  LabelledCloud::Ptr voxels(new LabelledCloud);
+  for (const auto& p : solidCylinder({0.013, -0.207, 1.0}, {0.013, -0.207, 1.5}, 0.15, 0.02)) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 2));
+  for (const auto& p : solidCylinder({0.21, -0.207, 1.41}, {0.41, -0.207, 1.21}, 0.05, 0.02))
+    if (p.x() > 0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 3));
+  for (const auto& p : solidCylinder({-0.21, -0.207, 1.41}, {-0.41, -0.207, 1.61}, 0.05, 0.02))
+    if (p.x() < -0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 5));
+  const VoxelLattice lattice(voxels, 0.02);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> x(-0.6f, 0.6f), y(-0.5f, 0.1f), z(0.8f, 1.8f);
+  int found = 0, none = 0;
+  for (int q = 0; q < 3000; ++q) {
+    const Eigen::Vector3f p(x(rng), y(rng), z(rng));
+    const unsigned labels = q % 3 == 0 ? 1u << 3 : (q % 3 == 1 ? (1u << 3 | 1u << 2) : ~0u);
+    const float reach = q % 2 ? 0.08f : 0.3f;
+    float best = reach * reach;
+    int want = -1;
+    for (std::size_t n = 0; n < voxels->size(); ++n) {
+      if (!(labels >> (*voxels)[n].label & 1u)) continue;
+      const float d2 = ((*voxels)[n].getVector3fMap() - p).squaredNorm();
+      if (d2 < best || (d2 == best && want >= 0 && static_cast<int>(n) < want)) best = d2, want = static_cast<int>(n);
+    }
+    float squared = -1;
+    const int got = lattice.nearest(p, labels, reach, squared);
+    CAPTURE(p.transpose(), labels, reach);
+    REQUIRE(got == want);
+    if (got >= 0) CHECK(squared == best);
+    (got >= 0 ? found : none)++;
+  }
+  CHECK(found > 500);  // both outcomes exercised
+  CHECK(none > 500);
+}
+
+TEST_CASE("the voxel lattice refuses points off its grid and two in one cell", "[tracking]") {
+  LabelledCloud::Ptr off(new LabelledCloud);
+  off->push_back(VoxelPoint(0, 0, 0, 1));
+  off->push_back(VoxelPoint(0.02f, 0, 0, 1));
+  off->push_back(VoxelPoint(0.05f, 0, 0, 1));  // half way between two centres
+  CHECK_THROWS_WITH(VoxelLattice(off, 0.02), Catch::Contains("point 2 is not on the grid"));
+  LabelledCloud::Ptr twice(new LabelledCloud);
+  twice->push_back(VoxelPoint(0, 0, 0, 1));
+  twice->push_back(VoxelPoint(0.04f, 0, 0, 1));
+  twice->push_back(VoxelPoint(0.04f, 0, 0, 2));
+  CHECK_THROWS_WITH(VoxelLattice(twice, 0.02), Catch::Contains("points 1 and 2 share one"));
+}
+
 TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constrained ICP", "[tracking]") {
   const LimbEstimator estimator = GENERATE(LimbEstimator::PivotSvd, LimbEstimator::LM);
   CAPTURE(estimator == LimbEstimator::LM ? "lm" : "svd");
@@ -119,8 +167,9 @@ TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constr
   pose.set(Joint::LShoulder, shoulder);
   pose.set(Joint::LElbow, elbow);
   BodyModel model = BodyModel::fromSkeleton(pose);
-  const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), target, shoulder.cast<float>(),
-                                     LimbFitOptions{30, 0.12f, estimator});
+  const VoxelLattice voxels(target, 0.02);
+  const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), LimbTarget{voxels, ~0u},
+                                     shoulder.cast<float>(), LimbFitOptions{30, 0.12f, estimator});
   REQUIRE(fit.ok);
   const Eigen::Vector3d got = fit.transform.topLeftCorner<3, 3>().cast<double>() * elbow + fit.transform.block<3, 1>(0, 3).cast<double>();
   INFO("recovered elbow " << got.transpose() << ", truth " << moved.transpose());

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <stdexcept>
 
 namespace voxcap {
 
@@ -74,6 +75,22 @@ void PivotRotationEstimation::estimateRigidTransformation(const Cloud& src, cons
   });
 }
 
+void LatticeCorrespondenceEstimation::determineCorrespondences(pcl::Correspondences& correspondences, double max_distance) {
+  correspondences.clear();
+  if (!input_) return;
+  correspondences.reserve(input_->size());
+  const float reach = static_cast<float>(std::min(max_distance, 1e3));
+  for (std::size_t i = 0; i < input_->size(); ++i) {
+    float squared = 0;
+    const int n = lattice_->nearest((*input_)[i].getVector3fMap(), labels_, reach, squared);
+    if (n >= 0) correspondences.emplace_back(static_cast<int>(i), n, squared);
+  }
+}
+
+void LatticeCorrespondenceEstimation::determineReciprocalCorrespondences(pcl::Correspondences&, double) {
+  throw std::logic_error("LatticeCorrespondenceEstimation: reciprocal correspondences are not offered");
+}
+
 void LabelDistanceRejector::applyRejection(pcl::Correspondences& correspondences) {
   getRemainingCorrespondences(*input_correspondences_, correspondences);
 }
@@ -89,16 +106,11 @@ void LabelDistanceRejector::getRemainingCorrespondences(const pcl::Correspondenc
   }
 }
 
-LimbTarget::LimbTarget(LabelledCloud::ConstPtr c) : cloud(std::move(c)) {
-  if (!cloud || cloud->size() < 3) return;
-  tree.reset(new pcl::search::KdTree<VoxelPoint>);
-  tree->setInputCloud(cloud);
-}
-
 LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& target, const Eigen::Vector3f& pivot,
                        const LimbFitOptions& opt) {
   LimbFit fit;
-  if (!source || !target.tree || source->size() < 3) return fit;
+  const LabelledCloud::ConstPtr& voxels = target.voxels.cloud();
+  if (!source || !voxels || voxels->size() < 3 || source->size() < 3) return fit;
   // Too few pairs after rejection is an ordinary outcome here (fit.ok says so): keep PCL quiet about it.
   static const bool quiet = [] {
     pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
@@ -114,16 +126,17 @@ LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& 
     icp.setTransformationEstimation(std::make_shared<PivotRotationEstimation>(pivot));
   }
   auto rejector = std::make_shared<LabelDistanceRejector>();
-  rejector->setClouds(source, target.cloud);
+  rejector->setClouds(source, voxels);
   rejector->setMaxDistance(opt.max_distance);
   icp.addCorrespondenceRejector(rejector);
   icp.setMaxCorrespondenceDistance(opt.max_distance);
   icp.setMaximumIterations(opt.iterations);
   icp.setTransformationEpsilon(1e-7);
   icp.setEuclideanFitnessEpsilon(1e-7);
+  icp.setCorrespondenceEstimation(std::make_shared<LatticeCorrespondenceEstimation>(target.voxels, target.labels));
   icp.setInputSource(source);
-  icp.setInputTarget(target.cloud);
-  icp.setSearchMethodTarget(target.tree, true);  // built once for the chain (LimbTarget)
+  icp.setInputTarget(voxels);
+  icp.setSearchMethodTarget(icp.getSearchMethodTarget(), true);  // no k-d tree: the lattice answers
   LabelledCloud aligned;
   icp.align(aligned);
   fit.transform = icp.getFinalTransformation();

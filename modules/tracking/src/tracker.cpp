@@ -161,23 +161,19 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   free_voxels.swap(left_over);
 }
 
-void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
-                                   const LabelledCloud::Ptr& all, Skeleton& pose) const {
+void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const VoxelLattice& voxels,
+                                   Skeleton& pose) const {
   const double spacing = 0.025;
-  // The chain's own voxels and the torso's: pairs with the wrong part are rejected, not pulled to.
-  LabelledCloud::Ptr target(new LabelledCloud);
-  for (const VoxelPoint& v : *all)
-    if (v.label == static_cast<std::uint32_t>(idx(upper)) || v.label == static_cast<std::uint32_t>(idx(lower)) ||
-        v.label == static_cast<std::uint32_t>(idx(BodyPart::Torso)))
-      target->push_back(v);
+  // Pairs with the chain's own voxels and the torso's; those with the wrong part are rejected, not
+  // pulled to.
+  const LimbTarget target{voxels, 1u << idx(upper) | 1u << idx(lower) | 1u << idx(BodyPart::Torso)};
   // Upper segment about its proximal joint; the child and grandchild follow: x = R x + T.
-  const LimbTarget voxels(target);
-  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), voxels, pose[a].cast<float>(), options_.limb);
+  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), target, pose[a].cast<float>(), options_.limb);
   if (fit.ok) {
     pose.set(b, transformPoint(fit.transform, pose[b]));
     pose.set(c, transformPoint(fit.transform, pose[c]));
   }
-  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), voxels, pose[b].cast<float>(), options_.limb);
+  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), target, pose[b].cast<float>(), options_.limb);
   if (fit.ok) pose.set(c, transformPoint(fit.transform, pose[c]));
 }
 
@@ -285,10 +281,11 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   r.labelled = *target;
 
   // Step 3: bottom-up constrained ICP, limb by limb.
-  fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, target, pose);
-  fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, target, pose);
-  fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, target, pose);
-  fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, target, pose);
+  const VoxelLattice lattice(target, voxel_size);
+  fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, lattice, pose);
+  fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, lattice, pose);
+  fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, lattice, pose);
+  fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, lattice, pose);
   applyJointLimits(pose, left_);
 
   // Ours: every segment adjusted together against the voxels, both ways (articulated_fit.h), from

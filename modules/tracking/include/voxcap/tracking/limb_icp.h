@@ -8,18 +8,23 @@
 //    route below, its exact minimum, in a fraction of the time (docs/method.md).
 //  - WarpPointPivot: a pcl::registration::WarpPointRigid whose 3 parameters are a rotation vector
 //    about the pivot, solved by pcl::registration::TransformationEstimationLM (LimbEstimator::LM);
+//  - LatticeCorrespondenceEstimation: a pcl::registration::CorrespondenceEstimationBase that pairs
+//    each model point with its nearest voxel of the chain's labels by walking the voxel grid
+//    (voxel_lattice.h): the same pairs as PCL's k-d tree search over those voxels, without a tree
+//    to build per chain, in a fraction of the search time;
 //  - LabelDistanceRejector: a pcl::registration::CorrespondenceRejector that drops pairs whose labels
 //    differ or that lie farther apart than a bound.
 // The distal joint then follows the paper: x_child^t = R x_child^{t-1} + T.
 
+#include <pcl/registration/correspondence_estimation.h>
 #include <pcl/registration/correspondence_rejection.h>
 #include <pcl/registration/transformation_estimation.h>
 #include <pcl/registration/warp_point_rigid.h>
-#include <pcl/search/kdtree.h>
 
 #include <Eigen/Core>
 
 #include "voxcap/core/voxel_point.h"
+#include "voxcap/tracking/voxel_lattice.h"
 
 namespace voxcap {
 
@@ -49,6 +54,27 @@ class PivotRotationEstimation : public pcl::registration::TransformationEstimati
   Eigen::Vector3f pivot_;
 };
 
+class LatticeCorrespondenceEstimation
+    : public pcl::registration::CorrespondenceEstimationBase<VoxelPoint, VoxelPoint, float> {
+ public:
+  using Base = pcl::registration::CorrespondenceEstimationBase<VoxelPoint, VoxelPoint, float>;
+  // Pairs with the voxels of `lattice` whose label has its bit set in `labels`; the lattice must
+  // outlive the estimation.
+  LatticeCorrespondenceEstimation(const VoxelLattice& lattice, unsigned labels) : lattice_(&lattice), labels_(labels) {
+    corr_name_ = "LatticeCorrespondenceEstimation";
+  }
+  // For every source point (input_), its nearest such voxel within max_distance metres;
+  // Correspondence::distance is squared, as PCL's.
+  void determineCorrespondences(pcl::Correspondences& correspondences, double max_distance) override;
+  // Not offered (the limb ICP does not ask for it): throws std::logic_error.
+  void determineReciprocalCorrespondences(pcl::Correspondences& correspondences, double max_distance) override;
+  Base::Ptr clone() const override { return std::make_shared<LatticeCorrespondenceEstimation>(*this); }
+
+ private:
+  const VoxelLattice* lattice_;
+  unsigned labels_;
+};
+
 class LabelDistanceRejector : public pcl::registration::CorrespondenceRejector {
  public:
   LabelDistanceRejector() { rejection_name_ = "LabelDistanceRejector"; }
@@ -75,11 +101,11 @@ struct LimbFitOptions {
   LimbEstimator estimator = LimbEstimator::PivotSvd;
 };
 
-// The target of one limb chain's fits, with its search tree built once for all its segments.
+// The target of one limb chain's fits: the frame's labelled voxels, and the labels the chain may
+// pair with (bit l: label l; its own parts' and the torso's, whose pairs the rejector then drops).
 struct LimbTarget {
-  LabelledCloud::ConstPtr cloud;
-  pcl::search::KdTree<VoxelPoint>::Ptr tree;
-  explicit LimbTarget(LabelledCloud::ConstPtr c);
+  const VoxelLattice& voxels;
+  unsigned labels;
 };
 
 struct LimbFit {
@@ -91,9 +117,5 @@ struct LimbFit {
 // about `pivot` only.
 LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& target, const Eigen::Vector3f& pivot,
                        const LimbFitOptions& options = {});
-inline LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LabelledCloud::ConstPtr& target,
-                              const Eigen::Vector3f& pivot, const LimbFitOptions& options = {}) {
-  return fitLimbSegment(source, LimbTarget(target), pivot, options);
-}
 
 }  // namespace voxcap

@@ -1,0 +1,35 @@
+#pragma once
+// Nearest-voxel queries on the voxels' own grid, for the limb ICP's correspondences
+// (LatticeCorrespondenceEstimation, limb_icp.h). Carved voxels are the centres of one grid's cells,
+// so the voxel nearest a point is found by visiting the cells around it in order of their offset's
+// length, stopping once no farther cell can hold a nearer centre: exact, like a k-d tree, without
+// building one per frame and in a few dozen array reads per query where the nearest voxel is near.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "voxcap/core/voxel_point.h"
+
+namespace voxcap {
+
+class VoxelLattice {
+ public:
+  // `cloud`: voxel centres on one grid of `voxel_size` metres (as carved); throws
+  // std::invalid_argument for a point off that grid or two in one cell.
+  VoxelLattice(LabelledCloud::ConstPtr cloud, double voxel_size);
+
+  // The index in cloud() of the voxel nearest x among those whose label l has bit l set in
+  // `labels`, no farther than `max_distance` metres; -1 if none. `squared`: its squared distance.
+  int nearest(const Eigen::Vector3f& x, unsigned labels, float max_distance, float& squared) const;
+
+  const LabelledCloud::ConstPtr& cloud() const { return cloud_; }
+
+ private:
+  LabelledCloud::ConstPtr cloud_;
+  Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();  // centre of cell (0, 0, 0)
+  float size_ = 0;
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<int> cells_;  // index into cloud_, -1 for empty; x fastest
+};
+
+}  // namespace voxcap
