@@ -46,32 +46,62 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double 
   const float big = 1e10f;
   cells_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, big);
   auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i; };
+  // Which vertical lines (i, j) hold a voxel, and which planes of constant i.
+  std::vector<char> column(static_cast<std::size_t>(nx_) * ny_, 0), reached(nx_, 0);
   for (const auto& p : voxels) {
     const Eigen::Vector3d c = (p.cast<double>() - origin_) / voxel_size;
     const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
               k = static_cast<int>(std::floor(c.z()));
-    if (i >= 0 && j >= 0 && k >= 0 && i < nx_ && j < ny_ && k < nz_) cells_[index(i, j, k)] = 0;
+    if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
+    cells_[index(i, j, k)] = 0;
+    column[static_cast<std::size_t>(j) * nx_ + i] = reached[i] = 1;
   }
-  std::vector<float> f, d, z;
-  std::vector<int> v;
-  auto pass = [&](int n, int lines_a, int lines_b, auto cell) {
-    f.resize(n);
-    for (int b = 0; b < lines_b; ++b)
-      for (int a = 0; a < lines_a; ++a) {
-        bool any = false;
-        for (int q = 0; q < n; ++q) any |= (f[q] = cells_[cell(q, a, b)]) < big;
-        if (!any) continue;  // a line far from every voxel stays so (most lines of the first passes)
-        distanceTransform1d(f, d, v, z);
-        for (int q = 0; q < n; ++q) cells_[cell(q, a, b)] = d[q];
-      }
-  };
-  pass(nx_, ny_, nz_, [&](int q, int a, int b) { return index(q, a, b); });
-  pass(ny_, nx_, nz_, [&](int q, int a, int b) { return index(a, q, b); });
-  pass(nz_, nx_, ny_, [&](int q, int a, int b) { return index(a, b, q); });
-  // From the nearest centre to the nearest voxel's boundary: half a voxel less (a cube's inscribed
+  // The three 1-D passes, vertical lines first: most of them miss a standing subject and stay far
+  // (skipped), and so do the planes of constant x that no voxel's column reaches in the second
+  // pass. The last pass runs along x, contiguous in memory, and converts to metres as it writes:
+  // from the nearest centre to the nearest voxel's boundary, half a voxel less (a cube's inscribed
   // half-width; the carved surface lies between the last occupied and the first empty centre).
-  const float half = 0.5f * static_cast<float>(voxel_size);
-  for (float& c : cells_) c = std::clamp(std::sqrt(c) * static_cast<float>(voxel_size) - half, 0.0f, static_cast<float>(far_));
+  // The squared distances are whole numbers of cells, exact in floats, so the order of the passes
+  // does not change the result.
+  std::vector<float> f, d, z, block;
+  std::vector<int> v;
+  // One pass along lines whose cells lie `stride` apart, the line of offset i in [0, nx) starting at
+  // base + i; only lines with take(i). Sixteen neighbouring lines (one cache line across) are
+  // gathered together, so each read of memory serves all of them.
+  constexpr int kBlock = 16;
+  auto pass = [&](std::size_t base, int n, std::size_t stride, auto take) {
+    f.resize(n);
+    block.resize(static_cast<std::size_t>(kBlock) * n);
+    for (int i0 = 0; i0 < nx_; i0 += kBlock) {
+      const int m = std::min(kBlock, nx_ - i0);
+      bool any = false;
+      for (int l = 0; l < m; ++l) any |= take(i0 + l);
+      if (!any) continue;
+      for (int q = 0; q < n; ++q)
+        for (int l = 0; l < m; ++l) block[l * n + q] = cells_[base + q * stride + i0 + l];
+      for (int l = 0; l < m; ++l) {
+        if (!take(i0 + l)) continue;
+        std::copy(&block[l * n], &block[l * n] + n, f.begin());
+        distanceTransform1d(f, d, v, z);
+        std::copy(d.begin(), d.end(), &block[l * n]);
+      }
+      for (int q = 0; q < n; ++q)
+        for (int l = 0; l < m; ++l) cells_[base + q * stride + i0 + l] = block[l * n + q];
+    }
+  };
+  const std::size_t plane = static_cast<std::size_t>(nx_) * ny_;
+  for (int j = 0; j < ny_; ++j)
+    pass(static_cast<std::size_t>(j) * nx_, nz_, plane, [&](int i) { return column[static_cast<std::size_t>(j) * nx_ + i] != 0; });
+  for (int k = 0; k < nz_; ++k) pass(k * plane, ny_, nx_, [&](int i) { return reached[i] != 0; });
+  f.resize(nx_);
+  const float half = 0.5f * static_cast<float>(voxel_size), cell = static_cast<float>(voxel_size), far = static_cast<float>(far_);
+  for (int k = 0; k < nz_; ++k)
+    for (int j = 0; j < ny_; ++j) {
+      float* row = &cells_[index(0, j, k)];
+      std::copy(row, row + nx_, f.begin());
+      distanceTransform1d(f, d, v, z);
+      for (int q = 0; q < nx_; ++q) row[q] = std::clamp(std::sqrt(d[q]) * cell - half, 0.0f, far);
+    }
 }
 
 double DistanceField::at(int i, int j, int k) const {
