@@ -54,7 +54,9 @@ std::string readTextFile(const std::string& path, const std::string& problem) {
 
 void writeImageFile(const std::string& path, const cv::Mat& image) {
   AtomicFile file(path);
-  if (!cv::imwrite(file.tempPath(), image)) throw fileError(path, "cannot be written");
+  const bool png = fs::path(path).extension() == ".png";
+  const std::vector<int> params = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
+  if (!cv::imwrite(file.tempPath(), image, params)) throw fileError(path, "cannot be written");
   file.commit();
 }
 

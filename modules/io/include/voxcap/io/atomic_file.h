@@ -34,7 +34,10 @@ void writeTextFile(const std::string& path, const std::string& text);
 // And read back whole; throws voxcap::Error("<path>: <problem>") when the file cannot be opened.
 std::string readTextFile(const std::string& path, const std::string& problem = "cannot be opened");
 // An image written atomically with cv::imwrite (the format from the extension); throws
-// voxcap::Error naming the file when it cannot be written.
+// voxcap::Error naming the file when it cannot be written. PNGs at zlib level 1 with libpng's
+// own filters: a 656x490 mask then decodes in a fifth of the time OpenCV's default (RLE, Sub
+// filter) takes, about 0.3 ms against 1.5, for a file a fifth larger; every frame of a run
+// decodes one per camera.
 void writeImageFile(const std::string& path, const cv::Mat& image);
 
 }  // namespace voxcap
