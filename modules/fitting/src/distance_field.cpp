@@ -63,30 +63,17 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double 
   // half-width; the carved surface lies between the last occupied and the first empty centre).
   // The squared distances are whole numbers of cells, exact in floats, so the order of the passes
   // does not change the result.
-  std::vector<float> f, d, z, block;
+  std::vector<float> f, d, z;
   std::vector<int> v;
   // One pass along lines whose cells lie `stride` apart, the line of offset i in [0, nx) starting at
-  // base + i; only lines with take(i). Sixteen neighbouring lines (one cache line across) are
-  // gathered together, so each read of memory serves all of them.
-  constexpr int kBlock = 16;
+  // base + i; only lines with take(i).
   auto pass = [&](std::size_t base, int n, std::size_t stride, auto take) {
     f.resize(n);
-    block.resize(static_cast<std::size_t>(kBlock) * n);
-    for (int i0 = 0; i0 < nx_; i0 += kBlock) {
-      const int m = std::min(kBlock, nx_ - i0);
-      bool any = false;
-      for (int l = 0; l < m; ++l) any |= take(i0 + l);
-      if (!any) continue;
-      for (int q = 0; q < n; ++q)
-        for (int l = 0; l < m; ++l) block[l * n + q] = cells_[base + q * stride + i0 + l];
-      for (int l = 0; l < m; ++l) {
-        if (!take(i0 + l)) continue;
-        std::copy(&block[l * n], &block[l * n] + n, f.begin());
-        distanceTransform1d(f, d, v, z);
-        std::copy(d.begin(), d.end(), &block[l * n]);
-      }
-      for (int q = 0; q < n; ++q)
-        for (int l = 0; l < m; ++l) cells_[base + q * stride + i0 + l] = block[l * n + q];
+    for (int i = 0; i < nx_; ++i) {
+      if (!take(i)) continue;
+      for (int q = 0; q < n; ++q) f[q] = cells_[base + q * stride + i];
+      distanceTransform1d(f, d, v, z);
+      for (int q = 0; q < n; ++q) cells_[base + q * stride + i] = d[q];
     }
   };
   const std::size_t plane = static_cast<std::size_t>(nx_) * ny_;
