@@ -114,7 +114,7 @@ TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as bru
     if (p.x() > 0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 3));
   for (const auto& p : solidCylinder({-0.21, -0.207, 1.41}, {-0.41, -0.207, 1.61}, 0.05, 0.02))
     if (p.x() < -0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 5));
-  const VoxelLattice lattice(voxels, 0.02);
+  const VoxelLattice lattice(voxels, 0.02, 0.3);
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> x(-0.6f, 0.6f), y(-0.5f, 0.1f), z(0.8f, 1.8f);
   int found = 0, none = 0;
@@ -151,6 +151,12 @@ TEST_CASE("the voxel lattice refuses points off its grid and two in one cell", "
   twice->push_back(VoxelPoint(0.04f, 0, 0, 1));
   twice->push_back(VoxelPoint(0.04f, 0, 0, 2));
   CHECK_THROWS_WITH(VoxelLattice(twice, 0.02), Catch::Contains("points 1 and 2 share one"));
+  // A query past the reach it was built for is refused, not cut short.
+  LabelledCloud::Ptr one(new LabelledCloud);
+  one->push_back(VoxelPoint(0, 0, 0, 1));
+  const VoxelLattice lattice(one, 0.02, 0.08);
+  float squared = 0;
+  CHECK_THROWS_WITH(lattice.nearest(Eigen::Vector3f::Zero(), ~0u, 0.1f, squared), Catch::Contains("past the"));
 }
 
 TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constrained ICP", "[tracking]") {
@@ -167,7 +173,7 @@ TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constr
   pose.set(Joint::LShoulder, shoulder);
   pose.set(Joint::LElbow, elbow);
   BodyModel model = BodyModel::fromSkeleton(pose);
-  const VoxelLattice voxels(target, 0.02);
+  const VoxelLattice voxels(target, 0.02, 0.12);
   const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), LimbTarget{voxels, ~0u},
                                      shoulder.cast<float>(), LimbFitOptions{30, 0.12f, estimator});
   REQUIRE(fit.ok);

@@ -281,7 +281,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   r.labelled = *target;
 
   // Step 3: bottom-up constrained ICP, limb by limb.
-  const VoxelLattice lattice(target, voxel_size);
+  const VoxelLattice lattice(target, voxel_size, options_.limb.max_distance);
   fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, lattice, pose);
   fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, lattice, pose);
   fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, lattice, pose);

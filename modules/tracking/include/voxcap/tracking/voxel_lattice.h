@@ -6,6 +6,7 @@
 // building one per frame and in a few dozen array reads per query where the nearest voxel is near.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "voxcap/core/voxel_point.h"
@@ -14,22 +15,33 @@ namespace voxcap {
 
 class VoxelLattice {
  public:
-  // `cloud`: voxel centres on one grid of `voxel_size` metres (as carved); throws
-  // std::invalid_argument for a point off that grid or two in one cell.
-  VoxelLattice(LabelledCloud::ConstPtr cloud, double voxel_size);
+  // `cloud`: voxel centres on one grid of `voxel_size` metres (as carved), labels under 32; throws
+  // std::invalid_argument for a point off that grid, two in one cell, or a larger label. `reach`:
+  // the farthest any query will look, in metres.
+  VoxelLattice(LabelledCloud::ConstPtr cloud, double voxel_size, double reach = 0.08);
 
   // The index in cloud() of the voxel nearest x among those whose label l has bit l set in
-  // `labels`, no farther than `max_distance` metres; -1 if none. `squared`: its squared distance.
+  // `labels`, no farther than `max_distance` metres (at most the reach); -1 if none. `squared`: its
+  // squared distance.
   int nearest(const Eigen::Vector3f& x, unsigned labels, float max_distance, float& squared) const;
 
   const LabelledCloud::ConstPtr& cloud() const { return cloud_; }
 
  private:
+  struct Offset {
+    int dx, dy, dz;
+    std::ptrdiff_t step;  // the same offset in cells_
+    float length;         // cells
+  };
   LabelledCloud::ConstPtr cloud_;
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();  // centre of cell (0, 0, 0)
-  float size_ = 0;
+  float size_ = 0, reach_ = 0;
+  int radius_ = 0;  // cells: the offsets reach
   int nx_ = 0, ny_ = 0, nz_ = 0;
-  std::vector<int> cells_;  // index into cloud_, -1 for empty; x fastest
+  // Per cell: (index in cloud_) * 32 + label, or -1 for empty; x fastest. The grid has `radius_`
+  // empty cells around the voxels, so a query within the voxels' box reads no cell out of it.
+  std::vector<std::int32_t> cells_;
+  std::vector<Offset> offsets_;  // within radius_, shortest first
 };
 
 }  // namespace voxcap
