@@ -29,13 +29,17 @@ TEST_CASE("the distance field is the exact Euclidean distance to the nearest vox
   std::uniform_int_distribution<int> cell(-10, 10);
   std::vector<Eigen::Vector3f> voxels;
   for (int i = 0; i < 40; ++i) voxels.emplace_back(0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f);
-  const DistanceField field(voxels, 0.02, 0.3);
+  // A far bound past every distance sampled, and the default one (0.16 m), under which the
+  // transform is truncated.
+  const double far = GENERATE(0.3, 0.16);
+  CAPTURE(far);
+  const DistanceField field(voxels, 0.02, far);
   auto nearest = [&](const Eigen::Vector3d& x) {
     double best = 1e9;
     for (const auto& v : voxels) best = std::min(best, (x - v.cast<double>()).norm());
     return best;
   };
-  auto expected = [&](const Eigen::Vector3d& x) { return std::clamp(nearest(x) - 0.01, 0.0, 0.3); };
+  auto expected = [&](const Eigen::Vector3d& x) { return std::clamp(nearest(x) - 0.01, 0.0, far); };
   // At cell centres the transform is exact; between them it interpolates a 1-Lipschitz function.
   std::uniform_real_distribution<double> u(-0.35, 0.35);
   for (int i = 0; i < 200; ++i) {
@@ -45,21 +49,6 @@ TEST_CASE("the distance field is the exact Euclidean distance to the nearest vox
     CHECK(std::abs(field.distance(x) - expected(x)) < 0.02);
   }
   for (const auto& v : voxels) CHECK(field.distance(v.cast<double>()) == Approx(0.0).margin(1e-6));
-}
-
-TEST_CASE("the 1-D distance transform matches brute force", "[tracking]") {
-  std::mt19937 rng(9);
-  std::vector<float> f(57), d, z;
-  std::vector<int> v;
-  for (int trial = 0; trial < 20; ++trial) {
-    for (float& x : f) x = rng() % 7 == 0 ? 0.0f : 1e10f;
-    distanceTransform1d(f, d, v, z);
-    for (int q = 0; q < static_cast<int>(f.size()); ++q) {
-      float best = 1e10f;
-      for (int p = 0; p < static_cast<int>(f.size()); ++p) best = std::min(best, static_cast<float>((q - p) * (q - p)) + f[p]);
-      CHECK(d[q] == Approx(best));
-    }
-  }
 }
 
 namespace {

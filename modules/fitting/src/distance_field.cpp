@@ -6,32 +6,15 @@
 
 namespace voxcap {
 
-void distanceTransform1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z) {
-  const int n = static_cast<int>(f.size());
-  d.resize(n);
-  v.resize(n);
-  z.resize(n + 1);
-  const float inf = std::numeric_limits<float>::infinity();
-  int k = 0;
-  v[0] = 0;
-  z[0] = -inf;
-  z[1] = inf;
-  auto meet = [&](int q, int p) { return ((f[q] + q * q) - (f[p] + p * p)) / (2.0f * (q - p)); };
-  for (int q = 1; q < n; ++q) {
-    float s = meet(q, v[k]);
-    while (s <= z[k]) s = meet(q, v[--k]);  // z[0] = -inf ends the loop
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = inf;
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const float dq = static_cast<float>(q - v[k]);
-    d[q] = dq * dq + f[v[k]];
-  }
+namespace {
+
+// out[i] = min(out[i], in[i] + add) for i < n: the one operation of every pass below, over
+// contiguous cells, in vector registers (AVX2 where the processor has it).
+__attribute__((target_clones("avx2", "default"))) void minPlus(float* out, const float* in, float add, int n) {
+  for (int i = 0; i < n; ++i) out[i] = in[i] + add < out[i] ? in[i] + add : out[i];
 }
+
+}  // namespace
 
 DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, double margin)
     : size_(voxel_size), far_(margin) {
@@ -46,49 +29,42 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double 
   const float big = 1e10f;
   cells_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, big);
   auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i; };
-  // Which vertical lines (i, j) hold a voxel, and which planes of constant i.
-  std::vector<char> column(static_cast<std::size_t>(nx_) * ny_, 0), reached(nx_, 0);
   for (const auto& p : voxels) {
     const Eigen::Vector3d c = (p.cast<double>() - origin_) / voxel_size;
     const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
               k = static_cast<int>(std::floor(c.z()));
-    if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
-    cells_[index(i, j, k)] = 0;
-    column[static_cast<std::size_t>(j) * nx_ + i] = reached[i] = 1;
+    if (i >= 0 && j >= 0 && k >= 0 && i < nx_ && j < ny_ && k < nz_) cells_[index(i, j, k)] = 0;
   }
-  // The three 1-D passes, vertical lines first: most of them miss a standing subject and stay far
-  // (skipped), and so do the planes of constant x that no voxel's column reaches in the second
-  // pass. The last pass runs along x, contiguous in memory, and converts to metres as it writes:
-  // from the nearest centre to the nearest voxel's boundary, half a voxel less (a cube's inscribed
-  // half-width; the carved surface lies between the last occupied and the first empty centre).
-  // The squared distances are whole numbers of cells, exact in floats, so the order of the passes
-  // does not change the result.
-  std::vector<float> f, d, z;
-  std::vector<int> v;
-  // One pass along lines whose cells lie `stride` apart, the line of offset i in [0, nx) starting at
-  // base + i; only lines with take(i).
-  auto pass = [&](std::size_t base, int n, std::size_t stride, auto take) {
-    f.resize(n);
-    for (int i = 0; i < nx_; ++i) {
-      if (!take(i)) continue;
-      for (int q = 0; q < n; ++q) f[q] = cells_[base + q * stride + i];
-      distanceTransform1d(f, d, v, z);
-      for (int q = 0; q < n; ++q) cells_[base + q * stride + i] = d[q];
-    }
-  };
+  // Squared distances in cells, one axis at a time: after the passes along z, y and x, a cell
+  // holds min over voxels of dz^2 + dy^2 + dx^2. Only distances under the far bound matter (the
+  // rest read as far), and those come from voxels fewer than `window` cells away along each axis, so
+  // each pass is a min over a window of 2 * window + 1 cells (a truncated transform: exact where
+  // it is under the bound, at least the bound elsewhere; the far bound less half a voxel is
+  // (window + 0.5) cells at most). Each pass runs over contiguous rows of cells.
+  const int window = static_cast<int>(std::floor((far_ + 0.5 * voxel_size) / voxel_size + 1e-9));
   const std::size_t plane = static_cast<std::size_t>(nx_) * ny_;
-  for (int j = 0; j < ny_; ++j)
-    pass(static_cast<std::size_t>(j) * nx_, nz_, plane, [&](int i) { return column[static_cast<std::size_t>(j) * nx_ + i] != 0; });
-  for (int k = 0; k < nz_; ++k) pass(k * plane, ny_, nx_, [&](int i) { return reached[i] != 0; });
-  f.resize(nx_);
+  std::vector<float> other(cells_.size(), big);
+  for (int k = 0; k < nz_; ++k)  // along z: whole planes at a time
+    for (int o = std::max(-window, -k); o <= std::min(window, nz_ - 1 - k); ++o)
+      minPlus(&other[k * plane], &cells_[(k + o) * plane], static_cast<float>(o * o), static_cast<int>(plane));
+  std::fill(cells_.begin(), cells_.end(), big);
+  for (int k = 0; k < nz_; ++k)  // along y: rows of x at a time
+    for (int j = 0; j < ny_; ++j)
+      for (int o = std::max(-window, -j); o <= std::min(window, ny_ - 1 - j); ++o)
+        minPlus(&cells_[index(0, j, k)], &other[index(0, j + o, k)], static_cast<float>(o * o), nx_);
+  // Along x, then from the nearest centre to the nearest voxel's boundary: half a voxel less (a
+  // cube's inscribed half-width; the carved surface lies between the last occupied and the first
+  // empty centre), in metres, capped at the far bound.
+  std::vector<float> row(nx_);
   const float half = 0.5f * static_cast<float>(voxel_size), cell = static_cast<float>(voxel_size), far = static_cast<float>(far_);
-  for (int k = 0; k < nz_; ++k)
-    for (int j = 0; j < ny_; ++j) {
-      float* row = &cells_[index(0, j, k)];
-      std::copy(row, row + nx_, f.begin());
-      distanceTransform1d(f, d, v, z);
-      for (int q = 0; q < nx_; ++q) row[q] = std::clamp(std::sqrt(d[q]) * cell - half, 0.0f, far);
+  for (std::size_t r = 0; r < cells_.size(); r += nx_) {
+    std::fill(row.begin(), row.end(), big);
+    for (int o = -std::min(window, nx_ - 1); o <= std::min(window, nx_ - 1); ++o) {
+      const int lo = std::max(0, -o), hi = std::min(nx_, nx_ - o);
+      minPlus(&row[lo], &cells_[r + lo + o], static_cast<float>(o * o), hi - lo);
     }
+    for (int i = 0; i < nx_; ++i) cells_[r + i] = std::clamp(std::sqrt(row[i]) * cell - half, 0.0f, far);
+  }
 }
 
 double DistanceField::at(int i, int j, int k) const {

@@ -1,7 +1,7 @@
 #pragma once
 // Distance from any point to the nearest occupied voxel (0 inside the voxels), on a dense grid
-// around a voxel set: the exact Euclidean distance transform of Felzenszwalb & Huttenlocher
-// (three 1-D passes of the lower envelope of parabolas), read back with trilinear interpolation.
+// around a voxel set: the exact Euclidean distance transform up to a far bound (three 1-D passes,
+// each a min over a window of cells; distance_field.cpp), read back with trilinear interpolation.
 // The distance is to the voxel's boundary, not its centre: the nearest centre's distance less half a
 // voxel (0 within half a voxel of a centre), so that a surface sampled where the subject's surface
 // is (between the last occupied and the first empty centre) reads about 0, not half a voxel.
@@ -30,8 +30,5 @@ class DistanceField {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> cells_;  // metres, x fastest
 };
-
-// Squared distances along one line: f[i] is 0 (occupied) or a large value; result in cell units^2.
-void distanceTransform1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v, std::vector<float>& z);
 
 }  // namespace voxcap
