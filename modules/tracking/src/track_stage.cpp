@@ -26,7 +26,7 @@ void TrackStage::declareOptions(Options& o) {
   o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
   o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.4);
   o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
-  o.add("icp_iterations", "ICP iterations per limb segment", &icp_iterations_, 12);
+  o.add("icp_iterations", "ICP iterations per limb segment (4: 12 measured no better, the articulated fit refining after it)", &icp_iterations_, 4);
   o.add("limb_estimator", "the limb ICP's rotation about the joint: svd (closed form) or lm (pcl's TransformationEstimationLM with a pivot warp)",
         &limb_estimator_, std::string("svd"));
   o.add("head_search", "radius (metres) around the previous head searched for the crust template", &head_search_, 0.12);

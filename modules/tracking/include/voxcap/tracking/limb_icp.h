@@ -96,7 +96,7 @@ class LabelDistanceRejector : public pcl::registration::CorrespondenceRejector {
 enum class LimbEstimator { PivotSvd, LM };
 
 struct LimbFitOptions {
-  int iterations = 12;
+  int iterations = 4;
   float max_distance = 0.08f;  // metres, for the rejector
   LimbEstimator estimator = LimbEstimator::PivotSvd;
 };
