@@ -96,12 +96,15 @@ double rayGap(const PartSolid& capsule, const Ray& ray) {
 }
 
 // An item's distance to its nearest part, capped at `reach`; `distance(q)`: to part q. `which`:
-// that part, or -1 when none is nearer than `reach`.
-template <typename Distance>
-double nearestPart(double reach, Distance distance, int* which = nullptr) {
+// that part, or -1 when none is nearer than `reach`. `beyond(q, best)`: true only where part q is
+// known to be farther than `best` (a bound, cheaper than the distance; parts it passes over cannot
+// be the nearest, so the result is the same).
+template <typename Distance, typename Beyond>
+double nearestPart(double reach, Distance distance, Beyond beyond, int* which = nullptr) {
   double best = reach;
   int part = -1;
   for (int q = 0; q < kNumParts; ++q) {
+    if (beyond(q, best)) continue;
     const double d = distance(q);
     if (d < best) best = d, part = q;
   }
@@ -274,6 +277,17 @@ class Problem {
       v[q] = m[q].R * v_[q] * capsules[q].radius;
       w[q] = m[q].R * w_[q] * capsules[q].radius;
     }
+    // Each part's bounding sphere (centre of its axis; half its length plus its radius): a point
+    // or a line farther than `bound` from the centre is at least that much less `bound` from the part.
+    std::array<Eigen::Vector3d, kNumParts> centre;
+    std::array<double, kNumParts> bound;
+    for (int q = 0; q < kNumParts; ++q) {
+      centre[q] = capsules[q].start + 0.5 * capsules[q].along;
+      bound[q] = 0.5 * capsules[q].len + capsules[q].radius;
+    }
+    auto beyondSphere = [&](int q, double best, double squared_distance) {
+      return squared_distance > (best + bound[q]) * (best + bound[q]);
+    };
     const bool partial = moved != 0;  // a column: after setPose, so r0_ is this pose's
     if (partial) r = r0_;
     if (nearest) nearest->assign(voxels_.size() + rays_.size(), -1);
@@ -282,8 +296,10 @@ class Problem {
                               [&](std::size_t i, double best) { r[i] = wv_ * best; });
     } else {
       for (std::size_t i = 0; i < voxels_.size(); ++i)
-        r[i] = wv_ * nearestPart(o_.voxel_reach, [&](int q) { return capsules[q].distance(voxels_[i]); },
-                                 nearest ? &(*nearest)[i] : nullptr);
+        r[i] = wv_ * nearestPart(
+                         o_.voxel_reach, [&](int q) { return capsules[q].distance(voxels_[i]); },
+                         [&](int q, double best) { return beyondSphere(q, best, (voxels_[i] - centre[q]).squaredNorm()); },
+                         nearest ? &(*nearest)[i] : nullptr);
     }
     const std::size_t n = voxels_.size();
     for (std::size_t k = 0; k < samples_.size(); ++k) {
@@ -303,8 +319,14 @@ class Problem {
                             [&](std::size_t k, double best) { r[n2 + k] = ws_ * best; });
     } else {
       for (std::size_t k = 0; k < rays_.size(); ++k)
-        r[n2 + k] = ws_ * nearestPart(o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); },
-                                      nearest ? &(*nearest)[n + k] : nullptr);
+        r[n2 + k] = ws_ * nearestPart(
+                              o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); },
+                              [&](int q, double best) {
+                                const Eigen::Vector3d w = centre[q] - rays_[k].origin;  // its line's distance from the centre
+                                const double along = w.dot(rays_[k].direction);
+                                return beyondSphere(q, best, w.squaredNorm() - along * along);
+                              },
+                              nearest ? &(*nearest)[n + k] : nullptr);
     }
     tailResiduals(p, moved_pose, capsules, &r[n2 + rays_.size()]);
   }
