@@ -357,13 +357,13 @@ class Problem {
       }
     };
     const std::size_t n = voxels_.size(), n2 = n + samples_.size();
+    std::array<PartSolid, kNumParts> capsules;
+    for (int q = 0; q < kNumParts; ++q) capsules[q] = model_.solid(partAt(q), pose_);
     for (std::size_t i = 0; i < n; ++i) {
       const int q = nearest[i];
       if (q < 0 || !(r[i] > 0)) continue;  // beyond the reach, or inside a part: flat
-      add(q, voxels_[i], -wv_ * model_.solid(partAt(q), pose_).gradient(voxels_[i]), r[i]);
+      add(q, voxels_[i], -wv_ * capsules[q].gradient(voxels_[i]), r[i]);
     }
-    std::array<PartSolid, kNumParts> capsules;
-    for (int q = 0; q < kNumParts; ++q) capsules[q] = model_.solid(partAt(q), pose_);
     for (std::size_t k = 0; k < samples_.size(); ++k) {
       const SurfaceSample& s = samples_[k];
       if (!(r[n + k] > 0) || r[n + k] >= wm_ * o_.model_reach) continue;  // on the voxels, capped, or outside the volume
