@@ -9,7 +9,9 @@ function(voxcap_add_module name)
   set(target voxcap_${name})
   add_library(${target} STATIC ${ARG_SOURCES})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_compile_options(${target} PRIVATE ${VOXCAP_WARNINGS})
+  # -fno-math-errno: no code of ours reads errno after a math call, and without it GCC keeps a
+  # branch to the library beside every sqrt (so loops over them do not vectorise).
+  target_compile_options(${target} PRIVATE ${VOXCAP_WARNINGS} -fno-math-errno)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   add_library(voxcap::${name} ALIAS ${target})
 endfunction()
