@@ -15,11 +15,28 @@ int viewsRequired(int min_views, int cameras_present) {
 
 namespace {
 
-// Sum of mask values in [x0, x1) x [y0, y1) from an integral image.
-inline std::int64_t rectSum(const cv::Mat& integral, const LookupTable::BlockRect& r) {
-  const int* top = integral.ptr<int>(r.y0);
-  const int* bottom = integral.ptr<int>(r.y1);
-  return static_cast<std::int64_t>(bottom[r.x1]) - bottom[r.x0] - top[r.x1] + top[r.x0];
+// A mask's integral image over the box of its non-zero pixels only (the subject covers a small part
+// of the frame; outside the box every sum is 0).
+struct BoxIntegral {
+  cv::Rect box;
+  cv::Mat integral;  // (box.height + 1) x (box.width + 1), CV_32S
+};
+
+BoxIntegral boxIntegral(const cv::Mat& mask) {
+  BoxIntegral out;
+  out.box = cv::boundingRect(mask);
+  if (!out.box.empty()) cv::integral(mask(out.box), out.integral, CV_32S);
+  return out;
+}
+
+// Sum of mask values in [x0, x1) x [y0, y1), the rectangle clipped to the box.
+inline std::int64_t rectSum(const BoxIntegral& b, const LookupTable::BlockRect& r) {
+  if (b.box.empty()) return 0;
+  const int x0 = std::clamp(r.x0 - b.box.x, 0, b.box.width), x1 = std::clamp(r.x1 - b.box.x, 0, b.box.width);
+  const int y0 = std::clamp(r.y0 - b.box.y, 0, b.box.height), y1 = std::clamp(r.y1 - b.box.y, 0, b.box.height);
+  const int* top = b.integral.ptr<int>(y0);
+  const int* bottom = b.integral.ptr<int>(y1);
+  return static_cast<std::int64_t>(bottom[x1]) - bottom[x0] - top[x1] + top[x0];
 }
 
 int voteLabel(const std::array<int, 256>& votes, const std::vector<int>& seen) {
@@ -38,13 +55,13 @@ void Carver::carve(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>
   if (static_cast<int>(masks.size()) != nc)
     throw Error("carving got " + std::to_string(masks.size()) + " masks for a rig of " + std::to_string(nc) + " cameras");
   std::vector<int> cams;
-  std::vector<cv::Mat> integrals(nc);
+  std::vector<BoxIntegral> integrals(nc);
   for (int c = 0; c < nc; ++c) {
     if (masks[c].empty()) continue;
     if (masks[c].type() != CV_8UC1 || masks[c].cols != table_.imageWidth(c) || !masks[c].isContinuous())
       throw Error("carving: mask of camera " + std::to_string(c) + " is not a continuous 8-bit image of the rig's size");
     cams.push_back(c);
-    cv::integral(masks[c], integrals[c], CV_32S);
+    integrals[c] = boxIntegral(masks[c]);
   }
   const bool labelled = !labels.empty();
   const int present = static_cast<int>(cams.size());
