@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <unordered_set>
@@ -137,11 +138,12 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   std::vector<Eigen::Vector3f> rest;
   rest.reserve(free_voxels.size());
   const double r_upper = model_.cylinder(upper).radius;
+  const Eigen::Vector3d u = (pose[b] - pose[a]).normalized();
+  const double upper_length = (pose[b] - pose[a]).norm();
   for (const auto& p : free_voxels) {
     const Eigen::Vector3d x = p.cast<double>();
-    const Eigen::Vector3d u = (pose[b] - pose[a]).normalized();
     const double t = (x - pose[a]).dot(u);
-    if (t > 0 && t < (pose[b] - pose[a]).norm() - r_upper && (x - pose[a] - t * u).norm() < r_upper) continue;
+    if (t > 0 && t < upper_length - r_upper && (x - pose[a] - t * u).norm() < r_upper) continue;
     rest.push_back(p);
   }
   const Eigen::Vector3d d2 = pose[c] - pose[b];
@@ -152,10 +154,11 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   // The voxels this chain now explains are not for the chains after it.
   std::vector<Eigen::Vector3f> left_over;
   left_over.reserve(free_voxels.size());
+  const PartSolid upper_solid = model_.solid(upper, pose), lower_solid = model_.solid(lower, pose);
   for (const auto& p : free_voxels) {
     const Eigen::Vector3d x = p.cast<double>();
-    if (model_.distanceToPart(upper, pose, x) <= 0.5 * model_.cylinder(upper).radius) continue;
-    if (model_.distanceToPart(lower, pose, x) <= 0.5 * model_.cylinder(lower).radius) continue;
+    if (upper_solid.distance(x) <= 0.5 * upper_solid.radius) continue;
+    if (lower_solid.distance(x) <= 0.5 * lower_solid.radius) continue;
     left_over.push_back(p);
   }
   free_voxels.swap(left_over);
@@ -257,9 +260,10 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   {
     std::vector<Eigen::Vector3f> free_voxels;  // shrinks as each chain claims its voxels
     const double torso_r = 0.9 * model_.cylinder(BodyPart::Torso).radius, head_r = model_.cylinder(BodyPart::Head).radius;
+    const PartSolid torso_solid = model_.solid(BodyPart::Torso, pose);
     for (const auto& p : tracking) {
       const Eigen::Vector3d x = p.cast<double>();
-      if (model_.distanceToPart(BodyPart::Torso, pose, x) <= 0 &&
+      if (torso_solid.distance(x) <= 0 &&
           (x - pose[Joint::Pelvis] - (x - pose[Joint::Pelvis]).dot(torso.direction) * torso.direction).norm() < torso_r)
         continue;
       if ((x - pose[Joint::Head]).norm() < head_r) continue;
@@ -327,8 +331,10 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // labelled with; unlabelled voxels count as unexplained).
   double sum = 0;
   int explained = 0;
+  std::array<PartSolid, kNumParts> solids;
+  for (int q = 0; q < kNumParts; ++q) solids[q] = model_.solid(partAt(q), pose);
   for (const VoxelPoint& v : *target) {
-    const double d = model_.distanceToPart(static_cast<BodyPart>(v.label), pose, Eigen::Vector3d(v.x, v.y, v.z));
+    const double d = solids[idx(static_cast<BodyPart>(v.label)) - 1].distance(Eigen::Vector3d(v.x, v.y, v.z));
     sum += d;
     explained += d <= options_.explained_distance;
   }
