@@ -17,6 +17,7 @@
 #include "voxcap/tracking/tracker.h"
 #include "voxcap/tracking/voxel_labelling.h"
 #include "voxcap/tracking/voxel_lattice.h"
+#include "voxcap/tracking/segment_count.h"
 
 using namespace voxcap;
 
@@ -104,6 +105,32 @@ TEST_CASE("the pivot estimation finds a rotation about its pivot exactly, in clo
   estimation.estimateRigidTransformation(src, tgt, pairs, T);
   CHECK(T.topLeftCorner<3, 3>().isApprox(R, 1e-4f));
   CHECK((T.topLeftCorner<3, 3>() * pivot + T.block<3, 1>(0, 3) - pivot).norm() < 1e-5f);  // the pivot stays
+}
+
+TEST_CASE("pivot voxels count those inside a segment's cylinder, as a direct test of each does", "[tracking]") {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<Eigen::Vector3f> voxels;
+  for (int i = 0; i < 3000; ++i) voxels.emplace_back(u(rng), u(rng), 1.0f + u(rng));
+  const Eigen::Vector3f pivot(0.05f, -0.02f, 1.1f);
+  for (const float reach : {0.0f, 0.35f}) {
+    const PivotVoxels near(voxels, pivot, reach);
+    for (int trial = 0; trial < 50; ++trial) {
+      const Eigen::Vector3f dir = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
+      const float lo = 0.05f * (trial % 3), hi = 0.3f, radius = 0.06f + 0.002f * trial;
+      int want = 0;
+      for (const auto& v : voxels) {
+        const Eigen::Vector3f q = v - pivot;
+        if (reach > 0 && q.norm() > reach) continue;
+        const float t = q.dot(dir);
+        want += t >= lo && t <= hi && (q - t * dir).norm() <= radius;
+      }
+      CAPTURE(reach, trial);
+      // The same test up to float rounding at the cylinder's surface: within a voxel or two.
+      CHECK(std::abs(near.countInside(dir, lo, hi, radius) - want) <= 2);
+      CHECK(want > 0);
+    }
+  }
 }
 
 TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as brute force does", "[tracking]") {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "voxcap/tracking/segment_count.h"
+
 namespace voxcap {
 
 std::vector<Eigen::Vector3d> discSamples(const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, double radius, int n) {
@@ -18,24 +20,6 @@ std::vector<Eigen::Vector3d> discSamples(const Eigen::Vector3d& centre, const Ei
   return out;
 }
 
-namespace {
-
-int countAlong(const std::vector<Eigen::Vector3f>& v, const Eigen::Vector3d& neck, const Eigen::Vector3d& dir, double len,
-               double radius) {
-  const Eigen::Vector3f n = neck.cast<float>(), d = dir.cast<float>();
-  const float r2 = static_cast<float>(radius * radius), L = static_cast<float>(len);
-  int count = 0;
-  for (const auto& p : v) {
-    const Eigen::Vector3f q = p - n;
-    const float t = q.dot(d);
-    if (t < 0 || t > L) continue;
-    count += (q - t * d).squaredNorm() <= r2;
-  }
-  return count;
-}
-
-}  // namespace
-
 TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3d& neck, const Eigen::Vector3d& prev_neck,
                   const Eigen::Vector3d& prev_root, const Eigen::Vector3d& prev_left, double L, double radius,
                   const TorsoOptions& opt) {
@@ -44,12 +28,13 @@ TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vecto
   const Eigen::Vector3d predicted = prev_root + (neck - prev_neck);
   Eigen::Vector3d best_root = predicted;
   int best = -1;
+  const PivotVoxels from_neck(voxels, neck.cast<float>());
   for (const double delta : {opt.delta, opt.delta / 3}) {
     std::vector<Eigen::Vector3d> candidates = discSamples(best < 0 ? predicted : best_root, prev_dir, delta, opt.samples);
     candidates.push_back(best < 0 ? predicted : best_root);  // the (N+1)-th
     for (const Eigen::Vector3d& c : candidates) {
       const Eigen::Vector3d dir = (c - neck).normalized();
-      const int n = countAlong(voxels, neck, dir, L, radius);
+      const int n = from_neck.countInside(dir.cast<float>(), 0.0f, static_cast<float>(L), static_cast<float>(radius));
       if (n > best) best = n, best_root = c;
     }
   }
