@@ -122,7 +122,9 @@ TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an un
   REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + common + killed + " >/dev/null 2>&1 & echo $! > " +
                        dir.file("pid") + ")").c_str()) == 0);
   const std::string partial = killed + "/joints.csv.partial";
-  for (int i = 0; i < 600 && lineCount(partial) < 40; ++i) std::system("sleep 0.1");
+  // Well in: 40 frames done and a checkpoint written (about a second into the run).
+  for (int i = 0; i < 600 && (lineCount(partial) < 40 || !std::filesystem::exists(killed + "/.voxcap-checkpoint")); ++i)
+    std::system("sleep 0.1");
   REQUIRE(std::system(("kill -9 $(cat " + dir.file("pid") + ")").c_str()) == 0);
   std::system("sleep 0.3");
   const int done = lineCount(partial) - 1;

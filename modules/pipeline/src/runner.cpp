@@ -22,6 +22,7 @@
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+constexpr double kCheckpointSeconds = 1.0;
 
 namespace voxcap {
 
@@ -157,6 +158,7 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
 
   const bool tty = options.progress && isatty(STDERR_FILENO);
   const auto run_start = Clock::now();
+  auto last_checkpoint = run_start;
   for (int f = checkpoint.last_frame + 1; f < end; ++f) {
     FrameContext frame(dataset->frame(f));
     Payload payload = frame.frames;
@@ -199,13 +201,19 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
       track.frames.push_back(pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised, pose->model}
                                   : PoseRecord{f, {}, 0.0, false, std::nullopt});
       records << frameRecordLine(track.frames.back()) << '\n';
-      records.flush();
     }
-    // The frame is complete: from here a killed run resumes after it.
-    checkpoint.last_frame = f;
-    checkpoint.states.clear();
-    for (const PipelineStep& step : pipeline.steps()) checkpoint.states.push_back(step.stage->saveState());
-    writeCheckpoint(checkpoint_path, checkpoint);
+    // The frame is complete. At most once every kCheckpointSeconds (and after the last frame) it
+    // becomes the one a killed run resumes after: writing the stages' state every frame cost 1 ms
+    // of a 17 ms frame, and a resume redoes at most a second's frames (the records past the
+    // checkpoint are dropped then, finishedFrames).
+    if (f == end - 1 || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= kCheckpointSeconds) {
+      if (joints) records.flush();
+      checkpoint.last_frame = f;
+      checkpoint.states.clear();
+      for (const PipelineStep& step : pipeline.steps()) checkpoint.states.push_back(step.stage->saveState());
+      writeCheckpoint(checkpoint_path, checkpoint);
+      last_checkpoint = Clock::now();
+    }
     if (tty) {
       const double secs = std::chrono::duration<double>(Clock::now() - run_start).count();
       const double fps = secs > 0 ? summary.frames_total / secs : 0.0;
