@@ -262,9 +262,14 @@ class Problem {
   // then the few of tailResiduals. For one forward-difference column, `moved` is the parts its step
   // (kStep in one parameter) moves, by no more than kJacobianReach: then only the items on a moved
   // part's candidate list can change, and only through their candidate parts (Candidates); the rest
-  // keep their r0 values. `nearest` (full evaluations): each voxel's and ray's nearest part, -1
-  // for none within reach.
-  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0, std::vector<int>* nearest = nullptr) const {
+  // keep their r0 values. `found` (full evaluations, for linearise): each voxel's and ray's nearest
+  // part, and each model sample's point and distance-field gradient.
+  struct Found {
+    std::vector<int> nearest;  // voxels, then rays: the nearest part, -1 for none within reach
+    std::vector<Eigen::Vector3d> sample_point, sample_gradient;
+  };
+  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0, Found* found = nullptr) const {
+    std::vector<int>* nearest = found ? &found->nearest : nullptr;
     const Motions m = partMotions(p, pose_);
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
@@ -290,7 +295,11 @@ class Problem {
     };
     const bool partial = moved != 0;  // a column: after setPose, so r0_ is this pose's
     if (partial) r = r0_;
-    if (nearest) nearest->assign(voxels_.size() + rays_.size(), -1);
+    if (found) {
+      found->nearest.assign(voxels_.size() + rays_.size(), -1);
+      found->sample_point.resize(samples_.size());
+      found->sample_gradient.resize(samples_.size());
+    }
     if (partial) {
       voxel_candidates_.visit(moved, dist_, o_.voxel_reach, [&](std::size_t i, int q) { return capsules[q].distance(voxels_[i]); },
                               [&](std::size_t i, double best) { r[i] = wv_ * best; });
@@ -310,7 +319,13 @@ class Problem {
       }
       const Eigen::Vector3d x = start[s.part] + s.t * along[s.part] + s.c * v[s.part] + s.s * w[s.part];
       // Outside the carved volume there are no voxels to be near: no evidence either way.
-      r[n + k] = outside(x) ? 0.0 : wm_ * std::min(o_.model_reach, field_.distance(x));
+      if (outside(x)) {
+        r[n + k] = 0.0;
+        if (found) found->sample_point[k] = x, found->sample_gradient[k].setZero();
+        continue;
+      }
+      r[n + k] = wm_ * std::min(o_.model_reach, field_.distance(x, found ? &found->sample_gradient[k] : nullptr));
+      if (found) found->sample_point[k] = x;
     }
     // Silhouettes: every ray is to cross some part of the model (silhouette_rays.h).
     const std::size_t n2 = n + samples_.size();
@@ -338,8 +353,9 @@ class Problem {
   // does. The rest (tailResiduals: a few dozen rows) by forward differences.
   double linearise(Eigen::Matrix<double, kParams, kParams>& A, Params& g) const {
     Eigen::VectorXd r;
-    std::vector<int> nearest;
-    residuals(Params::Zero(), r, 0, &nearest);
+    Found found;
+    residuals(Params::Zero(), r, 0, &found);
+    const std::vector<int>& nearest = found.nearest;
     A.setZero();
     g.setZero();
     auto add = [&](int part, const Eigen::Vector3d& x, const Eigen::Vector3d& gradient, double residual) {
@@ -365,13 +381,8 @@ class Problem {
       add(q, voxels_[i], -wv_ * capsules[q].gradient(voxels_[i]), r[i]);
     }
     for (std::size_t k = 0; k < samples_.size(); ++k) {
-      const SurfaceSample& s = samples_[k];
       if (!(r[n + k] > 0) || r[n + k] >= wm_ * o_.model_reach) continue;  // on the voxels, capped, or outside the volume
-      const PartSolid& c = capsules[s.part];
-      const Eigen::Vector3d x = c.start + s.t * c.along + c.radius * (s.c * v_[s.part] + s.s * w_[s.part]);
-      Eigen::Vector3d gradient;
-      field_.distance(x, &gradient);
-      add(s.part, x, wm_ * gradient, r[n + k]);
+      add(samples_[k].part, found.sample_point[k], wm_ * found.sample_gradient[k], r[n + k]);
     }
     for (std::size_t k = 0; k < rays_.size(); ++k) {
       const int q = nearest[n + k];
