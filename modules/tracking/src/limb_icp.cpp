@@ -9,7 +9,15 @@
 #include <Eigen/SVD>
 #include <stdexcept>
 
+#include "voxcap/core/error.h"
+
 namespace voxcap {
+
+LimbEstimator parseLimbEstimator(const std::string& name) {
+  if (name == "svd") return LimbEstimator::PivotSvd;
+  if (name == "lm") return LimbEstimator::LM;
+  throw Error("must be svd or lm, not '" + name + "'");
+}
 
 void WarpPointPivot::setParam(const VectorX& p) {
   const Eigen::Vector3f w(p[0], p[1], p[2]);

@@ -49,8 +49,11 @@ void TrackStage::checkOptions() const {
   requirePositive("head_search", head_search_);
   requirePositive("torso_delta", torso_delta_);
   if (icp_iterations_ < 1) throw optionError("icp_iterations", "must be at least 1");
-  if (limb_estimator_ != "svd" && limb_estimator_ != "lm")
-    throw optionError("limb_estimator", "must be svd or lm, not '" + limb_estimator_ + "'");
+  try {
+    parseLimbEstimator(limb_estimator_);
+  } catch (const Error& e) {
+    throw optionError("limb_estimator", e.what());
+  }
   requireNonNegative("refine_passes", refine_passes_);
   if (!(fault_ratio_ > 0 && fault_ratio_ <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
   requireNonNegative("fault_frames", fault_frames_);
@@ -68,7 +71,7 @@ void TrackStage::prepare(const StageContext& context) {
   o.surface_for_limbs = surface_for_limbs_;
   o.limb.max_distance = static_cast<float>(max_pair_distance_);
   o.limb.iterations = icp_iterations_;
-  o.limb.estimator = limb_estimator_ == "lm" ? LimbEstimator::LM : LimbEstimator::PivotSvd;
+  o.limb.estimator = parseLimbEstimator(limb_estimator_);
   o.head.search_radius = head_search_;
   o.torso.delta = torso_delta_;
   o.fault_ratio = fault_ratio_;

@@ -22,6 +22,7 @@
 #include <pcl/registration/warp_point_rigid.h>
 
 #include <Eigen/Core>
+#include <string>
 
 #include "voxcap/core/voxel_point.h"
 #include "voxcap/tracking/voxel_lattice.h"
@@ -94,6 +95,8 @@ class LabelDistanceRejector : public pcl::registration::CorrespondenceRejector {
 };
 
 enum class LimbEstimator { PivotSvd, LM };
+// "svd" or "lm" (the track stage's limb_estimator); throws voxcap::Error naming both otherwise.
+LimbEstimator parseLimbEstimator(const std::string& name);
 
 struct LimbFitOptions {
   int iterations = 4;
