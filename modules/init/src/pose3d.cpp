@@ -1,10 +1,8 @@
 #include "voxcap/init/pose3d.h"
-#include "voxcap/core/voxel_key.h"
 #include "voxcap/init/region_model.h"
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 #include <vector>
 
 namespace voxcap {
@@ -117,21 +115,35 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     }
   // Junction voxels: 26-neighbours with another label; a joint is their centroid, or that of the
   // highest `top_fraction` of them (see kShoulderJunctionTop).
-  std::unordered_map<std::int64_t, std::uint32_t> grid;
-  auto key = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) { return voxelKey(p, voxel_size, dx, dy, dz); };
-  for (const VoxelPoint& v : cloud) grid[key(Eigen::Vector3d(v.x, v.y, v.z), 0, 0, 0)] = v.label;
+  // The labels on the voxels' own grid (cells of voxelKey's), dense over their box with a border of
+  // one empty cell, so that a neighbour is one array read (0: no voxel, or an unlabelled one).
+  auto cellOf = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3i(static_cast<int>(std::llround(p.x() / voxel_size)), static_cast<int>(std::llround(p.y() / voxel_size)),
+                           static_cast<int>(std::llround(p.z() / voxel_size)));
+  };
+  Eigen::Vector3i lo = cellOf(Eigen::Vector3d(cloud[0].x, cloud[0].y, cloud[0].z)), hi = lo;
+  for (const VoxelPoint& v : cloud) {
+    const Eigen::Vector3i c = cellOf(Eigen::Vector3d(v.x, v.y, v.z));
+    lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  }
+  lo -= Eigen::Vector3i::Ones();
+  const Eigen::Vector3i dims = hi - lo + Eigen::Vector3i::Constant(2);
+  std::vector<std::uint32_t> grid(static_cast<std::size_t>(dims.x()) * dims.y() * dims.z(), 0);
+  auto at = [&](const Eigen::Vector3i& c) -> std::uint32_t& {
+    const Eigen::Vector3i q = c - lo;
+    return grid[(static_cast<std::size_t>(q.z()) * dims.y() + q.y()) * dims.x() + q.x()];
+  };
+  for (const VoxelPoint& v : cloud) at(cellOf(Eigen::Vector3d(v.x, v.y, v.z))) = v.label;
   auto junction = [&](BodyPart a, BodyPart b, double top_fraction = 1.0) {
     std::vector<Eigen::Vector3d> found;
     for (BodyPart self : {a, b}) {
-      const BodyPart other = self == a ? b : a;
+      const std::uint32_t other = static_cast<std::uint32_t>(idx(self == a ? b : a));
       for (const Eigen::Vector3d& p : parts.of(self)) {
+        const Eigen::Vector3i c = cellOf(p);
         bool touches = false;
         for (int dz = -1; dz <= 1 && !touches; ++dz)
           for (int dy = -1; dy <= 1 && !touches; ++dy)
-            for (int dx = -1; dx <= 1 && !touches; ++dx) {
-              const auto it = grid.find(key(p, dx, dy, dz));
-              touches = it != grid.end() && it->second == static_cast<std::uint32_t>(idx(other));
-            }
+            for (int dx = -1; dx <= 1 && !touches; ++dx) touches = at(c + Eigen::Vector3i(dx, dy, dz)) == other;
         if (touches) found.push_back(p);
       }
     }
