@@ -85,6 +85,12 @@ PartSolid BodyModel::solid(BodyPart p, const Skeleton& pose) const {
   return out;
 }
 
+std::array<PartSolid, kNumParts> BodyModel::solids(const Skeleton& pose) const {
+  std::array<PartSolid, kNumParts> out;
+  for (int q = 0; q < kNumParts; ++q) out[q] = solid(partAt(q), pose);
+  return out;
+}
+
 std::vector<ModelPoint> BodyModel::sampleSurface(const Skeleton& pose, double spacing) const {
   std::vector<ModelPoint> points;
   for (const Cylinder& c : cylinders_) {

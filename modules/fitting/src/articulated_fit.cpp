@@ -274,9 +274,8 @@ class Problem {
     const Skeleton moved_pose = movedPose(pose_, m);
     r.resize(size());
     std::array<Eigen::Vector3d, kNumParts> start, along, v, w;
-    std::array<PartSolid, kNumParts> capsules;
+    const std::array<PartSolid, kNumParts> capsules = model_.solids(moved_pose);
     for (int q = 0; q < kNumParts; ++q) {
-      capsules[q] = model_.solid(partAt(q), moved_pose);
       start[q] = capsules[q].start;
       along[q] = capsules[q].along;
       v[q] = m[q].R * v_[q] * capsules[q].radius;
@@ -373,8 +372,7 @@ class Problem {
       }
     };
     const std::size_t n = voxels_.size(), n2 = n + samples_.size();
-    std::array<PartSolid, kNumParts> capsules;
-    for (int q = 0; q < kNumParts; ++q) capsules[q] = model_.solid(partAt(q), pose_);
+    const std::array<PartSolid, kNumParts> capsules = model_.solids(pose_);
     for (std::size_t i = 0; i < n; ++i) {
       const int q = nearest[i];
       if (q < 0 || !(r[i] > 0)) continue;  // beyond the reach, or inside a part: flat
@@ -401,9 +399,7 @@ class Problem {
       p[k] = kStep;
       const Motions m = partMotions(p, pose_);
       const Skeleton moved_pose = movedPose(pose_, m);
-      std::array<PartSolid, kNumParts> moved;
-      for (int q = 0; q < kNumParts; ++q) moved[q] = model_.solid(partAt(q), moved_pose);
-      tailResiduals(p, moved_pose, moved, t1.data());
+      tailResiduals(p, moved_pose, model_.solids(moved_pose), t1.data());
       Jt.col(k) = (t1 - t0) / kStep;
     }
     for (int i = 0; i < 4; ++i)

@@ -331,8 +331,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   // labelled with; unlabelled voxels count as unexplained).
   double sum = 0;
   int explained = 0;
-  std::array<PartSolid, kNumParts> solids;
-  for (int q = 0; q < kNumParts; ++q) solids[q] = model_.solid(partAt(q), pose);
+  const std::array<PartSolid, kNumParts> solids = model_.solids(pose);
   for (const VoxelPoint& v : *target) {
     const double d = solids[idx(static_cast<BodyPart>(v.label)) - 1].distance(Eigen::Vector3d(v.x, v.y, v.z));
     sum += d;

@@ -43,20 +43,32 @@ struct PartSolid {
   double len2 = 0, len = 0, radius = 0;
   // Distance from x to the solid (0 inside): beyond the side surface or past either end.
   double distance(const Eigen::Vector3d& x) const {
-    const double t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
-    const double radial = (x - (start + std::clamp(t, 0.0, 1.0) * along)).norm() - radius;
-    const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
-    return std::max({radial, beyond, 0.0});
+    const Offsets o = offsets(x);
+    return std::max({o.radial, o.beyond, 0.0});
   }
   // The distance's gradient with respect to x (unit, or zero inside the solid).
   Eigen::Vector3d gradient(const Eigen::Vector3d& x) const {
-    const double t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
-    const Eigen::Vector3d off = x - (start + std::clamp(t, 0.0, 1.0) * along);
-    const double radial = off.norm() - radius;
-    const double beyond = t < 0 ? -t * len : (t > 1 ? (t - 1) * len : 0.0);
-    if (std::max(radial, beyond) <= 0) return Eigen::Vector3d::Zero();
-    if (radial >= beyond) return off / off.norm();
-    return (t < 0 ? -1.0 : 1.0) * along / len;
+    const Offsets o = offsets(x);
+    if (std::max(o.radial, o.beyond) <= 0) return Eigen::Vector3d::Zero();
+    if (o.radial >= o.beyond) return o.off / o.off.norm();
+    return (o.t < 0 ? -1.0 : 1.0) * along / len;
+  }
+
+ private:
+  // x's place along the axis (t, 0..1 on it), its offset from the nearest axis point, and how far
+  // it lies beyond the side surface (radial) and past the nearer end's plane (beyond).
+  struct Offsets {
+    double t;
+    Eigen::Vector3d off;
+    double radial, beyond;
+  };
+  Offsets offsets(const Eigen::Vector3d& x) const {
+    Offsets o;
+    o.t = len2 > 0 ? (x - start).dot(along) / len2 : 0.0;
+    o.off = x - (start + std::clamp(o.t, 0.0, 1.0) * along);
+    o.radial = o.off.norm() - radius;
+    o.beyond = o.t < 0 ? -o.t * len : (o.t > 1 ? (o.t - 1) * len : 0.0);
+    return o;
   }
 };
 
@@ -89,6 +101,8 @@ class BodyModel {
   // End points of a cylinder's axis for the joint positions of `pose`.
   void axis(BodyPart p, const Skeleton& pose, Eigen::Vector3d& start, Eigen::Vector3d& end) const;
   PartSolid solid(BodyPart p, const Skeleton& pose) const;
+  // Every part's, indexed by part id - 1.
+  std::array<PartSolid, kNumParts> solids(const Skeleton& pose) const;
   // Distance from x to the cylinder's solid (0 inside).
   double distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const { return solid(p, pose).distance(x); }
   // Points on the side surfaces of every cylinder, about `spacing` metres apart.
