@@ -57,7 +57,7 @@ voxcap_add_test(report DEPS voxcap_builtin_stages voxcap::report voxcap::plot vo
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(fitting DEPS voxcap::fitting voxcap::motion voxcap::eval)
 voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval voxcap_testing_carved)
-voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap_testing_carved)
+voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap_testing_carved spdlog::spdlog)
 voxcap_add_test(silhouette DEPS voxcap_builtin_stages voxcap::silhouette voxcap::synth opencv_imgcodecs)
 voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs opencv_videoio)
 voxcap_add_test(calib DEPS voxcap::calib voxcap::synth opencv_imgcodecs)

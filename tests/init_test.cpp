@@ -89,6 +89,57 @@ TEST_CASE("Step 2: Eqs. (2)-(3) label over 90% of pixels like the generator's pa
   CHECK(static_cast<double>(agree) / total > 0.9);
 }
 
+TEST_CASE("Step 1 on the subject's box gives the whole image's distance transform and torso", "[init]") {
+  const FrontView v;
+  // The subject in the middle, and shifted so that it touches the image's left and top edges.
+  cv::Mat shifted = cv::Mat::zeros(v.mask.size(), CV_8UC1);
+  const cv::Rect body = cv::boundingRect(v.mask);
+  v.mask(body).copyTo(shifted(cv::Rect(0, 0, body.width, body.height)));
+  for (const cv::Mat& mask : {v.mask, shifted}) {
+    const Skeleton2d s = extractSkeleton2d(mask);
+    // The same steps on the whole image, as OpenCV defines them.
+    cv::Mat clean = cleanSilhouette(mask), dt;
+    REQUIRE(clean.size() == mask.size());
+    cv::distanceTransform(clean, dt, cv::DIST_L2, cv::DIST_MASK_5);
+    double dt_max = 0;
+    cv::Point at;
+    cv::minMaxLoc(dt, nullptr, &dt_max, nullptr, &at);
+    REQUIRE(s.dt.size() == mask.size());
+    CHECK(cv::norm(s.dt, dt, cv::NORM_INF) == 0);
+    CHECK(cv::countNonZero(s.silhouette != clean) == 0);
+    CHECK(cv::countNonZero(s.torso_mask != (dt > 0.5 * dt_max)) == 0);
+    CHECK(s.dt_max == dt_max);
+    CHECK(s.p_dt_max == Eigen::Vector2d(at.x, at.y));
+  }
+}
+
+TEST_CASE("Step 2's pruned search labels every pixel as the full search of Eq. (3) does", "[init]") {
+  const FrontView v;
+  const Skeleton2d s = extractSkeleton2d(v.mask);
+  REQUIRE(s.ok);
+  const std::vector<Region> regions = regionModel(s);
+  const cv::Mat labels = classifyPixels(s.silhouette, regions);
+  int differ = 0, total = 0;
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      if (!s.silhouette.at<uchar>(y, x)) {
+        differ += labels.at<uchar>(y, x) != 0;
+        continue;
+      }
+      ++total;
+      double best = 1e300;
+      int label = 0;
+      for (const Region& r : regions) {
+        const double d = signedDistanceToRegion(Eigen::Vector2d(x, y), r);
+        if (d < best) best = d, label = idx(r.part);
+      }
+      differ += labels.at<uchar>(y, x) != label;
+    }
+  CAPTURE(total);
+  REQUIRE(total > 1000);
+  CHECK(differ == 0);
+}
+
 TEST_CASE("point-to-polygon distance is zero on the boundary and negative inside", "[init]") {
   const Region r{{Eigen::Vector2d(0, 0), Eigen::Vector2d(10, 0), Eigen::Vector2d(10, 4), Eigen::Vector2d(0, 4)}, BodyPart::Torso};
   CHECK(signedDistanceToRegion({5, 2}, r) == Approx(-2));

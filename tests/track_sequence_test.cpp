@@ -1,9 +1,15 @@
 // Tracking whole sequences: accuracy on a short clean walk, and what happens when the subject leaves.
 #include <catch2/catch.hpp>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <regex>
+#include <sstream>
 
 #include "builtin_stages.h"
 #include "carved_body.h"
@@ -190,5 +196,66 @@ TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers wi
   for (int f = 40; f < 70; ++f) {
     CAPTURE(f, e[f], clean.error_mm[f]);
     CHECK(e[f] < clean.error_mm[f] + 40);
+  }
+}
+
+namespace {
+
+// The frames of the track stage's re-initialisation attempts in a run, and of those not kept (the
+// initialiser refused, or the tracked pose explained the voxels better), read from its log.
+struct Attempts {
+  std::vector<int> all, not_kept;
+};
+
+Attempts reinitAttempts(const std::string& dataset, const std::string& out, const std::vector<Override>& overrides) {
+  std::ostringstream log;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  spdlog::default_logger()->sinks().push_back(sink);
+  Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages(), overrides);
+  RunOptions run;
+  run.out_dir = out;
+  run.progress = false;
+  runPipeline(p, Dataset::open(dataset), run);
+  spdlog::default_logger()->sinks().pop_back();
+  Attempts a;
+  std::istringstream lines(log.str());
+  const std::regex frame_re("track.hierarchical: frame ([0-9]+): (.*)");
+  std::smatch m;
+  for (std::string line; std::getline(lines, line);) {
+    if (!std::regex_search(line, m, frame_re)) continue;
+    const int f = std::stoi(m[1]);
+    const std::string what = m[2];
+    if (what.find(", re-initialising") != std::string::npos) a.all.push_back(f);
+    if (what.find("re-initialisation failed") != std::string::npos || what.find("kept the tracked pose") != std::string::npos)
+      a.not_kept.push_back(f);
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("after a re-initialisation that is not kept, the next attempt waits reinit_retry_frames", "[track_sequence]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:balance";
+  o.frames = 40;
+  o.out = dir.file("ds");
+  generateDataset(o);
+  // A fitness threshold no tracked frame reaches: every frame asks for a re-initialisation.
+  const Override always{"track.hierarchical", "reinit_fitness", "0.99"};
+  const Attempts eager = reinitAttempts(dir.file("ds"), dir.file("eager"), {always, {"track.hierarchical", "reinit_retry_frames", "0"}});
+  // Without the wait, attempts follow a refused one on the next frame.
+  REQUIRE_FALSE(eager.not_kept.empty());
+  int next_frame = 0;
+  for (int f : eager.not_kept) next_frame += std::count(eager.all.begin(), eager.all.end(), f + 1);
+  CHECK(next_frame > 0);
+
+  const Attempts patient = reinitAttempts(dir.file("ds"), dir.file("patient"), {always, {"track.hierarchical", "reinit_retry_frames", "5"}});
+  REQUIRE_FALSE(patient.not_kept.empty());
+  CHECK(patient.all.size() < eager.all.size());
+  for (int f : patient.not_kept) {
+    CAPTURE(f);
+    const auto later = std::upper_bound(patient.all.begin(), patient.all.end(), f);
+    if (later != patient.all.end()) CHECK(*later >= f + 6);  // frames f+1 .. f+5 make no attempt
   }
 }

@@ -1,6 +1,7 @@
 #include "voxcap/init/region_model.h"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -62,18 +63,32 @@ double signedDistanceToRegion(const Eigen::Vector2d& p, const Region& region) {
   return inside(p, region) ? -d : d;
 }
 
+// Eq. (3): each silhouette pixel takes the label of the region at the least signed distance. A pixel
+// outside a region's bounding box is outside the region, at least as far from it as from the box,
+// so a region whose box is farther than the best so far is skipped (inside the box nothing is
+// skipped: regions overlap, and the distance there may be negative). The labels are those of the
+// full search.
 cv::Mat classifyPixels(const cv::Mat& silhouette, const std::vector<Region>& regions) {
   cv::Mat labels = cv::Mat::zeros(silhouette.size(), CV_8UC1);
-  for (int y = 0; y < silhouette.rows; ++y) {
+  std::vector<Eigen::AlignedBox2d> boxes;
+  for (const Region& r : regions) {
+    Eigen::AlignedBox2d b;
+    for (const Eigen::Vector2d& c : r.corners) b.extend(c);
+    boxes.push_back(b);
+  }
+  const cv::Rect box = cv::boundingRect(silhouette);  // only its pixels are labelled
+  for (int y = box.y; y < box.y + box.height; ++y) {
     const uchar* in = silhouette.ptr<uchar>(y);
     uchar* out = labels.ptr<uchar>(y);
-    for (int x = 0; x < silhouette.cols; ++x) {
+    for (int x = box.x; x < box.x + box.width; ++x) {
       if (!in[x]) continue;
       const Eigen::Vector2d p(x, y);
       double best = std::numeric_limits<double>::max();
-      for (const Region& r : regions) {
-        const double d = signedDistanceToRegion(p, r);
-        if (d < best) best = d, out[x] = static_cast<uchar>(idx(r.part));
+      for (std::size_t k = 0; k < regions.size(); ++k) {
+        const double outside = boxes[k].exteriorDistance(p);
+        if (outside > 0 && outside > best + 1e-9) continue;
+        const double d = signedDistanceToRegion(p, regions[k]);
+        if (d < best) best = d, out[x] = static_cast<uchar>(idx(regions[k].part));
       }
     }
   }

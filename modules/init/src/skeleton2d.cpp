@@ -8,10 +8,25 @@
 
 namespace voxcap {
 
-cv::Mat cleanSilhouette(const cv::Mat& mask) {
-  cv::Mat bin = mask > 0, labels, stats, centroids;
+namespace {
+
+// The mask's non-zero pixels' bounding box with a margin of two zero pixels (clipped to the image).
+// Every whole-image step of Step 1 runs on this box alone and gives what it gives on the whole image:
+// outside the box the mask is zero, and no step of cv::distanceTransform's 5x5 mask (at most two
+// pixels in each direction) crosses the two-pixel margin without landing on a zero pixel. A mask of
+// 656x490 pixels holds a subject of ~150x300: four views' Step 1 goes from ~16 ms to a few.
+cv::Rect subjectBox(const cv::Mat& mask) {
+  const cv::Rect box = cv::boundingRect(mask);
+  const int m = 2;
+  return cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & cv::Rect(0, 0, mask.cols, mask.rows);
+}
+
+// cleanSilhouette on the subject's box: the same size as `crop`.
+cv::Mat cleanCrop(const cv::Mat& crop) {
+  cv::Mat bin = crop > 0, labels, stats, centroids;
+  cv::Mat out = cv::Mat::zeros(crop.size(), CV_8UC1);
+  if (crop.empty()) return out;
   const int n = cv::connectedComponentsWithStats(bin, labels, stats, centroids, 8, CV_32S);
-  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
   if (n <= 1) return out;
   int best = 1;
   for (int i = 2; i < n; ++i)
@@ -21,6 +36,20 @@ cv::Mat cleanSilhouette(const cv::Mat& mask) {
   cv::findContours(largest, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   cv::drawContours(out, contours, -1, cv::Scalar(255), cv::FILLED);
   return out;
+}
+
+// A full-size image of `type`, zero but for `crop` copied into `box`.
+cv::Mat embed(const cv::Mat& crop, const cv::Rect& box, cv::Size size, int type) {
+  cv::Mat out = cv::Mat::zeros(size, type);
+  if (!crop.empty()) crop.copyTo(out(box));
+  return out;
+}
+
+}  // namespace
+
+cv::Mat cleanSilhouette(const cv::Mat& mask) {
+  const cv::Rect box = subjectBox(mask);
+  return embed(cleanCrop(mask(box)), box, mask.size(), CV_8UC1);
 }
 
 namespace {
@@ -46,22 +75,29 @@ Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vecto
 
 Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) {
   Skeleton2d s;
-  s.silhouette = cleanSilhouette(mask);
-  const int area = cv::countNonZero(s.silhouette);
+  const cv::Rect box = subjectBox(mask);
+  const cv::Mat silhouette = cleanCrop(mask(box));  // box coordinates from here on
+  const Eigen::Vector2d corner(box.x, box.y);
+  s.silhouette = embed(silhouette, box, mask.size(), CV_8UC1);
+  const int area = silhouette.empty() ? 0 : cv::countNonZero(silhouette);
   if (area < 400) {
     s.reason = "silhouette too small (" + std::to_string(area) + " pixels)";
     return s;
   }
   // Eq. (1): D(p) = min { d(p, q) | I(q) = 0 }.
-  cv::distanceTransform(s.silhouette, s.dt, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::Mat dt;
+  cv::distanceTransform(silhouette, dt, cv::DIST_L2, cv::DIST_MASK_5);
   cv::Point at_max;
-  cv::minMaxLoc(s.dt, nullptr, &s.dt_max, nullptr, &at_max);
-  s.p_dt_max = Eigen::Vector2d(at_max.x, at_max.y);
-  s.torso_mask = s.dt > opt.torso_threshold * s.dt_max;
+  cv::minMaxLoc(dt, nullptr, &s.dt_max, nullptr, &at_max);
+  s.p_dt_max = corner + Eigen::Vector2d(at_max.x, at_max.y);
+  const cv::Mat torso_mask = dt > opt.torso_threshold * s.dt_max;
+  s.dt = embed(dt, box, mask.size(), CV_32FC1);
+  s.torso_mask = embed(torso_mask, box, mask.size(), CV_8UC1);
 
   // PCA of the torso pixels.
   std::vector<cv::Point> torso;
-  cv::findNonZero(s.torso_mask, torso);
+  cv::findNonZero(torso_mask, torso);
+  for (cv::Point& p : torso) p += box.tl();
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const cv::Point& p : torso) mean += Eigen::Vector2d(p.x, p.y);
   mean /= static_cast<double>(torso.size());
@@ -79,11 +115,11 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
 
   std::vector<Pixel> pixels;
   pixels.reserve(area);
-  for (int y = 0; y < s.silhouette.rows; ++y) {
-    const uchar* row = s.silhouette.ptr<uchar>(y);
-    for (int x = 0; x < s.silhouette.cols; ++x)
+  for (int y = 0; y < silhouette.rows; ++y) {
+    const uchar* row = silhouette.ptr<uchar>(y);
+    for (int x = 0; x < silhouette.cols; ++x)
       if (row[x]) {
-        const Eigen::Vector2d p(x, y);
+        const Eigen::Vector2d p = corner + Eigen::Vector2d(x, y);
         pixels.push_back({p, (p - mean).dot(s.v1), (p - mean).dot(s.v2)});
       }
   }

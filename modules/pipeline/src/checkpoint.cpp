@@ -29,7 +29,7 @@ std::string getBlock(std::istream& in, const std::string& name, const std::strin
 
 void writeCheckpoint(const std::string& path, const Checkpoint& c) {
   std::ostringstream out;
-  out << "voxcap-checkpoint 1\nfirst " << c.first << "\nend " << c.end << "\nlast " << c.last_frame << '\n';
+  out << "voxcap-checkpoint 2\nfirst " << c.first << "\nend " << c.end << "\nlast " << c.last_frame << '\n';
   putBlock(out, "dataset", c.dataset);
   putBlock(out, "pipeline", c.pipeline);
   out << "states " << c.states.size() << '\n';
@@ -45,8 +45,8 @@ std::optional<Checkpoint> readCheckpoint(const std::string& path) {
   std::string magic, key;
   int version = 0;
   std::size_t states = 0;
-  if (!(in >> magic >> version) || magic != "voxcap-checkpoint" || version != 1)
-    throw fileError(path, "is not a voxcap checkpoint (version 1)");
+  if (!(in >> magic >> version) || magic != "voxcap-checkpoint" || version != 2)
+    throw fileError(path, "is not a voxcap checkpoint of this version (2): run again without --resume");
   if (!(in >> key >> c.first) || key != "first" || !(in >> key >> c.end) || key != "end" || !(in >> key >> c.last_frame) ||
       key != "last")
     throw fileError(path, "malformed checkpoint header");

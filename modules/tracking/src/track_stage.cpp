@@ -35,6 +35,7 @@ void TrackStage::declareOptions(Options& o) {
   o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &fault_frames_, 15);
   o.add("fault_cover", "a frame whose voxels lie within 8 cm of less than this fraction of the fitted body's surface is an input fault, skipped", &fault_cover_, 0.8);
   o.add("reinit_after_faults", "re-initialise on the first good frame after this many input-fault frames (the prediction is that old), keeping the re-initialisation if it succeeds", &reinit_after_faults_, 5);
+  o.add("reinit_retry_frames", "after a re-initialisation that is refused or not kept, frames tracked before the next attempt (an attempt costs ~10 ms, ~65 ms when it succeeds)", &reinit_retry_frames_, 5);
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &torso_delta_, 0.10);
 }
 
@@ -59,6 +60,7 @@ void TrackStage::checkOptions() const {
   requireNonNegative("fault_frames", fault_frames_);
   if (!(fault_cover_ >= 0 && fault_cover_ <= 1)) throw optionError("fault_cover", "must be in [0, 1]");
   if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
+  requireNonNegative("reinit_retry_frames", reinit_retry_frames_);
 }
 
 void TrackStage::prepare(const StageContext& context) {
@@ -185,7 +187,14 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   out.model = tracker_->model();
   out.pose = r.pose;
   const bool stale = r.after_faults >= reinit_after_faults_;
-  if (r.fitness < reinit_fitness_ || stale) {
+  // A failed attempt is seldom followed by a good one on the next frame: the initialiser's reasons
+  // (an arm by the torso, no junction between two parts) last for several frames. The attempts wait
+  // `reinit_retry_frames` after one that is refused or not kept (not after faults: the prediction is
+  // stale then). The bench's noisy combo: 31 attempts in 300 frames -> 14, the stage 21.1 -> 17.5 ms
+  // a frame; the other bench cases make no attempts close together and give the same poses.
+  const bool may_retry = retry_wait_ == 0;
+  if (retry_wait_ > 0) --retry_wait_;
+  if ((r.fitness < reinit_fitness_ && may_retry) || stale) {
     // Re-initialise, but keep whichever of the two explains the voxels better; after a run of input
     // faults the re-initialisation, if it succeeds: the prediction is that many frames old, and
     // tracking from it may lock on wrongly.
@@ -197,6 +206,7 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
     const HierarchicalTracker tracked = *tracker_;
     PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays, stale);
     if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_))) return re;
+    retry_wait_ = reinit_retry_frames_;
     if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
                                        in.frame, r.fitness, re.fitness);
     *tracker_ = tracked;
@@ -226,7 +236,7 @@ void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, cons
 
 std::string TrackStage::saveState() const {
   StateWriter out;
-  out.flag(lost_);
+  out.flag(lost_).integer(retry_wait_);
   tracker_->save(out);
   return out.str();
 }
@@ -234,6 +244,7 @@ std::string TrackStage::saveState() const {
 void TrackStage::restoreState(const std::string& state) {
   StateReader in(state);
   lost_ = in.flag();
+  retry_wait_ = in.integer();
   tracker_->restore(in);
 }
 

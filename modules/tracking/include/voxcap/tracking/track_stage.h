@@ -39,7 +39,7 @@ class TrackStage : public Stage {
   std::string labelling_, limb_estimator_;
   bool constant_velocity_ = false, global_fit_ = false, articulated_fit_ = true, surface_for_limbs_ = true;
   double fault_ratio_ = 0.6, fault_cover_ = 0.8;
-  int fault_frames_ = 15, reinit_after_faults_ = 5;
+  int fault_frames_ = 15, reinit_after_faults_ = 5, reinit_retry_frames_ = 5;
   double reinit_fitness_ = 0.4, max_pair_distance_ = 0.08, head_search_ = 0.12, torso_delta_ = 0.1;
   int icp_iterations_ = 4, refine_passes_ = 3;
   StageContext context_;
@@ -47,6 +47,7 @@ class TrackStage : public Stage {
   std::unique_ptr<Initializer> initializer_;
   double init_voxel_size_ = 0;
   bool lost_ = false;
+  int retry_wait_ = 0;  // frames before the next re-initialisation attempt may be made
 };
 
 }  // namespace voxcap
