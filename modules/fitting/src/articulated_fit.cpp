@@ -229,16 +229,7 @@ class Problem {
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
     wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
-    // The turns each part follows, for the analytic rows (RowBlocks); held limbs' left out.
-    for (int q = 0; q < kNumParts; ++q) turns_[q].clear();
-    for (int q = 0; q < kNumParts; ++q) turns_[q].push_back({3, pose[Joint::Pelvis]});
-    turns_[idx(BodyPart::Head) - 1].push_back({6, pose[Joint::Neck]});
-    for (int i = 0; i < 4; ++i) {
-      if (o_.held_chains >> i & 1u) continue;
-      const LimbChain& c = kLimbChains[i];
-      for (BodyPart part : {c.upper, c.lower}) turns_[idx(part) - 1].push_back({9 + 6 * i, pose[c.a]});
-      turns_[idx(c.lower) - 1].push_back({12 + 6 * i, pose[c.b]});
-    }
+    setTurns();
     if (o_.analytic_jacobian) return;
     // For the forward-difference columns: each voxel's and each ray's distance to every part at
     // this pose, for the parts a step leaves.
@@ -252,6 +243,22 @@ class Problem {
     voxel_candidates_.build(dist_, voxels_.size(), o_.voxel_reach);
     ray_candidates_.build(ray_dist_, rays_.size(), o_.silhouette_reach);
     residuals(Params::Zero(), r0_);
+  }
+
+  // After an accepted increment p (the analytic Jacobian's iterations): the pose p gives becomes
+  // the linearisation point, each part's sample frame turning with the part, so that residuals at
+  // zero here are residuals(p) there, bit for bit. The trial's evaluation is then reused for the
+  // next linearisation instead of made again.
+  void advance(const Params& p) {
+    const Motions m = partMotions(p, pose_);
+    twist_ += twistOf(p);
+    pose_ = movedPose(pose_, m);
+    for (int q = 0; q < kNumParts; ++q) {
+      v_[q] = m[q].R * v_[q];
+      w_[q] = m[q].R * w_[q];
+    }
+    torso_axis_ = (pose_[Joint::Neck] - pose_[Joint::Pelvis]).normalized();
+    setTurns();
   }
 
   std::size_t size() const { return voxels_.size() + samples_.size() + rays_.size() + tailSize(); }
@@ -278,8 +285,11 @@ class Problem {
     for (int q = 0; q < kNumParts; ++q) {
       start[q] = capsules[q].start;
       along[q] = capsules[q].along;
-      v[q] = m[q].R * v_[q] * capsules[q].radius;
-      w[q] = m[q].R * w_[q] * capsules[q].radius;
+      // Turned, then scaled (as advance turns them): so residuals(0) after advance(p) are exactly
+      // residuals(p) before it.
+      const Eigen::Vector3d turned_v = m[q].R * v_[q], turned_w = m[q].R * w_[q];
+      v[q] = turned_v * capsules[q].radius;
+      w[q] = turned_w * capsules[q].radius;
     }
     // Each part's bounding sphere (centre of its axis; half its length plus its radius): a point
     // or a line farther than `bound` from the centre is at least that much less `bound` from the part.
@@ -350,10 +360,9 @@ class Problem {
   // residual moves as its nearest capsule does (gradient: minus the capsule distance's at the voxel),
   // a sample's by the distance field's gradient, a ray's as the nearest part's closest axis point
   // does. The rest (tailResiduals: a few dozen rows) by forward differences.
-  double linearise(Eigen::Matrix<double, kParams, kParams>& A, Params& g) const {
-    Eigen::VectorXd r;
-    Found found;
-    residuals(Params::Zero(), r, 0, &found);
+  // `r` and `found`: the full residuals at this pose (residuals(0, r, 0, &found), or those of the
+  // accepted increment before advance).
+  double linearise(const Eigen::VectorXd& r, const Found& found, Eigen::Matrix<double, kParams, kParams>& A, Params& g) const {
     const std::vector<int>& nearest = found.nearest;
     A.setZero();
     g.setZero();
@@ -420,6 +429,19 @@ class Problem {
 
  private:
   std::size_t tailSize() const { return axis_.size() + 3; }
+
+  // The turns each part follows at pose_, for the analytic rows (RowBlocks); held limbs' left out.
+  void setTurns() {
+    for (int q = 0; q < kNumParts; ++q) turns_[q].clear();
+    for (int q = 0; q < kNumParts; ++q) turns_[q].push_back({3, pose_[Joint::Pelvis]});
+    turns_[idx(BodyPart::Head) - 1].push_back({6, pose_[Joint::Neck]});
+    for (int i = 0; i < 4; ++i) {
+      if (o_.held_chains >> i & 1u) continue;
+      const LimbChain& c = kLimbChains[i];
+      for (BodyPart part : {c.upper, c.lower}) turns_[idx(part) - 1].push_back({9 + 6 * i, pose_[c.a]});
+      turns_[idx(c.lower) - 1].push_back({12 + 6 * i, pose_[c.b]});
+    }
+  }
 
   // The rows after the rays, at the increment p (its moved pose and capsules given):
   // penetration, crossed legs and twist.
@@ -488,16 +510,21 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
   Problem problem(voxels, field, model, options, rays);
   const double h = kStep;
   double lambda = 1e-3, twist = 0;
-  Eigen::VectorXd r;
+  Eigen::VectorXd r, r_trial;
+  Problem::Found found, found_trial;
   Eigen::MatrixXd J;
-  for (int it = 0; it < options.iterations; ++it) {
+  if (options.analytic_jacobian) {
     problem.setPose(pose, twist);
+    problem.residuals(Params::Zero(), r, 0, &found);
+  }
+  for (int it = 0; it < options.iterations; ++it) {
     Eigen::Matrix<double, kParams, kParams> A;
     Params g;
     double cost0;
     if (options.analytic_jacobian) {
-      cost0 = problem.linearise(A, g);
+      cost0 = problem.linearise(r, found, A, g);
     } else {
+      problem.setPose(pose, twist);
       const Eigen::VectorXd& r0 = problem.r0();
       cost0 = r0.squaredNorm();
       J.resize(problem.size(), kParams);
@@ -515,8 +542,11 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
       g = J.transpose() * r0;
     }
     if (it == 0) out.cost_before = out.cost_after = cost0;
+    // Up to 8 tries, the damping growing tenfold each (5 until session 9: from the floor of 1e-6
+    // that left it at 1e-2, still a Gauss-Newton step, and a 25-iteration fit over rough ground
+    // could stop at its seventh).
     bool accepted = false;
-    for (int attempt = 0; attempt < 5 && !accepted; ++attempt) {
+    for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
       Eigen::Matrix<double, kParams, kParams> H = A;
       H.diagonal() += lambda * A.diagonal() + Params::Constant(1e-9);
       Params step = -H.ldlt().solve(g);
@@ -526,11 +556,16 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
         if (norm > cap) step.segment<3>(3 * b) *= cap / norm;
       }
       if (!step.allFinite()) break;
-      problem.residuals(step, r);
-      const double cost = r.squaredNorm();
+      problem.residuals(step, r_trial, 0, options.analytic_jacobian ? &found_trial : nullptr);
+      const double cost = r_trial.squaredNorm();
       if (cost < cost0) {
         pose = problem.apply(step);
         twist += problem.twistOf(step);
+        if (options.analytic_jacobian) {
+          problem.advance(step);
+          r.swap(r_trial);
+          std::swap(found, found_trial);
+        }
         out.cost_after = cost;
         out.applied = true;
         ++out.iterations;
