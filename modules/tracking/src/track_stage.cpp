@@ -24,7 +24,10 @@ void TrackStage::declareOptions(Options& o) {
   o.add("articulated_fit", "refine all segments together so model and voxels agree both ways (ours, docs/method.md)", &articulated_fit_, true);
   o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it lowers the residual but moves joints away on our data (docs/method.md)", &global_fit_, false);
   o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
-  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.4);
+  // 0.37 (0.40 until session 9): tracked frames measured 0.45-0.70 on the clean bench cases and down to
+  // 0.34 on the noisy combo, where attempts at 0.37-0.40 were refused or kept for a frame or two and did
+  // not help (35.2 mm with them, 32.3 without); the lost frames of MakeHuman 12_03 fall to 0.28.
+  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.37);
   o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
   o.add("icp_iterations", "ICP iterations per limb segment (4: 12 measured no better, the articulated fit refining after it)", &icp_iterations_, 4);
   o.add("limb_estimator", "the limb ICP's rotation about the joint: svd (closed form) or lm (pcl's TransformationEstimationLM with a pivot warp)",

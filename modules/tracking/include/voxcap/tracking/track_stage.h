@@ -40,7 +40,7 @@ class TrackStage : public Stage {
   bool constant_velocity_ = false, global_fit_ = false, articulated_fit_ = true, surface_for_limbs_ = true;
   double fault_ratio_ = 0.6, fault_cover_ = 0.8;
   int fault_frames_ = 15, reinit_after_faults_ = 5, reinit_retry_frames_ = 5;
-  double reinit_fitness_ = 0.4, max_pair_distance_ = 0.08, head_search_ = 0.12, torso_delta_ = 0.1;
+  double reinit_fitness_ = 0.37, max_pair_distance_ = 0.08, head_search_ = 0.12, torso_delta_ = 0.1;
   int icp_iterations_ = 4, refine_passes_ = 3;
   StageContext context_;
   std::unique_ptr<HierarchicalTracker> tracker_;
