@@ -40,11 +40,21 @@ for c in "${cases[@]}"; do
     one_core "$voxcap" run "$root/pipelines/$p.yaml" --dataset "$ds" --out "$work/$p$i" --quiet >/dev/null 2>"$work/$p$i.log" || true
     "$voxcap" eval --truth "$ds/joints.csv" --estimate "$work/$p$i/joints.csv" --out "$work/$p$i/eval" >/dev/null
   done
-  # The tracked run again, for its speed: the machine's speed drifts by a third for minutes at a
-  # time, so the fastest of the runs is the figure (their poses are the same, checked below).
-  for r in $(seq 2 "$repeats"); do
-    one_core "$voxcap" run "$root/pipelines/track.yaml" --dataset "$ds" --out "$work/track$i.r$r" --quiet >/dev/null 2>&1 || true
+done
+# The tracked runs again, for their speed: the machine's speed drifts by a third for minutes at a
+# time, so the fastest of a case's runs is the figure (their poses are the same, checked below).
+# Each repeat goes over all the cases in turn, so that a case's runs lie minutes apart rather than
+# inside one slow spell (back to back, until session 9, all three of the combo's once fell in one).
+for r in $(seq 2 "$repeats"); do
+  echo "[bench] tracked runs again ($r of $repeats)"
+  for i in $(seq 1 "${#cases[@]}"); do
+    one_core "$voxcap" run "$root/pipelines/track.yaml" --dataset "$work/ds$i" --out "$work/track$i.r$r" --quiet >/dev/null 2>&1 || true
   done
+done
+i=0
+for c in "${cases[@]}"; do
+  read -r motion rig noise body <<<"$c"
+  i=$((i + 1))
   python3 - "$motion $body" "$rig" "$noise" "$work/track$i" "$work/init_only$i" "$work/track$i.log" "$repeats" >>"$results" <<'PY'
 import json, sys
 motion, rig, noise, track, base, log, repeats = sys.argv[1:8]
@@ -58,7 +68,9 @@ for r in range(2, int(repeats) + 1):
         sys.exit(f"[bench] {again}: the repeated run's poses differ from the first's")
     run = json.load(open(again + "/run.json"))
     if run["fps_end_to_end"] > tr["fps_end_to_end"]: tr = run
-reinit = sum(1 for l in open(log) if "re-initialised" in l)
+# Re-initialisations kept: those that succeeded, less those the tracked pose beat.
+lines = open(log).readlines()
+reinit = sum("re-initialised (" in l for l in lines) - sum("kept the tracked pose" in l for l in lines)
 over150 = 0
 for line in open(track + "/eval/per_frame.csv").readlines()[1:]:
     cells = line.split(",")
@@ -82,7 +94,8 @@ out.write(f"Written by `scripts/bench.sh` on {datetime.date.today()} ({platform.
           "the baseline is `pipelines/init_only.yaml`, initialisation on every frame without tracking, "
           "measured in the same run. Baseline errors are over the frames where it initialised "
           "(`missing` counts the others). Track fps and the stage times are those of the fastest of "
-          f"{sys.argv[4]} runs of each case (the machine's speed drifts by up to a third for minutes at a time; "
+          f"{sys.argv[4]} runs of each case, the repeats made after all the cases' first runs, so minutes apart "
+          "(the machine's speed drifts by up to a third for minutes at a time; "
           "the runs' poses are checked identical); baseline fps from one run.\n\n")
 out.write("| case | track mean | track p95 | frames > 150 mm | re-inits | track fps | baseline mean | baseline p95 | baseline missing | baseline fps | mean ratio track/baseline |\n")
 out.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
