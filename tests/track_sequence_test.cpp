@@ -24,6 +24,19 @@
 
 using namespace voxcap;
 
+namespace {
+
+// A synthetic capture of a built-in motion on he4 (synth defaults), written to `out`.
+void makeDataset(const std::string& out, const std::string& motion, int frames) {
+  SynthOptions o;
+  o.motion = motion;
+  o.frames = frames;
+  o.out = out;
+  generateDataset(o);
+}
+
+}  // namespace
+
 TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", "[track_sequence]") {
   // The tracker alone (Sec. 4), started from the generator's first pose: initialisation is tested
   // on its own in init_test.cpp.
@@ -45,11 +58,7 @@ TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", 
 
 TEST_CASE("frames without the subject give empty rows and tracking resumes when it returns", "[track_sequence]") {
   test::TempDir dir;
-  SynthOptions o;
-  o.motion = "builtin:balance";
-  o.frames = 70;
-  o.out = dir.file("ds");
-  generateDataset(o);
+  makeDataset(dir.file("ds"), "builtin:balance", 70);
   // The subject leaves for frames 20-29: empty masks in every camera.
   const Rig rig = rigPreset("he4");
   for (int f = 20; f < 30; ++f)
@@ -104,13 +113,7 @@ std::vector<double> runTrack(const std::string& dataset, const std::string& out)
   return perFrameErrors(dataset + "/joints.csv", out + "/joints.csv");
 }
 
-void makeWalk(const std::string& out) {
-  SynthOptions o;
-  o.motion = "builtin:walk";
-  o.frames = 120;
-  o.out = out;
-  generateDataset(o);
-}
+void makeWalk(const std::string& out) { makeDataset(out, "builtin:walk", 120); }
 
 const CleanRun& cleanRun() {
   static CleanRun run = [] {
@@ -236,11 +239,7 @@ Attempts reinitAttempts(const std::string& dataset, const std::string& out, cons
 
 TEST_CASE("after a re-initialisation that is not kept, the next attempt waits reinit_retry_frames", "[track_sequence]") {
   test::TempDir dir;
-  SynthOptions o;
-  o.motion = "builtin:balance";
-  o.frames = 40;
-  o.out = dir.file("ds");
-  generateDataset(o);
+  makeDataset(dir.file("ds"), "builtin:balance", 40);
   // A fitness threshold no tracked frame reaches: every frame asks for a re-initialisation.
   const Override always{"track.hierarchical", "reinit_fitness", "0.99"};
   const Attempts eager = reinitAttempts(dir.file("ds"), dir.file("eager"), {always, {"track.hierarchical", "reinit_retry_frames", "0"}});
