@@ -248,8 +248,8 @@ class Problem {
   // After an accepted increment p (the analytic Jacobian's iterations): the pose p gives becomes
   // the linearisation point, each part's sample frame turning with the part, so that residuals at
   // zero here are residuals(p) there, bit for bit. The trial's evaluation is then reused for the
-  // next linearisation instead of made again.
-  void advance(const Params& p) {
+  // next linearisation instead of made again. Returns that pose (what apply(p) gives).
+  const Skeleton& advance(const Params& p) {
     const Motions m = partMotions(p, pose_);
     twist_ += twistOf(p);
     pose_ = movedPose(pose_, m);
@@ -259,6 +259,7 @@ class Problem {
     }
     torso_axis_ = (pose_[Joint::Neck] - pose_[Joint::Pelvis]).normalized();
     setTurns();
+    return pose_;
   }
 
   std::size_t size() const { return voxels_.size() + samples_.size() + rays_.size() + tailSize(); }
@@ -559,12 +560,13 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
       problem.residuals(step, r_trial, 0, options.analytic_jacobian ? &found_trial : nullptr);
       const double cost = r_trial.squaredNorm();
       if (cost < cost0) {
-        pose = problem.apply(step);
-        twist += problem.twistOf(step);
-        if (options.analytic_jacobian) {
-          problem.advance(step);
+        if (options.analytic_jacobian) {  // the problem keeps the pose and twist itself
+          pose = problem.advance(step);
           r.swap(r_trial);
           std::swap(found, found_trial);
+        } else {  // setPose(pose, twist) at the next iteration
+          pose = problem.apply(step);
+          twist += problem.twistOf(step);
         }
         out.cost_after = cost;
         out.applied = true;

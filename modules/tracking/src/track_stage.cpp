@@ -193,8 +193,9 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   // A failed attempt is seldom followed by a good one on the next frame: the initialiser's reasons
   // (an arm by the torso, no junction between two parts) last for several frames. The attempts wait
   // `reinit_retry_frames` after one that is refused or not kept (not after faults: the prediction is
-  // stale then). The bench's noisy combo: 31 attempts in 300 frames -> 14, the stage 21.1 -> 17.5 ms
-  // a frame; the other bench cases make no attempts close together and give the same poses.
+  // stale then). The bench's noisy combo, at reinit_fitness 0.40: 31 attempts in 300 frames -> 14,
+  // the stage 21.1 -> 17.5 ms a frame; the other bench cases make no attempts close together and
+  // give the same poses.
   const bool may_retry = retry_wait_ == 0;
   if (retry_wait_ > 0) --retry_wait_;
   if ((r.fitness < reinit_fitness_ && may_retry) || stale) {
