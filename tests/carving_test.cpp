@@ -7,6 +7,7 @@
 #include "builtin_stages.h"
 #include "scene.h"
 #include "voxcap/carving/carver.h"
+#include "voxcap/carving/components.h"
 #include "voxcap/carving/sfs_stage.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
@@ -237,4 +238,31 @@ TEST_CASE("carve.sfs carves labelled silhouettes and its PCD dump reloads with l
   CHECK(labels == std::set<std::uint32_t>{1, 2});
   stage->options().set("voxel_size", "0");
   CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("option 'voxel_size' must be > 0"));
+}
+
+TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the carver's half-offset grid", "[carving]") {
+  // Centres half a cell off the multiples of 2 cm, as the carver writes them (-1.59, -1.57, ...).
+  const double size = 0.02;
+  LabelledCloud cloud;
+  auto add = [&](int i, int j, int k, std::uint32_t label) {
+    VoxelPoint v;
+    v.x = static_cast<float>((i + 0.5) * size), v.y = static_cast<float>((j + 0.5) * size), v.z = static_cast<float>((k + 0.5) * size);
+    v.label = label;
+    cloud.push_back(v);
+  };
+  // The subject: a 5x5x5 block from cell -3 (where rounding p / size gives -3, -1, 0, ...: neighbours
+  // two apart) and a diagonal chain that touches it only at corners.
+  for (int i = -3; i < 2; ++i)
+    for (int j = -3; j < 2; ++j)
+      for (int k = 0; k < 5; ++k) add(i, j, k, 2);
+  for (int d = 1; d <= 4; ++d) add(1 + d, 1 + d, 4 + d, 5);
+  // A phantom island: 3x3x3, three empty cells away.
+  for (int i = 5; i < 8; ++i)
+    for (int j = -3; j < 0; ++j)
+      for (int k = 0; k < 3; ++k) add(i, j, k, 9);
+  const LabelledCloud kept = largestComponent(cloud, size);
+  CHECK(kept.size() == 125 + 4);
+  CHECK(std::none_of(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 9; }));
+  CHECK(std::count_if(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 5; }) == 4);
+  CHECK(largestComponent(LabelledCloud(), size).empty());
 }

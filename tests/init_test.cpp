@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 
 #include "carved_body.h"
@@ -20,11 +21,12 @@ using namespace voxcap;
 namespace {
 
 // A neutral standing subject facing the camera (facing -Y towards a camera on -Y).
+// `change`, if given, alters the pose before it is rendered.
 struct FrontView {
   Camera camera = Camera::lookAt("F", {0, -3.5, 1.0}, {0, 0, 0.95}, 600, 480, 640);
   Skeleton pose;
   cv::Mat mask, labels;
-  FrontView() {
+  explicit FrontView(const std::function<void(Skeleton&)>& change = {}) {
     pose = builtinMotion("balance", 1, 60).frames[0];  // the neutral first frame
     // Turn the subject to face -Y (the motion starts facing +X at (0, -1)): rotate about Z, recentre.
     const Eigen::Matrix3d R = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -32,10 +34,36 @@ struct FrontView {
     for (int j = 0; j < kNumJoints; ++j) {
       pose.position[j] = R * (pose.position[j] - c) + Eigen::Vector3d(0, 0, c.z());
     }
+    if (change) change(pose);
     BodyRenderer(camera).render(proceduralBody(pose, BodyBuild{}), mask, &labels);
   }
   Eigen::Vector2d px(Joint j) const { return *camera.project(pose[j]); }
 };
+
+// `joints` turned by `degrees` about the axis `axis` through joint `pivot`.
+void turn(Skeleton& pose, Joint pivot, std::initializer_list<Joint> joints, const Eigen::Vector3d& axis, double degrees) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
+  for (Joint j : joints) pose.set(j, pose[pivot] + R * (pose[j] - pose[pivot]));
+}
+
+// Each voxel labelled with the generator's part nearest to it (the truth's cylinders).
+void labelByNearestPart(LabelledCloud& cloud, const Skeleton& truth) {
+  const auto solids = BodyModel::fromSkeleton(truth).solids(truth);
+  for (VoxelPoint& v : cloud) {
+    const Eigen::Vector3d x(v.x, v.y, v.z);
+    int best = 0;
+    for (int p = 1; p < kNumParts; ++p)
+      if (solids[p].distance(x) < solids[best].distance(x)) best = p;
+    v.label = static_cast<std::uint32_t>(idx(partAt(best)));
+  }
+}
+
+// The subject's facing direction from the truth: the left is up x forward.
+Eigen::Vector3d truthFacing(const Skeleton& truth) {
+  Eigen::Vector3d left = truth[Joint::LShoulder] - truth[Joint::RShoulder];
+  left.z() = 0;
+  return left.cross(Eigen::Vector3d::UnitZ()).normalized();
+}
 
 }  // namespace
 
@@ -71,6 +99,32 @@ TEST_CASE("Step 1 refuses a silhouette whose legs are together", "[init]") {
   const Skeleton2d s = extractSkeleton2d(blob);
   CHECK_FALSE(s.ok);
   CHECK_FALSE(s.reason.empty());
+}
+
+TEST_CASE("Step 1 gives a leg stepping out sideways in the image to the leg, not to the arm", "[init]") {
+  // The left leg swung 50 degrees out to the side (image right): below the root its pixels lie as
+  // far from the torso axis as a hand held out. Until session 10 they went to the arm, whose
+  // fingertip then came out at the foot.
+  const FrontView v([](Skeleton& p) { turn(p, Joint::LHip, {Joint::LKnee, Joint::LAnkle}, {0, 1, 0}, -50); });
+  REQUIRE(v.px(Joint::LAnkle).x() > v.px(Joint::LHip).x() + 80);  // the foot well out to the image right
+  const Skeleton2d s = extractSkeleton2d(v.mask);
+  REQUIRE(s.ok);
+  const double H = s.height_px;
+  CHECK((s.wrist[0] - v.px(Joint::LWrist)).norm() < 0.08 * H);
+  CHECK((s.ankle[0] - v.px(Joint::LAnkle)).norm() < 0.08 * H);
+}
+
+TEST_CASE("Step 1 refuses legs that cross in the image, closing a hole below the crotch", "[init]") {
+  // The neutral front view (legs apart, accepted) with the legs joined across at the knees, as a
+  // walker's legs are where they cross seen at an angle: a hole between crotch and knees.
+  FrontView v;
+  REQUIRE(extractSkeleton2d(v.mask).ok);
+  const Eigen::Vector2d l = v.px(Joint::LKnee), r = v.px(Joint::RKnee);
+  cv::line(v.mask, cv::Point(static_cast<int>(r.x()), static_cast<int>(r.y())), cv::Point(static_cast<int>(l.x()), static_cast<int>(l.y())),
+           cv::Scalar(255), 12);
+  const Skeleton2d s = extractSkeleton2d(v.mask);
+  CHECK_FALSE(s.ok);
+  CHECK_THAT(s.reason, Catch::Contains("legs cross"));
 }
 
 TEST_CASE("Step 2: Eqs. (2)-(3) label over 90% of pixels like the generator's parts", "[init]") {
@@ -147,9 +201,12 @@ TEST_CASE("point-to-polygon distance is zero on the boundary and negative inside
   CHECK(signedDistanceToRegion({13, 8}, r) == Approx(5));
 }
 
-TEST_CASE("the initial 3D pose of a walking frame is within 90 mm (Eq. 7) with the sides right", "[init]") {
+TEST_CASE("the initial 3D pose of a standing frame is within 90 mm (Eq. 7) with the sides right", "[init]") {
+  // The combo's first frame: standing, arms a little away from the body, feet apart. (Until
+  // session 10 this was the first frame of a one-frame combo, a walking stride, where Step 1 took
+  // the stepping leg for an arm and still came within 90 mm; it now refuses that view.)
   const Rig rig = rigPreset("he4");
-  const Skeleton truth = builtinMotion("combo", 1, 60).frames[0];
+  const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
   const auto body = proceduralBody(truth, BodyBuild{});
   SilhouetteSet sil;
   for (const Camera& cam : rig.cameras) {
@@ -160,6 +217,7 @@ TEST_CASE("the initial 3D pose of a walking frame is within 90 mm (Eq. 7) with t
   test::TempDir dir;
   Initializer init(rig, InitOptions{}, dir.path());
   const InitResult r = init.run(sil);
+  CAPTURE(r.reason);
   REQUIRE(r.ok);
   CHECK(r.height == Approx(1.75).margin(0.05));
   const double err = poseErrorMm(truth, r.pose);
@@ -221,4 +279,121 @@ TEST_CASE("the template initialisation finds a subject whose arms stay by the bo
     // Facing: the left shoulder is on the subject's left.
     CHECK((t.pose[Joint::LShoulder] - truth[Joint::LShoulder]).norm() < (t.pose[Joint::LShoulder] - truth[Joint::RShoulder]).norm());
   }
+}
+
+TEST_CASE("the sides are resolved in 3D for the arms and the legs apart", "[init]") {
+  // A walking frame's voxels labelled with the generator's parts (right labels), then the left and
+  // right labels exchanged for the arms alone, or for the legs alone: one view's image sides can
+  // disagree so for the two. Each is swapped back and nothing else; right labels stay.
+  const Skeleton truth = builtinMotion("walk", 60, 60).frames[20];
+  LabelledCloud right = test::CarvedBody(rigPreset("he4")).carve(truth);
+  labelByNearestPart(right, truth);
+  auto differing = [&](const LabelledCloud& c) {
+    int n = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) n += c[i].label != right[i].label;
+    return n;
+  };
+  for (const LimbSides exchanged : {LimbSides{true, false, false}, LimbSides{false, true, true}, LimbSides{}}) {
+    LabelledCloud cloud = right;
+    for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), exchanged)));
+    CAPTURE(exchanged.arms, exchanged.thighs, exchanged.shins);
+    const LimbSides swapped = resolveSides(cloud, truthFacing(truth));
+    CHECK(swapped.arms == exchanged.arms);
+    CHECK(swapped.thighs == exchanged.thighs);
+    CHECK(swapped.shins == exchanged.shins);
+    CHECK(differing(cloud) == 0);
+  }
+}
+
+TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phantom volume", "[init]") {
+  // The voxels of a standing frame labelled with the generator's parts; then a phantom blob ahead
+  // of and between the feet at shin height, labelled left shin, as a visual hull from four diagonal
+  // cameras keeps one. The ankles do not move towards it. (Along the shin's axis through all its
+  // voxels, as until session 10, the left ankle moved 10 cm.)
+  const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
+  LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+  labelByNearestPart(cloud, truth);
+  const Pose3d clean = poseFromLabelledVoxels(cloud, 0.02, 1.75);
+  REQUIRE(clean.ok);
+  const Eigen::Vector3d feet = 0.5 * (truth[Joint::LAnkle] + truth[Joint::RAnkle]);
+  const Eigen::Vector3d forward = truthFacing(truth), left = Eigen::Vector3d::UnitZ().cross(forward);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d p = feet + forward * (0.12 + 0.02 * i) + left * (0.02 * j - 0.05) + Eigen::Vector3d(0, 0, 0.10 + 0.02 * k - feet.z());
+        VoxelPoint v;
+        v.x = static_cast<float>(p.x()), v.y = static_cast<float>(p.y()), v.z = static_cast<float>(p.z());
+        v.label = static_cast<std::uint32_t>(idx(BodyPart::LLowerLeg));
+        cloud.push_back(v);
+      }
+  const Pose3d p = poseFromLabelledVoxels(cloud, 0.02, 1.75);
+  REQUIRE(p.ok);
+  CAPTURE((p.pose[Joint::LAnkle] - clean.pose[Joint::LAnkle]).transpose().eval());
+  CHECK((p.pose[Joint::LAnkle] - clean.pose[Joint::LAnkle]).norm() < 0.02);
+  CHECK((p.pose[Joint::RAnkle] - clean.pose[Joint::RAnkle]).norm() < 0.02);
+  // And the ankles of the clean voxels are the subject's, to within the foot's reach ahead of them.
+  CHECK((clean.pose[Joint::LAnkle] - truth[Joint::LAnkle]).norm() < 0.10);
+  CHECK((clean.pose[Joint::RAnkle] - truth[Joint::RAnkle]).norm() < 0.10);
+}
+
+TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
+  const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
+  CHECK(standingPoseProblem(truth, 1.75).empty());
+  // The left shin set at an angle from straight down, towards the front, its length kept.
+  auto shinAt = [&](double degrees) {
+    Skeleton s = truth;
+    const double a = degrees * M_PI / 180, length = truth.boneLength(Joint::LAnkle);
+    s.set(Joint::LAnkle, s[Joint::LKnee] + length * (std::sin(a) * truthFacing(truth) - std::cos(a) * Eigen::Vector3d::UnitZ()));
+    return s;
+  };
+  CHECK(standingPoseProblem(shinAt(50), 1.75).empty());  // a step
+  CHECK_THAT(standingPoseProblem(shinAt(70), 1.75), Catch::Contains("l_ankle"));  // below the knee still
+  Skeleton upside = truth;
+  std::swap(upside.position[idx(Joint::Head)], upside.position[idx(Joint::Pelvis)]);
+  CHECK_THAT(standingPoseProblem(upside, 1.75), Catch::Contains("upright"));
+}
+
+TEST_CASE("the chest's widest direction is the subject's left-right axis, and the body fit squares the torso to it", "[init]") {
+  // A standing frame turned 30 degrees about the vertical, carved; the start turns the shoulders and
+  // hips (with the arms and legs) 20 degrees further, as junction voxels from one view can.
+  Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
+  turn(truth, Joint::Pelvis, {Joint::Head, Joint::Neck, Joint::LShoulder, Joint::RShoulder, Joint::LElbow, Joint::RElbow, Joint::LWrist,
+                              Joint::RWrist, Joint::LHip, Joint::RHip, Joint::LKnee, Joint::RKnee, Joint::LAnkle, Joint::RAnkle},
+       Eigen::Vector3d::UnitZ(), 30);
+  const LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+  const auto across = chestAcross(cloud, truth);
+  REQUIRE(across);
+  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(truthFacing(truth));
+  auto degreesFrom = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(std::min(1.0, std::fabs(a.normalized().dot(b.normalized())))) * 180 / M_PI;
+  };
+  CHECK(degreesFrom(*across, left) < 12.0);  // measured 9.6: the visual hull's own shape
+
+  Skeleton start = truth;
+  const Joint turned[] = {Joint::LShoulder, Joint::RShoulder, Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist,
+                          Joint::LHip,      Joint::RHip,      Joint::LKnee,  Joint::RKnee,  Joint::LAnkle, Joint::RAnkle};
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (Joint j : turned) {
+    const Joint centre = j == Joint::LHip || j == Joint::RHip || j == Joint::LKnee || j == Joint::RKnee || j == Joint::LAnkle ||
+                                 j == Joint::RAnkle
+                             ? Joint::Pelvis
+                             : Joint::Neck;
+    start.set(j, truth[centre] + R * (truth[j] - truth[centre]));
+  }
+  REQUIRE(degreesFrom(start[Joint::LShoulder] - start[Joint::RShoulder], left) > 15.0);
+  BodyFitOptions with;
+  with.across = across;
+  Skeleton squared = start;
+  BodyModel model = BodyModel::fromSkeleton(start);
+  REQUIRE(fitBodyToVoxels(cloud, 0.02, squared, model, with));
+  // Without the axis the fit keeps the turn the start has.
+  Skeleton own = start;
+  BodyModel own_model = BodyModel::fromSkeleton(start);
+  REQUIRE(fitBodyToVoxels(cloud, 0.02, own, own_model));
+  const double turned_with = degreesFrom(squared[Joint::LShoulder] - squared[Joint::RShoulder], left);
+  const double turned_own = degreesFrom(own[Joint::LShoulder] - own[Joint::RShoulder], left);
+  CAPTURE(turned_with, turned_own, poseErrorMm(truth, start), poseErrorMm(truth, squared), poseErrorMm(truth, own));
+  CHECK(turned_with < 12.0);
+  CHECK(turned_with < turned_own - 5.0);
+  CHECK(poseErrorMm(truth, squared) < 0.6 * poseErrorMm(truth, start));
 }

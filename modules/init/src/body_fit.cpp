@@ -12,13 +12,15 @@ bool descendsFrom(Joint j, Joint ancestor) {
   return false;
 }
 
-// Shoulders and hips made symmetric about the neck and the pelvis along one left direction
-// perpendicular to the torso axis (keeping their widths and how far below the neck the shoulders
-// sit), each arm and leg moved with its joint: the fit carries them rigidly with the torso, so a
-// tilt the junction voxels left in them would stay for good.
-void squareTorso(Skeleton& pose) {
+// Shoulders and hips made symmetric about the neck and the pelvis along one left direction (the
+// chest's axis when given, else their own lines) perpendicular to the torso axis (keeping their widths
+// and how far below the neck the shoulders sit), each arm and leg moved with its joint: the fit
+// carries them rigidly with the torso, so a tilt or turn the junction voxels left in them would stay
+// for good.
+void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
+  if (across && across->allFinite()) left = (across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across) * left.norm();
   left = (left - left.dot(up) * up).normalized();
   if (!left.allFinite()) return;
   for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
@@ -58,7 +60,7 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
   o.max_voxels = 3000;
   o.volume = options.volume;
   Skeleton fitted = pose;
-  squareTorso(fitted);
+  squareTorso(fitted, options.across);
   if (!fitArticulated(voxels.boundary, field, model, fitted, o, rays).applied) return false;
   pose = fitted;
   model.updateLengths(pose);  // the torso squared: the shoulder and hip widths may have changed

@@ -3,9 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include "voxcap/carving/voxel_grid.h"
+#include "voxcap/carving/components.h"
 #include "voxcap/core/state_codec.h"
 #include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/init/body_fit.h"
+#include "voxcap/init/pose3d.h"
 #include "voxcap/init/template_init.h"
 
 namespace voxcap {
@@ -48,35 +50,43 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
   }
   const InitResult r = initializer_->run(*sil);
   if (!dumpDir().empty()) Initializer::dump(r, cloud.frame, dumpDir());
-  if (!r.ok) {
-    ++tries_;
-    if (!every_frame_) {
-      spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, r.reason);
-      if (template_after_ > 0 && tries_ >= template_after_ && cloud.cloud) {
-        const TemplateInit t = initFromTemplate(*cloud.cloud, cloud.voxel_size, context_.rig.subject_height.value_or(0.0),
-                                                silhouetteRays(context_.rig.cameras, sil->masks), volume_);
-        if (t.ok) {
-          spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
-                       "paper's initialisation could not use",
-                       cloud.frame, t.reason, tries_);
-          return initialised(cloud.frame, t.pose, t.model);
-        }
-        spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.reason);
-      }
-      if (tries_ >= max_tries_) throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
-    }
-    return out;
-  }
-  if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
+  if (!r.ok) return refused(cloud, *sil, r.reason);
   Skeleton pose = r.pose;
   BodyModel model = r.model;
   if (fit_body_ && cloud.cloud) {
     BodyFitOptions o;
     o.volume = volume_;
+    o.across = r.across;
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
-    fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
+    // On the subject's own component: the visual hull's phantom islands would pull limbs to them.
+    fitBodyToVoxels(largestComponent(*cloud.cloud, cloud.voxel_size), cloud.voxel_size, pose, model, o, rays);
+    // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
+    const std::string problem = standingPoseProblem(pose, r.height);
+    if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);
   }
+  if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
   return initialised(cloud.frame, pose, model);
+}
+
+PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& sil, const std::string& reason) {
+  PosePayload out;
+  out.frame = cloud.frame;
+  ++tries_;
+  if (every_frame_) return out;
+  spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, reason);
+  if (template_after_ > 0 && tries_ >= template_after_ && cloud.cloud) {
+    const TemplateInit t = initFromTemplate(*cloud.cloud, cloud.voxel_size, context_.rig.subject_height.value_or(0.0),
+                                            silhouetteRays(context_.rig.cameras, sil.masks), volume_);
+    if (t.ok) {
+      spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
+                   "paper's initialisation could not use",
+                   cloud.frame, t.reason, tries_);
+      return initialised(cloud.frame, t.pose, t.model);
+    }
+    spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.reason);
+  }
+  if (tries_ >= max_tries_) throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
+  return out;
 }
 
 PosePayload InitStage::initialised(int frame, const Skeleton& pose, const BodyModel& model) {

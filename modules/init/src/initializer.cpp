@@ -1,10 +1,12 @@
 #include "voxcap/init/initializer.h"
 
 #include <filesystem>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "voxcap/carving/carver.h"
+#include "voxcap/carving/components.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/dump_writer.h"
@@ -13,15 +15,12 @@ namespace fs = std::filesystem;
 
 namespace voxcap {
 
-cv::Mat mirrorLabels(const cv::Mat& labels) {
+cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which) {
   cv::Mat out = labels.clone();
   for (int y = 0; y < out.rows; ++y) {
     uchar* row = out.ptr<uchar>(y);
-    for (int x = 0; x < out.cols; ++x) {
-      const int l = row[x];
-      // L/R pairs are adjacent ids, the left one odd: 3/4, 5/6, 7/8, 9/10.
-      if (l >= idx(BodyPart::LUpperArm)) row[x] = static_cast<uchar>(l % 2 ? l + 1 : l - 1);
-    }
+    for (int x = 0; x < out.cols; ++x)
+      if (row[x] <= kNumParts) row[x] = static_cast<uchar>(idx(mirrorPart(static_cast<BodyPart>(row[x]), which)));
   }
   return out;
 }
@@ -30,6 +29,12 @@ Initializer::Initializer(const Rig& rig, const InitOptions& options, const std::
     : rig_(rig), options_(options) {
   table_ = std::make_shared<LookupTable>(
       LookupTable::loadOrBuild(rig, VoxelGrid(captureVolume(rig), options.voxel_size), cache_dir));
+}
+
+void Initializer::carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels,
+                               LabelledCloud& voxels) const {
+  Carver(*table_).carve(masks, labels, 0, voxels);
+  voxels = largestComponent(voxels, options_.voxel_size);
 }
 
 InitResult Initializer::run(const SilhouetteSet& sil) const {
@@ -57,7 +62,7 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   std::vector<cv::Mat> labels(nc);
   labels[r.view] = r.labels;
   r.voxels.reset(new LabelledCloud);
-  Carver(*table_).carve(sil.masks, labels, 0, *r.voxels);
+  carveSubject(sil.masks, labels, *r.voxels);
   if (r.voxels->size() < 200) {
     r.reason = "too few voxels carved (" + std::to_string(r.voxels->size()) + ")";
     return r;
@@ -79,33 +84,47 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   resolveSides(*r.voxels, facing);
 
   // With the sides known in 3D, the other well-spread views can vote too: in each, the image side
-  // on which the subject's left limbs project is labelled left.
-  Eigen::Vector3d left_sum = Eigen::Vector3d::Zero(), right_sum = Eigen::Vector3d::Zero();
-  int nl = 0, nr = 0;
+  // on which the subject's left arm (thigh, shin) projects is labelled left, each pair apart as in
+  // resolveSides.
+  struct Pair {
+    Eigen::Vector3d left = Eigen::Vector3d::Zero(), right = Eigen::Vector3d::Zero();
+    int nl = 0, nr = 0;
+  } arms, thighs, shins;
   for (const VoxelPoint& v : *r.voxels) {
     const BodyPart part = static_cast<BodyPart>(v.label);
-    if (part == BodyPart::LUpperArm || part == BodyPart::LLowerArm || part == BodyPart::LUpperLeg || part == BodyPart::LLowerLeg)
-      left_sum += Eigen::Vector3d(v.x, v.y, v.z), ++nl;
-    if (part == BodyPart::RUpperArm || part == BodyPart::RLowerArm || part == BodyPart::RUpperLeg || part == BodyPart::RLowerLeg)
-      right_sum += Eigen::Vector3d(v.x, v.y, v.z), ++nr;
+    const Eigen::Vector3d x(v.x, v.y, v.z);
+    if (part == BodyPart::LUpperArm || part == BodyPart::LLowerArm) arms.left += x, ++arms.nl;
+    if (part == BodyPart::RUpperArm || part == BodyPart::RLowerArm) arms.right += x, ++arms.nr;
+    if (part == BodyPart::LUpperLeg) thighs.left += x, ++thighs.nl;
+    if (part == BodyPart::RUpperLeg) thighs.right += x, ++thighs.nr;
+    if (part == BodyPart::LLowerLeg) shins.left += x, ++shins.nl;
+    if (part == BodyPart::RLowerLeg) shins.right += x, ++shins.nr;
   }
   int voters = 0;
-  if (options_.multi_view && nl > 0 && nr > 0) {
+  if (options_.multi_view)
     for (int c = 0; c < nc; ++c) {
       const Skeleton2d& s = r.views[c];
       if (!s.ok || s.spread < 0.6 * best.spread) continue;
-      const auto pl = rig_.cameras[c].project(left_sum / nl), pr = rig_.cameras[c].project(right_sum / nr);
-      if (!pl || !pr) continue;
-      cv::Mat view_labels = c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
-      if ((*pl - *pr).dot(s.v2) < 0) view_labels = mirrorLabels(view_labels);
-      labels[c] = view_labels;
+      const Camera& cam = rig_.cameras[c];
+      // Whether the left one of a pair projects on the +v2 side of the right one (side 0, which
+      // Step 2 labels left).
+      auto leftOnPlusV2 = [&](const Pair& p) -> std::optional<bool> {
+        if (p.nl == 0 || p.nr == 0) return std::nullopt;
+        const auto pl = cam.project(p.left / p.nl), pr = cam.project(p.right / p.nr);
+        if (!pl || !pr) return std::nullopt;
+        return (*pl - *pr).dot(s.v2) >= 0;
+      };
+      const auto a = leftOnPlusV2(arms), t = leftOnPlusV2(thighs), h = leftOnPlusV2(shins);
+      if (!a || !t || !h) continue;
+      const LimbSides swap{!*a, !*t, !*h};
+      const cv::Mat view_labels = c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
+      labels[c] = swap.arms || swap.thighs || swap.shins ? mirrorLabels(view_labels, swap) : view_labels;
       ++voters;
     }
-    // The chosen view's own labels may have been mirrored by resolveSides: recompute them too.
-    if (voters > 1) {
-      Carver(*table_).carve(sil.masks, labels, 0, *r.voxels);
-      r.labels = labels[r.view];
-    }
+  // The chosen view's own labels may have been mirrored by resolveSides: recompute them too.
+  if (voters > 1) {
+    carveSubject(sil.masks, labels, *r.voxels);
+    r.labels = labels[r.view];
   }
   const Pose3d p = poseFromLabelledVoxels(*r.voxels, options_.voxel_size, r.height);
   if (!p.ok) {
@@ -114,6 +133,7 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   }
   r.pose = p.pose;
   r.model = p.model;
+  r.across = chestAcross(*r.voxels, r.pose);
   r.ok = true;
   return r;
 }

@@ -1,8 +1,10 @@
 #include "voxcap/init/pose3d.h"
 #include "voxcap/init/region_model.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace voxcap {
@@ -20,19 +22,9 @@ constexpr double kShoulderJunctionTop = 1.0 / 3.0;
 // synthetic bodies (truth 0.50): the knees 3-6 cm low.
 constexpr double kThighShareOfLeg = 0.245 / 0.491;
 
-BodyPart mirrorPart(BodyPart p) {
-  switch (p) {
-    case BodyPart::LUpperArm: return BodyPart::RUpperArm;
-    case BodyPart::RUpperArm: return BodyPart::LUpperArm;
-    case BodyPart::LLowerArm: return BodyPart::RLowerArm;
-    case BodyPart::RLowerArm: return BodyPart::LLowerArm;
-    case BodyPart::LUpperLeg: return BodyPart::RUpperLeg;
-    case BodyPart::RUpperLeg: return BodyPart::LUpperLeg;
-    case BodyPart::LLowerLeg: return BodyPart::RLowerLeg;
-    case BodyPart::RLowerLeg: return BodyPart::LLowerLeg;
-    default: return p;
-  }
-}
+
+// A standing subject's shins point down: within 60 degrees of the vertical (cos 60 = 0.5).
+constexpr double kMinShinDownCos = 0.5;
 
 struct PartVoxels {
   std::vector<Eigen::Vector3d> points[kNumParts + 1];
@@ -56,9 +48,20 @@ Eigen::Vector3d horizontal(Eigen::Vector3d v) {
 
 }  // namespace
 
+BodyPart mirrorPart(BodyPart p, LimbSides which) {
+  const int i = idx(p);
+  const bool arm = i >= idx(BodyPart::LUpperArm) && i <= idx(BodyPart::RLowerArm);
+  const bool thigh = p == BodyPart::LUpperLeg || p == BodyPart::RUpperLeg;
+  const bool shin = p == BodyPart::LLowerLeg || p == BodyPart::RLowerLeg;
+  // L/R pairs are adjacent ids, the left one odd: 3/4, 5/6, 7/8, 9/10.
+  if ((arm && which.arms) || (thigh && which.thighs) || (shin && which.shins)) return static_cast<BodyPart>(i % 2 ? i + 1 : i - 1);
+  return p;
+}
+
 std::pair<double, double> boneLengthRange(Joint j) {
   // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
-  // neck: the torso, neck to root; head: neck to head centre).
+  // neck: the torso, neck to root; head: neck to head centre). Wider (+-18%, +-25%) let the
+  // junctions' lengths through and did worse on both bodies (MakeHuman gestures 96 -> 106, 113 mm).
   switch (j) {
     case Joint::LElbow: case Joint::RElbow: return {0.168, 0.205};
     case Joint::LWrist: case Joint::RWrist: return {0.131, 0.161};
@@ -91,18 +94,66 @@ Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const 
   return forward.normalized();
 }
 
-bool resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
+LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
   const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(facing);
   const PartVoxels parts(cloud);
   const Eigen::Vector3d torso = centroid(parts.of(BodyPart::Torso));
-  double vote = 0;
-  for (BodyPart p : {BodyPart::LUpperArm, BodyPart::LLowerArm, BodyPart::LUpperLeg, BodyPart::LLowerLeg}) {
-    if (!parts.of(p).empty()) vote += (centroid(parts.of(p)) - torso).dot(left);
-    if (!parts.of(mirrorPart(p)).empty()) vote -= (centroid(parts.of(mirrorPart(p))) - torso).dot(left);
+  // How far the labelled-left segments lie to the subject's left of the labelled-right ones.
+  auto vote = [&](std::initializer_list<BodyPart> lefts) {
+    double v = 0;
+    for (BodyPart p : lefts) {
+      const BodyPart r = mirrorPart(p, {true, true, true});
+      if (!parts.of(p).empty()) v += (centroid(parts.of(p)) - torso).dot(left);
+      if (!parts.of(r).empty()) v -= (centroid(parts.of(r)) - torso).dot(left);
+    }
+    return v;
+  };
+  // The shins on their own: seen at an angle, a walker's legs cross in depth, and the view's image
+  // side that holds one thigh holds the other leg's shin (CMU 07_01 walking: 123 -> 88 mm). The
+  // arms, judged the same way, changed nothing.
+  LimbSides swap;
+  swap.arms = vote({BodyPart::LUpperArm, BodyPart::LLowerArm}) < 0;
+  swap.thighs = vote({BodyPart::LUpperLeg, BodyPart::LLowerLeg}) < 0;
+  swap.shins = vote({BodyPart::LLowerLeg}) < 0;
+  if (swap.arms || swap.thighs || swap.shins)
+    for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), swap)));
+  return swap;
+}
+
+std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose) {
+  // The voxels 55% to 80% of the way up from pelvis to neck (below the shoulders, above the hips),
+  // within 30 cm of the torso's axis, whatever their labels: the one view's Step 2 gives the chest's
+  // sides to the arms' regions, and the torso's label alone ran along that view's line of sight
+  // (procedural gestures 31 -> 44 mm). Arms by the body only add to the width. MakeHuman gestures
+  // 96 -> 82 mm with this axis; within 20 cm 92 mm, within 40 cm 83.
+  const Eigen::Vector3d mid = 0.5 * (pose[Joint::Neck] + pose[Joint::Pelvis]);
+  const double z0 = pose[Joint::Pelvis].z(), dz = pose[Joint::Neck].z() - z0;
+  std::vector<Eigen::Vector2d> chest;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const VoxelPoint& v : cloud) {
+    const Eigen::Vector2d p(v.x, v.y);
+    if (v.z >= z0 + 0.55 * dz && v.z <= z0 + 0.80 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p), c += p;
   }
-  if (vote >= 0) return false;
-  for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label))));
-  return true;
+  if (chest.size() < 20) return std::nullopt;
+  c /= static_cast<double>(chest.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& p : chest) cov += (p - c) * (p - c).transpose();
+  const Eigen::Vector2d a = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+  return Eigen::Vector3d(a.x(), a.y(), 0.0);
+}
+
+std::string standingPoseProblem(const Skeleton& s, double H) {
+  if (!(s[Joint::Head].z() > s[Joint::Neck].z() && s[Joint::Neck].z() > s[Joint::Pelvis].z() + 0.15 * H))
+    return "head, neck and pelvis are not stacked upright";
+  if (std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z()) > s[Joint::Pelvis].z() + 0.05 * H) return "a knee above the pelvis";
+  if (std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()) > 0.2 * H) return "no foot near the floor";
+  for (const auto& [knee, ankle] : {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d shin = s[ankle] - s[knee];
+    // A shin more than 60 degrees from straight down: the lower leg's voxels took in the other
+    // leg's or the visual hull's phantom volume between the feet.
+    if (shin.z() > -kMinShinDownCos * shin.norm()) return std::string("the ") + jointName(ankle) + " is not below its knee";
+  }
+  return {};
 }
 
 Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, double H) {
@@ -117,9 +168,13 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
   // highest `top_fraction` of them (see kShoulderJunctionTop).
   // The labels on the voxels' own grid (cells of voxelKey's), dense over their box with a border of
   // one empty cell, so that a neighbour is one array read (0: no voxel, or an unlabelled one).
+  // Counted from the first voxel's centre: the carver's centres lie half a cell off the multiples
+  // of the size, where rounding p / size is a coin toss (neighbours came out two cells apart).
+  const Eigen::Vector3d origin(cloud[0].x, cloud[0].y, cloud[0].z);
   auto cellOf = [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3i(static_cast<int>(std::llround(p.x() / voxel_size)), static_cast<int>(std::llround(p.y() / voxel_size)),
-                           static_cast<int>(std::llround(p.z() / voxel_size)));
+    const Eigen::Vector3d q = p - origin;
+    return Eigen::Vector3i(static_cast<int>(std::llround(q.x() / voxel_size)), static_cast<int>(std::llround(q.y() / voxel_size)),
+                           static_cast<int>(std::llround(q.z() / voxel_size)));
   };
   Eigen::Vector3i lo = cellOf(Eigen::Vector3d(cloud[0].x, cloud[0].y, cloud[0].z)), hi = lo;
   for (const VoxelPoint& v : cloud) {
@@ -183,16 +238,16 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     // voxels), at the forearm's length; the rigid constraints below settle the length.
     const Eigen::Vector3d fore = (centroid(parts.of(la[i])) - s[el[i]]).normalized();
     s.set(wr[i], s[el[i]] + fore * 0.146 * H);
-    // Ankle: along the shin axis, a foot's height above the lowest shin/foot voxel.
+    // Ankle: an ankle's height (0.045 H) above the centroid of the foot, the shin/foot voxels
+    // within 0.03 H of their lowest. The shin's axis through all its voxels leaned towards the
+    // phantom volume between the feet that a visual hull keeps (MakeHuman gestures: ankles 112 ->
+    // 35 mm); phantoms float, the foot stands on the floor.
     double lo = 1e9;
     for (const auto& p : parts.of(ll[i])) lo = std::min(lo, p.z());
-    std::vector<Eigen::Vector3d> shin;
+    std::vector<Eigen::Vector3d> foot;
     for (const auto& p : parts.of(ll[i]))
-      if (p.z() > lo + 0.08 * H) shin.push_back(p);
-    const Eigen::Vector3d axis = ((shin.empty() ? centroid(parts.of(ll[i])) : centroid(shin)) - s[kn[i]]).normalized();
-    double reach = 0;
-    for (const auto& p : parts.of(ll[i])) reach = std::max(reach, (p - s[kn[i]]).dot(axis));
-    s.set(an[i], s[kn[i]] + axis * std::max(0.05, reach - 0.045 * H));
+      if (p.z() < lo + 0.03 * H) foot.push_back(p);
+    s.set(an[i], centroid(foot) + 0.045 * H * Eigen::Vector3d::UnitZ());
   }
   s.set(Joint::Pelvis, 0.5 * (s[Joint::LHip] + s[Joint::RHip]));
   // Head centre: the head voxels beyond the neck part.
@@ -261,15 +316,9 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
   // floor. A wrong 2D skeleton gives something else; the frame is then refused.
   double top = -1e9;
   for (const VoxelPoint& v : cloud) top = std::max(top, static_cast<double>(v.z));
-  const double lowest_ankle = std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z());
-  const double highest_knee = std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z());
-  const char* insane = nullptr;
-  if (s[Joint::Head].z() < top - 0.2 * H) insane = "the head is not at the top of the voxels";
-  else if (!(s[Joint::Head].z() > s[Joint::Neck].z() && s[Joint::Neck].z() > s[Joint::Pelvis].z() + 0.15 * H))
-    insane = "head, neck and pelvis are not stacked upright";
-  else if (highest_knee > s[Joint::Pelvis].z() + 0.05 * H) insane = "a knee above the pelvis";
-  else if (lowest_ankle > 0.2 * H) insane = "no foot near the floor";
-  if (insane) {
+  std::string insane = standingPoseProblem(s, H);
+  if (insane.empty() && s[Joint::Head].z() < top - 0.2 * H) insane = "the head is not at the top of the voxels";
+  if (!insane.empty()) {
     out.reason = insane;
     return out;
   }

@@ -71,6 +71,12 @@ Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vecto
   return n > 3 ? Eigen::Vector2d(sum / n) : fallback;
 }
 
+// How far below the root an arm's pixels may reach, in body heights.
+constexpr double kArmBelowRoot = 0.2;
+// The largest hole between the legs below the crotch that is not taken for crossed legs, in body
+// heights squared (0.0005 H^2: 20 pixels for a body 200 pixels tall; specks of mask noise pass).
+constexpr double kMaxLegHole = 0.0005;
+
 }  // namespace
 
 Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) {
@@ -162,6 +168,23 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     return s;
   }
   const double a_root = a_dt + crotch - 0.06 * H;
+  // Legs that cross in the image (a walker seen from the side or at an angle) close a hole between
+  // them below the crotch, which cleaning filled. Step 1 gives each image side of the torso axis
+  // one leg, which would then be half of each.
+  {
+    const cv::Mat holes = silhouette & ~(mask(box) > 0);
+    std::vector<cv::Point> hole_pixels;
+    cv::findNonZero(holes, hole_pixels);
+    int below_crotch = 0;
+    for (const cv::Point& q : hole_pixels) {
+      const Eigen::Vector2d p = corner + Eigen::Vector2d(q.x, q.y);
+      if ((p - mean).dot(s.v1) > a_root && std::fabs((p - mean).dot(s.v2) - b_dt) < 0.15 * H) ++below_crotch;
+    }
+    if (below_crotch > kMaxLegHole * H * H) {
+      s.reason = "the legs cross in this view (a hole between them below the crotch)";
+      return s;
+    }
+  }
   s.root = point(a_root, b_dt);
   s.head_top = point(a_top, b_dt);
   s.neck = point(a_top + 0.17 * H, b_dt);
@@ -183,7 +206,9 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
       if (std::fabs(b) > 0.13 * H) arm[side].push_back(&q);  // raised arms, clear of head and shoulders
     } else if (q.a < a_root) {
       if (std::fabs(b) > torso_half) arm[side].push_back(&q);
-    } else if (std::fabs(b) > 0.17 * H) {
+    } else if (std::fabs(b) > 0.17 * H && q.a < a_root + kArmBelowRoot * H) {
+      // Far out below the root: a hand hanging or held out, whose fingertips end some 0.15 H below
+      // the root; further down it is a leg stepping out sideways in the image (CMU 07_01: 88 -> 74 mm).
       arm[side].push_back(&q);
     } else if (q.a > a_root + 0.04 * H) {
       leg[side].push_back(&q);

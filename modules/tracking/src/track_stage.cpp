@@ -151,6 +151,7 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
   if (cloud && cloud->cloud) {
     BodyFitOptions o;
     o.volume = tracker_->options().articulated.volume;
+    if (r.ok) o.across = r.across;
     fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
   }
   tracker_->reset(pose, model);

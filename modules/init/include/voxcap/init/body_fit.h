@@ -3,10 +3,11 @@
 // labelled voxels places joints from junction voxels and prior lengths, several centimetres off; the
 // articulated fit (voxcap/fitting/articulated_fit.h) then moves the whole model and every segment
 // until model and voxels agree both ways. First the shoulders and hips are squared to the torso
-// axis (the fit carries them rigidly with the torso). Bone lengths are kept: fitting them too was
+// axis (the fit carries them rigidly with the torso), along the chest's left-right axis if given. Bone lengths are kept: fitting them too was
 // tried and made the start worse (docs/method.md): where a knee or elbow lies along a limb is
 // next to invisible to a cylinder model at 2 cm voxels.
 
+#include <optional>
 #include <vector>
 
 #include "voxcap/core/body_model.h"
@@ -18,6 +19,9 @@ namespace voxcap {
 struct BodyFitOptions {
   int iterations = 15;
   Box3d volume;  // the carved volume, if known (articulated_fit.h)
+  // The subject's left-right axis (unit, horizontal, sign free), if known (chestAcross, pose3d.h):
+  // the shoulders and hips are squared to it rather than to their own line.
+  std::optional<Eigen::Vector3d> across;
 };
 
 // Refines `pose` (and the model's cylinder lengths, for the squared shoulders and hips) in place;

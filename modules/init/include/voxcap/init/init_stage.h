@@ -29,6 +29,9 @@ class InitStage : public Stage {
  private:
   // The payload of a successful initialisation on `frame` (and no more tries after it).
   PosePayload initialised(int frame, const Skeleton& pose, const BodyModel& model);
+  // The payload of a frame the initialisation could not use, for `reason`: logged and counted; after
+  // template_after such frames the standing template is tried; after max_tries, an error.
+  PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes, const std::string& reason);
 
   double torso_threshold_ = 0.5;
   bool every_frame_ = false, fit_body_ = true;

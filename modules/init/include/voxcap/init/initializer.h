@@ -5,13 +5,15 @@
 //       the torso axis, relative to body height): the paper's "one appropriate silhouette". Only
 //       that view labels voxels, so that image-left and image-right limbs stay consistent;
 //  4.   labelled voxels through the carving stage's labelled mode (the other views carve only);
-//  5.   sides resolved in 3D (the feet point forwards); then every view whose body is nearly as
-//       spread out labels its silhouette too, its image sides matched to the subject's sides by
-//       projecting the 3D left and right limbs, and the voxels are carved again with all those
-//       views voting (majority); then the initial 3D pose and the subject's body model.
+//  5.   sides resolved in 3D (the feet point forwards), for the arms and the legs apart; then every
+//       view whose body is nearly as spread out labels its silhouette too, its image sides matched
+//       to the subject's sides by projecting the 3D left and right arms (legs), and the voxels are
+//       carved again with all those views voting (majority); then the initial 3D pose and the
+//       subject's body model.
 // The result says why when it fails, so the caller can try the next frame (Step 6).
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,8 +30,8 @@ struct InitOptions {
   bool multi_view = true;  // after the sides are known, every well-spread view votes on labels
 };
 
-// Swaps left and right part ids in a label image.
-cv::Mat mirrorLabels(const cv::Mat& labels);
+// Swaps left and right part ids of the arms, the legs or both in a label image.
+cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which);
 
 struct InitResult {
   bool ok = false;
@@ -41,6 +43,7 @@ struct InitResult {
   std::vector<Skeleton2d> views;  // per camera (ok or not)
   cv::Mat labels;                 // labelled silhouette of the chosen view
   LabelledCloud::Ptr voxels;      // labelled voxels
+  std::optional<Eigen::Vector3d> across;  // the chest's left-right axis (chestAcross), for the body fit
 };
 
 class Initializer {
@@ -51,6 +54,10 @@ class Initializer {
   static void dump(const InitResult& result, int frame, const std::string& dir);
 
  private:
+  // Labelled carving (`labels`: per camera, empty where a view does not vote), keeping the subject's
+  // own connected component (components.h: the visual hull's phantom islands go).
+  void carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels, LabelledCloud& voxels) const;
+
   Rig rig_;
   InitOptions options_;
   std::shared_ptr<LookupTable> table_;

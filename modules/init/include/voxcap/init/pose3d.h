@@ -7,10 +7,13 @@
 //    anthropometric ranges (fractions of the subject's height), joints rebuilt along the same
 //    directions;
 //  - the subject's own body model: cylinder lengths from the skeleton, radii from the voxels.
-// Before that, which labelled side is the subject's left is decided in 3D: the feet point forwards
-// (foot voxels lie ahead of the shins), and the left is up x forward.
+// Before that, which labelled side is the subject's left is decided in 3D, for the arms, the legs
+// and the shins apart: the feet point forwards (foot voxels lie ahead of the shins), and the left
+// is up x forward. Apart, because one view's image sides need not agree for them: seen at an angle,
+// a walker's front leg and front arm are on opposite sides of the body, and its legs cross in depth.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "voxcap/core/body_model.h"
@@ -23,17 +26,35 @@ struct Pose3d {
   std::string reason;
   Skeleton pose;
   BodyModel model;
-  bool sides_swapped = false;
 };
 
 // The subject's facing direction (unit, horizontal) from the feet; `fallback` when the feet do not
 // tell (flat or missing).
 Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback);
 
-// Swaps left/right part labels in `cloud` where the labelled left side lies on the subject's right.
-bool resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing);
+// Which left/right pairs a side swap applies to: the arms (upper and lower), the thighs, the shins.
+struct LimbSides {
+  bool arms = false, thighs = false, shins = false;
+};
 
-// Needs a cloud whose labels already follow the subject's sides.
+// The part on the other side (LUpperArm <-> RUpperArm) if it belongs to a pair in `which`, else `p`.
+BodyPart mirrorPart(BodyPart p, LimbSides which);
+
+// Swaps left/right labels in `cloud` where the labelled left lies on the subject's right: the arms
+// as one (upper and lower), the thighs with the legs as one, the shins on their own; says which.
+LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing);
+
+// The chest's widest horizontal direction (unit, sign free), from the voxels around the torso axis
+// between `pose`'s pelvis and neck: the subject's left-right axis. None with too few of them.
+std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose);
+
+// What makes `pose` implausible for a subject standing, as the paper's initialisation needs, in words;
+// empty if nothing: head, neck and pelvis stacked upright, the knees below the pelvis, a foot near
+// the floor (z = 0), each shin within 60 degrees of straight down. `height`: the subject's, metres.
+std::string standingPoseProblem(const Skeleton& pose, double height);
+
+// Needs a cloud whose labels already follow the subject's sides. Refuses a result that
+// standingPoseProblem faults, or whose head is not at the top of the voxels.
 Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, double height);
 
 // Anthropometric limits (fraction of height) of the bone ending at joint j; for shoulders and hips,

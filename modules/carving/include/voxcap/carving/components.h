@@ -1,0 +1,15 @@
+#pragma once
+// Connected components of a voxel cloud (26-neighbours on its grid). A visual hull from few cameras
+// holds phantom volumes where every camera's silhouette covers empty space: four cameras on the
+// diagonals, two feet apart give two phantom blobs between them, turned 90 degrees. Most are islands;
+// keeping the subject's own component removes them.
+
+#include "voxcap/core/voxel_point.h"
+
+namespace voxcap {
+
+// The points of `cloud` in its largest 26-connected component, in their order; `voxel_size` is the
+// grid spacing, metres (centres at multiples of it, as the carver writes them).
+LabelledCloud largestComponent(const LabelledCloud& cloud, double voxel_size);
+
+}  // namespace voxcap
