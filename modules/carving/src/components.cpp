@@ -1,49 +1,59 @@
 #include "voxcap/carving/components.h"
 
-#include <unordered_map>
+#include <cmath>
 #include <vector>
-
-#include "voxcap/core/voxel_key.h"
 
 namespace voxcap {
 
 LabelledCloud largestComponent(const LabelledCloud& cloud, double voxel_size) {
+  LabelledCloud out;
+  out.header = cloud.header;
   const int n = static_cast<int>(cloud.size());
-  std::unordered_map<std::int64_t, int> index;
-  index.reserve(cloud.size());
-  // Cells counted from the first voxel's centre: the carver's centres lie half a cell off the
-  // multiples of the size, where rounding p / size would be a coin toss.
-  std::vector<Eigen::Vector3d> at(n);
-  const Eigen::Vector3d origin = n ? Eigen::Vector3d(cloud[0].x, cloud[0].y, cloud[0].z) : Eigen::Vector3d::Zero();
+  if (n == 0) return out;
+  // Cells counted from the first voxel's centre (the carver's centres lie half a cell off the
+  // multiples of the size, where rounding p / size would be a coin toss), on a dense grid over
+  // their box with a border of one empty cell: a neighbour is one array read.
+  std::vector<Eigen::Vector3i> cell(n);
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 30), hi = -lo;
   for (int i = 0; i < n; ++i) {
-    at[i] = Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z) - origin;
-    index.emplace(voxelKey(at[i], voxel_size), i);
+    for (int k = 0; k < 3; ++k) cell[i][k] = static_cast<int>(std::lround((cloud[i].data[k] - cloud[0].data[k]) / voxel_size));
+    lo = lo.cwiseMin(cell[i]), hi = hi.cwiseMax(cell[i]);
   }
+  lo -= Eigen::Vector3i::Ones();
+  const Eigen::Vector3i dims = hi - lo + Eigen::Vector3i::Constant(2);
+  const std::size_t sx = 1, sy = static_cast<std::size_t>(dims.x()), sz = sy * dims.y();
+  auto at = [&](const Eigen::Vector3i& c) {
+    const Eigen::Vector3i q = c - lo;
+    return q.z() * sz + q.y() * sy + q.x() * sx;
+  };
+  std::vector<int> grid(sz * dims.z(), -1);  // voxel index per cell, -1: empty
+  for (int i = 0; i < n; ++i) grid[at(cell[i])] = i;
+  std::vector<std::ptrdiff_t> offsets;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz) offsets.push_back(dz * static_cast<std::ptrdiff_t>(sz) + dy * static_cast<std::ptrdiff_t>(sy) + dx);
   // Flood fill from every unvisited voxel; component ids in `component`.
-  std::vector<int> component(n, -1), size, stack;
+  std::vector<int> component(n, -1), size;
+  std::vector<std::size_t> stack;
   for (int seed = 0; seed < n; ++seed) {
     if (component[seed] >= 0) continue;
     const int id = static_cast<int>(size.size());
     size.push_back(0);
     component[seed] = id;
-    stack.push_back(seed);
+    stack.push_back(at(cell[seed]));
     while (!stack.empty()) {
-      const int i = stack.back();
+      const std::size_t c = stack.back();
       stack.pop_back();
       ++size[id];
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const auto it = index.find(voxelKey(at[i], voxel_size, dx, dy, dz));
-            if (it == index.end() || component[it->second] >= 0) continue;
-            component[it->second] = id;
-            stack.push_back(it->second);
-          }
+      for (const std::ptrdiff_t o : offsets) {
+        const int j = grid[c + o];
+        if (j < 0 || component[j] >= 0) continue;
+        component[j] = id;
+        stack.push_back(c + o);
+      }
     }
   }
-  LabelledCloud out;
-  out.header = cloud.header;
-  if (size.empty()) return out;
   int best = 0;
   for (int id = 1; id < static_cast<int>(size.size()); ++id)
     if (size[id] > size[best]) best = id;
