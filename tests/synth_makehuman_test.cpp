@@ -111,6 +111,26 @@ TEST_CASE("the MakeHuman body loads in world Z-up metres, facing -Y, left at +X"
   CHECK((sum[idx(BodyPart::RLowerArm)] / count[idx(BodyPart::RLowerArm)]).x() < -0.2);
 }
 
+TEST_CASE("the MakeHuman head joint is the centre of the head, midway between the ears", "[synth][makehuman][shared]") {
+  // dataset-format.md: `head` is the centre of the head. From the crown down to the ear canals is
+  // about 13 cm on an adult, to the eyes 11-12; the Head bone's midpoint (until session 10) lay 8 cm
+  // below the crown.
+  SKIP_WITHOUT_ASSETS();
+  const MakeHumanBody& body = averageBody();
+  const Skeleton rest = rigJoints(body, restPose(body));
+  double crown = -1e9;
+  for (const Eigen::Vector3d& v : body.rest_vertices) crown = std::max(crown, v.z());
+  CAPTURE(crown - rest[Joint::Head].z());
+  CHECK(crown - rest[Joint::Head].z() > 0.10);
+  CHECK(crown - rest[Joint::Head].z() < 0.14);
+  // Midway between the ears: on the head's left-right middle, inside the skull.
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t v = 0; v < body.rest_vertices.size(); ++v)
+    if (body.vertex_part[v] == BodyPart::Head && std::fabs(body.rest_vertices[v].z() - rest[Joint::Head].z()) < 0.01)
+      lo = std::min(lo, body.rest_vertices[v].x()), hi = std::max(hi, body.rest_vertices[v].x());
+  CHECK(rest[Joint::Head].x() == Approx(0.5 * (lo + hi)).margin(0.01));
+}
+
 TEST_CASE("MakeHuman shape targets change the body as their names say", "[synth][makehuman][shared]") {
   SKIP_WITHOUT_ASSETS();
   auto waist = [](const MakeHumanBody& b) {  // mean horizontal distance of belly-height skin from the axis

@@ -287,6 +287,26 @@ MakeHumanBody loadMakeHuman(const std::string& asset_dir, const MakeHumanShape& 
     body.vertex_part[v] = body.bones[top->bone].part;
   }
 
+  // The head joint at the eyes' height along the Head bone (the eye joint cubes, helper geometry).
+  // The bone runs from the skull's base to the crown; its midpoint, used until session 10, lay 4-5 cm
+  // above the centre of the head, 8 cm below the crown.
+  {
+    const int h = body.boneIndex("Head");
+    if (h < 0) throw fileError(rig_file, "has no Head bone (not the cmu_mb rig?)");
+    Eigen::Vector3d eyes = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (const char* cube : {"joint-l-eye", "joint-r-eye"})
+      for (int v : groupVertices(groups, cube, groups_file)) {
+        if (v < 0 || v >= static_cast<int>(world.size())) throw fileError(groups_file, std::string(cube) + ": vertex out of range");
+        eyes += world[v], ++n;
+      }
+    eyes /= n;
+    const RigBone& head = body.bones[h];
+    const double span = head.tail_rest.z() - head.head_rest.z();
+    if (!(span > 0)) throw fileError(rig_file, "the Head bone does not point up in the rest pose");
+    body.head_centre_along = std::clamp((eyes.z() - head.head_rest.z()) / span, 0.0, 1.0);
+  }
+
   // Stand on the floor (z = 0) with the pelvis over the origin, then scale to the asked height.
   double lo = 1e9;
   for (const Eigen::Vector3d& v : body.rest_vertices) lo = std::min(lo, v.z());

@@ -90,7 +90,7 @@ Skeleton rigJoints(const MakeHumanBody& body, const RigPose& pose) {
   auto head = [&](const char* bone) { return pose.head.at(body.boneIndex(bone)); };
   const int h = body.boneIndex("Head");
   const Eigen::Vector3d head_tail = pose.head[h] + pose.rotation[h] * (body.bones[h].tail_rest - body.bones[h].head_rest);
-  s.set(Joint::Head, 0.5 * (pose.head[h] + head_tail));
+  s.set(Joint::Head, pose.head[h] + body.head_centre_along * (head_tail - pose.head[h]));
   // Every other joint is the head of one bone.
   static const std::pair<Joint, const char*> at_bone_head[] = {
       {Joint::Neck, "Neck"},          {Joint::LShoulder, "LeftArm"},    {Joint::RShoulder, "RightArm"},

@@ -51,6 +51,9 @@ struct MakeHumanBody {
   std::vector<std::vector<SkinInfluence>> influences;  // per vertex
   std::vector<BodyPart> vertex_part;           // the part of the bone that weighs most
   std::vector<RigBone> bones;
+  // Where along the Head bone (0 at its head, 1 at its tail) the head joint lies: at the eyes'
+  // height, the spec's "centre of the head, midway between the ears" (dataset-format.md).
+  double head_centre_along = 0.5;
   int boneIndex(const std::string& name) const;  // -1 if absent
   double height() const;                         // of the rest mesh, metres
 };
