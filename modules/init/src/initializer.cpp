@@ -1,5 +1,6 @@
 #include "voxcap/init/initializer.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <opencv2/imgcodecs.hpp>
@@ -35,6 +36,48 @@ void Initializer::carveSubject(const std::vector<cv::Mat>& masks, const std::vec
                                LabelledCloud& voxels) const {
   Carver(*table_).carve(masks, labels, 0, voxels);
   voxels = largestComponent(voxels, options_.voxel_size);
+}
+
+std::vector<cv::Mat> Initializer::sideMatchedLabels(const InitResult& r, const LabelledCloud& voxels) const {
+  const int nc = static_cast<int>(rig_.cameras.size());
+  std::vector<cv::Mat> labels(nc);
+  labels[r.view] = r.labels;  // as it is, unless matched below
+  if (!options_.multi_view) return labels;
+  // The 3D centroids of the subject's left and right arm (thigh, shin).
+  struct Pair {
+    Eigen::Vector3d left = Eigen::Vector3d::Zero(), right = Eigen::Vector3d::Zero();
+    int nl = 0, nr = 0;
+  } arms, thighs, shins;
+  for (const VoxelPoint& v : voxels) {
+    const BodyPart part = static_cast<BodyPart>(v.label);
+    const Eigen::Vector3d x(v.x, v.y, v.z);
+    if (part == BodyPart::LUpperArm || part == BodyPart::LLowerArm) arms.left += x, ++arms.nl;
+    if (part == BodyPart::RUpperArm || part == BodyPart::RLowerArm) arms.right += x, ++arms.nr;
+    if (part == BodyPart::LUpperLeg) thighs.left += x, ++thighs.nl;
+    if (part == BodyPart::RUpperLeg) thighs.right += x, ++thighs.nr;
+    if (part == BodyPart::LLowerLeg) shins.left += x, ++shins.nl;
+    if (part == BodyPart::RLowerLeg) shins.right += x, ++shins.nr;
+  }
+  const double best = r.views[r.view].spread;
+  for (int c = 0; c < nc; ++c) {
+    const Skeleton2d& s = r.views[c];
+    if (!s.ok || s.spread < 0.6 * best) continue;
+    const Camera& cam = rig_.cameras[c];
+    // Whether the left one of a pair projects on the +v2 side of the right one (side 0, which
+    // Step 2 labels left).
+    auto leftOnPlusV2 = [&](const Pair& p) -> std::optional<bool> {
+      if (p.nl == 0 || p.nr == 0) return std::nullopt;
+      const auto pl = cam.project(p.left / p.nl), pr = cam.project(p.right / p.nr);
+      if (!pl || !pr) return std::nullopt;
+      return (*pl - *pr).dot(s.v2) >= 0;
+    };
+    const auto a = leftOnPlusV2(arms), t = leftOnPlusV2(thighs), h = leftOnPlusV2(shins);
+    if (!a || !t || !h) continue;
+    const LimbSides swap{!*a, !*t, !*h};
+    const cv::Mat view_labels = c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
+    labels[c] = swap.arms || swap.thighs || swap.shins ? mirrorLabels(view_labels, swap) : view_labels;
+  }
+  return labels;
 }
 
 InitResult Initializer::run(const SilhouetteSet& sil) const {
@@ -83,48 +126,11 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   const Eigen::Vector3d facing = facingFromFeet(*r.voxels, r.height, rig_.cameras[r.view].centre() - body);
   resolveSides(*r.voxels, facing);
 
-  // With the sides known in 3D, the other well-spread views can vote too: in each, the image side
-  // on which the subject's left arm (thigh, shin) projects is labelled left, each pair apart as in
-  // resolveSides.
-  struct Pair {
-    Eigen::Vector3d left = Eigen::Vector3d::Zero(), right = Eigen::Vector3d::Zero();
-    int nl = 0, nr = 0;
-  } arms, thighs, shins;
-  for (const VoxelPoint& v : *r.voxels) {
-    const BodyPart part = static_cast<BodyPart>(v.label);
-    const Eigen::Vector3d x(v.x, v.y, v.z);
-    if (part == BodyPart::LUpperArm || part == BodyPart::LLowerArm) arms.left += x, ++arms.nl;
-    if (part == BodyPart::RUpperArm || part == BodyPart::RLowerArm) arms.right += x, ++arms.nr;
-    if (part == BodyPart::LUpperLeg) thighs.left += x, ++thighs.nl;
-    if (part == BodyPart::RUpperLeg) thighs.right += x, ++thighs.nr;
-    if (part == BodyPart::LLowerLeg) shins.left += x, ++shins.nl;
-    if (part == BodyPart::RLowerLeg) shins.right += x, ++shins.nr;
-  }
-  int voters = 0;
-  if (options_.multi_view)
-    for (int c = 0; c < nc; ++c) {
-      const Skeleton2d& s = r.views[c];
-      if (!s.ok || s.spread < 0.6 * best.spread) continue;
-      const Camera& cam = rig_.cameras[c];
-      // Whether the left one of a pair projects on the +v2 side of the right one (side 0, which
-      // Step 2 labels left).
-      auto leftOnPlusV2 = [&](const Pair& p) -> std::optional<bool> {
-        if (p.nl == 0 || p.nr == 0) return std::nullopt;
-        const auto pl = cam.project(p.left / p.nl), pr = cam.project(p.right / p.nr);
-        if (!pl || !pr) return std::nullopt;
-        return (*pl - *pr).dot(s.v2) >= 0;
-      };
-      const auto a = leftOnPlusV2(arms), t = leftOnPlusV2(thighs), h = leftOnPlusV2(shins);
-      if (!a || !t || !h) continue;
-      const LimbSides swap{!*a, !*t, !*h};
-      const cv::Mat view_labels = c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
-      labels[c] = swap.arms || swap.thighs || swap.shins ? mirrorLabels(view_labels, swap) : view_labels;
-      ++voters;
-    }
-  // The chosen view's own labels may have been mirrored by resolveSides: recompute them too.
-  if (voters > 1) {
+  // With the sides known in 3D, the other well-spread views vote too.
+  labels = sideMatchedLabels(r, *r.voxels);
+  if (std::count_if(labels.begin(), labels.end(), [](const cv::Mat& m) { return !m.empty(); }) > 1) {
     carveSubject(sil.masks, labels, *r.voxels);
-    r.labels = labels[r.view];
+    r.labels = labels[r.view];  // resolveSides may have swapped the chosen view's sides too
   }
   const Pose3d p = poseFromLabelledVoxels(*r.voxels, options_.voxel_size, r.height);
   if (!p.ok) {

@@ -57,6 +57,11 @@ class Initializer {
   // Labelled carving (`labels`: per camera, empty where a view does not vote), keeping the subject's
   // own connected component (components.h: the visual hull's phantom islands go).
   void carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels, LabelledCloud& voxels) const;
+  // Step 5's vote: per camera, the labelled silhouette of every view nearly as spread out as the
+  // chosen one, its image sides matched to the subject's by projecting the left and right arms,
+  // thighs and shins of `voxels` (sides resolved); empty for the others. The chosen view's as it
+  // is where it cannot be matched, and without multi_view.
+  std::vector<cv::Mat> sideMatchedLabels(const InitResult& r, const LabelledCloud& voxels) const;
 
   Rig rig_;
   InitOptions options_;
