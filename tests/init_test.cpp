@@ -309,7 +309,7 @@ TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phanto
   // The voxels of a standing frame labelled with the generator's parts; then a phantom blob ahead
   // of and between the feet at shin height, labelled left shin, as a visual hull from four diagonal
   // cameras keeps one. The ankles do not move towards it. (Along the shin's axis through all its
-  // voxels, as until session 10, the left ankle moved 10 cm.)
+  // voxels, as until session 10, the left ankle moved 16 cm.)
   const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
   LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
   labelByNearestPart(cloud, truth);
