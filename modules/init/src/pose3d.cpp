@@ -1,7 +1,8 @@
 #include "voxcap/init/pose3d.h"
 #include "voxcap/init/region_model.h"
+#include "voxcap/carving/voxel_cells.h"
+#include "voxcap/core/principal_axis.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -21,7 +22,6 @@ constexpr double kShoulderJunctionTop = 1.0 / 3.0;
 // the junction between the labelled thigh and shin voxels, the split came out 0.55 on both
 // synthetic bodies (truth 0.50): the knees 3-6 cm low.
 constexpr double kThighShareOfLeg = 0.245 / 0.491;
-
 
 // A standing subject's shins point down: within 60 degrees of the vertical (cos 60 = 0.5).
 constexpr double kMinShinDownCos = 0.5;
@@ -129,16 +129,12 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
   const Eigen::Vector3d mid = 0.5 * (pose[Joint::Neck] + pose[Joint::Pelvis]);
   const double z0 = pose[Joint::Pelvis].z(), dz = pose[Joint::Neck].z() - z0;
   std::vector<Eigen::Vector2d> chest;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (const VoxelPoint& v : cloud) {
     const Eigen::Vector2d p(v.x, v.y);
-    if (v.z >= z0 + 0.55 * dz && v.z <= z0 + 0.80 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p), c += p;
+    if (v.z >= z0 + 0.55 * dz && v.z <= z0 + 0.80 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p);
   }
   if (chest.size() < 20) return std::nullopt;
-  c /= static_cast<double>(chest.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Eigen::Vector2d& p : chest) cov += (p - c) * (p - c).transpose();
-  const Eigen::Vector2d a = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+  const Eigen::Vector2d a = principalAxis(chest).axis;
   return Eigen::Vector3d(a.x(), a.y(), 0.0);
 }
 
@@ -166,40 +162,20 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     }
   // Junction voxels: 26-neighbours with another label; a joint is their centroid, or that of the
   // highest `top_fraction` of them (see kShoulderJunctionTop).
-  // The labels on the voxels' own grid (cells of voxelKey's), dense over their box with a border of
-  // one empty cell, so that a neighbour is one array read (0: no voxel, or an unlabelled one).
-  // Counted from the first voxel's centre: the carver's centres lie half a cell off the multiples
-  // of the size, where rounding p / size is a coin toss (neighbours came out two cells apart).
-  const Eigen::Vector3d origin(cloud[0].x, cloud[0].y, cloud[0].z);
-  auto cellOf = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d q = p - origin;
-    return Eigen::Vector3i(static_cast<int>(std::llround(q.x() / voxel_size)), static_cast<int>(std::llround(q.y() / voxel_size)),
-                           static_cast<int>(std::llround(q.z() / voxel_size)));
-  };
-  Eigen::Vector3i lo = cellOf(Eigen::Vector3d(cloud[0].x, cloud[0].y, cloud[0].z)), hi = lo;
-  for (const VoxelPoint& v : cloud) {
-    const Eigen::Vector3i c = cellOf(Eigen::Vector3d(v.x, v.y, v.z));
-    lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
-  }
-  lo -= Eigen::Vector3i::Ones();
-  const Eigen::Vector3i dims = hi - lo + Eigen::Vector3i::Constant(2);
-  std::vector<std::uint32_t> grid(static_cast<std::size_t>(dims.x()) * dims.y() * dims.z(), 0);
-  auto at = [&](const Eigen::Vector3i& c) -> std::uint32_t& {
-    const Eigen::Vector3i q = c - lo;
-    return grid[(static_cast<std::size_t>(q.z()) * dims.y() + q.y()) * dims.x() + q.x()];
-  };
-  for (const VoxelPoint& v : cloud) at(cellOf(Eigen::Vector3d(v.x, v.y, v.z))) = v.label;
+  // The voxels' own grid (voxel_cells.h): a neighbour is one array read.
+  const VoxelCells cells(cloud, voxel_size);
   auto junction = [&](BodyPart a, BodyPart b, double top_fraction = 1.0) {
     std::vector<Eigen::Vector3d> found;
     for (BodyPart self : {a, b}) {
       const std::uint32_t other = static_cast<std::uint32_t>(idx(self == a ? b : a));
       for (const Eigen::Vector3d& p : parts.of(self)) {
-        const Eigen::Vector3i c = cellOf(p);
-        bool touches = false;
-        for (int dz = -1; dz <= 1 && !touches; ++dz)
-          for (int dy = -1; dy <= 1 && !touches; ++dy)
-            for (int dx = -1; dx <= 1 && !touches; ++dx) touches = at(c + Eigen::Vector3i(dx, dy, dz)) == other;
-        if (touches) found.push_back(p);
+        const std::size_t c = cells.cellOf(p);
+        const auto& around = cells.neighbours();
+        if (std::any_of(around.begin(), around.end(), [&](std::ptrdiff_t o) {
+              const int j = cells.voxelAt(c + o);
+              return j >= 0 && cloud[j].label == other;
+            }))
+          found.push_back(p);
       }
     }
     const int n = static_cast<int>(found.size());

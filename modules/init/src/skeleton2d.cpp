@@ -1,10 +1,11 @@
 #include "voxcap/init/skeleton2d.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <vector>
+
+#include "voxcap/core/principal_axis.h"
 
 namespace voxcap {
 
@@ -101,20 +102,15 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
   s.torso_mask = embed(torso_mask, box, mask.size(), CV_8UC1);
 
   // PCA of the torso pixels.
-  std::vector<cv::Point> torso;
-  cv::findNonZero(torso_mask, torso);
-  for (cv::Point& p : torso) p += box.tl();
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const cv::Point& p : torso) mean += Eigen::Vector2d(p.x, p.y);
-  mean /= static_cast<double>(torso.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const cv::Point& p : torso) {
-    const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - mean;
-    cov += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  std::vector<cv::Point> torso_px;
+  cv::findNonZero(torso_mask, torso_px);
+  std::vector<Eigen::Vector2d> torso;
+  torso.reserve(torso_px.size());
+  for (const cv::Point& p : torso_px) torso.emplace_back(p.x + box.x, p.y + box.y);
+  const PrincipalAxis2d pca = principalAxis(torso);
+  const Eigen::Vector2d mean = pca.mean;
   s.mean = mean;
-  s.v1 = eig.eigenvectors().col(1);
+  s.v1 = pca.axis;
   if (s.v1.y() < 0) s.v1 = -s.v1;  // towards the feet (cameras are upright)
   s.v2 = Eigen::Vector2d(-s.v1.y(), s.v1.x());
   if (s.v2.x() < 0) s.v2 = -s.v2;  // towards the image's right

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "voxcap/core/principal_axis.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
 #include "voxcap/motion/procedural_motion.h"
@@ -47,13 +48,9 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     out.reason = "no shoulder band";
     return out;
   }
-  const Eigen::Vector2d sc = centroidXY(shoulders);
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& p : shoulders) {
-    const Eigen::Vector2d d = p.head<2>().cast<double>() - sc;
-    cov += d * d.transpose();
-  }
-  const Eigen::Vector2d across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+  std::vector<Eigen::Vector2d> band_xy;
+  for (const auto& p : shoulders) band_xy.push_back(p.head<2>().cast<double>());
+  const Eigen::Vector2d across = principalAxis(band_xy).axis;
   const Eigen::Vector2d forward(-across.y(), across.x());
 
   // Both facings fitted; the feet then tell which is right: the voxels of each foot (the lowest 6% of
