@@ -294,6 +294,32 @@ TEST_CASE("model points outside the carved volume are not asked to lie near voxe
   CHECK(wristMoved(charged) > 0.04);  // charged for the missing voxels, the forearm is pulled in
 }
 
+TEST_CASE("with the floor set, model points below the volume's floor are asked to lie near voxels", "[tracking]") {
+  // The model sunk 12 cm: its shins' ends pass below the floor, under the lowest voxels. Exempt as
+  // outside the volume they cost nothing; with `floor` set they cost their distance to the voxels.
+  const Skeleton truth = walkFrame(10);
+  const BodyModel model = BodyModel::fromSkeleton(truth);
+  const auto voxels = modelVoxels(model, truth);
+  const DistanceField field(voxels, 0.02);
+  float lowest = voxels.front().z();
+  for (const auto& v : voxels) lowest = std::min(lowest, v.z());
+  const Box3d volume{Eigen::Vector3d(-10, -10, lowest - 0.05), Eigen::Vector3d::Constant(10)};
+  auto costAt = [&](const Skeleton& start, bool floor) {
+    ArticulatedFitOptions o;
+    o.iterations = 1;
+    o.volume = volume;
+    o.floor = floor;
+    Skeleton pose = start;
+    return fitArticulated(voxels, field, model, pose, o).cost_before;
+  };
+  Skeleton sunk = truth;
+  for (auto& p : sunk.position) p.z() -= 0.12;
+  CAPTURE(costAt(sunk, false), costAt(sunk, true));
+  CHECK(costAt(sunk, true) > costAt(sunk, false) + 1e-5);
+  // Nothing of the model below the floor: the same cost either way.
+  CHECK(costAt(truth, true) == Approx(costAt(truth, false)).epsilon(1e-9));
+}
+
 TEST_CASE("the distance field's gradient is its interpolant's", "[tracking]") {
   const Skeleton truth = walkFrame(5);
   const auto voxels = modelVoxels(BodyModel::fromSkeleton(truth), truth);

@@ -255,8 +255,7 @@ TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels"
   REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model));
   CAPTURE(poseErrorMm(truth, start), poseErrorMm(truth, pose));
   CHECK(poseErrorMm(truth, start) > 35.0);
-  // Measured 42 -> 30 mm; 42 -> 23 with the fit's voxel term capped at 5 cm instead of 10, which
-  // tracked worse end to end (noisy combo 59 against 47 mm, docs/method.md).
+  // Measured 42 -> 21 mm with the init fit's 3 cm voxel reach; 42 -> 30 at tracking's 10 cm.
   CHECK(poseErrorMm(truth, pose) < 0.75 * poseErrorMm(truth, start));
   // The shoulders and hips came out square to the torso axis.
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
@@ -302,6 +301,60 @@ TEST_CASE("the sides are resolved in 3D for the arms and the legs apart", "[init
     CHECK(swapped.thighs == exchanged.thighs);
     CHECK(swapped.shins == exchanged.shins);
     CHECK(differing(cloud) == 0);
+  }
+}
+
+TEST_CASE("the body fit keeps the knees on the legs, not on the phantom legs the visual hull carves between them", "[init]") {
+  // Legs apart, seen by the he4 rig's four diagonal cameras: the visual hull holds two phantom legs
+  // at knee height, in front of and behind the gap between the real ones, which no silhouette can
+  // rule out. Started from the truth, the fit's short voxel reach leaves the knees where they are;
+  // tracking's 10 cm reach pulls them in towards the phantoms.
+  const Skeleton truth = builtinMotion("gestures", 120, 60).frames[0];
+  const LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+  auto kneesIn = [&](double reach) {
+    BodyFitOptions o;
+    o.voxel_reach = reach;
+    BodyModel model = BodyModel::fromSkeleton(truth);
+    Skeleton pose = truth;
+    REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, o));
+    const double truth_apart = (truth[Joint::LKnee] - truth[Joint::RKnee]).norm();
+    return truth_apart - (pose[Joint::LKnee] - pose[Joint::RKnee]).norm();  // metres closer together
+  };
+  const BodyFitOptions defaults;
+  CAPTURE(kneesIn(defaults.voxel_reach), kneesIn(0.10));
+  // Measured: 0.4 cm closer together at the default reach, 2.9 cm at 10 cm.
+  CHECK(std::abs(kneesIn(defaults.voxel_reach)) < 0.01);
+  CHECK(kneesIn(0.10) > 0.02);
+}
+
+TEST_CASE("given the height, the body fit measures the arms from the hands' tips", "[init]") {
+  // Arms away from the body; the start's upper arms and forearms 15% long, as the junctions leave
+  // them when the 2D skeleton's prior proportions do not fit the subject. Fitted with the height,
+  // the arms come back to within 3 cm of their true length (what the hand past the wrist, taken as
+  // 0.108 H, and the 0.535 share leave); without it the lengths are kept and the wrists stay off.
+  const Skeleton truth = builtinMotion("gestures", 120, 60).frames[0];
+  const LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+  Skeleton start = truth;
+  for (const LimbChain& arm : {kLimbChains[0], kLimbChains[1]}) {
+    start.set(arm.b, truth[arm.a] + 1.15 * (truth[arm.b] - truth[arm.a]));
+    start.set(arm.c, start[arm.b] + 1.15 * (truth[arm.c] - truth[arm.b]));
+  }
+  auto fitted = [&](double height) {
+    BodyFitOptions o;
+    o.height = height;
+    BodyModel model = BodyModel::fromSkeleton(start);
+    Skeleton pose = start;
+    REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, o));
+    return pose;
+  };
+  auto armLength = [](const Skeleton& s, const LimbChain& arm) { return s.boneLength(arm.b) + s.boneLength(arm.c); };
+  const Skeleton measured = fitted(1.75), kept = fitted(0.0);
+  for (const LimbChain& arm : {kLimbChains[0], kLimbChains[1]}) {
+    CAPTURE(jointName(arm.c), armLength(truth, arm), armLength(measured, arm), armLength(kept, arm));
+    CHECK(std::abs(armLength(measured, arm) - armLength(truth, arm)) < 0.03);
+    CHECK(armLength(kept, arm) == Approx(armLength(start, arm)).epsilon(1e-6));
+    CHECK((measured[arm.c] - truth[arm.c]).norm() < 0.05);
+    CHECK((kept[arm.c] - truth[arm.c]).norm() > (measured[arm.c] - truth[arm.c]).norm() + 0.02);
   }
 }
 

@@ -423,7 +423,9 @@ class Problem {
   }
 
   bool outside(const Eigen::Vector3d& x) const {
-    return o_.volume.valid() && ((x.array() < o_.volume.min.array()).any() || (x.array() > o_.volume.max.array()).any());
+    if (!o_.volume.valid()) return false;
+    const bool below = x.z() < o_.volume.min.z() && !o_.floor;
+    return below || (x.head<2>().array() < o_.volume.min.head<2>().array()).any() || (x.array() > o_.volume.max.array()).any();
   }
 
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }

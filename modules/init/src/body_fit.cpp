@@ -1,10 +1,25 @@
 #include "voxcap/init/body_fit.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
+#include "voxcap/init/pose3d.h"
 
 namespace voxcap {
 namespace {
+
+// The arms measured from the hands (armsFromHandTips). handReach's walk, started at the true
+// wrists of the carved synthetic bodies (arms away from the body), stops 0.109 H past them on the
+// procedural body and 0.098 and 0.116 H on MakeHuman's two arms; the upper arm's share of the arm
+// is 0.56 in Drillis & Contini's proportions, 0.54 in CMU 07's skeleton and 0.51 in MakeHuman's.
+constexpr double kHandPastWrist = 0.108;  // fraction of the height
+constexpr double kUpperArmShare = 0.535;
+constexpr double kMinHandReach = 0.03, kMaxHandReach = 0.15;  // fractions of the height
+
+// squareTorso takes the chest's axis only within 45 degrees of the junctions' shoulder and hip line.
+const double kMaxAcrossTurnCos = std::cos(M_PI / 4);
 
 bool descendsFrom(Joint j, Joint ancestor) {
   for (Joint k = j; k != Joint::Pelvis; k = jointParent(k))
@@ -20,7 +35,12 @@ bool descendsFrom(Joint j, Joint ancestor) {
 void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
-  if (across && across->allFinite()) left = (across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across) * left.norm();
+  // The chest's axis, unless it lies more than 45 degrees from the junctions' own line: a round
+  // chest band (the procedural body with its arms raised: widest over narrowest spread 1.03-1.06,
+  // against 1.3-1.4 otherwise) gives an axis at random, and squared to it the torso turned 90
+  // degrees (procedural gestures, four frames at 130 mm).
+  if (across && across->allFinite() && std::abs(across->dot(left.normalized())) >= kMaxAcrossTurnCos)
+    left = (across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across) * left.norm();
   left = (left - left.dot(up) * up).normalized();
   if (!left.allFinite()) return;
   for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
@@ -33,6 +53,49 @@ void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
         if (descendsFrom(static_cast<Joint>(k), joint)) pose.position[k] += shift;
     }
   }
+}
+
+// How far the voxels reach past a fitted wrist along its forearm (metres): the hand's tip. None when
+// they end at the wrist (no hand seen) or go on past kMaxHandReach (a hand on the thigh or the torso).
+std::optional<double> handReach(const DistanceField& field, const Skeleton& pose, Joint elbow, Joint wrist, double height) {
+  const Eigen::Vector3d along = (pose[wrist] - pose[elbow]).normalized();
+  if (!along.allFinite()) return std::nullopt;
+  constexpr double kStep = 0.005, kOffVoxels = 0.02;
+  for (double s = 0.0; s <= kMaxHandReach * height; s += kStep)
+    if (field.distance(pose[wrist] + s * along) > kOffVoxels) {
+      if (s < kMinHandReach * height) return std::nullopt;
+      return s;
+    }
+  return std::nullopt;
+}
+
+// The arms' lengths measured from the hands' tips (ours): shoulder to tip along the fitted arm, less
+// a hand (kHandPastWrist), is the arm, shared between upper arm and forearm in kUpperArmShare and
+// kept within the anthropometric ranges; both arms alike. False (nothing changed) when neither hand's
+// tip is seen.
+bool armsFromHandTips(const DistanceField& field, double height, Skeleton& pose) {
+  double sum = 0;
+  int n = 0;
+  for (int c = 0; c < 2; ++c) {
+    const LimbChain& arm = kLimbChains[c];
+    if (const auto reach = handReach(field, pose, arm.b, arm.c, height)) {
+      sum += pose.boneLength(arm.b) + pose.boneLength(arm.c) + *reach - kHandPastWrist * height;
+      ++n;
+    }
+  }
+  if (n == 0) return false;
+  const double arm = sum / n;
+  const auto [upper_lo, upper_hi] = boneLengthRange(Joint::LElbow);
+  const auto [fore_lo, fore_hi] = boneLengthRange(Joint::LWrist);
+  const double upper = std::clamp(kUpperArmShare * arm, upper_lo * height, upper_hi * height);
+  const double fore = std::clamp(arm - upper, fore_lo * height, fore_hi * height);
+  for (int c = 0; c < 2; ++c) {
+    const LimbChain& a = kLimbChains[c];
+    const Eigen::Vector3d to_elbow = (pose[a.b] - pose[a.a]).normalized(), to_wrist = (pose[a.c] - pose[a.b]).normalized();
+    pose.set(a.b, pose[a.a] + upper * to_elbow);
+    pose.set(a.c, pose[a.b] + fore * to_wrist);
+  }
+  return true;
 }
 
 }  // namespace
@@ -59,9 +122,16 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
   o.iterations = options.iterations;
   o.max_voxels = 3000;
   o.volume = options.volume;
+  o.floor = true;  // init alone, with the short reach: MakeHuman gestures 62.8 -> 61.3 mm, combo 51.7 -> 50.4
+  o.voxel_reach = options.voxel_reach;
   Skeleton fitted = pose;
   squareTorso(fitted, options.across);
   if (!fitArticulated(voxels.boundary, field, model, fitted, o, rays).applied) return false;
+  // The arms' lengths from the hands' tips, then fitted again at those lengths.
+  if (options.height > 0 && armsFromHandTips(field, options.height, fitted)) {
+    model.updateLengths(fitted);
+    fitArticulated(voxels.boundary, field, model, fitted, o, rays);
+  }
   pose = fitted;
   model.updateLengths(pose);  // the torso squared: the shoulder and hip widths may have changed
   return true;

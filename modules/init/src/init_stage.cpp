@@ -57,6 +57,7 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     BodyFitOptions o;
     o.volume = volume_;
     o.across = r.across;
+    o.height = r.height;
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
     // On the subject's own component: the visual hull's phantom islands would pull limbs to them.
     fitBodyToVoxels(largestComponent(*cloud.cloud, cloud.voxel_size), cloud.voxel_size, pose, model, o, rays);

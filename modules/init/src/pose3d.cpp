@@ -62,8 +62,11 @@ std::pair<double, double> boneLengthRange(Joint j) {
   // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
   // neck: the torso, neck to root; head: neck to head centre). Wider (+-18%, +-25%) let the
   // junctions' lengths through and did worse on both bodies (MakeHuman gestures 96 -> 106, 113 mm).
+  // The upper arm reaches lower, to 0.14 H: MakeHuman's is 0.146 H (its shoulder joint sits further
+  // out), CMU 07's 0.175 H, and at 0.168 H the clamp held it 4-5 cm long (init alone: MakeHuman
+  // gestures 61.3 -> 59.1 mm, CMU 07_01 74.5 -> 65.0, 12_03 74.6 -> 67.3; the combos the same).
   switch (j) {
-    case Joint::LElbow: case Joint::RElbow: return {0.168, 0.205};
+    case Joint::LElbow: case Joint::RElbow: return {0.140, 0.205};
     case Joint::LWrist: case Joint::RWrist: return {0.131, 0.161};
     case Joint::LKnee: case Joint::RKnee: return {0.220, 0.270};
     case Joint::LAnkle: case Joint::RAnkle: return {0.221, 0.271};
@@ -121,17 +124,19 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
 }
 
 std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose) {
-  // The voxels 55% to 80% of the way up from pelvis to neck (below the shoulders, above the hips),
+  // The voxels 45% to 70% of the way up from pelvis to neck (below the shoulders, above the hips),
   // within 30 cm of the torso's axis, whatever their labels: the one view's Step 2 gives the chest's
   // sides to the arms' regions, and the torso's label alone ran along that view's line of sight
   // (procedural gestures 31 -> 44 mm). Arms by the body only add to the width. MakeHuman gestures
-  // 96 -> 82 mm with this axis; within 20 cm 92 mm, within 40 cm 83.
+  // 96 -> 82 mm with this axis; within 20 cm 92 mm, within 40 cm 83. Until session 11 the band was
+  // 55-80%, where an arm reaching forward at shoulder height turned the axis towards it (MakeHuman
+  // gestures: the shoulders turned 30 degrees; 50.0 -> 41.2 mm with squareTorso's 45-degree check).
   const Eigen::Vector3d mid = 0.5 * (pose[Joint::Neck] + pose[Joint::Pelvis]);
   const double z0 = pose[Joint::Pelvis].z(), dz = pose[Joint::Neck].z() - z0;
   std::vector<Eigen::Vector2d> chest;
   for (const VoxelPoint& v : cloud) {
     const Eigen::Vector2d p(v.x, v.y);
-    if (v.z >= z0 + 0.55 * dz && v.z <= z0 + 0.80 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p);
+    if (v.z >= z0 + 0.45 * dz && v.z <= z0 + 0.70 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p);
   }
   if (chest.size() < 20) return std::nullopt;
   const Eigen::Vector2d a = principalAxis(chest).axis;

@@ -17,7 +17,7 @@
 // d_model(r): how far the viewing ray r of a silhouette pixel passes outside the model's nearest
 // capsule (0 when it crosses one); silhouette_rays.h says why voxels alone are not enough.
 // Model points outside the carved volume, where there can be no voxels, are exempt from the
-// second term.
+// second term (below the floor too, unless `floor` is set).
 // theta: 33 parameters, increments of the root translation, the whole-body rotation about the
 // pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
 // (bone lengths never change). Solved by Levenberg-Marquardt. The Jacobian is analytic for the
@@ -53,6 +53,10 @@ struct ArticulatedFitOptions {
   // The carved volume, if known: model points outside it are not asked to lie near voxels (a hand
   // reaching past the volume's edge has none).
   Box3d volume;
+  // The floor (the volume's bottom) is no edge of what the cameras see but a known empty half
+  // space: with this set, model points below it are asked to lie near voxels like any other, so a
+  // leg cannot sink through it (the initial fit, body_fit.h).
+  bool floor = false;
   // The Jacobian: analytic (the voxel, model-sample and ray rows from their points' gradients), or
   // by forward differences (every column recomputed; kept to check the analytic one against).
   bool analytic_jacobian = true;

@@ -3,9 +3,11 @@
 // labelled voxels places joints from junction voxels and prior lengths, several centimetres off; the
 // articulated fit (voxcap/fitting/articulated_fit.h) then moves the whole model and every segment
 // until model and voxels agree both ways. First the shoulders and hips are squared to the torso
-// axis (the fit carries them rigidly with the torso), along the chest's left-right axis if given. Bone lengths are kept: fitting them too was
-// tried and made the start worse (docs/method.md): where a knee or elbow lies along a limb is
-// next to invisible to a cylinder model at 2 cm voxels.
+// axis (the fit carries them rigidly with the torso), along the chest's left-right axis if given
+// and within 45 degrees of their own line. Bone lengths are kept, but for the arms' when the height is given (BodyFitOptions::height):
+// fitting every length as a parameter was tried and made the start worse (docs/method.md): where a
+// knee or elbow lies along a limb is next to invisible to a cylinder model at 2 cm voxels; where
+// the hand ends is not.
 
 #include <optional>
 #include <vector>
@@ -18,7 +20,21 @@ namespace voxcap {
 
 struct BodyFitOptions {
   int iterations = 15;
-  Box3d volume;  // the carved volume, if known (articulated_fit.h)
+  Box3d volume;  // the carved volume, if known (articulated_fit.h); its floor holds the legs up
+  // The fit's voxel reach a (articulated_fit.h), metres. Tracking's 10 cm let the visual hull's
+  // phantom volume pull limbs to it: with the legs apart, the he4 rig's diagonal cameras carve two
+  // phantom legs in front of and behind the real ones, which drew the knees 5 cm inwards. Started
+  // from the labelled voxels, a limb is near its own voxels and needs no long reach (init alone,
+  // docs/method.md: MakeHuman gestures 71.7 -> 62.8 mm, combo 57.0 -> 51.7, procedural gestures
+  // 30.7 -> 25.5, combo 35.3 -> 30.3; 2 cm was no better, 5 cm half as good).
+  double voxel_reach = 0.03;
+  // The subject's height (metres), if the arms' lengths are to be measured: after a first fit, the
+  // voxels past each wrist along its forearm give the hand's tip, and the arm is that reach less a
+  // hand; then the fit runs again (init alone, docs/method.md: MakeHuman gestures 59.1 -> 50.0 mm,
+  // combo 50.4 -> 44.5, CMU 07_01 65.0 -> 57.7, procedural gestures 25.4 -> 22.9). The junctions placed
+  // the elbows by the 2D skeleton's prior proportions, so the upper arm's length was the prior's.
+  // 0 (re-initialisations, which keep the subject's lengths): lengths kept.
+  double height = 0;
   // The subject's left-right axis (unit, horizontal, sign free), if known (chestAcross, pose3d.h):
   // the shoulders and hips are squared to it rather than to their own line.
   std::optional<Eigen::Vector3d> across;
