@@ -358,6 +358,25 @@ TEST_CASE("given the height, the body fit measures the arms from the hands' tips
   }
 }
 
+TEST_CASE("the facing from the feet points where the subject faces, through a walking stride", "[init]") {
+  // Carved frames of the built-in walk, labelled with the generator's parts; the fallback points
+  // backwards, so a frame whose feet do not tell fails too.
+  const auto walk = builtinMotion("walk", 60, 60);
+  int right = 0, frames = 0;
+  for (int f = 0; f < 60; f += 4, ++frames) {
+    const Skeleton& truth = walk.frames[f];
+    LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+    labelByNearestPart(cloud, truth);
+    const Eigen::Vector3d forward = truthFacing(truth);
+    const Eigen::Vector3d facing = facingFromFeet(cloud, 1.75, -forward);
+    CAPTURE(f, facing.transpose().eval(), forward.transpose().eval());
+    if (facing.dot(forward) > std::cos(45 * M_PI / 180)) ++right;
+  }
+  // Every frame within 45 degrees. (A regression guard: the foot's centroid, the rule until session
+  // 11, passes here too; it failed on the MakeHuman combo's frame 38, where this rule does not.)
+  CHECK(right == frames);
+}
+
 TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phantom volume", "[init]") {
   // The voxels of a standing frame labelled with the generator's parts; then a phantom blob ahead
   // of and between the feet at shin height, labelled left shin, as a visual hull from four diagonal

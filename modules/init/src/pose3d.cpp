@@ -91,7 +91,15 @@ Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const 
       if (p.z() < lo + 0.035 * height) foot.push_back(p);
       else if (p.z() > lo + 0.06 * height && p.z() < lo + 0.09 * height) shin.push_back(p);  // just above the foot
     }
-    if (foot.size() > 3 && shin.size() > 3) forward += horizontal(centroid(foot) - centroid(shin));
+    if (foot.size() < 4 || shin.size() < 4) continue;
+    // Towards the toe: the foot voxel farthest from the shin, seen from above. The foot's centroid
+    // lies only a few centimetres ahead of the ankle, less than a leaning shin moves it (until
+    // session 11: the MakeHuman combo's frame 38, its upper body mirrored at 300 mm).
+    const Eigen::Vector3d above = horizontal(centroid(shin));
+    Eigen::Vector3d toe = above;
+    for (const auto& p : foot)
+      if ((horizontal(p) - above).squaredNorm() > (toe - above).squaredNorm()) toe = horizontal(p);
+    forward += toe - above;
   }
   if (forward.norm() < 0.02) return horizontal(fallback).normalized();
   return forward.normalized();

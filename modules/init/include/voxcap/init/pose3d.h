@@ -8,9 +8,10 @@
 //    directions;
 //  - the subject's own body model: cylinder lengths from the skeleton, radii from the voxels.
 // Before that, which labelled side is the subject's left is decided in 3D, for the arms, the legs
-// and the shins apart: the feet point forwards (foot voxels lie ahead of the shins), and the left
-// is up x forward. Apart, because one view's image sides need not agree for them: seen at an angle,
-// a walker's front leg and front arm are on opposite sides of the body, and its legs cross in depth.
+// and the shins apart: the feet point forwards (each foot's farthest voxel from the shin lies
+// ahead), and the left is up x forward. Apart, because one view's image sides need not agree for
+// them: seen at an angle, a walker's front leg and front arm are on opposite sides of the body,
+// and its legs cross in depth.
 
 #include <Eigen/Core>
 #include <optional>
