@@ -58,6 +58,14 @@ void labelByNearestPart(LabelledCloud& cloud, const Skeleton& truth) {
   }
 }
 
+// `start` fitted to the 2 cm voxels `cloud` with `options`, its body model made from it.
+Skeleton fittedBody(const LabelledCloud& cloud, const Skeleton& start, const BodyFitOptions& options) {
+  BodyModel model = BodyModel::fromSkeleton(start);
+  Skeleton pose = start;
+  REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, options));
+  return pose;
+}
+
 // The subject's facing direction from the truth: the left is up x forward.
 Eigen::Vector3d truthFacing(const Skeleton& truth) {
   Eigen::Vector3d left = truth[Joint::LShoulder] - truth[Joint::RShoulder];
@@ -314,9 +322,7 @@ TEST_CASE("the body fit keeps the knees on the legs, not on the phantom legs the
   auto kneesIn = [&](double reach) {
     BodyFitOptions o;
     o.voxel_reach = reach;
-    BodyModel model = BodyModel::fromSkeleton(truth);
-    Skeleton pose = truth;
-    REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, o));
+    const Skeleton pose = fittedBody(cloud, truth, o);
     const double truth_apart = (truth[Joint::LKnee] - truth[Joint::RKnee]).norm();
     return truth_apart - (pose[Joint::LKnee] - pose[Joint::RKnee]).norm();  // metres closer together
   };
@@ -342,10 +348,7 @@ TEST_CASE("given the height, the body fit measures the arms from the hands' tips
   auto fitted = [&](double height) {
     BodyFitOptions o;
     o.height = height;
-    BodyModel model = BodyModel::fromSkeleton(start);
-    Skeleton pose = start;
-    REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, o));
-    return pose;
+    return fittedBody(cloud, start, o);
   };
   auto armLength = [](const Skeleton& s, const LimbChain& arm) { return s.boneLength(arm.b) + s.boneLength(arm.c); };
   const Skeleton measured = fitted(1.75), kept = fitted(0.0);

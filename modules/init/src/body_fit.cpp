@@ -28,7 +28,7 @@ bool descendsFrom(Joint j, Joint ancestor) {
 }
 
 // Shoulders and hips made symmetric about the neck and the pelvis along one left direction (the
-// chest's axis when given, else their own lines) perpendicular to the torso axis (keeping their widths
+// chest's axis when given and near their own lines, else those lines) perpendicular to the torso axis (keeping their widths
 // and how far below the neck the shoulders sit), each arm and leg moved with its joint: the fit
 // carries them rigidly with the torso, so a tilt or turn the junction voxels left in them would stay
 // for good.
