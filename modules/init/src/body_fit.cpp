@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "voxcap/carving/components.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
 #include "voxcap/init/pose3d.h"
@@ -115,7 +116,8 @@ Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
 
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
                      const BodyFitOptions& options, const std::vector<Ray>& rays) {
-  const FitVoxels voxels = fitVoxels(cloud);
+  // On the subject's own component: the visual hull's phantom islands would pull limbs to them.
+  const FitVoxels voxels = fitVoxels(largestComponent(cloud, voxel_size));
   if (voxels.boundary.size() < 50 || !pose.complete()) return false;
   const DistanceField field(voxels.all, voxel_size);
   ArticulatedFitOptions o;

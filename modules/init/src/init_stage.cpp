@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include "voxcap/carving/voxel_grid.h"
-#include "voxcap/carving/components.h"
 #include "voxcap/core/state_codec.h"
 #include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/init/body_fit.h"
@@ -59,8 +58,7 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     o.across = r.across;
     o.height = r.height;
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
-    // On the subject's own component: the visual hull's phantom islands would pull limbs to them.
-    fitBodyToVoxels(largestComponent(*cloud.cloud, cloud.voxel_size), cloud.voxel_size, pose, model, o, rays);
+    fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
     // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
     const std::string problem = standingPoseProblem(pose, r.height);
     if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);

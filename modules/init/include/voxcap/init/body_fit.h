@@ -40,8 +40,9 @@ struct BodyFitOptions {
   std::optional<Eigen::Vector3d> across;
 };
 
-// Refines `pose` (and the model's cylinder lengths, for the squared shoulders and hips) in place;
-// false (nothing changed) when the cloud is too small to fit.
+// Refines `pose` (and the model's cylinder lengths, for the squared shoulders and hips) in place,
+// on the cloud's largest 26-connected component (carving/components.h); false (nothing changed)
+// when that is too small to fit.
 // `rays`: the frame's silhouette rays (silhouette_rays.h), for the fit's silhouette term.
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
                      const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
