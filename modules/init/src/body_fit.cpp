@@ -29,10 +29,10 @@ bool descendsFrom(Joint j, Joint ancestor) {
 }
 
 // Shoulders and hips made symmetric about the neck and the pelvis along one left direction (the
-// chest's axis when given and near their own lines, else those lines) perpendicular to the torso axis (keeping their widths
-// and how far below the neck the shoulders sit), each arm and leg moved with its joint: the fit
-// carries them rigidly with the torso, so a tilt or turn the junction voxels left in them would stay
-// for good.
+// chest's axis when given and near their own lines, else those lines) perpendicular to the torso
+// axis (keeping their widths and how far below the neck the shoulders sit), each arm and leg moved
+// with its joint: the fit carries them rigidly with the torso, so a tilt or turn the junction
+// voxels left in them would stay for good.
 void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);

@@ -4,10 +4,10 @@
 // articulated fit (voxcap/fitting/articulated_fit.h) then moves the whole model and every segment
 // until model and voxels agree both ways. First the shoulders and hips are squared to the torso
 // axis (the fit carries them rigidly with the torso), along the chest's left-right axis if given
-// and within 45 degrees of their own line. Bone lengths are kept, but for the arms' when the height is given (BodyFitOptions::height):
-// fitting every length as a parameter was tried and made the start worse (docs/method.md): where a
-// knee or elbow lies along a limb is next to invisible to a cylinder model at 2 cm voxels; where
-// the hand ends is not.
+// and within 45 degrees of their own line. Bone lengths are kept, but for the arms' when the height
+// is given (BodyFitOptions::height): fitting every length as a parameter was tried and made the
+// start worse (docs/method.md): where a knee or elbow lies along a limb is next to invisible to a
+// cylinder model at 2 cm voxels; where the hand ends is not.
 
 #include <optional>
 #include <vector>
@@ -31,8 +31,9 @@ struct BodyFitOptions {
   // The subject's height (metres), if the arms' lengths are to be measured: after a first fit, the
   // voxels past each wrist along its forearm give the hand's tip, and the arm is that reach less a
   // hand; then the fit runs again (init alone, docs/method.md: MakeHuman gestures 59.1 -> 50.0 mm,
-  // combo 50.4 -> 44.5, CMU 07_01 65.0 -> 57.7, procedural gestures 25.4 -> 22.9). The junctions placed
-  // the elbows by the 2D skeleton's prior proportions, so the upper arm's length was the prior's.
+  // combo 50.4 -> 44.5, CMU 07_01 65.0 -> 57.7, procedural gestures 25.4 -> 22.9). The junctions
+  // placed the elbows by the 2D skeleton's prior proportions, so the upper arm's length was the
+  // prior's.
   // 0 (re-initialisations, which keep the subject's lengths): lengths kept.
   double height = 0;
   // The subject's left-right axis (unit, horizontal, sign free), if known (chestAcross, pose3d.h):
