@@ -411,6 +411,39 @@ TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phanto
   CHECK((clean.pose[Joint::RAnkle] - truth[Joint::RAnkle]).norm() < 0.10);
 }
 
+TEST_CASE("the initial shoulders stay near the neck when the arms hang against the torso", "[init]") {
+  // A standing frame with both arms hanging straight down against the torso's sides, its voxels
+  // labelled with the generator's parts, except that the upper arms' top 12 cm are torso: Step 2's
+  // torso region takes them in when the arms hang close (CMU 07_01 walking: the upper-arm labels
+  // begin 8-14 cm below the shoulder joints). The torso/upper-arm junction then starts low and runs
+  // down the torso's side; its highest third gave shoulders 0.10 H below the neck there (truth
+  // 0.03 H) until session 12.
+  Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
+  const Eigen::Vector3d down = -(truth[Joint::Neck] - truth[Joint::Pelvis]).normalized();
+  for (const auto& [shoulder, elbow, wrist] : {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+                                               std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+    truth.set(elbow, truth[shoulder] + truth.boneLength(elbow) * down);
+    truth.set(wrist, truth[elbow] + truth.boneLength(wrist) * down);
+  }
+  LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+  labelByNearestPart(cloud, truth);
+  for (VoxelPoint& v : cloud) {
+    const BodyPart part = static_cast<BodyPart>(v.label);
+    const Joint shoulder = part == BodyPart::LUpperArm ? Joint::LShoulder : Joint::RShoulder;
+    if ((part == BodyPart::LUpperArm || part == BodyPart::RUpperArm) && v.z > truth[shoulder].z() - 0.12)
+      v.label = static_cast<std::uint32_t>(idx(BodyPart::Torso));
+  }
+  const double H = 1.75;
+  const Pose3d p = poseFromLabelledVoxels(cloud, 0.02, H);
+  CAPTURE(p.reason);
+  REQUIRE(p.ok);
+  for (Joint j : {Joint::LShoulder, Joint::RShoulder}) {
+    CAPTURE(jointName(j), p.pose[j].z() - truth[j].z(), p.pose[Joint::Neck].z() - p.pose[j].z());
+    CHECK(p.pose[Joint::Neck].z() - p.pose[j].z() < 0.061 * H);
+    CHECK(std::fabs(p.pose[j].z() - truth[j].z()) < 0.07);
+  }
+}
+
 TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
   const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
   CHECK(standingPoseProblem(truth, 1.75).empty());
@@ -426,6 +459,13 @@ TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
   Skeleton upside = truth;
   std::swap(upside.position[idx(Joint::Head)], upside.position[idx(Joint::Pelvis)]);
   CHECK_THAT(standingPoseProblem(upside, 1.75), Catch::Contains("upright"));
+  // The left knee moved next to the right one (its shin still hanging down to its own ankle).
+  Skeleton crossed = truth;
+  const Eigen::Vector3d inwards = (truth[Joint::RKnee] - truth[Joint::LKnee]).normalized();
+  crossed.set(Joint::LKnee, truth[Joint::RKnee] - 0.07 * inwards);  // 0.04 H
+  CHECK_THAT(standingPoseProblem(crossed, 1.75), Catch::Contains("knees"));
+  crossed.set(Joint::LKnee, truth[Joint::RKnee] - 0.12 * inwards);  // 0.069 H: knees together
+  CHECK(standingPoseProblem(crossed, 1.75).empty());
 }
 
 TEST_CASE("the chest's widest direction is the subject's left-right axis, and the body fit squares the torso to it", "[init]") {

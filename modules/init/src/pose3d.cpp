@@ -18,6 +18,12 @@ namespace {
 // 43 -> 35 mm, MakeHuman combo 76 -> 58 mm; a half or a fifth did worse).
 constexpr double kShoulderJunctionTop = 1.0 / 3.0;
 
+// How far the shoulder joints sit below the neck joint, along the torso's axis (fractions of the
+// height): 0.015 H on the procedural body, 0.056 H on MakeHuman's, 0.030 H and -0.024 H (above it)
+// in the CMU 07 and 12 skeletons. When the arms hang by the body the torso/upper-arm junction runs
+// down to the hip and even its highest third lies low: CMU 07_01 walking 0.10 H below the neck.
+constexpr double kMaxShoulderDrop = 0.06, kMaxShoulderRise = 0.03;
+
 // Thigh over thigh plus shin: 0.245 H and 0.246 H in Drillis & Contini's proportions. Measured as
 // the junction between the labelled thigh and shin voxels, the split came out 0.55 on both
 // synthetic bodies (truth 0.50): the knees 3-6 cm low.
@@ -25,6 +31,10 @@ constexpr double kThighShareOfLeg = 0.245 / 0.491;
 
 // A standing subject's shins point down: within 60 degrees of the vertical (cos 60 = 0.5).
 constexpr double kMinShinDownCos = 0.5;
+
+// Two knee joints lie at least a knee's breadth apart (about 0.055 H), touching knees included:
+// the truths of all our captures keep them 0.07 H apart or more.
+constexpr double kMinKneeSpacing = 0.05;  // fraction of the height
 
 struct PartVoxels {
   std::vector<Eigen::Vector3d> points[kNumParts + 1];
@@ -156,6 +166,9 @@ std::string standingPoseProblem(const Skeleton& s, double H) {
     return "head, neck and pelvis are not stacked upright";
   if (std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z()) > s[Joint::Pelvis].z() + 0.05 * H) return "a knee above the pelvis";
   if (std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()) > 0.2 * H) return "no foot near the floor";
+  // One thigh's voxels took in the other leg's knee (MakeHuman 07_01 walking, frame 101: the knees
+  // 0.046 H apart, the left one 29 cm from its own).
+  if ((s[Joint::LKnee] - s[Joint::RKnee]).norm() < kMinKneeSpacing * H) return "the two knees coincide";
   for (const auto& [knee, ankle] : {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
     const Eigen::Vector3d shin = s[ankle] - s[knee];
     // A shin more than 60 degrees from straight down: the lower leg's voxels took in the other
@@ -273,7 +286,12 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
     const Eigen::Vector3d half = 0.5 * (measured[l] - measured[r]);
     const auto [lo, hi] = boneLengthRange(l);
     const double w = std::clamp(half.norm(), lo * H, hi * H);
-    const Eigen::Vector3d offset = mid - measured[centre];  // e.g. the shoulders sit a little below the neck
+    Eigen::Vector3d offset = mid - measured[centre];  // e.g. the shoulders sit a little below the neck
+    if (l == Joint::LShoulder) {
+      const Eigen::Vector3d up = (s[Joint::Neck] - s[Joint::Pelvis]).normalized();
+      const double along = offset.dot(up);
+      offset += (std::clamp(along, -kMaxShoulderDrop * H, kMaxShoulderRise * H) - along) * up;
+    }
     s.set(l, s[centre] + offset + half.normalized() * w);
     s.set(r, s[centre] + offset - half.normalized() * w);
   }
