@@ -73,6 +73,31 @@ Eigen::Vector3d truthFacing(const Skeleton& truth) {
   return left.cross(Eigen::Vector3d::UnitZ()).normalized();
 }
 
+// Two lower legs standing on the floor, labelled left and right shin: a column of 2 cm voxels
+// 0.45 m high around each of `ankles`, and a foot from each along its `toes` direction.
+LabelledCloud twoShins(const Eigen::Vector2d ankles[2], const Eigen::Vector2d toes[2]) {
+  LabelledCloud cloud;
+  auto add = [&](const Eigen::Vector3d& p, BodyPart part) {
+    VoxelPoint v;
+    v.x = static_cast<float>(p.x()), v.y = static_cast<float>(p.y()), v.z = static_cast<float>(p.z());
+    v.label = static_cast<std::uint32_t>(idx(part));
+    cloud.push_back(v);
+  };
+  for (int leg = 0; leg < 2; ++leg) {
+    const BodyPart part = leg == 0 ? BodyPart::LLowerLeg : BodyPart::RLowerLeg;
+    const Eigen::Vector2d toe = toes[leg].normalized(), side(-toe.y(), toe.x());
+    for (double z = 0.01; z < 0.45; z += 0.02)
+      for (double a = -0.04; a <= 0.04; a += 0.02)
+        for (double b = -0.04; b <= 0.04; b += 0.02) add(Eigen::Vector3d(ankles[leg].x() + a, ankles[leg].y() + b, z), part);
+    for (double along = 0.06; along <= 0.20; along += 0.02)
+      for (double across = -0.04; across <= 0.04; across += 0.02) {
+        const Eigen::Vector2d p = ankles[leg] + along * toe + across * side;
+        add(Eigen::Vector3d(p.x(), p.y(), 0.01), part);
+      }
+  }
+  return cloud;
+}
+
 }  // namespace
 
 TEST_CASE("Step 1: DT, torso PCA and the rectangle-constrained root on a rendered neutral pose", "[init]") {
@@ -371,13 +396,35 @@ TEST_CASE("the facing from the feet points where the subject faces, through a wa
     LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
     labelByNearestPart(cloud, truth);
     const Eigen::Vector3d forward = truthFacing(truth);
-    const Eigen::Vector3d facing = facingFromFeet(cloud, 1.75, -forward);
-    CAPTURE(f, facing.transpose().eval(), forward.transpose().eval());
-    if (facing.dot(forward) > std::cos(45 * M_PI / 180)) ++right;
+    const std::optional<Eigen::Vector3d> facing = facingFromFeet(cloud, 1.75, -forward);
+    CAPTURE(f, forward.transpose().eval());
+    if (facing && facing->dot(forward) > std::cos(45 * M_PI / 180)) ++right;
   }
   // Every frame within 45 degrees. (A regression guard: the foot's centroid, the rule until session
   // 11, passes here too; it failed on the MakeHuman combo's frame 38, where this rule does not.)
   CHECK(right == frames);
+}
+
+TEST_CASE("the facing from the feet is refused when the two feet point opposite ways", "[init]") {
+  const Eigen::Vector2d apart[2] = {{0.1, 0.0}, {-0.1, 0.0}};
+  const Eigen::Vector3d fallback(1, 0, 0);
+  const Eigen::Vector2d ahead[2] = {{0, -1}, {0.2, -1}};  // both towards -y, the right one turned out
+  const auto facing = facingFromFeet(twoShins(apart, ahead), 1.75, fallback);
+  REQUIRE(facing);
+  CHECK(facing->dot(Eigen::Vector3d(0, -1, 0)) > std::cos(20 * M_PI / 180));  // the mean of 0 and 11 degrees, and the toes' corners
+  const Eigen::Vector2d opposite[2] = {{0, -1}, {0, 1}};
+  CHECK_FALSE(facingFromFeet(twoShins(apart, opposite), 1.75, fallback));
+}
+
+TEST_CASE("the side votes measure how far the labelled-left shin lies to the subject's left", "[init]") {
+  // Facing -y, the subject's left (up x forward) is +x.
+  const Eigen::Vector3d facing(0, -1, 0);
+  const Eigen::Vector2d toes[2] = {{0, -1}, {0, -1}};
+  const Eigen::Vector2d apart[2] = {{0.06, 0.0}, {-0.06, 0.0}}, swapped[2] = {{-0.06, 0.0}, {0.06, 0.0}};
+  const Eigen::Vector2d in_line[2] = {{0.0, -0.3}, {0.005, 0.3}};  // a stride, the feet in line
+  CHECK(sideVotes(twoShins(apart, toes), facing).shins == Approx(0.12).margin(0.005));
+  CHECK(sideVotes(twoShins(swapped, toes), facing).shins == Approx(-0.12).margin(0.005));
+  CHECK(std::abs(sideVotes(twoShins(in_line, toes), facing).shins) < 0.01);
 }
 
 TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phantom volume", "[init]") {

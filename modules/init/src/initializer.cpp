@@ -1,6 +1,7 @@
 #include "voxcap/init/initializer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +16,11 @@
 namespace fs = std::filesystem;
 
 namespace voxcap {
+namespace {
+
+constexpr double kMinShinsAcross = 0.012;  // fraction of the height: 2 cm at 1.75 m
+
+}  // namespace
 
 cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which) {
   cv::Mat out = labels.clone();
@@ -123,8 +129,20 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   for (const VoxelPoint& v : *r.voxels) body += Eigen::Vector3d(v.x, v.y, v.z);
   body /= static_cast<double>(r.voxels->size());
   // Without usable feet, assume the chosen view sees the subject's front.
-  const Eigen::Vector3d facing = facingFromFeet(*r.voxels, r.height, rig_.cameras[r.view].centre() - body);
-  resolveSides(*r.voxels, facing);
+  const std::optional<Eigen::Vector3d> facing = facingFromFeet(*r.voxels, r.height, rig_.cameras[r.view].centre() - body);
+  if (!facing) {
+    r.reason = "the feet point opposite ways: the facing, and so left from right, is not known";
+    return r;
+  }
+  resolveSides(*r.voxels, *facing);
+  // Left from right by the shins needs them apart across the facing: in a stride with the feet in
+  // line a few degrees of facing decide it (CMU 07_01 frame 92: 0.4 cm, the shins swapped, 172 mm;
+  // 4 cm and more on every other frame our captures accept).
+  if (const double across = sideVotes(*r.voxels, *facing).shins; across < kMinShinsAcross * r.height) {
+    r.reason = "the shins lie in line (" + std::to_string(static_cast<int>(std::lround(100 * across))) +
+               " cm apart across the facing): which is left is not known";
+    return r;
+  }
 
   // With the sides known in 3D, the other well-spread views vote too.
   labels = sideMatchedLabels(r, *r.voxels);

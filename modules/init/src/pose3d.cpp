@@ -29,6 +29,11 @@ constexpr double kMaxShoulderDrop = 0.06, kMaxShoulderRise = 0.03;
 // synthetic bodies (truth 0.50): the knees 3-6 cm low.
 constexpr double kThighShareOfLeg = 0.245 / 0.491;
 
+// The two feet's toe vectors (facingFromFeet) contradict each other when their sum is shorter than
+// this fraction of their lengths' sum: 0.08 on the built-in combo's frame 16, mirrored at 243 mm
+// until session 12; 0.23 and more on every other frame our captures accept.
+constexpr double kMinToeAgreement = 0.15;
+
 // A standing subject's shins point down: within 60 degrees of the vertical (cos 60 = 0.5).
 constexpr double kMinShinDownCos = 0.5;
 
@@ -88,8 +93,9 @@ std::pair<double, double> boneLengthRange(Joint j) {
   }
 }
 
-Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback) {
+std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback) {
   Eigen::Vector3d forward = Eigen::Vector3d::Zero();
+  double toes_length = 0;
   for (BodyPart leg : {BodyPart::LLowerLeg, BodyPart::RLowerLeg}) {
     std::vector<Eigen::Vector3d> pts;
     double lo = 1e9;
@@ -110,12 +116,14 @@ Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const 
     for (const auto& p : foot)
       if ((horizontal(p) - above).squaredNorm() > (toe - above).squaredNorm()) toe = horizontal(p);
     forward += toe - above;
+    toes_length += (toe - above).norm();
   }
+  if (forward.norm() < kMinToeAgreement * toes_length) return std::nullopt;  // the feet point opposite ways
   if (forward.norm() < 0.02) return horizontal(fallback).normalized();
   return forward.normalized();
 }
 
-LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
+SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing) {
   const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(facing);
   const PartVoxels parts(cloud);
   const Eigen::Vector3d torso = centroid(parts.of(BodyPart::Torso));
@@ -129,13 +137,22 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
     }
     return v;
   };
+  SideVotes votes;
+  votes.arms = vote({BodyPart::LUpperArm, BodyPart::LLowerArm});
+  votes.legs = vote({BodyPart::LUpperLeg, BodyPart::LLowerLeg});
+  votes.shins = vote({BodyPart::LLowerLeg});
+  return votes;
+}
+
+LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
   // The shins on their own: seen at an angle, a walker's legs cross in depth, and the view's image
   // side that holds one thigh holds the other leg's shin (CMU 07_01 walking: 123 -> 88 mm). The
   // arms, judged the same way, changed nothing.
+  const SideVotes votes = sideVotes(cloud, facing);
   LimbSides swap;
-  swap.arms = vote({BodyPart::LUpperArm, BodyPart::LLowerArm}) < 0;
-  swap.thighs = vote({BodyPart::LUpperLeg, BodyPart::LLowerLeg}) < 0;
-  swap.shins = vote({BodyPart::LLowerLeg}) < 0;
+  swap.arms = votes.arms < 0;
+  swap.thighs = votes.legs < 0;
+  swap.shins = votes.shins < 0;
   if (swap.arms || swap.thighs || swap.shins)
     for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), swap)));
   return swap;

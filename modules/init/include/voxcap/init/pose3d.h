@@ -30,8 +30,9 @@ struct Pose3d {
 };
 
 // The subject's facing direction (unit, horizontal) from the feet; `fallback` when the feet do not
-// tell (flat or missing).
-Eigen::Vector3d facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback);
+// tell (flat or missing); none when they contradict each other, pointing opposite ways (the foot
+// voxels of one leg took in the other foot, or the visual hull's phantom volume between them).
+std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback);
 
 // Which left/right pairs a side swap applies to: the arms (upper and lower), the thighs, the shins.
 struct LimbSides {
@@ -41,8 +42,16 @@ struct LimbSides {
 // The part on the other side (LUpperArm <-> RUpperArm) if it belongs to a pair in `which`, else `p`.
 BodyPart mirrorPart(BodyPart p, LimbSides which);
 
-// Swaps left/right labels in `cloud` where the labelled left lies on the subject's right: the arms
-// as one (upper and lower), the thighs with the legs as one, the shins on their own; says which.
+// How far (metres) the labelled-left segments lie to the subject's left of the labelled-right ones,
+// seen facing `facing`: the arms (upper and lower), the legs (thighs and shins), the shins alone.
+struct SideVotes {
+  double arms = 0, legs = 0, shins = 0;
+};
+SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing);
+
+// Swaps left/right labels in `cloud` where the labelled left lies on the subject's right
+// (sideVotes): the arms as one (upper and lower), the thighs with the legs as one, the shins on
+// their own; says which.
 LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing);
 
 // The chest's widest horizontal direction (unit, sign free), from the voxels around the torso axis
