@@ -23,6 +23,9 @@ Eigen::Vector2d centroidXY(const std::vector<Eigen::Vector3f>& pts) {
 TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height, const std::vector<Ray>& rays,
                               const Box3d& volume) {
   TemplateInit out;
+  // On the whole cloud, phantom islands included, unlike fitBodyToVoxels: on the subject's largest
+  // component alone (session 12) tracking lost on the cases that start from the template (MakeHuman
+  // 02_03 with three cameras 49.3 -> 55.7 mm, MakeHuman 12_03 83.0 -> 86.1).
   const auto [all, boundary] = fitVoxels(cloud);
   double top = -1e9;
   for (const auto& p : all) top = std::max(top, static_cast<double>(p.z()));

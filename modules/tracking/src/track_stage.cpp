@@ -8,6 +8,7 @@
 
 #include "voxcap/carving/voxel_grid.h"
 #include "voxcap/init/body_fit.h"
+#include "voxcap/init/pose3d.h"
 #include "voxcap/init/template_init.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
@@ -153,6 +154,11 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     o.volume = tracker_->options().articulated.volume;
     if (r.ok) o.across = r.across;
     fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
+    // As init.silhouette does: the fit can turn a poorly labelled limb further wrong.
+    if (const std::string problem = r.ok ? standingPoseProblem(pose, r.height) : std::string(); !problem.empty()) {
+      spdlog::info("track.hierarchical: frame {}: re-initialisation refused: the fitted pose: {}", f, problem);
+      return out;
+    }
   }
   tracker_->reset(pose, model);
   out.pose = pose;
