@@ -55,7 +55,8 @@ struct ArticulatedFitOptions {
   Box3d volume;
   // The floor (the volume's bottom) is no edge of what the cameras see but a known empty half
   // space: with this set, model points below it are asked to lie near voxels like any other, so a
-  // leg cannot sink through it (the initial fit, body_fit.h).
+  // leg cannot sink through it (the initial fit, body_fit.h). Tracking leaves it off: set there
+  // (session 12), MakeHuman 02_03 with three cameras went 49.3 -> 76.2 mm (MakeHuman combo 43.7 -> 42.8).
   bool floor = false;
   // The Jacobian: analytic (the voxel, model-sample and ray rows from their points' gradients), or
   // by forward differences (every column recomputed; kept to check the analytic one against).
