@@ -59,8 +59,9 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing);
 std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose);
 
 // What makes `pose` implausible for a subject standing, as the paper's initialisation needs, in words;
-// empty if nothing: head, neck and pelvis stacked upright, the knees below the pelvis, a foot near
-// the floor (z = 0), each shin within 60 degrees of straight down. `height`: the subject's, metres.
+// empty if nothing: head, neck and pelvis stacked upright, the knees below the pelvis and a knee's
+// breadth apart, a foot near the floor (z = 0), each shin within 60 degrees of straight down.
+// `height`: the subject's, metres.
 std::string standingPoseProblem(const Skeleton& pose, double height);
 
 // Needs a cloud whose labels already follow the subject's sides. Refuses a result that
