@@ -427,6 +427,40 @@ TEST_CASE("the side votes measure how far the labelled-left shin lies to the sub
   CHECK(std::abs(sideVotes(twoShins(in_line, toes), facing).shins) < 0.01);
 }
 
+TEST_CASE("a stride whose feet stand in line is refused: which shin is left is not known", "[init]") {
+  // Walking frames rendered into he4, and the same frames with the knees and ankles moved across
+  // onto the pelvis's line of travel, the feet in line: Step 6 waits for another frame there
+  // rather than guess the shins' sides (CMU 07_01 frame 92: 0.4 cm apart, its shins swapped).
+  const Rig rig = rigPreset("he4");
+  test::TempDir dir;
+  const Initializer init(rig, InitOptions{}, dir.path());
+  auto run = [&](const Skeleton& pose) {
+    const auto body = proceduralBody(pose, BodyBuild{});
+    SilhouetteSet sil;
+    for (const Camera& cam : rig.cameras) {
+      cv::Mat m;
+      BodyRenderer(cam).render(body, m);
+      sil.masks.push_back(m);
+    }
+    return init.run(sil);
+  };
+  const auto walk = builtinMotion("walk", 60, 60);
+  for (int f : {21, 24}) {
+    const Skeleton& truth = walk.frames[f];
+    const InitResult as_walked = run(truth);
+    CAPTURE(f, as_walked.reason);
+    REQUIRE(as_walked.ok);
+    CHECK((as_walked.pose[Joint::LAnkle] - truth[Joint::LAnkle]).norm() < (as_walked.pose[Joint::LAnkle] - truth[Joint::RAnkle]).norm());
+    Skeleton in_line = truth;
+    const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(truthFacing(truth));
+    for (Joint j : {Joint::LKnee, Joint::RKnee, Joint::LAnkle, Joint::RAnkle})
+      in_line.set(j, truth[j] - (truth[j] - truth[Joint::Pelvis]).dot(left) * left);
+    const InitResult r = run(in_line);
+    CHECK_FALSE(r.ok);
+    CHECK_THAT(r.reason, Catch::Contains("in line"));
+  }
+}
+
 TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phantom volume", "[init]") {
   // The voxels of a standing frame labelled with the generator's parts; then a phantom blob ahead
   // of and between the feet at shin height, labelled left shin, as a visual hull from four diagonal
