@@ -58,6 +58,18 @@ void labelByNearestPart(LabelledCloud& cloud, const Skeleton& truth) {
   }
 }
 
+// The procedural body at `pose`, its silhouette in every camera of `rig`.
+SilhouetteSet renderedSilhouettes(const Rig& rig, const Skeleton& pose) {
+  const auto body = proceduralBody(pose, BodyBuild{});
+  SilhouetteSet sil;
+  for (const Camera& cam : rig.cameras) {
+    cv::Mat m;
+    BodyRenderer(cam).render(body, m);
+    sil.masks.push_back(m);
+  }
+  return sil;
+}
+
 // `start` fitted to the 2 cm voxels `cloud` with `options`, its body model made from it.
 Skeleton fittedBody(const LabelledCloud& cloud, const Skeleton& start, const BodyFitOptions& options) {
   BodyModel model = BodyModel::fromSkeleton(start);
@@ -240,13 +252,7 @@ TEST_CASE("the initial 3D pose of a standing frame is within 90 mm (Eq. 7) with 
   // the stepping leg for an arm and still came within 90 mm; it now refuses that view.)
   const Rig rig = rigPreset("he4");
   const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
-  const auto body = proceduralBody(truth, BodyBuild{});
-  SilhouetteSet sil;
-  for (const Camera& cam : rig.cameras) {
-    cv::Mat m;
-    BodyRenderer(cam).render(body, m);
-    sil.masks.push_back(m);
-  }
+  const SilhouetteSet sil = renderedSilhouettes(rig, truth);
   test::TempDir dir;
   Initializer init(rig, InitOptions{}, dir.path());
   const InitResult r = init.run(sil);
@@ -434,16 +440,7 @@ TEST_CASE("a stride whose feet stand in line is refused: which shin is left is n
   const Rig rig = rigPreset("he4");
   test::TempDir dir;
   const Initializer init(rig, InitOptions{}, dir.path());
-  auto run = [&](const Skeleton& pose) {
-    const auto body = proceduralBody(pose, BodyBuild{});
-    SilhouetteSet sil;
-    for (const Camera& cam : rig.cameras) {
-      cv::Mat m;
-      BodyRenderer(cam).render(body, m);
-      sil.masks.push_back(m);
-    }
-    return init.run(sil);
-  };
+  auto run = [&](const Skeleton& pose) { return init.run(renderedSilhouettes(rig, pose)); };
   const auto walk = builtinMotion("walk", 60, 60);
   for (int f : {21, 24}) {
     const Skeleton& truth = walk.frames[f];
