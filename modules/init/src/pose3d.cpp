@@ -1,15 +1,18 @@
 #include "voxcap/init/pose3d.h"
-#include "voxcap/init/region_model.h"
-#include "voxcap/carving/voxel_cells.h"
-#include "voxcap/core/principal_axis.h"
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <vector>
+
+#include "part_voxels.h"
+#include "voxcap/carving/voxel_cells.h"
+#include "voxcap/init/region_model.h"
 
 namespace voxcap {
 namespace {
+
+using init_detail::centroid;
+using init_detail::PartVoxels;
 
 // The torso/upper-arm junction runs down the side of the torso from the top of the shoulder to the
 // armpit (further still when the arm hangs by the body); the shoulder joint is near its top. Taken
@@ -29,11 +32,6 @@ constexpr double kMaxShoulderDrop = 0.06, kMaxShoulderRise = 0.03;
 // synthetic bodies (truth 0.50): the knees 3-6 cm low.
 constexpr double kThighShareOfLeg = 0.245 / 0.491;
 
-// The two feet's toe vectors (facingFromFeet) contradict each other when their sum is shorter than
-// this fraction of their lengths' sum: 0.08 on the built-in combo's frame 16, mirrored at 243 mm
-// until session 12; 0.23 and more on every other frame our captures accept.
-constexpr double kMinToeAgreement = 0.15;
-
 // A standing subject's shins point down: within 60 degrees of the vertical (cos 60 = 0.5).
 constexpr double kMinShinDownCos = 0.5;
 
@@ -41,37 +39,7 @@ constexpr double kMinShinDownCos = 0.5;
 // the truths of all our captures keep them 0.07 H apart or more.
 constexpr double kMinKneeSpacing = 0.05;  // fraction of the height
 
-struct PartVoxels {
-  std::vector<Eigen::Vector3d> points[kNumParts + 1];
-  explicit PartVoxels(const LabelledCloud& c) {
-    for (const VoxelPoint& v : c)
-      if (v.label <= static_cast<std::uint32_t>(kNumParts)) points[v.label].emplace_back(v.x, v.y, v.z);
-  }
-  const std::vector<Eigen::Vector3d>& of(BodyPart p) const { return points[idx(p)]; }
-};
-
-Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& pts) {
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  for (const auto& p : pts) s += p;
-  return pts.empty() ? s : Eigen::Vector3d(s / pts.size());
-}
-
-Eigen::Vector3d horizontal(Eigen::Vector3d v) {
-  v.z() = 0;
-  return v;
-}
-
 }  // namespace
-
-BodyPart mirrorPart(BodyPart p, LimbSides which) {
-  const int i = idx(p);
-  const bool arm = i >= idx(BodyPart::LUpperArm) && i <= idx(BodyPart::RLowerArm);
-  const bool thigh = p == BodyPart::LUpperLeg || p == BodyPart::RUpperLeg;
-  const bool shin = p == BodyPart::LLowerLeg || p == BodyPart::RLowerLeg;
-  // L/R pairs are adjacent ids, the left one odd: 3/4, 5/6, 7/8, 9/10.
-  if ((arm && which.arms) || (thigh && which.thighs) || (shin && which.shins)) return static_cast<BodyPart>(i % 2 ? i + 1 : i - 1);
-  return p;
-}
 
 std::pair<double, double> boneLengthRange(Joint j) {
   // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
@@ -91,91 +59,6 @@ std::pair<double, double> boneLengthRange(Joint j) {
     case Joint::LHip: case Joint::RHip: return {0.045, 0.058};
     default: return {0.0, 0.0};
   }
-}
-
-std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback) {
-  Eigen::Vector3d forward = Eigen::Vector3d::Zero();
-  double toes_length = 0;
-  for (BodyPart leg : {BodyPart::LLowerLeg, BodyPart::RLowerLeg}) {
-    std::vector<Eigen::Vector3d> pts;
-    double lo = 1e9;
-    for (const VoxelPoint& v : cloud)
-      if (v.label == static_cast<std::uint32_t>(idx(leg))) pts.emplace_back(v.x, v.y, v.z), lo = std::min(lo, static_cast<double>(v.z));
-    if (pts.size() < 10) continue;
-    std::vector<Eigen::Vector3d> foot, shin;
-    for (const auto& p : pts) {
-      if (p.z() < lo + 0.035 * height) foot.push_back(p);
-      else if (p.z() > lo + 0.06 * height && p.z() < lo + 0.09 * height) shin.push_back(p);  // just above the foot
-    }
-    if (foot.size() < 4 || shin.size() < 4) continue;
-    // Towards the toe: the foot voxel farthest from the shin, seen from above. The foot's centroid
-    // lies only a few centimetres ahead of the ankle, less than a leaning shin moves it (until
-    // session 11: the MakeHuman combo's frame 38, its upper body mirrored at 300 mm).
-    const Eigen::Vector3d above = horizontal(centroid(shin));
-    Eigen::Vector3d toe = above;
-    for (const auto& p : foot)
-      if ((horizontal(p) - above).squaredNorm() > (toe - above).squaredNorm()) toe = horizontal(p);
-    forward += toe - above;
-    toes_length += (toe - above).norm();
-  }
-  if (forward.norm() < kMinToeAgreement * toes_length) return std::nullopt;  // the feet point opposite ways
-  if (forward.norm() < 0.02) return horizontal(fallback).normalized();
-  return forward.normalized();
-}
-
-SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing) {
-  const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(facing);
-  const PartVoxels parts(cloud);
-  const Eigen::Vector3d torso = centroid(parts.of(BodyPart::Torso));
-  // How far the labelled-left segments lie to the subject's left of the labelled-right ones.
-  auto vote = [&](std::initializer_list<BodyPart> lefts) {
-    double v = 0;
-    for (BodyPart p : lefts) {
-      const BodyPart r = mirrorPart(p, {true, true, true});
-      if (!parts.of(p).empty()) v += (centroid(parts.of(p)) - torso).dot(left);
-      if (!parts.of(r).empty()) v -= (centroid(parts.of(r)) - torso).dot(left);
-    }
-    return v;
-  };
-  SideVotes votes;
-  votes.arms = vote({BodyPart::LUpperArm, BodyPart::LLowerArm});
-  votes.legs = vote({BodyPart::LUpperLeg, BodyPart::LLowerLeg});
-  votes.shins = vote({BodyPart::LLowerLeg});
-  return votes;
-}
-
-LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
-  // The shins on their own: seen at an angle, a walker's legs cross in depth, and the view's image
-  // side that holds one thigh holds the other leg's shin (CMU 07_01 walking: 123 -> 88 mm). The
-  // arms, judged the same way, changed nothing.
-  const SideVotes votes = sideVotes(cloud, facing);
-  LimbSides swap;
-  swap.arms = votes.arms < 0;
-  swap.thighs = votes.legs < 0;
-  swap.shins = votes.shins < 0;
-  if (swap.arms || swap.thighs || swap.shins)
-    for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), swap)));
-  return swap;
-}
-
-std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose) {
-  // The voxels 45% to 70% of the way up from pelvis to neck (below the shoulders, above the hips),
-  // within 30 cm of the torso's axis, whatever their labels: the one view's Step 2 gives the chest's
-  // sides to the arms' regions, and the torso's label alone ran along that view's line of sight
-  // (procedural gestures 31 -> 44 mm). Arms by the body only add to the width. MakeHuman gestures
-  // 96 -> 82 mm with this axis; within 20 cm 92 mm, within 40 cm 83. Until session 11 the band was
-  // 55-80%, where an arm reaching forward at shoulder height turned the axis towards it (MakeHuman
-  // gestures: the shoulders turned 30 degrees; 50.0 -> 41.2 mm with squareTorso's 45-degree check).
-  const Eigen::Vector3d mid = 0.5 * (pose[Joint::Neck] + pose[Joint::Pelvis]);
-  const double z0 = pose[Joint::Pelvis].z(), dz = pose[Joint::Neck].z() - z0;
-  std::vector<Eigen::Vector2d> chest;
-  for (const VoxelPoint& v : cloud) {
-    const Eigen::Vector2d p(v.x, v.y);
-    if (v.z >= z0 + 0.45 * dz && v.z <= z0 + 0.70 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p);
-  }
-  if (chest.size() < 20) return std::nullopt;
-  const Eigen::Vector2d a = principalAxis(chest).axis;
-  return Eigen::Vector3d(a.x(), a.y(), 0.0);
 }
 
 std::string standingPoseProblem(const Skeleton& s, double H) {

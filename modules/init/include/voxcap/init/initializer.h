@@ -19,6 +19,7 @@
 
 #include "voxcap/carving/lookup_table.h"
 #include "voxcap/init/pose3d.h"
+#include "voxcap/init/sides.h"
 #include "voxcap/init/region_model.h"
 #include "voxcap/pipeline/payload.h"
 
