@@ -36,7 +36,7 @@ struct BodyFitOptions {
   // prior's.
   // 0 (re-initialisations, which keep the subject's lengths): lengths kept.
   double height = 0;
-  // The subject's left-right axis (unit, horizontal, sign free), if known (chestAcross, pose3d.h):
+  // The subject's left-right axis (unit, horizontal, sign free), if known (chestAcross, sides.h):
   // the shoulders and hips are squared to it rather than to their own line.
   std::optional<Eigen::Vector3d> across;
 };
