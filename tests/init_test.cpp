@@ -58,9 +58,8 @@ void labelByNearestPart(LabelledCloud& cloud, const Skeleton& truth) {
   }
 }
 
-// The procedural body at `pose`, its silhouette in every camera of `rig`.
-SilhouetteSet renderedSilhouettes(const Rig& rig, const Skeleton& pose) {
-  const auto body = proceduralBody(pose, BodyBuild{});
+// `body`'s silhouette in every camera of `rig`.
+SilhouetteSet renderedSilhouettes(const Rig& rig, const std::vector<Ellipsoid>& body) {
   SilhouetteSet sil;
   for (const Camera& cam : rig.cameras) {
     cv::Mat m;
@@ -69,6 +68,9 @@ SilhouetteSet renderedSilhouettes(const Rig& rig, const Skeleton& pose) {
   }
   return sil;
 }
+
+// The procedural body at `pose`, its silhouette in every camera of `rig`.
+SilhouetteSet renderedSilhouettes(const Rig& rig, const Skeleton& pose) { return renderedSilhouettes(rig, proceduralBody(pose, BodyBuild{})); }
 
 // `start` fitted to the 2 cm voxels `cloud` with `options`, its body model made from it.
 Skeleton fittedBody(const LabelledCloud& cloud, const Skeleton& start, const BodyFitOptions& options) {
@@ -335,11 +337,17 @@ TEST_CASE("the sides are resolved in 3D for the arms and the legs apart", "[init
     LabelledCloud cloud = right;
     for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), exchanged)));
     CAPTURE(exchanged.arms, exchanged.thighs, exchanged.shins);
-    const LimbSides swapped = resolveSides(cloud, truthFacing(truth));
+    SideVotes after;
+    const LimbSides swapped = resolveSides(cloud, truthFacing(truth), &after);
     CHECK(swapped.arms == exchanged.arms);
     CHECK(swapped.thighs == exchanged.thighs);
     CHECK(swapped.shins == exchanged.shins);
     CHECK(differing(cloud) == 0);
+    // The votes it reports for the swapped labels are those the labels now give.
+    const SideVotes now = sideVotes(cloud, truthFacing(truth));
+    CHECK(after.arms == Approx(now.arms).margin(1e-6));
+    CHECK(after.legs == Approx(now.legs).margin(1e-6));
+    CHECK(after.shins == Approx(now.shins).margin(1e-6));
   }
 }
 
@@ -431,6 +439,26 @@ TEST_CASE("the side votes measure how far the labelled-left shin lies to the sub
   CHECK(sideVotes(twoShins(apart, toes), facing).shins == Approx(0.12).margin(0.005));
   CHECK(sideVotes(twoShins(swapped, toes), facing).shins == Approx(-0.12).margin(0.005));
   CHECK(std::abs(sideVotes(twoShins(in_line, toes), facing).shins) < 0.01);
+
+  // Thighs 0.3 m apart on their right sides above shins 0.12 m apart on the wrong ones (the legs
+  // crossing in depth): the shins alone are swapped, and the votes reported after are those of the
+  // swapped labels.
+  LabelledCloud legs = twoShins(swapped, toes);
+  for (double z = 0.51; z < 0.9; z += 0.02)
+    for (const auto& [x, part] : {std::make_pair(0.15, BodyPart::LUpperLeg), std::make_pair(-0.15, BodyPart::RUpperLeg)}) {
+      VoxelPoint v;
+      v.x = static_cast<float>(x), v.y = 0.0f, v.z = static_cast<float>(z);
+      v.label = static_cast<std::uint32_t>(idx(part));
+      legs.push_back(v);
+    }
+  SideVotes after;
+  const LimbSides swap = resolveSides(legs, facing, &after);
+  CHECK(swap.shins);
+  CHECK_FALSE(swap.thighs);
+  const SideVotes now = sideVotes(legs, facing);
+  CHECK(now.shins == Approx(0.12).margin(0.005));
+  CHECK(after.shins == Approx(now.shins).margin(1e-6));
+  CHECK(after.legs == Approx(now.legs).margin(1e-6));
 }
 
 TEST_CASE("a stride whose feet stand in line is refused: which shin is left is not known", "[init]") {
@@ -455,6 +483,35 @@ TEST_CASE("a stride whose feet stand in line is refused: which shin is left is n
     const InitResult r = run(in_line);
     CHECK_FALSE(r.ok);
     CHECK_THAT(r.reason, Catch::Contains("in line"));
+  }
+}
+
+TEST_CASE("a frame whose feet point opposite ways is refused: where the subject faces is not known", "[init]") {
+  // Walking frames rendered into he4, and the same frames with the left foot turned round about its
+  // ankle to point backwards: the feet give no facing, and Step 6 waits for another frame rather
+  // than take left from right from the chosen view's guess (the built-in combo's frame 16 was
+  // mirrored so, at 243 mm).
+  const Rig rig = rigPreset("he4");
+  test::TempDir dir;
+  const Initializer init(rig, InitOptions{}, dir.path());
+  const auto walk = builtinMotion("walk", 60, 60);
+  const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (int f : {21, 24}) {
+    const Skeleton& truth = walk.frames[f];
+    std::vector<Ellipsoid> body = proceduralBody(truth, BodyBuild{});
+    REQUIRE(init.run(renderedSilhouettes(rig, body)).ok);
+    // The left foot: the left shin's longest ellipsoid.
+    auto foot = body.end();
+    for (auto e = body.begin(); e != body.end(); ++e)
+      if (e->part == BodyPart::LLowerLeg && (foot == body.end() || e->radii.maxCoeff() > foot->radii.maxCoeff())) foot = e;
+    REQUIRE(foot != body.end());
+    const Eigen::Vector3d ankle = truth[Joint::LAnkle];
+    foot->centre = ankle + half_turn * (foot->centre - ankle);
+    foot->axes = half_turn * foot->axes;
+    const InitResult r = init.run(renderedSilhouettes(rig, body));
+    CAPTURE(f);
+    CHECK_FALSE(r.ok);
+    CHECK_THAT(r.reason, Catch::Contains("opposite ways"));
   }
 }
 

@@ -18,6 +18,8 @@
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/synth/generator.h"
+#include "voxcap/synth/procedural_body.h"
+#include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/tracking/tracker.h"
@@ -210,18 +212,31 @@ struct Attempts {
   std::vector<int> all, not_kept;
 };
 
+// What the default logger writes while one of these lives.
+class CapturedLog {
+ public:
+  CapturedLog() : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)) { spdlog::default_logger()->sinks().push_back(sink_); }
+  ~CapturedLog() { spdlog::default_logger()->sinks().pop_back(); }
+  std::string text() const { return text_.str(); }
+
+ private:
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
+};
+
 Attempts reinitAttempts(const std::string& dataset, const std::string& out, const std::vector<Override>& overrides) {
-  std::ostringstream log;
-  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
-  spdlog::default_logger()->sinks().push_back(sink);
-  Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages(), overrides);
-  RunOptions run;
-  run.out_dir = out;
-  run.progress = false;
-  runPipeline(p, Dataset::open(dataset), run);
-  spdlog::default_logger()->sinks().pop_back();
+  std::string log;
+  {
+    const CapturedLog captured;
+    Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages(), overrides);
+    RunOptions run;
+    run.out_dir = out;
+    run.progress = false;
+    runPipeline(p, Dataset::open(dataset), run);
+    log = captured.text();
+  }
   Attempts a;
-  std::istringstream lines(log.str());
+  std::istringstream lines(log);
   const std::regex frame_re("track.hierarchical: frame ([0-9]+): (.*)");
   std::smatch m;
   for (std::string line; std::getline(lines, line);) {
@@ -257,4 +272,72 @@ TEST_CASE("after a re-initialisation that is not kept, the next attempt waits re
     const auto later = std::upper_bound(patient.all.begin(), patient.all.end(), f);
     if (later != patient.all.end()) CHECK(*later >= f + 6);  // frames f+1 .. f+5 make no attempt
   }
+}
+
+namespace {
+
+// One frame as the track stage sees it: the procedural body at `pose` rendered into every camera of
+// `rig` (the silhouettes before it) and carved (its input cloud). `frames`: any frame set of the rig.
+FrameContext renderedFrame(const FrameSet& frames, const Rig& rig, const test::CarvedBody& carver, const Skeleton& pose, int f) {
+  FrameContext frame(frames);
+  SilhouetteSet sil;
+  sil.frame = f;
+  const auto body = proceduralBody(pose, BodyBuild{});
+  for (const Camera& cam : rig.cameras) {
+    cv::Mat mask;
+    BodyRenderer(cam).render(body, mask);
+    sil.masks.push_back(mask);
+  }
+  frame.latest.insert_or_assign(PayloadType::SilhouetteSet, sil);
+  CloudPayload cloud;
+  cloud.frame = f;
+  cloud.cloud.reset(new LabelledCloud(carver.carve(pose)));
+  cloud.voxel_size = carver.voxelSize();
+  frame.latest.insert_or_assign(PayloadType::Cloud, cloud);
+  return frame;
+}
+
+}  // namespace
+
+TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and tracking goes on", "[track_sequence]") {
+  // Tracking starts with legs a third of their length; a re-initialisation keeps the subject's bone
+  // lengths, so at walking frame 24 (one the initialiser accepts, init_test.cpp) its fitted pose has
+  // no foot near the floor: the stage refuses it, as init.silhouette does, and goes on tracking.
+  test::TempDir dir;
+  const Rig rig = rigPreset("he4");
+  test::writeDataset(dir.file("ds"), rig, {});
+  const FrameSet frames = Dataset::open(dir.file("ds"))->frame(0);
+  const test::CarvedBody carver(rig);
+  auto stage = builtinStages().create("track.hierarchical");
+  stage->options().set("reinit_fitness", "0.99");  // every tracked frame asks for one
+  StageContext context;
+  context.rig = rig;
+  context.cache_dir = dir.file("cache");
+  stage->initialize(context);
+
+  const auto walk = builtinMotion("walk", 60, 60);
+  Skeleton short_legs = walk.frames[21];
+  for (const LimbChain& leg : {kLimbChains[2], kLimbChains[3]}) {
+    const Skeleton& t = walk.frames[21];
+    short_legs.set(leg.b, t[leg.a] + (t[leg.b] - t[leg.a]) / 3);
+    short_legs.set(leg.c, short_legs[leg.b] + (t[leg.c] - t[leg.b]) / 3);
+  }
+  PosePayload first;
+  first.frame = 21;
+  first.pose = short_legs;
+  first.model = BodyModel::fromSkeleton(short_legs);
+  first.reinitialised = true;
+  FrameContext at21 = renderedFrame(frames, rig, carver, walk.frames[21], 21);
+  stage->process(first, at21);
+
+  PosePayload next;
+  next.frame = 24;
+  FrameContext at24 = renderedFrame(frames, rig, carver, walk.frames[24], 24);
+  const CapturedLog log;
+  const Payload out = stage->process(next, at24);
+  CAPTURE(log.text());
+  CHECK_THAT(log.text(), Catch::Contains("frame 24: re-initialisation refused: the fitted pose"));
+  const PosePayload& tracked = std::get<PosePayload>(out);
+  CHECK_FALSE(tracked.pose.empty());
+  CHECK_FALSE(tracked.reinitialised);
 }

@@ -85,7 +85,7 @@ SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing) {
   return votes;
 }
 
-LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
+LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, SideVotes* after) {
   // The shins on their own: seen at an angle, a walker's legs cross in depth, and the view's image
   // side that holds one thigh holds the other leg's shin (CMU 07_01 walking: 123 -> 88 mm). The
   // arms, judged the same way, changed nothing.
@@ -96,6 +96,14 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing) {
   swap.shins = votes.shins < 0;
   if (swap.arms || swap.thighs || swap.shins)
     for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), swap)));
+  if (after) {
+    // A swapped pair's vote changes sign (the torso's centroid stays); the legs' vote is the
+    // thighs' share (legs - shins) plus the shins'.
+    const double thighs = votes.legs - votes.shins;
+    after->arms = std::abs(votes.arms);
+    after->shins = std::abs(votes.shins);
+    after->legs = (swap.thighs ? -thighs : thighs) + after->shins;
+  }
   return swap;
 }
 

@@ -36,8 +36,9 @@ SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing);
 
 // Swaps left/right labels in `cloud` where the labelled left lies on the subject's right
 // (sideVotes): the arms as one (upper and lower), the thighs with the legs as one, the shins on
-// their own; says which.
-LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing);
+// their own; says which. `after`, if given, gets the votes of the labels as swapped (what
+// sideVotes would give on the result, without its second pass over the voxels).
+LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, SideVotes* after = nullptr);
 
 // The chest's widest horizontal direction (unit, sign free), from the voxels around the torso axis
 // between `pose`'s pelvis and neck: the subject's left-right axis. None with too few of them.
