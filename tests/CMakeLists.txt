@@ -12,7 +12,7 @@ target_compile_definitions(voxcap_testing PRIVATE
 # The generator's body rendered, carved and classified (for the init and tracking tests).
 add_library(voxcap_testing_carved STATIC support/carved_body.cpp)
 target_include_directories(voxcap_testing_carved PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(voxcap_testing_carved PUBLIC voxcap::synth voxcap::carving voxcap::voxel_classes)
+target_link_libraries(voxcap_testing_carved PUBLIC voxcap::synth voxcap::carving voxcap::voxel_classes voxcap::pipeline)
 
 voxcap_add_test(camera DEPS opencv_calib3d)
 voxcap_add_test(skeleton)
@@ -56,7 +56,7 @@ voxcap_add_test(exports DEPS voxcap::exports voxcap::motion)
 voxcap_add_test(report DEPS voxcap_builtin_stages voxcap::report voxcap::plot voxcap::synth opencv_videoio)
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(fitting DEPS voxcap::fitting voxcap::motion voxcap::eval)
-voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval voxcap_testing_carved)
+voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval voxcap_testing_carved voxcap_builtin_stages)
 voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap_testing_carved spdlog::spdlog)
 voxcap_add_test(silhouette DEPS voxcap_builtin_stages voxcap::silhouette voxcap::synth opencv_imgcodecs)
 voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs opencv_videoio)

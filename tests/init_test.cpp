@@ -3,6 +3,7 @@
 #include <functional>
 #include <opencv2/imgproc.hpp>
 
+#include "builtin_stages.h"
 #include "carved_body.h"
 #include "scene.h"
 #include "voxcap/eval/pose_error.h"
@@ -11,6 +12,7 @@
 #include "voxcap/init/template_init.h"
 #include "voxcap/init/region_model.h"
 #include "voxcap/init/skeleton2d.h"
+#include "voxcap/io/joints_csv.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/synth/procedural_body.h"
 #include "voxcap/synth/renderer.h"
@@ -646,4 +648,56 @@ TEST_CASE("the chest's widest direction is the subject's left-right axis, and th
   CHECK(turned_with < 12.0);
   CHECK(turned_with < turned_own - 5.0);
   CHECK(poseErrorMm(truth, squared) < 0.6 * poseErrorMm(truth, start));
+}
+
+TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pose of the frame", "[init]") {
+  // Walking frames 21 and 24 (both accepted by the initialiser) and a joints.csv that holds frame 21
+  // only: the truth with thighs and shins 10% short. Frame 21's pose keeps the file's leg lengths
+  // (the fit turns segments, never stretches them; the initialiser's own are the priors'); frame 24,
+  // which the file lacks, gives no pose.
+  test::TempDir dir;
+  const Rig rig = rigPreset("he4");
+  test::writeDataset(dir.file("ds"), rig, {});
+  const FrameSet frames = Dataset::open(dir.file("ds"))->frame(0);
+  const test::CarvedBody carver(rig);
+  const auto walk = builtinMotion("walk", 60, 60);
+  const Skeleton& truth = walk.frames[21];
+  Skeleton start = truth;
+  for (const LimbChain& leg : {kLimbChains[2], kLimbChains[3]}) {
+    start.set(leg.b, truth[leg.a] + 0.9 * (truth[leg.b] - truth[leg.a]));
+    start.set(leg.c, start[leg.b] + 0.9 * (truth[leg.c] - truth[leg.b]));
+  }
+  {
+    JointsCsvWriter file(dir.file("start.csv"));
+    file.write(21, start);
+    file.close();
+  }
+  auto stage = builtinStages().create("init.silhouette");
+  stage->options().set("every_frame", "true");
+  stage->options().set("fit_from", dir.file("start.csv"));
+  StageContext context;
+  context.rig = rig;
+  context.cache_dir = dir.file("cache");
+  stage->initialize(context);
+  auto run = [&](int f) {
+    FrameContext frame = carver.frame(frames, walk.frames[f], f);
+    return std::get<PosePayload>(stage->process(*frame.cloud(), frame));
+  };
+  const PosePayload at21 = run(21);
+  REQUIRE_FALSE(at21.pose.empty());
+  for (Joint j : {Joint::LKnee, Joint::RKnee, Joint::LAnkle, Joint::RAnkle}) {
+    CAPTURE(jointName(j));
+    CHECK(at21.pose.boneLength(j) == Approx(start.boneLength(j)).margin(1e-6));
+  }
+  CHECK(run(24).pose.empty());
+
+  // Without the fit there is nothing to start: the option says what it needs.
+  auto unfitted = builtinStages().create("init.silhouette");
+  unfitted->options().set("fit_body", "false");
+  unfitted->options().set("fit_from", dir.file("start.csv"));
+  CHECK_THROWS_WITH(unfitted->validate(), Catch::Contains("fit_from") && Catch::Contains("fit_body"));
+  // A file that cannot be read is named when the stage is prepared.
+  auto missing = builtinStages().create("init.silhouette");
+  missing->options().set("fit_from", dir.file("none.csv"));
+  CHECK_THROWS_WITH(missing->initialize(context), Catch::Contains("fit_from") && Catch::Contains("none.csv"));
 }

@@ -18,8 +18,6 @@
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/synth/generator.h"
-#include "voxcap/synth/procedural_body.h"
-#include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/tracking/tracker.h"
@@ -274,31 +272,6 @@ TEST_CASE("after a re-initialisation that is not kept, the next attempt waits re
   }
 }
 
-namespace {
-
-// One frame as the track stage sees it: the procedural body at `pose` rendered into every camera of
-// `rig` (the silhouettes before it) and carved (its input cloud). `frames`: any frame set of the rig.
-FrameContext renderedFrame(const FrameSet& frames, const Rig& rig, const test::CarvedBody& carver, const Skeleton& pose, int f) {
-  FrameContext frame(frames);
-  SilhouetteSet sil;
-  sil.frame = f;
-  const auto body = proceduralBody(pose, BodyBuild{});
-  for (const Camera& cam : rig.cameras) {
-    cv::Mat mask;
-    BodyRenderer(cam).render(body, mask);
-    sil.masks.push_back(mask);
-  }
-  frame.latest.insert_or_assign(PayloadType::SilhouetteSet, sil);
-  CloudPayload cloud;
-  cloud.frame = f;
-  cloud.cloud.reset(new LabelledCloud(carver.carve(pose)));
-  cloud.voxel_size = carver.voxelSize();
-  frame.latest.insert_or_assign(PayloadType::Cloud, cloud);
-  return frame;
-}
-
-}  // namespace
-
 TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and tracking goes on", "[track_sequence]") {
   // Tracking starts with legs a third of their length; a re-initialisation keeps the subject's bone
   // lengths, so at walking frame 24 (one the initialiser accepts, init_test.cpp) its fitted pose has
@@ -327,12 +300,12 @@ TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and t
   first.pose = short_legs;
   first.model = BodyModel::fromSkeleton(short_legs);
   first.reinitialised = true;
-  FrameContext at21 = renderedFrame(frames, rig, carver, walk.frames[21], 21);
+  FrameContext at21 = carver.frame(frames, walk.frames[21], 21);
   stage->process(first, at21);
 
   PosePayload next;
   next.frame = 24;
-  FrameContext at24 = renderedFrame(frames, rig, carver, walk.frames[24], 24);
+  FrameContext at24 = carver.frame(frames, walk.frames[24], 24);
   const CapturedLog log;
   const Payload out = stage->process(next, at24);
   CAPTURE(log.text());

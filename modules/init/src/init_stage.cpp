@@ -8,6 +8,7 @@
 #include "voxcap/init/body_fit.h"
 #include "voxcap/init/pose3d.h"
 #include "voxcap/init/template_init.h"
+#include "voxcap/io/joints_csv.h"
 
 namespace voxcap {
 
@@ -17,12 +18,14 @@ void InitStage::declareOptions(Options& options) {
   options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)", &fit_body_, true);
   options.add("template_after", "after this many unusable frames, initialise from a standing template fitted to the voxels (ours, template_init.h; 0: never)", &template_after_, 30);
   options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
+  options.add("fit_from", "diagnostic: a joints.csv whose pose of each frame the body fit starts from, instead of the initialiser's (given the truth: the fit's own error floor); empty: off", &fit_from_, "");
 }
 
 void InitStage::checkOptions() const {
   if (!(torso_threshold_ > 0 && torso_threshold_ < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
+  if (!fit_from_.empty() && !fit_body_) throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
 }
 
 void InitStage::prepare(const StageContext& context) {
@@ -31,6 +34,25 @@ void InitStage::prepare(const StageContext& context) {
   initializer_.reset();
   done_ = false;
   tries_ = 0;
+  fit_from_poses_.clear();
+  if (!fit_from_.empty()) {
+    try {
+      for (const PoseRow& row : readJointsCsv(fit_from_)) fit_from_poses_[row.frame] = row.pose;
+    } catch (const Error& e) {
+      throw optionError("fit_from", e.what());
+    }
+  }
+}
+
+bool InitStage::startFromFile(int frame, Skeleton& pose, BodyModel& model, std::string& reason) const {
+  const auto it = fit_from_poses_.find(frame);
+  if (it == fit_from_poses_.end() || !it->second.complete()) {
+    reason = "fit_from: " + fit_from_ + " has no complete pose for frame " + std::to_string(frame);
+    return false;
+  }
+  pose = it->second;
+  model.updateLengths(pose);
+  return true;
 }
 
 Payload InitStage::run(const Payload& input, FrameContext& frame) {
@@ -57,6 +79,11 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     o.volume = volume_;
     o.across = r.across;
     o.height = r.height;
+    if (!fit_from_.empty()) {
+      std::string why;
+      if (!startFromFile(cloud.frame, pose, model, why)) return refused(cloud, *sil, why);
+      o.height = 0;  // the file's bone lengths kept, the arms' too
+    }
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
     fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
     // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).

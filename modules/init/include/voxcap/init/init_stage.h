@@ -4,8 +4,15 @@
 // the following frames until one succeeds (Step 6) and logging which frame and why others failed;
 // after that it gives an empty pose that the tracker ignores. With `every_frame: true` it
 // initialises on every frame: the no-tracking baseline of the benchmarks.
+// With `fit_from: <joints.csv>` (a diagnostic) the body fit starts from that file's pose of each
+// frame instead of the initialiser's, with its bone lengths: given the capture's truth, what the
+// fit alone reaches, the floor under the initial-pose error (scripts/bench_init.sh). The
+// initialiser still decides which frames are usable; only the fitted pose's standing check
+// (standingPoseProblem) can then judge a frame otherwise.
 
+#include <map>
 #include <memory>
+#include <string>
 
 #include "voxcap/init/initializer.h"
 #include "voxcap/pipeline/stage.h"
@@ -33,7 +40,12 @@ class InitStage : public Stage {
   // template_after such frames the standing template is tried; after max_tries, an error.
   PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes, const std::string& reason);
 
+  // The fit's start on `frame` from fit_from's poses; false (and `reason`) when the file has none.
+  bool startFromFile(int frame, Skeleton& pose, BodyModel& model, std::string& reason) const;
+
   double torso_threshold_ = 0.5;
+  std::string fit_from_;
+  std::map<int, Skeleton> fit_from_poses_;
   bool every_frame_ = false, fit_body_ = true;
   int max_tries_ = 120, template_after_ = 30;
   StageContext context_;
