@@ -240,7 +240,7 @@ TEST_CASE("carve.sfs carves labelled silhouettes and its PCD dump reloads with l
   CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("option 'voxel_size' must be > 0"));
 }
 
-TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the carver's half-offset grid", "[carving]") {
+TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the carver's half-offset grid, and componentIds names each voxel's", "[carving]") {
   // Centres half a cell off the multiples of 2 cm, as the carver writes them (-1.59, -1.57, ...).
   const double size = 0.02;
   LabelledCloud cloud;
@@ -265,4 +265,14 @@ TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the
   CHECK(std::none_of(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 9; }));
   CHECK(std::count_if(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 5; }) == 4);
   CHECK(largestComponent(LabelledCloud(), size).empty());
+  // Every voxel's island: the block with its chain, and the phantom.
+  std::vector<int> sizes;
+  const std::vector<int> island = componentIds(cloud, size, &sizes);
+  REQUIRE(island.size() == cloud.size());
+  REQUIRE(sizes.size() == 2);
+  CHECK(sizes[island.front()] == 125 + 4);
+  CHECK(sizes[island.back()] == 27);
+  int misplaced = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) misplaced += (island[i] == island.back()) != (cloud[i].label == 9);
+  CHECK(misplaced == 0);
 }

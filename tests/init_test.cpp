@@ -114,7 +114,89 @@ LabelledCloud twoShins(const Eigen::Vector2d ankles[2], const Eigen::Vector2d to
   return cloud;
 }
 
+// Two standing feet on the 2 cm grid (centres at odd centimetres, as the carver writes them), every
+// voxel labelled torso: around each of `ankles` a shin column 0.45 m high and 8 cm across, and a
+// foot 4 cm high from 4 cm behind the ankle to 20 cm ahead along `toes`, 8 cm wide.
+LabelledCloud standingFeet(const Eigen::Vector2d ankles[2], const Eigen::Vector2d toes[2]) {
+  LabelledCloud cloud;
+  for (int i = -40; i < 40; ++i)
+    for (int j = -40; j < 40; ++j)
+      for (int k = 0; k < 23; ++k) {
+        const Eigen::Vector3d p(0.02 * i + 0.01, 0.02 * j + 0.01, 0.02 * k + 0.01);
+        bool inside = false;
+        for (int leg = 0; leg < 2; ++leg) {
+          const Eigen::Vector2d d = p.head<2>() - ankles[leg], toe = toes[leg].normalized();
+          const double along = d.dot(toe), across = std::abs(d.x() * toe.y() - d.y() * toe.x());
+          inside = inside || d.norm() <= 0.04 || (p.z() < 0.04 && along >= -0.04 && along <= 0.20 && across <= 0.04);
+        }
+        if (!inside) continue;
+        VoxelPoint v(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+        v.label = static_cast<std::uint32_t>(idx(BodyPart::Torso));
+        cloud.push_back(v);
+      }
+  return cloud;
+}
+
 }  // namespace
+
+TEST_CASE("feetPointing follows the soles' long axes away from the shins, labels aside", "[init]") {
+  const Eigen::Vector2d apart[2] = {{0.0, 0.12}, {0.0, -0.12}};
+  const double turn = 30 * M_PI / 180;
+  const Eigen::Vector2d turned(std::cos(turn), std::sin(turn));
+  const Eigen::Vector2d both[2] = {turned, turned};
+  const auto pointing = feetPointing(standingFeet(apart, both), 0.02, 1.75);
+  REQUIRE(pointing);
+  CHECK(pointing->head<2>().dot(turned) > std::cos(3 * M_PI / 180));
+  CHECK(pointing->z() == 0.0);
+  // A phantom island ahead of the feet, larger than either, with no shin above it is passed over.
+  LabelledCloud with_phantom = standingFeet(apart, both);
+  for (int i = 14; i < 28; ++i)
+    for (int j = -7; j < 7; ++j)
+      for (int k = 0; k < 2; ++k) with_phantom.push_back(VoxelPoint(0.02f * i + 0.01f, 0.02f * j + 0.01f, 0.02f * k + 0.01f));
+  const auto past_phantom = feetPointing(with_phantom, 0.02, 1.75);
+  REQUIRE(past_phantom);
+  CHECK(past_phantom->head<2>().dot(turned) > std::cos(3 * M_PI / 180));
+  // A foot on its toes (its sole's island round, under the shin) has no axis: the other tells alone.
+  auto nearAnkle = [&](const VoxelPoint& v, int leg) { return std::hypot(v.x - apart[leg].x(), v.y - apart[leg].y()) <= 0.041; };
+  LabelledCloud on_toes;
+  for (const VoxelPoint& v : standingFeet(apart, both))
+    if (nearAnkle(v, 1) || std::hypot(v.x - apart[0].x(), v.y - apart[0].y()) < 0.2) on_toes.push_back(v);
+  const auto one_foot = feetPointing(on_toes, 0.02, 1.75);
+  REQUIRE(one_foot);
+  CHECK(one_foot->head<2>().dot(turned) > std::cos(6 * M_PI / 180));  // one rasterised foot: 5 degrees
+  // Feet pointing opposite ways tell nothing, and neither do shins without feet.
+  const Eigen::Vector2d opposite[2] = {{1, 0}, {-1, 0}};
+  CHECK_FALSE(feetPointing(standingFeet(apart, opposite), 0.02, 1.75));
+  LabelledCloud shins_only;
+  for (const VoxelPoint& v : standingFeet(apart, both))
+    if (nearAnkle(v, 0) || nearAnkle(v, 1)) shins_only.push_back(v);
+  CHECK_FALSE(feetPointing(shins_only, 0.02, 1.75));
+}
+
+TEST_CASE("the left-right axis for the body fit runs across the feet, not where a reaching arm turns the chest", "[init]") {
+  // Two frames of the built-in gestures rendered into he4, an arm reaching forwards through the
+  // chest band: the chest's widest direction turns 26-27 degrees towards it (the MakeHuman gestures'
+  // such frames were initialised 28 degrees round, at 81 mm); the feet's axis stays within a degree.
+  const Rig rig = rigPreset("he4");
+  test::TempDir dir;
+  const Initializer init(rig, InitOptions{}, dir.path());
+  const auto gestures = builtinMotion("gestures", 120, 60);
+  auto degreesOff = [](const Eigen::Vector3d& axis, const Eigen::Vector3d& left) {
+    return std::acos(std::min(1.0, std::abs(axis.dot(left)))) * 180 / M_PI;
+  };
+  for (int f : {44, 70}) {
+    const Skeleton& truth = gestures.frames[f];
+    const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(truthFacing(truth));
+    const InitResult r = init.run(renderedSilhouettes(rig, truth));
+    CAPTURE(f, r.reason);
+    REQUIRE(r.ok);
+    REQUIRE(r.across);
+    CHECK(degreesOff(*r.across, left) < 3.0);
+    const auto chest = chestAcross(*r.voxels, r.pose);
+    REQUIRE(chest);
+    CHECK(degreesOff(*chest, left) > 15.0);  // what the fit squared the torso to until session 13
+  }
+}
 
 TEST_CASE("Step 1: DT, torso PCA and the rectangle-constrained root on a rendered neutral pose", "[init]") {
   const FrontView v;
@@ -653,8 +735,8 @@ TEST_CASE("the chest's widest direction is the subject's left-right axis, and th
 TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pose of the frame", "[init]") {
   // Walking frames 21 and 24 (both accepted by the initialiser) and a joints.csv that holds frame 21
   // only: the truth with thighs and shins 10% short. Frame 21's pose keeps the file's leg lengths
-  // (the fit turns segments, never stretches them; the initialiser's own are the priors'); frame 24,
-  // which the file lacks, gives no pose.
+  // (the fit turns segments, never stretches them; the initialiser's own are the priors') and its
+  // torso's shape (not squared first); frame 24, which the file lacks, gives no pose.
   test::TempDir dir;
   const Rig rig = rigPreset("he4");
   test::writeDataset(dir.file("ds"), rig, {});
@@ -667,6 +749,8 @@ TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pos
     start.set(leg.b, truth[leg.a] + 0.9 * (truth[leg.b] - truth[leg.a]));
     start.set(leg.c, start[leg.b] + 0.9 * (truth[leg.c] - truth[leg.b]));
   }
+  // ... and the left shoulder 4 cm up with its arm: a torso the fit must keep as the file has it.
+  for (Joint j : {Joint::LShoulder, Joint::LElbow, Joint::LWrist}) start.set(j, start[j] + Eigen::Vector3d(0, 0, 0.04));
   {
     JointsCsvWriter file(dir.file("start.csv"));
     file.write(21, start);
@@ -689,6 +773,9 @@ TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pos
     CAPTURE(jointName(j));
     CHECK(at21.pose.boneLength(j) == Approx(start.boneLength(j)).margin(1e-6));
   }
+  for (const auto& [a, b] : {std::make_pair(Joint::LShoulder, Joint::RShoulder), std::make_pair(Joint::LShoulder, Joint::RHip),
+                             std::make_pair(Joint::RShoulder, Joint::LHip), std::make_pair(Joint::Neck, Joint::LHip)})
+    CHECK((at21.pose[a] - at21.pose[b]).norm() == Approx((start[a] - start[b]).norm()).margin(1e-6));
   CHECK(run(24).pose.empty());
 
   // Without the fit there is nothing to start: the option says what it needs.

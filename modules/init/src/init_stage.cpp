@@ -82,7 +82,8 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     if (!fit_from_.empty()) {
       std::string why;
       if (!startFromFile(cloud.frame, pose, model, why)) return refused(cloud, *sil, why);
-      o.height = 0;  // the file's bone lengths kept, the arms' too
+      o.height = 0;            // the file's bone lengths kept, the arms' too
+      o.square_torso = false;  // and its shoulders and hips as they are
     }
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
     fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);

@@ -158,7 +158,15 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   }
   r.pose = p.pose;
   r.model = p.model;
-  r.across = chestAcross(*r.voxels, r.pose);
+  // The left-right axis for the body fit: across the feet, else the chest's widest direction, which
+  // an arm reaching forward at shoulder height turns (MakeHuman gestures: the torso 28 degrees
+  // round, 81 mm). Init alone, the feet's first (session 13): combo 27.1 -> 24.1 mm, gestures 22.7
+  // -> 20.4, CMU 07_01 40.6 -> 35.5, MakeHuman combo 40.2 -> 37.5, gestures 40.9 -> 34.1; 12_03
+  // 69.5 -> 70.9, MakeHuman 07_01 one frame at 42.4 -> two at 50.1.
+  if (const auto feet = feetPointing(*r.voxels, options_.voxel_size, r.height))
+    r.across = Eigen::Vector3d::UnitZ().cross(*feet);
+  else
+    r.across = chestAcross(*r.voxels, r.pose);
   r.ok = true;
   return r;
 }

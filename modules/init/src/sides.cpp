@@ -1,9 +1,12 @@
 #include "voxcap/init/sides.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "part_voxels.h"
+#include "voxcap/carving/components.h"
 #include "voxcap/core/principal_axis.h"
 
 namespace voxcap {
@@ -21,6 +24,12 @@ Eigen::Vector3d horizontal(Eigen::Vector3d v) {
   v.z() = 0;
   return v;
 }
+
+// feetPointing's foot: an island at least this many voxels, this many times as long as wide (the
+// standing feet of both synthetic bodies: 2.1-2.5), with a shin within this many metres above.
+constexpr int kMinFootVoxels = 8;
+constexpr double kMinFootElongation = 1.3;
+constexpr double kShinOverFoot = 0.12;
 
 }  // namespace
 
@@ -62,6 +71,45 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
   if (forward.norm() < kMinToeAgreement * toes_length) return std::nullopt;  // the feet point opposite ways
   if (forward.norm() < 0.02) return horizontal(fallback).normalized();
   return forward.normalized();
+}
+
+std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double voxel_size, double height) {
+  if (cloud.empty()) return std::nullopt;
+  double lo = 1e9;
+  for (const VoxelPoint& v : cloud) lo = std::min(lo, static_cast<double>(v.z));
+  LabelledCloud soles;
+  std::vector<Eigen::Vector2d> shins;
+  for (const VoxelPoint& v : cloud) {
+    if (v.z < lo + 0.035 * height) soles.push_back(v);
+    else if (v.z > lo + 0.06 * height && v.z < lo + 0.09 * height) shins.emplace_back(v.x, v.y);
+  }
+  std::vector<int> sizes;
+  const std::vector<int> island = componentIds(soles, voxel_size, &sizes);
+  std::vector<int> largest(sizes.size());
+  std::iota(largest.begin(), largest.end(), 0);
+  std::sort(largest.begin(), largest.end(), [&](int a, int b) { return sizes[a] > sizes[b]; });
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int feet = 0;
+  for (std::size_t k = 0; k < std::min<std::size_t>(2, largest.size()) && sizes[largest[k]] >= kMinFootVoxels; ++k) {
+    std::vector<Eigen::Vector2d> pts;
+    for (std::size_t i = 0; i < soles.size(); ++i)
+      if (island[i] == largest[k]) pts.emplace_back(soles[i].x, soles[i].y);
+    const PrincipalAxis2d a = principalAxis(pts);
+    const Eigen::Vector2d across(-a.axis.y(), a.axis.x());
+    double along2 = 0, across2 = 0;
+    for (const auto& p : pts) along2 += std::pow((p - a.mean).dot(a.axis), 2), across2 += std::pow((p - a.mean).dot(across), 2);
+    if (along2 < kMinFootElongation * kMinFootElongation * across2) continue;  // a heel, toes or a phantom: no axis
+    Eigen::Vector2d shin = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (const auto& p : shins)
+      if ((p - a.mean).norm() < kShinOverFoot) shin += p, ++n;
+    if (n < 4) continue;
+    // The shin stands over the heel: the toes lie the other way.
+    sum += (a.mean - shin / n).dot(a.axis) >= 0 ? a.axis : Eigen::Vector2d(-a.axis);
+    ++feet;
+  }
+  if (feet == 0 || sum.norm() < kMinToeAgreement * feet) return std::nullopt;
+  return Eigen::Vector3d(sum.x(), sum.y(), 0.0).normalized();
 }
 
 SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing) {

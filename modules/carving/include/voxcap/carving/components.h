@@ -4,9 +4,15 @@
 // diagonals, two feet apart give two phantom blobs between them, turned 90 degrees. Most are islands;
 // keeping the subject's own component removes them.
 
+#include <vector>
+
 #include "voxcap/core/voxel_point.h"
 
 namespace voxcap {
+
+// Each voxel's 26-connected component (ids 0, 1, ... in the order of their first voxel) on the grid
+// of `voxel_size` metres; `sizes`, if given, gets each component's voxel count.
+std::vector<int> componentIds(const LabelledCloud& cloud, double voxel_size, std::vector<int>* sizes = nullptr);
 
 // The points of `cloud` in its largest 26-connected component, in their order; `voxel_size` is the
 // grid spacing, metres (centres at multiples of it, as the carver writes them).

@@ -3,8 +3,8 @@
 // labelled voxels places joints from junction voxels and prior lengths, several centimetres off; the
 // articulated fit (voxcap/fitting/articulated_fit.h) then moves the whole model and every segment
 // until model and voxels agree both ways. First the shoulders and hips are squared to the torso
-// axis (the fit carries them rigidly with the torso), along the chest's left-right axis if given
-// and within 45 degrees of their own line. Bone lengths are kept, but for the arms' when the height
+// axis (the fit carries them rigidly with the torso), along the subject's left-right axis if given
+// (the feet's or the chest's) and within 45 degrees of their own line. Bone lengths are kept, but for the arms' when the height
 // is given (BodyFitOptions::height): fitting every length as a parameter was tried and made the
 // start worse (docs/method.md): where a knee or elbow lies along a limb is next to invisible to a
 // cylinder model at 2 cm voxels; where the hand ends is not.
@@ -36,9 +36,13 @@ struct BodyFitOptions {
   // prior's.
   // 0 (re-initialisations, which keep the subject's lengths): lengths kept.
   double height = 0;
-  // The subject's left-right axis (unit, horizontal, sign free), if known (chestAcross, sides.h):
-  // the shoulders and hips are squared to it rather than to their own line.
+  // The subject's left-right axis (unit, horizontal, sign free), if known (InitResult::across:
+  // across the feet, else the chest): the shoulders and hips are squared to it rather than to their
+  // own line.
   std::optional<Eigen::Vector3d> across;
+  // False: the shoulders and hips are fitted as the pose has them, not squared first (a start known
+  // to be right: init.silhouette's fit_from).
+  bool square_torso = true;
 };
 
 // Refines `pose` (and the model's cylinder lengths, for the squared shoulders and hips) in place,

@@ -44,7 +44,7 @@ struct InitResult {
   std::vector<Skeleton2d> views;  // per camera (ok or not)
   cv::Mat labels;                 // labelled silhouette of the chosen view
   LabelledCloud::Ptr voxels;      // labelled voxels
-  std::optional<Eigen::Vector3d> across;  // the chest's left-right axis (chestAcross), for the body fit
+  std::optional<Eigen::Vector3d> across;  // the left-right axis, for the body fit: across the feet (feetPointing), else the chest's (chestAcross)
 };
 
 class Initializer {

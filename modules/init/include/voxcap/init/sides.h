@@ -14,10 +14,20 @@
 
 namespace voxcap {
 
-// The subject's facing direction (unit, horizontal) from the feet; `fallback` when the feet do not
-// tell (flat or missing); none when they contradict each other, pointing opposite ways (the foot
-// voxels of one leg took in the other foot, or the visual hull's phantom volume between them).
+// The subject's facing direction (unit, horizontal) from the labelled feet; `fallback` when the feet
+// do not tell (flat or missing); none when they contradict each other, pointing opposite ways (the
+// foot voxels of one leg took in the other foot, or the visual hull's phantom volume between them).
+// Coarse: each toe is the labelled foot's voxel farthest from its shin, and the one view's labels
+// and the phantom volume can turn it by 45 degrees (MakeHuman standing: the left shin's label took
+// in a phantom between the feet). Enough to tell which way is forward; feetPointing gives the way.
 std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback);
+
+// The direction the feet point (unit, horizontal, sign as facingFromFeet's), labels aside: the two
+// largest 26-connected islands of the voxels within 0.035 H of the lowest that have a foot's shape
+// (1.3 times as long as wide, at least 8 voxels) and a shin above (voxels 0.06-0.09 H up, within
+// 12 cm of the island's centre), each along its long axis, pointing away from its shin. None when
+// no foot is seen so, or when two point opposite ways. `voxel_size`: the voxels' grid, metres.
+std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double voxel_size, double height);
 
 // Which left/right pairs a side swap applies to: the arms (upper and lower), the thighs, the shins.
 struct LimbSides {
