@@ -29,17 +29,17 @@ bool descendsFrom(Joint j, Joint ancestor) {
 }
 
 // Shoulders and hips made symmetric about the neck and the pelvis along one left direction (the
-// given axis when near their own lines, else those lines) perpendicular to the torso
-// axis (keeping their widths and how far below the neck the shoulders sit), each arm and leg moved
-// with its joint: the fit carries them rigidly with the torso, so a tilt or turn the junction
-// voxels left in them would stay for good.
+// given axis when near their own lines, else those lines) perpendicular to the torso axis (keeping
+// their widths and how far below the neck the shoulders sit), each arm and leg moved with its
+// joint: the fit carries them rigidly with the torso, so a tilt or turn the junction voxels left in
+// them would stay for good.
 void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
   // The given axis (the feet's or the chest's), unless it lies more than 45 degrees from the
-  // junctions' own line: a round chest band (the procedural body with its arms raised: widest over narrowest spread 1.03-1.06,
-  // against 1.3-1.4 otherwise) gives an axis at random, and squared to it the torso turned 90
-  // degrees (procedural gestures, four frames at 130 mm).
+  // junctions' own line: a round chest band (the procedural body with its arms raised: widest over
+  // narrowest spread 1.03-1.06, against 1.3-1.4 otherwise) gives an axis at random, and squared to
+  // it the torso turned 90 degrees (procedural gestures, four frames at 130 mm).
   if (across && across->allFinite() && std::abs(across->dot(left.normalized())) >= kMaxAcrossTurnCos)
     left = (across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across) * left.norm();
   left = (left - left.dot(up) * up).normalized();

@@ -4,7 +4,7 @@
 // forwards (each foot's farthest voxel from the shin lies ahead), and the left is up x forward.
 // Apart, because one view's image sides need not agree for them: seen at an angle, a walker's
 // front leg and front arm are on opposite sides of the body, and its legs cross in depth. Also the
-// chest's left-right axis, for the body fit (body_fit.h).
+// subject's left-right axis for the body fit (body_fit.h): across the feet, or the chest's.
 
 #include <Eigen/Core>
 #include <optional>
@@ -22,7 +22,7 @@ namespace voxcap {
 // in a phantom between the feet). Enough to tell which way is forward; feetPointing gives the way.
 std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback);
 
-// The direction the feet point (unit, horizontal, sign as facingFromFeet's), labels aside: the two
+// The direction the feet point (unit, horizontal, towards the toes), labels aside: the two
 // largest 26-connected islands of the voxels within 0.035 H of the lowest that have a foot's shape
 // (1.3 times as long as wide, at least 8 voxels) and a shin above (voxels 0.06-0.09 H up, within
 // 12 cm of the island's centre), each along its long axis, pointing away from its shin. None when
