@@ -45,7 +45,9 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     return pts;
   };
   const Eigen::Vector2d centre = centroidXY(band(0.45, 0.75));
-  // Left-right: the widest horizontal direction of the shoulder band.
+  // Left-right: the widest horizontal direction of the shoulder band. Not across the feet, as the
+  // initial pose has it (init/sides.h): here that made tracking worse (CMU 16_01 53.1 -> 172.1 mm,
+  // MakeHuman 02_03 with three cameras 49.3 -> 79.0; session 13).
   const std::vector<Eigen::Vector3f> shoulders = band(0.72, 0.80);
   if (shoulders.size() < 20) {
     out.reason = "no shoulder band";
