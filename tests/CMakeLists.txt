@@ -17,6 +17,7 @@ target_link_libraries(voxcap_testing_carved PUBLIC voxcap::synth voxcap::carving
 voxcap_add_test(camera DEPS opencv_calib3d)
 voxcap_add_test(skeleton)
 voxcap_add_test(body_model)
+voxcap_add_test(principal_axis)
 voxcap_add_test(rig_io)
 voxcap_add_test(joints_csv)
 voxcap_add_test(dataset)

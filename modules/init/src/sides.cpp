@@ -20,6 +20,10 @@ using init_detail::PartVoxels;
 // until session 12; 0.23 and more on every other frame our captures accept.
 constexpr double kMinToeAgreement = 0.15;
 
+// Both foot readers' bands, fractions of the height above the lowest voxel: the foot below the
+// first, the shin just above it between the other two.
+constexpr double kFootTop = 0.035, kShinBottom = 0.06, kShinTop = 0.09;
+
 Eigen::Vector3d horizontal(Eigen::Vector3d v) {
   v.z() = 0;
   return v;
@@ -54,8 +58,8 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
     if (pts.size() < 10) continue;
     std::vector<Eigen::Vector3d> foot, shin;
     for (const auto& p : pts) {
-      if (p.z() < lo + 0.035 * height) foot.push_back(p);
-      else if (p.z() > lo + 0.06 * height && p.z() < lo + 0.09 * height) shin.push_back(p);  // just above the foot
+      if (p.z() < lo + kFootTop * height) foot.push_back(p);
+      else if (p.z() > lo + kShinBottom * height && p.z() < lo + kShinTop * height) shin.push_back(p);
     }
     if (foot.size() < 4 || shin.size() < 4) continue;
     // Towards the toe: the foot voxel farthest from the shin, seen from above. The foot's centroid
@@ -80,8 +84,8 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double v
   LabelledCloud soles;
   std::vector<Eigen::Vector2d> shins;
   for (const VoxelPoint& v : cloud) {
-    if (v.z < lo + 0.035 * height) soles.push_back(v);
-    else if (v.z > lo + 0.06 * height && v.z < lo + 0.09 * height) shins.emplace_back(v.x, v.y);
+    if (v.z < lo + kFootTop * height) soles.push_back(v);
+    else if (v.z > lo + kShinBottom * height && v.z < lo + kShinTop * height) shins.emplace_back(v.x, v.y);
   }
   std::vector<int> sizes;
   const std::vector<int> island = componentIds(soles, voxel_size, &sizes);
@@ -95,10 +99,7 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double v
     for (std::size_t i = 0; i < soles.size(); ++i)
       if (island[i] == largest[k]) pts.emplace_back(soles[i].x, soles[i].y);
     const PrincipalAxis2d a = principalAxis(pts);
-    const Eigen::Vector2d across(-a.axis.y(), a.axis.x());
-    double along2 = 0, across2 = 0;
-    for (const auto& p : pts) along2 += std::pow((p - a.mean).dot(a.axis), 2), across2 += std::pow((p - a.mean).dot(across), 2);
-    if (along2 < kMinFootElongation * kMinFootElongation * across2) continue;  // a heel, toes or a phantom: no axis
+    if (a.along < kMinFootElongation * kMinFootElongation * a.across) continue;  // a heel, toes or a phantom: no axis
     Eigen::Vector2d shin = Eigen::Vector2d::Zero();
     int n = 0;
     for (const auto& p : shins)

@@ -11,6 +11,9 @@ namespace voxcap {
 struct PrincipalAxis2d {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   Eigen::Vector2d axis = Eigen::Vector2d::UnitX();  // unit; its sign is arbitrary
+  // The points' mean squared distance from the mean along `axis` and across it (the covariance's
+  // eigenvalues): their elongation is sqrt(along / across).
+  double along = 0.0, across = 0.0;
 };
 
 // `points` must not be empty.
