@@ -12,7 +12,7 @@ target_compile_definitions(voxcap_testing PRIVATE
 # The generator's body rendered, carved and classified (for the init and tracking tests).
 add_library(voxcap_testing_carved STATIC support/carved_body.cpp)
 target_include_directories(voxcap_testing_carved PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(voxcap_testing_carved PUBLIC voxcap::synth voxcap::carving voxcap::voxel_classes voxcap::pipeline)
+target_link_libraries(voxcap_testing_carved PUBLIC voxcap_testing voxcap::synth voxcap::carving voxcap::voxel_classes voxcap::pipeline)
 
 voxcap_add_test(camera DEPS opencv_calib3d)
 voxcap_add_test(skeleton)

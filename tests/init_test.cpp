@@ -737,11 +737,7 @@ TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pos
   // only: the truth with thighs and shins 10% short. Frame 21's pose keeps the file's leg lengths
   // (the fit turns segments, never stretches them; the initialiser's own are the priors') and its
   // torso's shape (not squared first); frame 24, which the file lacks, gives no pose.
-  test::TempDir dir;
-  const Rig rig = rigPreset("he4");
-  test::writeDataset(dir.file("ds"), rig, {});
-  const FrameSet frames = Dataset::open(dir.file("ds"))->frame(0);
-  const test::CarvedBody carver(rig);
+  const test::RenderedFrames capture(rigPreset("he4"));
   const auto walk = builtinMotion("walk", 60, 60);
   const Skeleton& truth = walk.frames[21];
   Skeleton start = truth;
@@ -752,19 +748,16 @@ TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pos
   // ... and the left shoulder 4 cm up with its arm: a torso the fit must keep as the file has it.
   for (Joint j : {Joint::LShoulder, Joint::LElbow, Joint::LWrist}) start.set(j, start[j] + Eigen::Vector3d(0, 0, 0.04));
   {
-    JointsCsvWriter file(dir.file("start.csv"));
+    JointsCsvWriter file(capture.file("start.csv"));
     file.write(21, start);
     file.close();
   }
   auto stage = builtinStages().create("init.silhouette");
   stage->options().set("every_frame", "true");
-  stage->options().set("fit_from", dir.file("start.csv"));
-  StageContext context;
-  context.rig = rig;
-  context.cache_dir = dir.file("cache");
-  stage->initialize(context);
+  stage->options().set("fit_from", capture.file("start.csv"));
+  stage->initialize(capture.context());
   auto run = [&](int f) {
-    FrameContext frame = carver.frame(frames, walk.frames[f], f);
+    FrameContext frame = capture.frame(walk.frames[f], f);
     return std::get<PosePayload>(stage->process(*frame.cloud(), frame));
   };
   const PosePayload at21 = run(21);
@@ -781,10 +774,10 @@ TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pos
   // Without the fit there is nothing to start: the option says what it needs.
   auto unfitted = builtinStages().create("init.silhouette");
   unfitted->options().set("fit_body", "false");
-  unfitted->options().set("fit_from", dir.file("start.csv"));
+  unfitted->options().set("fit_from", capture.file("start.csv"));
   CHECK_THROWS_WITH(unfitted->validate(), Catch::Contains("fit_from") && Catch::Contains("fit_body"));
   // A file that cannot be read is named when the stage is prepared.
   auto missing = builtinStages().create("init.silhouette");
-  missing->options().set("fit_from", dir.file("none.csv"));
-  CHECK_THROWS_WITH(missing->initialize(context), Catch::Contains("fit_from") && Catch::Contains("none.csv"));
+  missing->options().set("fit_from", capture.file("none.csv"));
+  CHECK_THROWS_WITH(missing->initialize(capture.context()), Catch::Contains("fit_from") && Catch::Contains("none.csv"));
 }

@@ -276,17 +276,10 @@ TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and t
   // Tracking starts with legs a third of their length; a re-initialisation keeps the subject's bone
   // lengths, so at walking frame 24 (one the initialiser accepts, init_test.cpp) its fitted pose has
   // no foot near the floor: the stage refuses it, as init.silhouette does, and goes on tracking.
-  test::TempDir dir;
-  const Rig rig = rigPreset("he4");
-  test::writeDataset(dir.file("ds"), rig, {});
-  const FrameSet frames = Dataset::open(dir.file("ds"))->frame(0);
-  const test::CarvedBody carver(rig);
+  const test::RenderedFrames capture(rigPreset("he4"));
   auto stage = builtinStages().create("track.hierarchical");
   stage->options().set("reinit_fitness", "0.99");  // every tracked frame asks for one
-  StageContext context;
-  context.rig = rig;
-  context.cache_dir = dir.file("cache");
-  stage->initialize(context);
+  stage->initialize(capture.context());
 
   const auto walk = builtinMotion("walk", 60, 60);
   Skeleton short_legs = walk.frames[21];
@@ -300,12 +293,12 @@ TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and t
   first.pose = short_legs;
   first.model = BodyModel::fromSkeleton(short_legs);
   first.reinitialised = true;
-  FrameContext at21 = carver.frame(frames, walk.frames[21], 21);
+  FrameContext at21 = capture.frame(walk.frames[21], 21);
   stage->process(first, at21);
 
   PosePayload next;
   next.frame = 24;
-  FrameContext at24 = carver.frame(frames, walk.frames[24], 24);
+  FrameContext at24 = capture.frame(walk.frames[24], 24);
   const CapturedLog log;
   const Payload out = stage->process(next, at24);
   CAPTURE(log.text());

@@ -1,6 +1,7 @@
 #include "carved_body.h"
 
 #include "voxcap/carving/carver.h"
+#include "voxcap/io/dataset.h"
 #include "voxcap/synth/procedural_body.h"
 #include "voxcap/voxel_classes/voxel_classifier.h"
 
@@ -29,16 +30,31 @@ LabelledCloud CarvedBody::carve(const Skeleton& pose) const {
   return cloud;
 }
 
-FrameContext CarvedBody::frame(const FrameSet& frames, const Skeleton& pose, int f) const {
-  FrameContext frame(frames);
+namespace {
+
+FrameSet emptyDatasetFrames(const std::string& dir, const Rig& rig) {
+  writeDataset(dir, rig, {});
+  return Dataset::open(dir)->frame(0);
+}
+
+}  // namespace
+
+RenderedFrames::RenderedFrames(const Rig& rig)
+    : frames_(emptyDatasetFrames(dir_.file("ds"), rig)), carver_(rig) {
+  context_.rig = rig;
+  context_.cache_dir = dir_.file("cache");
+}
+
+FrameContext RenderedFrames::frame(const Skeleton& pose, int f) const {
+  FrameContext frame(frames_);
   SilhouetteSet sil;
   sil.frame = f;
-  sil.masks = silhouettes(pose);
+  sil.masks = carver_.silhouettes(pose);
   frame.latest.insert_or_assign(PayloadType::SilhouetteSet, sil);
   CloudPayload cloud;
   cloud.frame = f;
-  cloud.cloud.reset(new LabelledCloud(carve(pose)));
-  cloud.voxel_size = voxel_size_;
+  cloud.cloud.reset(new LabelledCloud(carver_.carve(pose)));
+  cloud.voxel_size = carver_.voxelSize();
   frame.latest.insert_or_assign(PayloadType::Cloud, cloud);
   return frame;
 }

@@ -10,6 +10,7 @@
 #include "voxcap/carving/voxel_grid.h"
 #include "voxcap/core/voxel_point.h"
 #include "voxcap/pipeline/stage.h"
+#include "scene.h"
 #include "voxcap/synth/renderer.h"
 
 namespace voxcap::test {
@@ -20,15 +21,29 @@ class CarvedBody {
   LabelledCloud carve(const Skeleton& pose) const;
   // The body's silhouette in every camera.
   std::vector<cv::Mat> silhouettes(const Skeleton& pose) const;
-  // Frame `f` as a stage after the carver sees it: the silhouettes and the cloud (frame.cloud());
-  // `frames`: any frame set of the rig.
-  FrameContext frame(const FrameSet& frames, const Skeleton& pose, int f) const;
   double voxelSize() const { return voxel_size_; }
 
  private:
   double voxel_size_;
   std::vector<BodyRenderer> renderers_;
   LookupTable table_;
+};
+
+// A rig's stages fed the procedural body's frames: a temporary folder holding an empty dataset of
+// the rig (a FrameContext needs its frame set), the stages' context (the rig, a cache folder in
+// it), and frame `f` of a pose as a stage after the carver sees it: the silhouettes and the cloud.
+class RenderedFrames {
+ public:
+  explicit RenderedFrames(const Rig& rig);
+  const StageContext& context() const { return context_; }
+  std::string file(const std::string& name) const { return dir_.file(name); }
+  FrameContext frame(const Skeleton& pose, int f) const;
+
+ private:
+  TempDir dir_;
+  StageContext context_;
+  FrameSet frames_;
+  CarvedBody carver_;
 };
 
 }  // namespace voxcap::test
