@@ -12,8 +12,10 @@
 #include "voxcap/init/template_init.h"
 #include "voxcap/init/region_model.h"
 #include "voxcap/init/skeleton2d.h"
+#include "voxcap/io/dataset.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/motion/procedural_motion.h"
+#include "voxcap/synth/generator.h"
 #include "voxcap/synth/procedural_body.h"
 #include "voxcap/synth/renderer.h"
 #include "voxcap/synth/rig_presets.h"
@@ -195,6 +197,56 @@ TEST_CASE("the left-right axis for the body fit runs across the feet, not where 
     const auto chest = chestAcross(*r.voxels, r.pose);
     REQUIRE(chest);
     CHECK(degreesOff(*chest, left) > 15.0);  // what the fit squared the torso to until session 13
+  }
+}
+
+TEST_CASE("the body fit squares the torso across the feet however far the junctions turned it", "[init][shared]") {
+  if (test::sharedDir().empty()) {
+    WARN("skipped: ../shared/data is absent");
+    return;
+  }
+  // CMU 12_03 (walking) frames 58 and 67, as scripts/bench_init.sh renders them: the junction
+  // voxels' shoulder and hip line lies 55-66 degrees round, the feet's axis within 5 of the truth.
+  // Until session 14 the fit took an axis only within 45 degrees of the junctions' line, and these
+  // frames were squared to the junctions (the fitted shoulders 38-41 degrees round).
+  test::TempDir dir;
+  SynthOptions synth;
+  synth.motion = test::sharedDir() + "/data/mocap/cmu_mbfriendly/12_03.bvh";
+  synth.frames = 120;  // as the bench: the clip is centred on the whole path
+  synth.out = dir.file("walk");
+  generateDataset(synth);
+  const auto walk = Dataset::open(synth.out);
+  const std::vector<PoseRow> truths = walk->truth();
+  const Rig& rig = walk->rig();
+  const Initializer init(rig, InitOptions{}, dir.path());
+  const test::CarvedBody carver(rig);
+  auto degreesOff = [](Eigen::Vector3d axis, const Eigen::Vector3d& left) {
+    axis.z() = 0;
+    return std::acos(std::min(1.0, std::abs(axis.normalized().dot(left)))) * 180 / M_PI;
+  };
+  for (int f : {58, 67}) {
+    REQUIRE(truths.at(f).frame == f);
+    const Skeleton& truth = truths[f].pose;
+    const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(truthFacing(truth));
+    const FrameSet frame = walk->frame(f);
+    SilhouetteSet sil;
+    for (int c = 0; c < frame.cameraCount(); ++c) sil.masks.push_back(frame.silhouette(c));
+    const InitResult r = init.run(sil);
+    CAPTURE(f, r.reason);
+    REQUIRE(r.ok);
+    REQUIRE(r.across);
+    CHECK(degreesOff(*r.across, left) < 10.0);
+    const Eigen::Vector3d junctions = r.pose[Joint::LShoulder] - r.pose[Joint::RShoulder] + r.pose[Joint::LHip] - r.pose[Joint::RHip];
+    REQUIRE(degreesOff(junctions, left) > 45.0);  // what makes this frame a test of the rule
+    BodyFitOptions o;
+    o.across = r.across;
+    o.height = r.height;
+    Skeleton fitted = r.pose;
+    BodyModel model = r.model;
+    REQUIRE(fitBodyToVoxels(carver.carve(sil.masks), 0.02, fitted, model, o));
+    const double turned = degreesOff(fitted[Joint::LShoulder] - fitted[Joint::RShoulder], left);
+    CAPTURE(turned, poseErrorMm(truth, r.pose), poseErrorMm(truth, fitted));
+    CHECK(turned < 12.0);
   }
 }
 

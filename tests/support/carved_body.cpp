@@ -19,9 +19,11 @@ std::vector<cv::Mat> CarvedBody::silhouettes(const Skeleton& pose) const {
   return masks;
 }
 
-LabelledCloud CarvedBody::carve(const Skeleton& pose) const {
+LabelledCloud CarvedBody::carve(const Skeleton& pose) const { return carve(silhouettes(pose)); }
+
+LabelledCloud CarvedBody::carve(const std::vector<cv::Mat>& masks) const {
   LabelledCloud::Ptr carved(new LabelledCloud);
-  Carver(table_).carve(silhouettes(pose), {}, 0, *carved);
+  Carver(table_).carve(masks, {}, 0, *carved);
   VoxelClassifier classes;
   classes.setInputCloud(carved);
   classes.setVoxelSize(voxel_size_);

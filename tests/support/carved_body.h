@@ -19,6 +19,8 @@ class CarvedBody {
  public:
   explicit CarvedBody(const Rig& rig, double voxel_size = 0.02);
   LabelledCloud carve(const Skeleton& pose) const;
+  // Any silhouettes of the rig's cameras (a dataset's frame), carved and classified alike.
+  LabelledCloud carve(const std::vector<cv::Mat>& masks) const;
   // The body's silhouette in every camera.
   std::vector<cv::Mat> silhouettes(const Skeleton& pose) const;
   double voxelSize() const { return voxel_size_; }

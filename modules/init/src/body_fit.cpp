@@ -19,9 +19,6 @@ constexpr double kHandPastWrist = 0.108;  // fraction of the height
 constexpr double kUpperArmShare = 0.535;
 constexpr double kMinHandReach = 0.03, kMaxHandReach = 0.15;  // fractions of the height
 
-// squareTorso takes the chest's axis only within 45 degrees of the junctions' shoulder and hip line.
-const double kMaxAcrossTurnCos = std::cos(M_PI / 4);
-
 bool descendsFrom(Joint j, Joint ancestor) {
   for (Joint k = j; k != Joint::Pelvis; k = jointParent(k))
     if (k == ancestor) return true;
@@ -36,11 +33,8 @@ bool descendsFrom(Joint j, Joint ancestor) {
 void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
-  // The given axis (the feet's or the chest's), unless it lies more than 45 degrees from the
-  // junctions' own line: a round chest band (the procedural body with its arms raised: widest over
-  // narrowest spread 1.03-1.06, against 1.3-1.4 otherwise) gives an axis at random, and squared to
-  // it the torso turned 90 degrees (procedural gestures, four frames at 130 mm).
-  if (across && across->allFinite() && std::abs(across->dot(left.normalized())) >= kMaxAcrossTurnCos)
+  // The given axis (the feet's, or the chest's where Initializer::run found it near this line).
+  if (across && across->allFinite())
     left = (across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across) * left.norm();
   left = (left - left.dot(up) * up).normalized();
   if (!left.allFinite()) return;

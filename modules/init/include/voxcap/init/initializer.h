@@ -44,7 +44,9 @@ struct InitResult {
   std::vector<Skeleton2d> views;  // per camera (ok or not)
   cv::Mat labels;                 // labelled silhouette of the chosen view
   LabelledCloud::Ptr voxels;      // labelled voxels
-  std::optional<Eigen::Vector3d> across;  // the left-right axis, for the body fit: across the feet (feetPointing), else the chest's (chestAcross)
+  // The left-right axis, for the body fit: across the feet (feetPointing), else the chest's
+  // (chestAcross) where it lies within 45 degrees of the pose's shoulder and hip line; else none.
+  std::optional<Eigen::Vector3d> across;
 };
 
 class Initializer {
