@@ -166,6 +166,22 @@ TEST_CASE("feetPointing follows the soles' long axes away from the shins, labels
   const auto one_foot = feetPointing(on_toes, 0.02, 1.75);
   REQUIRE(one_foot);
   CHECK(one_foot->head<2>().dot(turned) > std::cos(6 * M_PI / 180));  // one rasterised foot: 5 degrees
+  // A heel raised: the shin ends 9 cm up and the sole's island is the toes, a band across the foot
+  // (5 voxels across, 3 along: its long axis 90 degrees from the foot's). The flat foot, longer for
+  // its width, weighs more; the two alike would give 45 degrees.
+  LabelledCloud heel_raised;
+  for (const VoxelPoint& v : standingFeet(apart, both))
+    if (v.y > 0 || (nearAnkle(v, 1) && v.z > 0.09f)) heel_raised.push_back(v);  // leg 0 whole (y > 0), leg 1's shin
+  const Eigen::Vector2d side(-turned.y(), turned.x());
+  for (int i = -20; i < 20; ++i)
+    for (int j = -20; j < 20; ++j) {
+      const Eigen::Vector2d d = Eigen::Vector2d(0.02 * i + 0.01, 0.02 * j + 0.01) - apart[1];
+      if (d.dot(turned) > 0.05 && d.dot(turned) < 0.11 && std::abs(d.dot(side)) < 0.05)
+        heel_raised.push_back(VoxelPoint(0.02f * i + 0.01f, 0.02f * j + 0.01f, 0.01f));
+    }
+  const auto flat_foot = feetPointing(heel_raised, 0.02, 1.75);
+  REQUIRE(flat_foot);
+  CHECK(flat_foot->head<2>().dot(turned) > std::cos(30 * M_PI / 180));
   // Feet pointing opposite ways tell nothing, and neither do shins without feet.
   const Eigen::Vector2d opposite[2] = {{1, 0}, {-1, 0}};
   CHECK_FALSE(feetPointing(standingFeet(apart, opposite), 0.02, 1.75));

@@ -93,7 +93,7 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double v
   std::iota(largest.begin(), largest.end(), 0);
   std::sort(largest.begin(), largest.end(), [&](int a, int b) { return sizes[a] > sizes[b]; });
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  int feet = 0;
+  double weights = 0;
   for (std::size_t k = 0; k < std::min<std::size_t>(2, largest.size()) && sizes[largest[k]] >= kMinFootVoxels; ++k) {
     std::vector<Eigen::Vector2d> pts;
     for (std::size_t i = 0; i < soles.size(); ++i)
@@ -105,11 +105,16 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double v
     for (const auto& p : shins)
       if ((p - a.mean).norm() < kShinOverFoot) shin += p, ++n;
     if (n < 4) continue;
-    // The shin stands over the heel: the toes lie the other way.
-    sum += (a.mean - shin / n).dot(a.axis) >= 0 ? a.axis : Eigen::Vector2d(-a.axis);
-    ++feet;
+    // The shin stands over the heel: the toes lie the other way. Each foot weighs as its island is
+    // long for its width (spread along over across): a heel raised leaves the toes, an island
+    // nearly as wide as long whose axis can run across the foot (MakeHuman 07_01 frame 97: one foot
+    // 1.6 times as long as wide pointing 60 degrees from the other, 5.8 times; the two alike, the
+    // torso was squared 35 degrees round).
+    const double weight = a.along / a.across;
+    sum += weight * ((a.mean - shin / n).dot(a.axis) >= 0 ? a.axis : Eigen::Vector2d(-a.axis));
+    weights += weight;
   }
-  if (feet == 0 || sum.norm() < kMinToeAgreement * feet) return std::nullopt;
+  if (weights == 0 || sum.norm() < kMinToeAgreement * weights) return std::nullopt;
   return Eigen::Vector3d(sum.x(), sum.y(), 0.0).normalized();
 }
 

@@ -25,8 +25,9 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
 // The direction the feet point (unit, horizontal, towards the toes), labels aside: the two
 // largest 26-connected islands of the voxels within 0.035 H of the lowest that have a foot's shape
 // (1.3 times as long as wide, at least 8 voxels) and a shin above (voxels 0.06-0.09 H up, within
-// 12 cm of the island's centre), each along its long axis, pointing away from its shin. None when
-// no foot is seen so, or when two point opposite ways. `voxel_size`: the voxels' grid, metres.
+// 12 cm of the island's centre), each along its long axis, pointing away from its shin, weighted
+// by how long it is for its width. None when no foot is seen so, or when two point opposite ways.
+// `voxel_size`: the voxels' grid, metres.
 std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double voxel_size, double height);
 
 // Which left/right pairs a side swap applies to: the arms (upper and lower), the thighs, the shins.
