@@ -800,6 +800,53 @@ TEST_CASE("the chest's widest direction is the subject's left-right axis, and th
   CHECK(poseErrorMm(truth, squared) < 0.6 * poseErrorMm(truth, start));
 }
 
+TEST_CASE("the body fit's axis: the feet's however far the junctions turned, the chest's only near them", "[init]") {
+  // On the 2 cm grid: an elliptical torso (half-axes 16 and 10 cm, its long axis at `chest_deg`)
+  // from 0.9 to 1.5 m on two legs, round columns to the floor (no foot's shape), or with feet 24 cm
+  // long pointing at `feet_deg`. The pose's shoulders and hips lie along x.
+  auto body = [](double chest_deg, std::optional<double> feet_deg) {
+    const Eigen::Vector2d c(std::cos(chest_deg * M_PI / 180), std::sin(chest_deg * M_PI / 180)), cs(-c.y(), c.x());
+    Eigen::Vector2d toe(0, 0);
+    if (feet_deg) toe = Eigen::Vector2d(std::cos(*feet_deg * M_PI / 180), std::sin(*feet_deg * M_PI / 180));
+    LabelledCloud cloud;
+    for (int i = -30; i < 30; ++i)
+      for (int j = -30; j < 30; ++j)
+        for (int k = 0; k < 75; ++k) {
+          const Eigen::Vector3d p(0.02 * i + 0.01, 0.02 * j + 0.01, 0.02 * k + 0.01);
+          const Eigen::Vector2d q = p.head<2>();
+          bool inside = p.z() > 0.9 && std::pow(q.dot(c) / 0.16, 2) + std::pow(q.dot(cs) / 0.10, 2) <= 1.0;
+          for (double side : {-0.1, 0.1}) {
+            const Eigen::Vector2d ankle = Eigen::Vector2d(side, 0);
+            inside = inside || (p.z() <= 0.9 && (q - ankle).norm() <= 0.05);
+            const double along = (q - ankle).dot(toe), across = std::abs((q - ankle).dot(Eigen::Vector2d(-toe.y(), toe.x())));
+            inside = inside || (feet_deg && p.z() < 0.04 && along >= -0.04 && along <= 0.20 && across <= 0.04);
+          }
+          if (inside) cloud.push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+        }
+    return cloud;
+  };
+  Skeleton pose = builtinMotion("balance", 1, 60).frames[0];
+  pose.set(Joint::Pelvis, {0, 0, 0.95});
+  pose.set(Joint::Neck, {0, 0, 1.45});
+  pose.set(Joint::LShoulder, {0.18, 0, 1.42});
+  pose.set(Joint::RShoulder, {-0.18, 0, 1.42});
+  pose.set(Joint::LHip, {0.09, 0, 0.95});
+  pose.set(Joint::RHip, {-0.09, 0, 0.95});
+  auto degreesFromX = [](const Eigen::Vector3d& a) { return std::acos(std::min(1.0, std::abs(a.normalized().x()))) * 180 / M_PI; };
+  // The chest 20 degrees from the junctions' line: its axis is taken.
+  const auto near = bodyFitAcross(body(20, std::nullopt), 0.02, 1.75, pose);
+  REQUIRE(near);
+  CHECK(std::abs(degreesFromX(*near) - 20) < 5);
+  CHECK(near->z() == 0.0);
+  // 70 degrees from it (a round band's axis at random): none, the fit keeps the junctions' line.
+  CHECK_FALSE(bodyFitAcross(body(70, std::nullopt), 0.02, 1.75, pose));
+  // Feet pointing 10 degrees from the y axis: across them, 80 degrees from the junctions' line and
+  // whatever the chest says.
+  const auto feet = bodyFitAcross(body(70, 100.0), 0.02, 1.75, pose);
+  REQUIRE(feet);
+  CHECK(std::abs(degreesFromX(*feet) - 10) < 5);
+}
+
 TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pose of the frame", "[init]") {
   // Walking frames 21 and 24 (both accepted by the initialiser) and a joints.csv that holds frame 21
   // only: the truth with thighs and shins 10% short. Frame 21's pose keeps the file's leg lengths

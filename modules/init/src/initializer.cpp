@@ -20,16 +20,6 @@ namespace {
 
 constexpr double kMinShinsAcross = 0.012;  // fraction of the height: 2 cm at 1.75 m
 
-// The chest's axis is taken only within 45 degrees of the junctions' shoulder and hip line.
-const double kMaxChestTurnCos = std::cos(M_PI / 4);
-
-// `pose`'s own left-right line: its shoulders' and hips' (unit, horizontal).
-Eigen::Vector3d junctionsAcross(const Skeleton& pose) {
-  Eigen::Vector3d left = pose[Joint::LShoulder] - pose[Joint::RShoulder] + pose[Joint::LHip] - pose[Joint::RHip];
-  left.z() = 0;
-  return left.normalized();
-}
-
 }  // namespace
 
 cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which) {
@@ -168,22 +158,12 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   }
   r.pose = p.pose;
   r.model = p.model;
-  // The left-right axis for the body fit: across the feet, else the chest's widest direction, which
-  // an arm reaching forward at shoulder height turns (MakeHuman gestures: the torso 28 degrees
-  // round, 81 mm). Init alone, the feet's first (session 13): combo 27.1 -> 24.1 mm, gestures 22.7
-  // -> 20.4, CMU 07_01 40.6 -> 35.5, MakeHuman combo 40.2 -> 37.5, gestures 40.9 -> 34.1; 12_03
-  // 69.5 -> 70.9, MakeHuman 07_01 one frame at 42.4 -> two at 50.1.
-  // The feet's axis overrules the junctions' line however far it lies from it: the junctions can be
-  // 30-70 degrees round (CMU 12_03, six of nine frames: squared to them, 70.9 mm; to the feet, 55.3).
-  // A round chest band (the procedural body with its arms raised: widest over narrowest spread
-  // 1.03-1.06, against 1.3-1.4 otherwise) gives an axis at random, and squared to it the torso
-  // turned 90 degrees (procedural gestures, four frames at 130 mm): the chest's is taken only near
-  // the junctions' line.
-  if (const auto feet = feetPointing(*r.voxels, options_.voxel_size, r.height))
-    r.across = Eigen::Vector3d::UnitZ().cross(*feet);
-  else if (const auto chest = chestAcross(*r.voxels, r.pose);
-           chest && std::abs(chest->dot(junctionsAcross(r.pose))) >= kMaxChestTurnCos)
-    r.across = chest;
+  // The left-right axis for the body fit (sides.h). Init alone, the feet's first (session 13):
+  // combo 27.1 -> 24.1 mm, gestures 22.7 -> 20.4, CMU 07_01 40.6 -> 35.5, MakeHuman combo 40.2 ->
+  // 37.5, gestures 40.9 -> 34.1 (an arm reaching forward at shoulder height turned the chest's axis:
+  // the torso 28 degrees round, 81 mm); 12_03 69.5 -> 70.9, MakeHuman 07_01 one frame at 42.4 -> two
+  // at 50.1. The feet's however far the junctions lie from it (session 14): 12_03 70.9 -> 55.3.
+  r.across = bodyFitAcross(*r.voxels, options_.voxel_size, r.height, r.pose);
   r.ok = true;
   return r;
 }

@@ -35,6 +35,9 @@ constexpr int kMinFootVoxels = 8;
 constexpr double kMinFootElongation = 1.3;
 constexpr double kShinOverFoot = 0.12;
 
+// bodyFitAcross takes the chest's axis only within 45 degrees of the junctions' shoulder and hip line.
+const double kMaxChestTurnCos = std::cos(M_PI / 4);
+
 }  // namespace
 
 BodyPart mirrorPart(BodyPart p, LimbSides which) {
@@ -179,6 +182,21 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
   if (chest.size() < 20) return std::nullopt;
   const Eigen::Vector2d a = principalAxis(chest).axis;
   return Eigen::Vector3d(a.x(), a.y(), 0.0);
+}
+
+std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, double voxel_size, double height, const Skeleton& pose) {
+  // The feet's axis overrules the junctions' shoulder and hip line however far it lies from it: the
+  // junctions can be 30-70 degrees round (CMU 12_03, six of nine frames: squared to them, 70.9 mm;
+  // to the feet, 55.3). A round chest band (the procedural body with its arms raised: widest over
+  // narrowest spread 1.03-1.06, against 1.3-1.4 otherwise) gives an axis at random, and squared to
+  // it the torso turned 90 degrees (procedural gestures, four frames at 130 mm): the chest's is
+  // taken only near the junctions' line.
+  if (const auto feet = feetPointing(cloud, voxel_size, height)) return Eigen::Vector3d::UnitZ().cross(*feet);
+  Eigen::Vector3d junctions = pose[Joint::LShoulder] - pose[Joint::RShoulder] + pose[Joint::LHip] - pose[Joint::RHip];
+  junctions.z() = 0;
+  const auto chest = chestAcross(cloud, pose);
+  if (chest && std::abs(chest->dot(junctions.normalized())) >= kMaxChestTurnCos) return chest;
+  return std::nullopt;
 }
 
 }  // namespace voxcap

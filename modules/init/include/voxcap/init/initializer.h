@@ -44,8 +44,8 @@ struct InitResult {
   std::vector<Skeleton2d> views;  // per camera (ok or not)
   cv::Mat labels;                 // labelled silhouette of the chosen view
   LabelledCloud::Ptr voxels;      // labelled voxels
-  // The left-right axis, for the body fit: across the feet (feetPointing), else the chest's
-  // (chestAcross) where it lies within 45 degrees of the pose's shoulder and hip line; else none.
+  // The left-right axis, for the body fit (bodyFitAcross, sides.h): the feet's, else the chest's
+  // near the pose's shoulder and hip line, else none.
   std::optional<Eigen::Vector3d> across;
 };
 

@@ -55,4 +55,9 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, Side
 // between `pose`'s pelvis and neck: the subject's left-right axis. None with too few of them.
 std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose);
 
+// The subject's left-right axis for the body fit (unit, horizontal, sign free: InitResult::across):
+// across the feet (feetPointing), however far `pose`'s shoulder and hip line lies from it; else the
+// chest's widest direction (chestAcross) where it lies within 45 degrees of that line; else none.
+std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, double voxel_size, double height, const Skeleton& pose);
+
 }  // namespace voxcap
