@@ -222,9 +222,9 @@ TEST_CASE("the body fit squares the torso across the feet however far the juncti
     return;
   }
   // CMU 12_03 (walking) frames 58 and 67, as scripts/bench_init.sh renders them: the junction
-  // voxels' shoulder and hip line lies 55-66 degrees round, the feet's axis within 5 of the truth.
-  // Until session 14 the fit took an axis only within 45 degrees of the junctions' line, and these
-  // frames were squared to the junctions (the fitted shoulders 38-41 degrees round).
+  // voxels' shoulder and hip line lies 50 and 61 degrees round, the feet's axis within 3 of the
+  // truth. Until session 14 the fit took an axis only within 45 degrees of the junctions' line, and
+  // these frames were squared to the junctions (the fitted shoulders 30 and 41 degrees round).
   test::TempDir dir;
   SynthOptions synth;
   synth.motion = test::sharedDir() + "/data/mocap/cmu_mbfriendly/12_03.bvh";
