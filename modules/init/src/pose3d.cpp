@@ -39,6 +39,31 @@ constexpr double kMinShinDownCos = 0.5;
 // the truths of all our captures keep them 0.07 H apart or more.
 constexpr double kMinKneeSpacing = 0.05;  // fraction of the height
 
+// A knee bends forwards; straight, it lies on the line from hip to ankle. The more forward of the
+// two knees standing this far behind that line (a fraction of the height: 8.75 cm at 1.75 m) is a
+// pose facing the wrong way, its left and right mirrored: a crouch before a jump (CMU 13_11 on
+// MakeHuman, frames 81-83 and 101: 10-22 cm behind, at 257-277 mm), whose shins lean over the toes
+// so that the toes' cue reads the heel as the toe. Accepted frames of our captures: 5.2 cm behind at
+// most (MakeHuman gestures, whose fitted knees sit behind the line).
+constexpr double kMaxKneesBack = 0.05;
+
+// How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
+// (left x up, its left from its shoulders and hips), metres.
+double kneesAhead(const Skeleton& s) {
+  const Eigen::Vector3d left = s[Joint::LShoulder] - s[Joint::RShoulder] + s[Joint::LHip] - s[Joint::RHip];
+  Eigen::Vector3d forward = left.cross(s[Joint::Neck] - s[Joint::Pelvis]);
+  forward.z() = 0;
+  forward.normalize();
+  double ahead = -1e9;
+  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d chord = (s[ankle] - s[hip]).normalized();
+    const Eigen::Vector3d off = s[knee] - s[hip] - (s[knee] - s[hip]).dot(chord) * chord;
+    ahead = std::max(ahead, off.dot(forward));
+  }
+  return ahead;
+}
+
 }  // namespace
 
 std::pair<double, double> boneLengthRange(Joint j) {
@@ -69,6 +94,9 @@ std::string standingPoseProblem(const Skeleton& s, double H) {
   // One thigh's voxels took in the other leg's knee (MakeHuman 07_01 walking, frame 101: the knees
   // 0.046 H apart, the left one 29 cm from its own).
   if ((s[Joint::LKnee] - s[Joint::RKnee]).norm() < kMinKneeSpacing * H) return "the two knees coincide";
+  if (const double ahead = kneesAhead(s); ahead < -kMaxKneesBack * H)
+    return "the knees bend backwards (" + std::to_string(static_cast<int>(std::lround(-100 * ahead))) +
+           " cm behind the hip-ankle line): the pose faces the wrong way";
   for (const auto& [knee, ankle] : {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
     const Eigen::Vector3d shin = s[ankle] - s[knee];
     // A shin more than 60 degrees from straight down: the lower leg's voxels took in the other

@@ -27,7 +27,8 @@ struct Pose3d {
 
 // What makes `pose` implausible for a subject standing, as the paper's initialisation needs, in words;
 // empty if nothing: head, neck and pelvis stacked upright, the knees below the pelvis and a knee's
-// breadth apart, a foot near the floor (z = 0), each shin within 60 degrees of straight down.
+// breadth apart, not both bent backwards (a pose facing the wrong way, mirrored), a foot near the
+// floor (z = 0), each shin within 60 degrees of straight down.
 // `height`: the subject's, metres.
 std::string standingPoseProblem(const Skeleton& pose, double height);
 
