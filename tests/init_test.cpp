@@ -473,6 +473,42 @@ TEST_CASE("the template initialisation finds a subject whose arms stay by the bo
   }
 }
 
+TEST_CASE("the template faces the way the soles point where the fitted feet and knees mislead", "[init][shared]") {
+  if (test::sharedDir().empty()) {
+    WARN("skipped: ../shared/data is absent");
+    return;
+  }
+  // CMU 13_11 (a forward jump) frame 29, standing before it, as tracking first meets it after 30
+  // frames the paper's initialisation refuses (the arms by the body). Until session 14 the fitted
+  // feet and knees chose the facing here and chose it wrong (the template 150 degrees round, and
+  // tracking 243 mm over 120 frames); the soles point within 5 degrees of the truth's forward. The
+  // template's left-right axis (the shoulder band's) is 30 degrees off here: the facing is checked
+  // to 45.
+  test::TempDir dir;
+  SynthOptions synth;
+  synth.motion = test::sharedDir() + "/data/mocap/cmu_dazfriendly/13_11.bvh";
+  synth.frames = 120;  // as scripts/bench.sh's cases are centred: on the whole path
+  synth.out = dir.file("jump");
+  generateDataset(synth);
+  const auto jump = Dataset::open(synth.out);
+  const int f = 29;
+  const Skeleton truth = jump->truth().at(f).pose;
+  const FrameSet frame = jump->frame(f);
+  std::vector<cv::Mat> masks;
+  for (int c = 0; c < frame.cameraCount(); ++c) masks.push_back(frame.silhouette(c));
+  const LabelledCloud cloud = test::CarvedBody(jump->rig()).carve(masks);
+  const TemplateInit t = initFromTemplate(cloud, 0.02, *jump->rig().subject_height);
+  REQUIRE(t.ok);
+  CAPTURE(t.reason, poseErrorMm(truth, t.pose));
+  CHECK_THAT(t.reason, Catch::Contains("soles"));
+  CHECK((t.pose[Joint::LShoulder] - truth[Joint::LShoulder]).norm() < (t.pose[Joint::LShoulder] - truth[Joint::RShoulder]).norm());
+  CHECK(truthFacing(t.pose).dot(truthFacing(truth)) > std::cos(45 * M_PI / 180));
+  CHECK(poseErrorMm(truth, t.pose) < 80.0);
+  const auto soles = feetPointing(cloud, 0.02, *jump->rig().subject_height);
+  REQUIRE(soles);
+  CHECK(soles->dot(truthFacing(truth)) > std::cos(10 * M_PI / 180));  // measured 4 degrees
+}
+
 TEST_CASE("the sides are resolved in 3D for the arms and the legs apart", "[init]") {
   // A walking frame's voxels labelled with the generator's parts (right labels), then the left and
   // right labels exchanged for the arms alone, or for the legs alone: one view's image sides can
@@ -753,6 +789,21 @@ TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
   CHECK_THAT(standingPoseProblem(crossed, 1.75), Catch::Contains("knees"));
   crossed.set(Joint::LKnee, truth[Joint::RKnee] - 0.12 * inwards);  // 0.069 H: knees together
   CHECK(standingPoseProblem(crossed, 1.75).empty());
+  // A crouch, both knees 12 cm ahead of their hips and ankles; mirrored (left and right exchanged,
+  // as a pose read facing the wrong way), they bend backwards.
+  Skeleton crouch = truth;
+  for (Joint knee : {Joint::LKnee, Joint::RKnee}) crouch.set(knee, crouch[knee] + 0.12 * truthFacing(truth));
+  CHECK(standingPoseProblem(crouch, 1.75).empty());
+  Skeleton mirrored = crouch;
+  for (const auto& [l, r] : {std::make_pair(Joint::LShoulder, Joint::RShoulder), std::make_pair(Joint::LElbow, Joint::RElbow),
+                             std::make_pair(Joint::LWrist, Joint::RWrist), std::make_pair(Joint::LHip, Joint::RHip),
+                             std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)})
+    std::swap(mirrored.position[idx(l)], mirrored.position[idx(r)]);
+  CHECK_THAT(standingPoseProblem(mirrored, 1.75), Catch::Contains("backwards"));
+  // One knee a little behind its line (5 cm, as fitted MakeHuman knees sit) is no fault.
+  Skeleton straight = truth;
+  for (Joint knee : {Joint::LKnee, Joint::RKnee}) straight.set(knee, straight[knee] - 0.05 * truthFacing(truth));
+  CHECK(standingPoseProblem(straight, 1.75).empty());
 }
 
 TEST_CASE("the chest's widest direction is the subject's left-right axis, and the body fit squares the torso to it", "[init]") {

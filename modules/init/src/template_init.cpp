@@ -7,6 +7,7 @@
 #include "voxcap/core/principal_axis.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
+#include "voxcap/init/sides.h"
 #include "voxcap/motion/procedural_motion.h"
 
 namespace voxcap {
@@ -17,6 +18,9 @@ Eigen::Vector2d centroidXY(const std::vector<Eigen::Vector3f>& pts) {
   for (const auto& p : pts) c += p.head<2>().cast<double>();
   return pts.empty() ? c : Eigen::Vector2d(c / pts.size());
 }
+
+// The soles' way decides the facing only within 45 degrees of the facings' line.
+const double kMinSolesCos = std::cos(M_PI / 4);
 
 }  // namespace
 
@@ -63,7 +67,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
   // only when the feet do not tell.
   const DistanceField field(all, voxel_size);
   const BodyDimensions dims = BodyDimensions::fromHeight(H);
-  const std::vector<Eigen::Vector3f> soles = band(-1.0, 0.06);
+  const std::vector<Eigen::Vector3f> lowest = band(-1.0, 0.06);
   struct Candidate {
     Skeleton pose;
     BodyModel model;
@@ -90,7 +94,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     for (Joint ankle : {Joint::LAnkle, Joint::RAnkle}) {
       const Eigen::Vector2d a = c.pose[ankle].head<2>();
       std::vector<Eigen::Vector3f> foot;
-      for (const auto& p : soles)
+      for (const auto& p : lowest)
         if ((p.head<2>().cast<double>() - a).norm() < 0.2) foot.push_back(p);
       if (foot.size() > 3) c.toes += (centroidXY(foot) - a).dot(ahead);
     }
@@ -102,7 +106,24 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     }
     candidates.push_back(c);
   }
-  if (candidates.size() == 2) {
+  // First the way the feet's soles point (feetPointing, sides.h), where it lies within 45 degrees of
+  // the two facings' line. The fitted feet and knees read the toe from the foot's centroid, and in
+  // CMU 13_11's standing frames (before a jump) they chose the wrong facing on both bodies:
+  // tracking 243.2 mm (procedural) and 280.5 (MakeHuman) over 120 frames, 49.3 and 54.4 with the
+  // soles. In a run (CMU 16_01) the soles' axis came out 84 degrees from the facings and is passed
+  // over (taken, tracking went 53.1 -> 246.4 mm).
+  const std::optional<Eigen::Vector3d> soles_point = feetPointing(cloud, voxel_size, H);
+  auto soles = [&](const Skeleton& s) {  // how far the soles point along the pose's forward (left x up)
+    const Eigen::Vector3d left = (s[Joint::LHip] - s[Joint::RHip]) + (s[Joint::LShoulder] - s[Joint::RShoulder]);
+    return Eigen::Vector2d(left.y(), -left.x()).normalized().dot(soles_point->head<2>());
+  };
+  if (candidates.size() == 2 && soles_point && std::abs(soles(candidates[0].pose)) >= kMinSolesCos) {
+    const int pick = soles(candidates[0].pose) >= soles(candidates[1].pose) ? 0 : 1;
+    out.ok = true;
+    out.pose = candidates[pick].pose;
+    out.model = candidates[pick].model;
+    out.reason = "facing from the soles";
+  } else if (candidates.size() == 2) {
     const bool feet_tell = std::abs(candidates[0].toes - candidates[1].toes) > 0.03;
     const int pick = feet_tell ? (candidates[0].toes > candidates[1].toes ? 0 : 1) : (candidates[0].cost <= candidates[1].cost ? 0 : 1);
     out.ok = true;

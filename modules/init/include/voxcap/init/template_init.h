@@ -5,10 +5,11 @@
 // Contini proportions) is placed on the voxels and fitted to them with the articulated fit:
 //  - where: the centre of the voxels at torso height; how tall: the top of the voxels;
 //  - which way: the shoulder band's widest horizontal direction is left-right; the template is
-//    fitted facing both ways (the articulated fit, voxcap/fitting/articulated_fit.h), and the feet
-//    and knees tell which is right: each foot's voxels (the lowest 6% of the height near the fitted
-//    ankle) lie ahead of its ankle, and a bent knee's shank lies behind its thigh's line; when they
-//    do not tell, the lower fit cost wins.
+//    fitted facing both ways (the articulated fit, voxcap/fitting/articulated_fit.h), and the way
+//    the soles point (feetPointing, init/sides.h) tells which is right where it lies within 45
+//    degrees of the two facings; else the fitted feet and knees do: each foot's voxels (the lowest
+//    6% of the height near the fitted ankle) lie ahead of its ankle, and a bent knee's shank lies
+//    behind its thigh's line; when they do not tell, the lower fit cost wins.
 
 #include <string>
 #include <vector>
