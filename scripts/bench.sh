@@ -27,6 +27,11 @@ if [ -f "$shared/data/body/base.obj" ]; then
 else
   echo "[bench] $shared/data/body is absent: procedural body only"
 fi
+# A forward jump (session 14), last so that the cases above keep their numbers and seeds.
+if [ -d "$shared/data/mocap" ]; then
+  cases+=("$shared/data/mocap/cmu_dazfriendly/13_11.bvh he4 clean procedural")
+  [ -f "$shared/data/body/base.obj" ] && cases+=("$shared/data/mocap/cmu_dazfriendly/13_11.bvh he4 clean makehuman")
+fi
 results="$work/results.jsonl"
 i=0
 for c in "${cases[@]}"; do
