@@ -793,17 +793,18 @@ TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
   // as a pose read facing the wrong way), they bend backwards.
   Skeleton crouch = truth;
   for (Joint knee : {Joint::LKnee, Joint::RKnee}) crouch.set(knee, crouch[knee] + 0.12 * truthFacing(truth));
-  CHECK(standingPoseProblem(crouch, 1.75).empty());
+  CHECK(fittedPoseProblem(crouch, 1.75).empty());
   Skeleton mirrored = crouch;
   for (const auto& [l, r] : {std::make_pair(Joint::LShoulder, Joint::RShoulder), std::make_pair(Joint::LElbow, Joint::RElbow),
                              std::make_pair(Joint::LWrist, Joint::RWrist), std::make_pair(Joint::LHip, Joint::RHip),
                              std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)})
     std::swap(mirrored.position[idx(l)], mirrored.position[idx(r)]);
-  CHECK_THAT(standingPoseProblem(mirrored, 1.75), Catch::Contains("backwards"));
+  CHECK_THAT(fittedPoseProblem(mirrored, 1.75), Catch::Contains("backwards"));
+  CHECK(standingPoseProblem(mirrored, 1.75).empty());  // the junctions' pose, before the fit, is not asked
   // One knee a little behind its line (5 cm, as fitted MakeHuman knees sit) is no fault.
   Skeleton straight = truth;
   for (Joint knee : {Joint::LKnee, Joint::RKnee}) straight.set(knee, straight[knee] - 0.05 * truthFacing(truth));
-  CHECK(standingPoseProblem(straight, 1.75).empty());
+  CHECK(fittedPoseProblem(straight, 1.75).empty());
 }
 
 TEST_CASE("the chest's widest direction is the subject's left-right axis, and the body fit squares the torso to it", "[init]") {

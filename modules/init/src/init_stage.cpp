@@ -88,7 +88,7 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
     fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
     // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
-    const std::string problem = standingPoseProblem(pose, r.height);
+    const std::string problem = fittedPoseProblem(pose, r.height);
     if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);
   }
   if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);

@@ -44,7 +44,9 @@ constexpr double kMinKneeSpacing = 0.05;  // fraction of the height
 // pose facing the wrong way, its left and right mirrored: a crouch before a jump (CMU 13_11 on
 // MakeHuman, frames 81-83 and 101: 10-22 cm behind, at 257-277 mm), whose shins lean over the toes
 // so that the toes' cue reads the heel as the toe. Accepted frames of our captures: 5.2 cm behind at
-// most (MakeHuman gestures, whose fitted knees sit behind the line).
+// most (MakeHuman gestures, whose fitted knees sit behind the line). Checked after the body fit
+// only: the junctions' knees (the leg split by a prior share) sat behind on six good MakeHuman
+// combo frames (278-284, 25-29 mm once fitted).
 constexpr double kMaxKneesBack = 0.05;
 
 // How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
@@ -65,6 +67,14 @@ double kneesAhead(const Skeleton& s) {
 }
 
 }  // namespace
+
+std::string fittedPoseProblem(const Skeleton& s, double H) {
+  if (std::string problem = standingPoseProblem(s, H); !problem.empty()) return problem;
+  if (const double ahead = kneesAhead(s); ahead < -kMaxKneesBack * H)
+    return "the knees bend backwards (" + std::to_string(static_cast<int>(std::lround(-100 * ahead))) +
+           " cm behind the hip-ankle line): the pose faces the wrong way";
+  return {};
+}
 
 std::pair<double, double> boneLengthRange(Joint j) {
   // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
@@ -94,9 +104,6 @@ std::string standingPoseProblem(const Skeleton& s, double H) {
   // One thigh's voxels took in the other leg's knee (MakeHuman 07_01 walking, frame 101: the knees
   // 0.046 H apart, the left one 29 cm from its own).
   if ((s[Joint::LKnee] - s[Joint::RKnee]).norm() < kMinKneeSpacing * H) return "the two knees coincide";
-  if (const double ahead = kneesAhead(s); ahead < -kMaxKneesBack * H)
-    return "the knees bend backwards (" + std::to_string(static_cast<int>(std::lround(-100 * ahead))) +
-           " cm behind the hip-ankle line): the pose faces the wrong way";
   for (const auto& [knee, ankle] : {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
     const Eigen::Vector3d shin = s[ankle] - s[knee];
     // A shin more than 60 degrees from straight down: the lower leg's voxels took in the other

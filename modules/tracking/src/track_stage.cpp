@@ -155,7 +155,7 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     if (r.ok) o.across = r.across;
     fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
     // As init.silhouette does: the fit can turn a poorly labelled limb further wrong.
-    if (const std::string problem = r.ok ? standingPoseProblem(pose, r.height) : std::string(); !problem.empty()) {
+    if (const std::string problem = r.ok ? fittedPoseProblem(pose, r.height) : std::string(); !problem.empty()) {
       spdlog::info("track.hierarchical: frame {}: re-initialisation refused: the fitted pose: {}", f, problem);
       return out;
     }

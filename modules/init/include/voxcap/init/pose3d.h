@@ -27,10 +27,14 @@ struct Pose3d {
 
 // What makes `pose` implausible for a subject standing, as the paper's initialisation needs, in words;
 // empty if nothing: head, neck and pelvis stacked upright, the knees below the pelvis and a knee's
-// breadth apart, not both bent backwards (a pose facing the wrong way, mirrored), a foot near the
-// floor (z = 0), each shin within 60 degrees of straight down.
+// breadth apart, a foot near the floor (z = 0), each shin within 60 degrees of straight down.
 // `height`: the subject's, metres.
 std::string standingPoseProblem(const Skeleton& pose, double height);
+
+// For a pose fitted to the voxels (body_fit.h): standingPoseProblem's, and the knees not both bent
+// backwards (the more forward one over 0.05 H behind its hip-ankle line: a pose facing the wrong
+// way, its sides mirrored).
+std::string fittedPoseProblem(const Skeleton& pose, double height);
 
 // Needs a cloud whose labels already follow the subject's sides. Refuses a result that
 // standingPoseProblem faults, or whose head is not at the top of the voxels.
