@@ -84,6 +84,24 @@ Skeleton fittedBody(const LabelledCloud& cloud, const Skeleton& start, const Bod
   return pose;
 }
 
+// A clip of ../shared/data/mocap (`clip`: its path there) rendered into `dir` as the benchmarks
+// render it: the procedural body, the he4 rig, 120 frames (the clip is centred on that whole path).
+std::shared_ptr<Dataset> renderedClip(const test::TempDir& dir, const std::string& clip) {
+  SynthOptions synth;
+  synth.motion = test::sharedDir() + "/data/mocap/" + clip;
+  synth.frames = 120;
+  synth.out = dir.file("clip");
+  generateDataset(synth);
+  return Dataset::open(synth.out);
+}
+
+// A dataset frame's silhouettes, every camera's.
+std::vector<cv::Mat> masksOf(const FrameSet& frame) {
+  std::vector<cv::Mat> masks;
+  for (int c = 0; c < frame.cameraCount(); ++c) masks.push_back(frame.silhouette(c));
+  return masks;
+}
+
 // The subject's facing direction from the truth: the left is up x forward.
 Eigen::Vector3d truthFacing(const Skeleton& truth) {
   Eigen::Vector3d left = truth[Joint::LShoulder] - truth[Joint::RShoulder];
@@ -226,12 +244,7 @@ TEST_CASE("the body fit squares the torso across the feet however far the juncti
   // truth. Until session 14 the fit took an axis only within 45 degrees of the junctions' line, and
   // these frames were squared to the junctions (the fitted shoulders 30 and 41 degrees round).
   test::TempDir dir;
-  SynthOptions synth;
-  synth.motion = test::sharedDir() + "/data/mocap/cmu_mbfriendly/12_03.bvh";
-  synth.frames = 120;  // as the bench: the clip is centred on the whole path
-  synth.out = dir.file("walk");
-  generateDataset(synth);
-  const auto walk = Dataset::open(synth.out);
+  const auto walk = renderedClip(dir, "cmu_mbfriendly/12_03.bvh");
   const std::vector<PoseRow> truths = walk->truth();
   const Rig& rig = walk->rig();
   const Initializer init(rig, InitOptions{}, dir.path());
@@ -244,9 +257,8 @@ TEST_CASE("the body fit squares the torso across the feet however far the juncti
     REQUIRE(truths.at(f).frame == f);
     const Skeleton& truth = truths[f].pose;
     const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(truthFacing(truth));
-    const FrameSet frame = walk->frame(f);
     SilhouetteSet sil;
-    for (int c = 0; c < frame.cameraCount(); ++c) sil.masks.push_back(frame.silhouette(c));
+    sil.masks = masksOf(walk->frame(f));
     const InitResult r = init.run(sil);
     CAPTURE(f, r.reason);
     REQUIRE(r.ok);
@@ -485,18 +497,10 @@ TEST_CASE("the template faces the way the soles point where the fitted feet and 
   // template's left-right axis (the shoulder band's) is 30 degrees off here: the facing is checked
   // to 45.
   test::TempDir dir;
-  SynthOptions synth;
-  synth.motion = test::sharedDir() + "/data/mocap/cmu_dazfriendly/13_11.bvh";
-  synth.frames = 120;  // as scripts/bench.sh's cases are centred: on the whole path
-  synth.out = dir.file("jump");
-  generateDataset(synth);
-  const auto jump = Dataset::open(synth.out);
+  const auto jump = renderedClip(dir, "cmu_dazfriendly/13_11.bvh");
   const int f = 29;
   const Skeleton truth = jump->truth().at(f).pose;
-  const FrameSet frame = jump->frame(f);
-  std::vector<cv::Mat> masks;
-  for (int c = 0; c < frame.cameraCount(); ++c) masks.push_back(frame.silhouette(c));
-  const LabelledCloud cloud = test::CarvedBody(jump->rig()).carve(masks);
+  const LabelledCloud cloud = test::CarvedBody(jump->rig()).carve(masksOf(jump->frame(f)));
   const TemplateInit t = initFromTemplate(cloud, 0.02, *jump->rig().subject_height);
   REQUIRE(t.ok);
   CAPTURE(t.reason, poseErrorMm(truth, t.pose));
