@@ -72,6 +72,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     Skeleton pose;
     BodyModel model;
     double cost = 1e18, toes = 0;
+    Eigen::Vector2d ahead = Eigen::Vector2d::Zero();  // the fitted pose's forward (left x up)
   };
   std::vector<Candidate> candidates;
   for (const Eigen::Vector2d& f : {forward, Eigen::Vector2d(-forward)}) {
@@ -90,7 +91,8 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     if (!fit.applied) continue;
     c.cost = fit.cost_after;
     const Eigen::Vector3d left = (c.pose[Joint::LHip] - c.pose[Joint::RHip]) + (c.pose[Joint::LShoulder] - c.pose[Joint::RShoulder]);
-    const Eigen::Vector2d ahead = Eigen::Vector2d(left.y(), -left.x()).normalized();  // left x up
+    c.ahead = Eigen::Vector2d(left.y(), -left.x()).normalized();  // left x up
+    const Eigen::Vector2d& ahead = c.ahead;
     for (Joint ankle : {Joint::LAnkle, Joint::RAnkle}) {
       const Eigen::Vector2d a = c.pose[ankle].head<2>();
       std::vector<Eigen::Vector3f> foot;
@@ -113,12 +115,9 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
   // soles. In a run (CMU 16_01) the soles' axis came out 84 degrees from the facings and is passed
   // over (taken, tracking went 53.1 -> 246.4 mm).
   const std::optional<Eigen::Vector3d> soles_point = feetPointing(cloud, voxel_size, H);
-  auto soles = [&](const Skeleton& s) {  // how far the soles point along the pose's forward (left x up)
-    const Eigen::Vector3d left = (s[Joint::LHip] - s[Joint::RHip]) + (s[Joint::LShoulder] - s[Joint::RShoulder]);
-    return Eigen::Vector2d(left.y(), -left.x()).normalized().dot(soles_point->head<2>());
-  };
-  if (candidates.size() == 2 && soles_point && std::abs(soles(candidates[0].pose)) >= kMinSolesCos) {
-    const int pick = soles(candidates[0].pose) >= soles(candidates[1].pose) ? 0 : 1;
+  auto soles = [&](const Candidate& c) { return c.ahead.dot(soles_point->head<2>()); };  // along its forward
+  if (candidates.size() == 2 && soles_point && std::abs(soles(candidates[0])) >= kMinSolesCos) {
+    const int pick = soles(candidates[0]) >= soles(candidates[1]) ? 0 : 1;
     out.ok = true;
     out.pose = candidates[pick].pose;
     out.model = candidates[pick].model;
