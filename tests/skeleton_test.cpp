@@ -45,3 +45,38 @@ TEST_CASE("bone length needs both ends", "[skeleton]") {
   CHECK(s.boneLength(Joint::LKnee) == Approx(std::sqrt(0.03 * 0.03 + 0.4 * 0.4)));
   CHECK_FALSE(s.complete());
 }
+
+TEST_CASE("the torso's left and forward follow the shoulders and hips, square to the torso", "[skeleton]") {
+  // Facing +y with its left towards -x, the torso leaning 30 degrees forwards, the shoulders turned
+  // 20 degrees against the hips (the mean of the two lines is what counts), the left hip lower: the
+  // sum of the two lines is not square to the torso until made so.
+  const double lean = 30.0 * M_PI / 180, turn = 20.0 * M_PI / 180;
+  const Eigen::Vector3d pelvis(0.3, -0.2, 0.9), axis(0, std::sin(lean), std::cos(lean));
+  Skeleton s;
+  s.set(Joint::Pelvis, pelvis);
+  s.set(Joint::Neck, pelvis + 0.5 * axis);
+  s.set(Joint::LHip, pelvis + Eigen::Vector3d(-0.09, 0, -0.03));
+  s.set(Joint::RHip, pelvis + Eigen::Vector3d(0.09, 0, 0.03));
+  const Eigen::Vector3d shoulders = Eigen::AngleAxisd(turn, axis) * Eigen::Vector3d(-0.18, 0, 0);
+  s.set(Joint::LShoulder, s[Joint::Neck] + shoulders);
+  s.set(Joint::RShoulder, s[Joint::Neck] - shoulders);
+
+  const Eigen::Vector3d left = torsoLeft(s), forward = torsoForward(s);
+  CHECK(left.norm() == Approx(1.0));
+  CHECK(forward.norm() == Approx(1.0));
+  CHECK(std::abs(left.dot(axis)) < 1e-9);
+  CHECK(std::abs(forward.dot(axis)) < 1e-9);
+  // Between the hips' line (-x) and the shoulders' (turned 20 degrees about the axis).
+  const double from_hips = std::acos(left.dot(-Eigen::Vector3d::UnitX())) * 180 / M_PI;
+  CHECK(from_hips > 5.0);
+  CHECK(from_hips < 15.0);
+  // Forward is left x up: the way the body faces, here towards +y and tipped down with the lean.
+  CHECK(forward.y() > 0.8);
+  CHECK(forward.z() < -0.3);
+
+  // Mirrored (left and right swapped), both turn round.
+  Skeleton m = s;
+  for (Joint j : {Joint::LHip, Joint::LShoulder}) m.set(j, s[jointMirror(j)]), m.set(jointMirror(j), s[j]);
+  CHECK(torsoLeft(m).dot(left) == Approx(-1.0));
+  CHECK(torsoForward(m).dot(forward) == Approx(-1.0));
+}

@@ -53,6 +53,17 @@ bool Skeleton::empty() const {
   return true;
 }
 
+Eigen::Vector3d torsoLeft(const Skeleton& pose) {
+  Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
+  const Eigen::Vector3d axis = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  left -= left.dot(axis) * axis;
+  return left.normalized();
+}
+
+Eigen::Vector3d torsoForward(const Skeleton& pose) {
+  return torsoLeft(pose).cross((pose[Joint::Neck] - pose[Joint::Pelvis]).normalized());
+}
+
 double Skeleton::boneLength(Joint j) const {
   const Joint p = jointParent(j);
   if (p == j || !has(j) || !has(p)) return 0.0;

@@ -32,11 +32,13 @@ bool descendsFrom(Joint j, Joint ancestor) {
 // them would stay for good.
 void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
-  Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
-  // The given axis (the feet's, or the chest's where Initializer::run found it near this line).
-  if (across && across->allFinite())
-    left = (across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across) * left.norm();
-  left = (left - left.dot(up) * up).normalized();
+  Eigen::Vector3d left = torsoLeft(pose);
+  // The given axis (the feet's, or the chest's where Initializer::run found it near this line),
+  // pointing to the pose's own left.
+  if (across && across->allFinite()) {
+    left = across->dot(left) < 0 ? Eigen::Vector3d(-*across) : *across;
+    left = (left - left.dot(up) * up).normalized();
+  }
   if (!left.allFinite()) return;
   for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
                                      std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {

@@ -50,10 +50,9 @@ constexpr double kMinKneeSpacing = 0.05;  // fraction of the height
 constexpr double kMaxKneesBack = 0.05;
 
 // How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
-// (left x up, its left from its shoulders and hips), metres.
+// (torsoForward, level), metres.
 double kneesAhead(const Skeleton& s) {
-  const Eigen::Vector3d left = s[Joint::LShoulder] - s[Joint::RShoulder] + s[Joint::LHip] - s[Joint::RHip];
-  Eigen::Vector3d forward = left.cross(s[Joint::Neck] - s[Joint::Pelvis]);
+  Eigen::Vector3d forward = torsoForward(s);
   forward.z() = 0;
   forward.normalize();
   double ahead = -1e9;

@@ -192,7 +192,7 @@ std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, double 
   // it the torso turned 90 degrees (procedural gestures, four frames at 130 mm): the chest's is
   // taken only near the junctions' line.
   if (const auto feet = feetPointing(cloud, voxel_size, height)) return Eigen::Vector3d::UnitZ().cross(*feet);
-  Eigen::Vector3d junctions = pose[Joint::LShoulder] - pose[Joint::RShoulder] + pose[Joint::LHip] - pose[Joint::RHip];
+  Eigen::Vector3d junctions = torsoLeft(pose);
   junctions.z() = 0;
   const auto chest = chestAcross(cloud, pose);
   if (chest && std::abs(chest->dot(junctions.normalized())) >= kMaxChestTurnCos) return chest;

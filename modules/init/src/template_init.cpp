@@ -72,7 +72,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     Skeleton pose;
     BodyModel model;
     double cost = 1e18, toes = 0;
-    Eigen::Vector2d ahead = Eigen::Vector2d::Zero();  // the fitted pose's forward (left x up)
+    Eigen::Vector2d ahead = Eigen::Vector2d::Zero();  // the fitted pose's forward (torsoForward, level)
   };
   std::vector<Candidate> candidates;
   for (const Eigen::Vector2d& f : {forward, Eigen::Vector2d(-forward)}) {
@@ -90,8 +90,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     const ArticulatedFit fit = fitArticulated(boundary, field, c.model, c.pose, o, rays);
     if (!fit.applied) continue;
     c.cost = fit.cost_after;
-    const Eigen::Vector3d left = (c.pose[Joint::LHip] - c.pose[Joint::RHip]) + (c.pose[Joint::LShoulder] - c.pose[Joint::RShoulder]);
-    c.ahead = Eigen::Vector2d(left.y(), -left.x()).normalized();  // left x up
+    c.ahead = torsoForward(c.pose).head<2>().normalized();
     const Eigen::Vector2d& ahead = c.ahead;
     for (Joint ankle : {Joint::LAnkle, Joint::RAnkle}) {
       const Eigen::Vector2d a = c.pose[ankle].head<2>();

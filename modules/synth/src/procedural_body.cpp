@@ -77,9 +77,7 @@ std::vector<Ellipsoid> proceduralBody(const Skeleton& s, const BodyBuild& build)
   Eigen::Vector3d up = neck - pelvis;
   const double spine = up.norm();
   up.normalize();
-  Eigen::Vector3d left = (s[Joint::LShoulder] - s[Joint::RShoulder]) + (s[Joint::LHip] - s[Joint::RHip]);
-  left = (left - left.dot(up) * up).normalized();
-  const Eigen::Vector3d forward = left.cross(up);
+  const Eigen::Vector3d left = torsoLeft(s), forward = torsoForward(s);
 
   // Head: an ellipsoid around the head centre, slightly forward; neck between.
   const Eigen::Vector3d head_up = (s[Joint::Head] - neck).normalized();

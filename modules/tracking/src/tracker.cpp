@@ -63,13 +63,6 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
   return cloud;
 }
 
-Eigen::Vector3d torsoLeft(const Skeleton& pose) {
-  Eigen::Vector3d l = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
-  const Eigen::Vector3d axis = (pose[Joint::Pelvis] - pose[Joint::Neck]).normalized();
-  l -= l.dot(axis) * axis;
-  return l.normalized();
-}
-
 void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
   pose_ = previous_ = pose;
   model_ = model;

@@ -43,4 +43,10 @@ struct Skeleton {
   double boneLength(Joint j) const;
 };
 
+// The body's left, from its shoulders and hips (left minus right of each, summed), made
+// perpendicular to the torso's axis (pelvis to neck); unit length, not finite when the pose has none.
+Eigen::Vector3d torsoLeft(const Skeleton& pose);
+// The way the body faces: its left crossed with the torso's axis (pelvis to neck), unit length.
+Eigen::Vector3d torsoForward(const Skeleton& pose);
+
 }  // namespace voxcap

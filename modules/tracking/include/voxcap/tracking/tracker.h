@@ -102,9 +102,6 @@ unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double r
 double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach);
 double bodyCover(const DistanceField& field, const std::vector<ModelPoint>& surface, double reach);
 
-// The torso's left direction (unit, perpendicular to its axis) from the shoulders and hips.
-Eigen::Vector3d torsoLeft(const Skeleton& pose);
-
 // Model points of one part as a cloud labelled with the part: the axis and rings at half and full
 // radius, so that they match middle and surface voxels alike.
 LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part, double spacing);
