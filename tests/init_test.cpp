@@ -275,6 +275,11 @@ TEST_CASE("the body fit squares the torso across the feet however far the juncti
     const double turned = degreesOff(fitted[Joint::LShoulder] - fitted[Joint::RShoulder], left);
     CAPTURE(turned, poseErrorMm(truth, r.pose), poseErrorMm(truth, fitted));
     CHECK(turned < 12.0);
+    // 12_03's torso is short and its neck long: the fit takes the lowered neck (kNeckDrops in
+    // body_fit.cpp). Measured: 2.6 and 3.9 cm off; 13.8 and 14.7 without it.
+    const double neck_off = (fitted[Joint::Neck] - truth[Joint::Neck]).norm();
+    CAPTURE(neck_off);
+    CHECK(neck_off < 0.06);
   }
 }
 
@@ -590,6 +595,58 @@ TEST_CASE("given the height, the body fit measures the arms from the hands' tips
     CHECK((measured[arm.c] - truth[arm.c]).norm() < 0.05);
     CHECK((kept[arm.c] - truth[arm.c]).norm() > (measured[arm.c] - truth[arm.c]).norm() + 0.02);
   }
+}
+
+TEST_CASE("given the height, the body fit finds the short torso and long neck of a subject built so", "[init]") {
+  // The combo's first frame on a subject whose neck joint sits 12 cm lower and shoulders (arms with
+  // them) 9 cm lower than the built-in body's, head and pelvis where they were: a torso 0.38 m long
+  // against 0.50, a neck 0.28 m from the head centre against 0.16 (CMU 12_03's skeleton: 0.30 and
+  // 0.26 m). Initialised from its silhouettes, the start's neck is 13 cm high (the junctions and
+  // the anthropometric ranges). Fitted with the height, the lowered neck explains the voxels
+  // clearly better and is taken; without it the start's neck stays off. On the built-in body the
+  // search leaves the neck as it was.
+  const Rig rig = rigPreset("he4");
+  const test::CarvedBody carver(rig);
+  const Skeleton normal = builtinMotion("combo", 120, 60).frames[0];
+  const Eigen::Vector3d down = -(normal[Joint::Neck] - normal[Joint::Pelvis]).normalized();
+  Skeleton short_torso = normal;
+  short_torso.set(Joint::Neck, normal[Joint::Neck] + 0.12 * down);
+  for (Joint j : {Joint::LShoulder, Joint::RShoulder, Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist})
+    short_torso.set(j, normal[j] + 0.09 * down);
+
+  struct Fitted {
+    Skeleton with_height, without;
+  };
+  auto fitted = [&](const Skeleton& truth) {
+    const SilhouetteSet sil = renderedSilhouettes(rig, truth);
+    test::TempDir dir;
+    const InitResult r = Initializer(rig, InitOptions{}, dir.path()).run(sil);
+    CAPTURE(r.reason);
+    REQUIRE(r.ok);
+    const LabelledCloud cloud = carver.carve(sil.masks);
+    auto fit = [&](double height) {
+      BodyFitOptions o;
+      o.height = height;
+      o.across = r.across;
+      BodyModel model = r.model;
+      Skeleton pose = r.pose;
+      REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, o));
+      return pose;
+    };
+    return Fitted{fit(r.height), fit(0.0)};
+  };
+  auto neckOff = [](const Skeleton& pose, const Skeleton& truth) { return (pose[Joint::Neck] - truth[Joint::Neck]).norm(); };
+
+  const Fitted s = fitted(short_torso);
+  CAPTURE(neckOff(s.with_height, short_torso), neckOff(s.without, short_torso));
+  // Measured: 2.7 cm with the height, 7.7 cm without; 57 and 72 mm over the 15 joints.
+  CHECK(neckOff(s.with_height, short_torso) < 0.04);
+  CHECK(neckOff(s.without, short_torso) > 0.06);
+  CHECK(poseErrorMm(short_torso, s.with_height) < poseErrorMm(short_torso, s.without) - 5.0);
+
+  const Fitted n = fitted(normal);
+  CAPTURE(neckOff(n.with_height, normal), neckOff(n.without, normal));
+  CHECK((n.with_height[Joint::Neck] - n.without[Joint::Neck]).norm() < 0.01);
 }
 
 TEST_CASE("the facing from the feet points where the subject faces, through a walking stride", "[init]") {

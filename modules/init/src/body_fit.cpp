@@ -19,6 +19,27 @@ constexpr double kHandPastWrist = 0.108;  // fraction of the height
 constexpr double kUpperArmShare = 0.535;
 constexpr double kMinHandReach = 0.03, kMaxHandReach = 0.15;  // fractions of the height
 
+// The torso's length and the neck's, by the fit (ours). The start's neck lies a head-to-neck
+// length (boneLengthRange: at most 0.105 H) below the head, and its torso reaches from there to the
+// pelvis. A subject with a short torso and a long neck is started far off: CMU 12_03's skeleton has
+// a torso of 0.20 H and its head centre 0.17 H above the neck (the built-in body: 0.29 and 0.10),
+// and its start's neck stood 12 cm high, the pelvis 5 cm low. So the fit also runs from the start
+// with the neck lowered down the torso's axis by each of kNeckDrops (fractions of the height; the
+// head, shoulders and pelvis stay), and the best of those is taken when it explains the voxels
+// clearly better, its cost under kNeckDropGain times the start's. A lower neck often costs a little
+// less whatever the truth: by 1-8% on MakeHuman, whose start's neck is already 4-6 cm low, and by
+// up to 4% on the built-in body; on 12_03 by 12-20% (init alone: 55.3 -> 45.7 mm, the neck 117 ->
+// 34 mm; no other bench_init case changed).
+constexpr double kNeckDrops[] = {0.03, 0.06, 0.09, 0.12};
+constexpr double kNeckDropGain = 0.9;
+
+// `pose` with its neck moved `drop` metres down the torso's axis, nothing else.
+Skeleton withNeckLowered(const Skeleton& pose, double drop) {
+  Skeleton out = pose;
+  out.set(Joint::Neck, pose[Joint::Neck] - drop * (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized());
+  return out;
+}
+
 bool descendsFrom(Joint j, Joint ancestor) {
   for (Joint k = j; k != Joint::Pelvis; k = jointParent(k))
     if (k == ancestor) return true;
@@ -122,9 +143,23 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
   o.volume = options.volume;
   o.floor = true;  // init alone, with the short reach: MakeHuman gestures 62.8 -> 61.3 mm, combo 51.7 -> 50.4
   o.voxel_reach = options.voxel_reach;
-  Skeleton fitted = pose;
-  if (options.square_torso) squareTorso(fitted, options.across);
-  if (!fitArticulated(voxels.boundary, field, model, fitted, o, rays).applied) return false;
+  Skeleton start = pose;
+  if (options.square_torso) squareTorso(start, options.across);
+  Skeleton fitted = start;
+  const ArticulatedFit fit = fitArticulated(voxels.boundary, field, model, fitted, o, rays);
+  if (!fit.applied) return false;
+  // The torso's length (kNeckDrops), where the frame's own lengths are measured.
+  if (options.height > 0) {
+    const BodyModel start_model = model;
+    double best = kNeckDropGain * fit.cost_after;
+    for (double drop : kNeckDrops) {
+      Skeleton lowered = withNeckLowered(start, drop * options.height);
+      BodyModel lowered_model = start_model;
+      lowered_model.updateLengths(lowered);
+      const ArticulatedFit f = fitArticulated(voxels.boundary, field, lowered_model, lowered, o, rays);
+      if (f.applied && f.cost_after < best) best = f.cost_after, fitted = lowered, model = lowered_model;
+    }
+  }
   // The arms' lengths from the hands' tips, then fitted again at those lengths.
   if (options.height > 0 && armsFromHandTips(field, options.height, fitted)) {
     model.updateLengths(fitted);

@@ -5,7 +5,7 @@
 // until model and voxels agree both ways. First the shoulders and hips are squared to the torso
 // axis (the fit carries them rigidly with the torso), along the subject's left-right axis if given
 // (InitResult::across), else along their own line. Bone lengths are kept, but
-// for the arms' when the height is given (BodyFitOptions::height): fitting every length as a
+// for the arms' and the torso's when the height is given (BodyFitOptions::height): fitting every length as a
 // parameter was tried and made the start worse (docs/method.md): where a knee or elbow lies along
 // a limb is next to invisible to a cylinder model at 2 cm voxels; where the hand ends is not.
 
@@ -33,7 +33,9 @@ struct BodyFitOptions {
   // hand; then the fit runs again (init alone, docs/method.md: MakeHuman gestures 59.1 -> 50.0 mm,
   // combo 50.4 -> 44.5, CMU 07_01 65.0 -> 57.7, procedural gestures 25.4 -> 22.9). The junctions
   // placed the elbows by the 2D skeleton's prior proportions, so the upper arm's length was the
-  // prior's.
+  // prior's. With the height the torso's length is measured too: the fit also runs with the neck
+  // lowered, and takes that when it explains the voxels clearly better (a short torso and long neck,
+  // CMU 12_03: init alone 55.3 -> 45.7 mm; body_fit.cpp, kNeckDrops).
   // 0 (re-initialisations, which keep the subject's lengths): lengths kept.
   double height = 0;
   // The subject's left-right axis (unit, horizontal, sign free), if known (InitResult::across:
