@@ -29,9 +29,14 @@ constexpr double kMinHandReach = 0.03, kMaxHandReach = 0.15;  // fractions of th
 // clearly better, its cost under kNeckDropGain times the start's. A lower neck often costs a little
 // less whatever the truth: by 1-8% on MakeHuman, whose start's neck is already 4-6 cm low, and by
 // up to 4% on the built-in body; on 12_03 by 12-20% (init alone: 55.3 -> 45.7 mm, the neck 117 ->
-// 34 mm; no other bench_init case changed).
-constexpr double kNeckDrops[] = {0.03, 0.06, 0.09, 0.12};
-constexpr double kNeckDropGain = 0.9;
+// 34 mm; no other bench_init case changed). The middle drop is tried first, and the others only
+// where it cost under kNeckProbeGain times the start's (on 12_03 at most 0.88 of it; the same
+// choices as trying all four on every bench_init case): each fit is a fifth of the whole
+// initialisation's time, and the four on every frame took init alone on the built-in combo from 39
+// to 21 fps (one: 33 -> 23 fps, one core). The MakeHuman combo comes nearest the margin: a lowered
+// neck at 0.923 of its start's cost.
+constexpr double kNeckDrops[] = {0.06, 0.03, 0.09, 0.12};
+constexpr double kNeckDropGain = 0.9, kNeckProbeGain = 0.95;
 
 // `pose` with its neck moved `drop` metres down the torso's axis, nothing else.
 Skeleton withNeckLowered(const Skeleton& pose, double drop) {
@@ -158,6 +163,7 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
       lowered_model.updateLengths(lowered);
       const ArticulatedFit f = fitArticulated(voxels.boundary, field, lowered_model, lowered, o, rays);
       if (f.applied && f.cost_after < best) best = f.cost_after, fitted = lowered, model = lowered_model;
+      if (drop == kNeckDrops[0] && !(f.applied && f.cost_after < kNeckProbeGain * fit.cost_after)) break;
     }
   }
   // The arms' lengths from the hands' tips, then fitted again at those lengths.
