@@ -4,8 +4,8 @@
 // articulated fit (voxcap/fitting/articulated_fit.h) then moves the whole model and every segment
 // until model and voxels agree both ways. First the shoulders and hips are squared to the torso
 // axis (the fit carries them rigidly with the torso), along the subject's left-right axis if given
-// (InitResult::across), else along their own line. Bone lengths are kept, but
-// for the arms' and the torso's when the height is given (BodyFitOptions::height): fitting every length as a
+// (InitResult::across), else along their own line. Bone lengths are kept, but for the arms' and
+// the torso's when the height is given (BodyFitOptions::height): fitting every length as a
 // parameter was tried and made the start worse (docs/method.md): where a knee or elbow lies along
 // a limb is next to invisible to a cylinder model at 2 cm voxels; where the hand ends is not.
 
