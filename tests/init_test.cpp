@@ -649,6 +649,29 @@ TEST_CASE("given the height, the body fit finds the short torso and long neck of
   CHECK((n.with_height[Joint::Neck] - n.without[Joint::Neck]).norm() < 0.01);
 }
 
+TEST_CASE("legs fitted with their sides swapped are told by the voxels fitting better the other way round", "[init]") {
+  // Strides of the built-in walk, carved. Fitted from the truth, the legs swapped cost more than the
+  // truth's; from the truth with its knees and ankles exchanged (the left thigh running to the right
+  // knee), swapping them back costs less, and the pose is refused.
+  const auto walk = builtinMotion("walk", 60, 60);
+  for (int f : {10, 25, 40}) {
+    const Skeleton& truth = walk.frames[f];
+    const LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
+    Skeleton crossed = truth;
+    for (const auto& [l, r] : {std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)}) {
+      crossed.set(l, truth[r]);
+      crossed.set(r, truth[l]);
+    }
+    const double right = legsSwappedCostRatio(cloud, 0.02, truth, BodyModel::fromSkeleton(truth));
+    const double wrong = legsSwappedCostRatio(cloud, 0.02, crossed, BodyModel::fromSkeleton(crossed));
+    CAPTURE(f, right, wrong, (truth[Joint::LAnkle] - truth[Joint::RAnkle]).norm());
+    CHECK(right > 1.05);
+    CHECK(wrong < 0.95);
+    CHECK(legsSwappedProblem(cloud, 0.02, truth, BodyModel::fromSkeleton(truth)).empty());
+    CHECK_FALSE(legsSwappedProblem(cloud, 0.02, crossed, BodyModel::fromSkeleton(crossed)).empty());
+  }
+}
+
 TEST_CASE("the facing from the feet points where the subject faces, through a walking stride", "[init]") {
   // Carved frames of the built-in walk, labelled with the generator's parts; the fallback points
   // backwards, so a frame whose feet do not tell fails too.

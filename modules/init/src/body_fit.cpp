@@ -38,6 +38,14 @@ constexpr double kMinHandReach = 0.03, kMaxHandReach = 0.15;  // fractions of th
 constexpr double kNeckDrops[] = {0.06, 0.03, 0.09, 0.12};
 constexpr double kNeckDropGain = 0.9, kNeckProbeGain = 0.95;
 
+// Legs that fit the voxels better with their sides swapped (legsSwappedProblem). Rendered whole at
+// 20-30 fps, the shared clips gave three such frames that init alone accepted: CMU 131_01 frames 106
+// and 115 (the legs swapped front to back in a stride with the feet nearly in line across the body:
+// 164 and 172 mm; the swapped legs cost 0.78 and 0.89 of them) and 12_03 frame 107 (mirrored whole,
+// 219 mm; 0.77). On the frames bench_init.sh accepts they cost 0.98 of the pose's at least (the
+// MakeHuman combo's frame 49, at 50 mm), 1.02 on the procedural gestures (legs apart and still).
+constexpr double kMinLegsSwappedCost = 0.95;
+
 // `pose` with its neck moved `drop` metres down the torso's axis, nothing else.
 Skeleton withNeckLowered(const Skeleton& pose, double drop) {
   Skeleton out = pose;
@@ -121,6 +129,17 @@ bool armsFromHandTips(const DistanceField& field, double height, Skeleton& pose)
   return true;
 }
 
+// The articulated fit's options for the body fit.
+ArticulatedFitOptions articulatedOptions(const BodyFitOptions& options) {
+  ArticulatedFitOptions o;
+  o.iterations = options.iterations;
+  o.max_voxels = 3000;
+  o.volume = options.volume;
+  o.floor = true;  // init alone, with the short reach: MakeHuman gestures 62.8 -> 61.3 mm, combo 51.7 -> 50.4
+  o.voxel_reach = options.voxel_reach;
+  return o;
+}
+
 }  // namespace
 
 Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
@@ -142,12 +161,7 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
   const FitVoxels voxels = fitVoxels(largestComponent(cloud, voxel_size));
   if (voxels.boundary.size() < 50 || !pose.complete()) return false;
   const DistanceField field(voxels.all, voxel_size);
-  ArticulatedFitOptions o;
-  o.iterations = options.iterations;
-  o.max_voxels = 3000;
-  o.volume = options.volume;
-  o.floor = true;  // init alone, with the short reach: MakeHuman gestures 62.8 -> 61.3 mm, combo 51.7 -> 50.4
-  o.voxel_reach = options.voxel_reach;
+  const ArticulatedFitOptions o = articulatedOptions(options);
   Skeleton start = pose;
   if (options.square_torso) squareTorso(start, options.across);
   Skeleton fitted = start;
@@ -174,6 +188,33 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
   pose = fitted;
   model.updateLengths(pose);  // the torso squared: the shoulder and hip widths may have changed
   return true;
+}
+
+double legsSwappedCostRatio(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+                             const BodyFitOptions& options, const std::vector<Ray>& rays) {
+  const FitVoxels voxels = fitVoxels(largestComponent(cloud, voxel_size));
+  if (voxels.boundary.size() < 50 || !pose.complete()) return 1.0;
+  const DistanceField field(voxels.all, voxel_size);
+  const ArticulatedFitOptions o = articulatedOptions(options);
+  Skeleton own = pose, swapped = pose;
+  for (const auto& [l, r] : {std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)}) {
+    swapped.set(l, pose[r]);
+    swapped.set(r, pose[l]);
+  }
+  BodyModel swapped_model = model;
+  swapped_model.updateLengths(swapped);
+  const ArticulatedFit a = fitArticulated(voxels.boundary, field, model, own, o, rays);
+  const ArticulatedFit b = fitArticulated(voxels.boundary, field, swapped_model, swapped, o, rays);
+  if (!a.applied || !b.applied || a.cost_after <= 0) return 1.0;
+  return b.cost_after / a.cost_after;
+}
+
+std::string legsSwappedProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+                               const BodyFitOptions& options, const std::vector<Ray>& rays) {
+  const double ratio = legsSwappedCostRatio(cloud, voxel_size, pose, model, options, rays);
+  if (ratio >= kMinLegsSwappedCost) return {};
+  return "its legs fit the voxels " + std::to_string(static_cast<int>(std::lround(100 * (1 - ratio)))) +
+         "% better the other way round: which leg is left is not known";
 }
 
 }  // namespace voxcap

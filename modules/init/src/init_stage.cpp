@@ -90,6 +90,11 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
     const std::string problem = fittedPoseProblem(pose, r.height);
     if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);
+    // And legs whose sides the voxels say are the other way round (a stride with the feet in line).
+    if (const std::string swapped = fit_from_.empty() ? legsSwappedProblem(*cloud.cloud, cloud.voxel_size, pose, model, o, rays)
+                                                      : std::string();
+        !swapped.empty())
+      return refused(cloud, *sil, "the fitted pose: " + swapped);
   }
   if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
   return initialised(cloud.frame, pose, model);

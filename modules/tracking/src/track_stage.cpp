@@ -159,6 +159,11 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
       spdlog::info("track.hierarchical: frame {}: re-initialisation refused: the fitted pose: {}", f, problem);
       return out;
     }
+    if (const std::string problem = r.ok ? legsSwappedProblem(*cloud->cloud, voxel_size, pose, model, o, rays) : std::string();
+        !problem.empty()) {
+      spdlog::info("track.hierarchical: frame {}: re-initialisation refused: the fitted pose: {}", f, problem);
+      return out;
+    }
   }
   tracker_->reset(pose, model);
   out.pose = pose;

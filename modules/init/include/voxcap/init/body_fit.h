@@ -10,6 +10,7 @@
 // a limb is next to invisible to a cylinder model at 2 cm voxels; where the hand ends is not.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "voxcap/core/body_model.h"
@@ -53,6 +54,18 @@ struct BodyFitOptions {
 // `rays`: the frame's silhouette rays (silhouette_rays.h), for the fit's silhouette term.
 bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
                      const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
+
+// How well the legs fit the other way round: `pose` with its two knees and ankles exchanged (each
+// thigh then from its own hip to the other leg's knee), fitted to the voxels again as `pose` itself
+// is, its cost over `pose`'s. Under 1 when the voxels agree better with the legs' sides swapped;
+// 1 when either fit fails. `pose` and `model` as fitBodyToVoxels left them.
+double legsSwappedCostRatio(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+                             const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
+// Why a fitted pose's legs cannot be trusted to have their sides right, or empty: they fit the
+// voxels clearly better the other way round (legsSwappedCostRatio under kMinLegsSwappedCost,
+// body_fit.cpp). For the initialisation's fitted poses, after fittedPoseProblem (pose3d.h).
+std::string legsSwappedProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+                               const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
 
 // `pose` with the bone lengths of `lengths` (every bone keeps its direction; the root stays), for a
 // re-initialisation that keeps the subject's skeleton found at the first one.
