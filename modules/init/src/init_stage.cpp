@@ -88,13 +88,11 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
     fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
     // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
-    const std::string problem = fittedPoseProblem(pose, r.height);
+    // And legs whose sides the voxels say are the other way round (a stride with the feet in line);
+    // not asked of a start from a file.
+    std::string problem = fittedPoseProblem(pose, r.height);
+    if (problem.empty() && fit_from_.empty()) problem = legsSwappedProblem(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
     if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);
-    // And legs whose sides the voxels say are the other way round (a stride with the feet in line).
-    if (const std::string swapped = fit_from_.empty() ? legsSwappedProblem(*cloud.cloud, cloud.voxel_size, pose, model, o, rays)
-                                                      : std::string();
-        !swapped.empty())
-      return refused(cloud, *sil, "the fitted pose: " + swapped);
   }
   if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
   return initialised(cloud.frame, pose, model);
