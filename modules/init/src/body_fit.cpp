@@ -217,4 +217,10 @@ std::string legsSwappedProblem(const LabelledCloud& cloud, double voxel_size, co
          "% better the other way round: which leg is left is not known";
 }
 
+std::string fittedBodyProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+                              double height, const BodyFitOptions& options, const std::vector<Ray>& rays) {
+  if (std::string problem = fittedPoseProblem(pose, height); !problem.empty()) return problem;
+  return legsSwappedProblem(cloud, voxel_size, pose, model, options, rays);
+}
+
 }  // namespace voxcap

@@ -90,8 +90,9 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
     // And legs whose sides the voxels say are the other way round (a stride with the feet in line);
     // not asked of a start from a file.
-    std::string problem = fittedPoseProblem(pose, r.height);
-    if (problem.empty() && fit_from_.empty()) problem = legsSwappedProblem(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
+    const std::string problem = fit_from_.empty()
+                                    ? fittedBodyProblem(*cloud.cloud, cloud.voxel_size, pose, model, r.height, o, rays)
+                                    : fittedPoseProblem(pose, r.height);
     if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);
   }
   if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);

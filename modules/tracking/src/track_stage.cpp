@@ -156,9 +156,8 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_siz
     fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
     // As init.silhouette does: the fit can turn a poorly labelled limb further wrong, and the legs
     // may fit the voxels better the other way round.
-    std::string problem = r.ok ? fittedPoseProblem(pose, r.height) : std::string();
-    if (r.ok && problem.empty()) problem = legsSwappedProblem(*cloud->cloud, voxel_size, pose, model, o, rays);
-    if (!problem.empty()) {
+    if (const std::string problem = r.ok ? fittedBodyProblem(*cloud->cloud, voxel_size, pose, model, r.height, o, rays) : std::string();
+        !problem.empty()) {
       spdlog::info("track.hierarchical: frame {}: re-initialisation refused: the fitted pose: {}", f, problem);
       return out;
     }

@@ -66,6 +66,11 @@ double legsSwappedCostRatio(const LabelledCloud& cloud, double voxel_size, const
 // body_fit.cpp). For the initialisation's fitted poses, after fittedPoseProblem (pose3d.h).
 std::string legsSwappedProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
                                const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
+// Why a pose fitBodyToVoxels left is refused as an initial pose, or empty: fittedPoseProblem
+// (pose3d.h, `height` the subject's), then legsSwappedProblem. init.silhouette and tracking's
+// re-initialisations ask it of their fitted poses.
+std::string fittedBodyProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+                              double height, const BodyFitOptions& options = {}, const std::vector<Ray>& rays = {});
 
 // `pose` with the bone lengths of `lengths` (every bone keeps its direction; the root stays), for a
 // re-initialisation that keeps the subject's skeleton found at the first one.
