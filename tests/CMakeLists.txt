@@ -15,6 +15,7 @@ target_include_directories(voxcap_testing_carved PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(voxcap_testing_carved PUBLIC voxcap_testing voxcap::synth voxcap::carving voxcap::voxel_classes voxcap::pipeline)
 
 voxcap_add_test(camera DEPS opencv_calib3d)
+voxcap_add_test(voxel_grid)
 voxcap_add_test(skeleton)
 voxcap_add_test(body_model)
 voxcap_add_test(principal_axis)
@@ -58,6 +59,7 @@ voxcap_add_test(report DEPS voxcap_builtin_stages voxcap::report voxcap::plot vo
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(fitting DEPS voxcap::fitting voxcap::motion voxcap::eval)
 voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval voxcap_testing_carved voxcap_builtin_stages)
+voxcap_add_test(init_checks DEPS voxcap::init voxcap::tracking voxcap_testing_carved voxcap_builtin_stages spdlog::spdlog)
 voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap_testing_carved spdlog::spdlog)
 voxcap_add_test(silhouette DEPS voxcap_builtin_stages voxcap::silhouette voxcap::synth opencv_imgcodecs)
 voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs opencv_videoio)

@@ -224,7 +224,7 @@ TEST_CASE("carve.sfs carves labelled silhouettes and its PCD dump reloads with l
   const Payload out = stage->process(sil, frame);
   const CloudPayload& cloud = std::get<CloudPayload>(out);
   REQUIRE(cloud.cloud->size() > 100);
-  CHECK(cloud.voxel_size == 0.03);
+  CHECK(cloud.voxelSize() == 0.03);
   const auto files = writeDump(out, dir.file("dumps"));
   REQUIRE(files.size() == 1);
   CHECK(files[0] == dir.file("dumps/000007.pcd"));
@@ -260,14 +260,14 @@ TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the
   for (int i = 5; i < 8; ++i)
     for (int j = -3; j < 0; ++j)
       for (int k = 0; k < 3; ++k) add(i, j, k, 9);
-  const LabelledCloud kept = largestComponent(cloud, size);
+  const LabelledCloud kept = largestComponent(cloud, test::gridOf(cloud, size));
   CHECK(kept.size() == 125 + 4);
   CHECK(std::none_of(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 9; }));
   CHECK(std::count_if(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 5; }) == 4);
-  CHECK(largestComponent(LabelledCloud(), size).empty());
+  CHECK(largestComponent(LabelledCloud(), test::gridOf(cloud, size)).empty());
   // Every voxel's island: the block with its chain, and the phantom.
   std::vector<int> sizes;
-  const std::vector<int> island = componentIds(cloud, size, &sizes);
+  const std::vector<int> island = componentIds(cloud, test::gridOf(cloud, size), &sizes);
   REQUIRE(island.size() == cloud.size());
   REQUIRE(sizes.size() == 2);
   CHECK(sizes[island.front()] == 125 + 4);

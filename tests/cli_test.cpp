@@ -32,6 +32,8 @@ TEST_CASE("voxcap stages lists stages with their options", "[cli]") {
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("silhouette.load") && Catch::Contains("min_cameras") &&
                            Catch::Contains("frame set -> silhouette set"));
+  // What a stage reads beside its input.
+  CHECK_THAT(r.output, Catch::Contains("init.silhouette  (labelled cloud -> pose; also reads the frame's silhouette set)"));
 }
 
 TEST_CASE("voxcap validate names the problem and exits non-zero", "[cli]") {

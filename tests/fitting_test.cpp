@@ -9,7 +9,7 @@
 #include <unordered_set>
 
 #include "scene.h"
-#include "voxcap/core/voxel_key.h"
+#include "voxcap/core/voxel_index.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
@@ -33,7 +33,7 @@ TEST_CASE("the distance field is the exact Euclidean distance to the nearest vox
   // transform is truncated.
   const double far = GENERATE(0.3, 0.16);
   CAPTURE(far);
-  const DistanceField field(voxels, 0.02, far);
+  const DistanceField field(voxels, test::gridOf(voxels), far);
   auto nearest = [&](const Eigen::Vector3d& x) {
     double best = 1e9;
     for (const auto& v : voxels) best = std::min(best, (x - v.cast<double>()).norm());
@@ -61,7 +61,7 @@ std::vector<Eigen::Vector3f> modelVoxels(const BodyModel& model, const Skeleton&
     Eigen::Vector3d a, e;
     model.axis(c.part, pose, a, e);
     for (const auto& p : solidCylinder(a, e, c.radius, 0.02))
-      if (seen.insert(voxelKey(p.cast<double>(), 0.02)).second) out.push_back(p);
+      if (seen.insert(test::cellKey(p)).second) out.push_back(p);
   }
   return out;
 }
@@ -88,7 +88,7 @@ TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bo
   const Skeleton truth = walkFrame(20);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   // Start: the body 4 cm aside, the left arm swung 20 degrees forward, the right knee bent 20 degrees.
   Skeleton start = truth;
   for (auto& p : start.position) p += Eigen::Vector3d(0.03, -0.025, 0.0);
@@ -124,7 +124,7 @@ TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") 
   const Eigen::Vector3d into_torso = (truth[Joint::Pelvis] + 0.3 * (truth[Joint::Neck] - truth[Joint::Pelvis]) - truth[Joint::RElbow]).normalized();
   folded.set(Joint::RWrist, truth[Joint::RElbow] + into_torso * (truth[Joint::RWrist] - truth[Joint::RElbow]).norm());
   const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   auto axisGap = [&](const Skeleton& s) {  // distance of the wrist from the torso axis, in torso radii
     const Eigen::Vector3d a = s[Joint::Neck], d = s[Joint::Pelvis] - s[Joint::Neck];
     const double t = std::clamp((s[Joint::RWrist] - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
@@ -152,7 +152,7 @@ TEST_CASE("the articulated fit's cost tells crossed legs from the true ones, and
   const Skeleton truth = walkFrame(15);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   Skeleton crossed = truth;
   crossed.set(Joint::LKnee, truth[Joint::RKnee]);
   crossed.set(Joint::RKnee, truth[Joint::LKnee]);
@@ -241,10 +241,10 @@ TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the vo
   const std::vector<cv::Mat> masks = voxelMasks(rig, voxels);
   const double r = model.cylinder(BodyPart::RLowerArm).radius;
   std::unordered_set<std::int64_t> seen;
-  for (const auto& v : voxels) seen.insert(voxelKey(v.cast<double>(), 0.02));
+  for (const auto& v : voxels) seen.insert(test::cellKey(v));
   for (const auto& p : solidCylinder(bent[Joint::RElbow], bent[Joint::RWrist], 1.6 * r, 0.02))
-    if (seen.insert(voxelKey(p.cast<double>(), 0.02)).second) voxels.push_back(p);
-  const DistanceField field(voxels, 0.02);
+    if (seen.insert(test::cellKey(p)).second) voxels.push_back(p);
+  const DistanceField field(voxels, test::gridOf(voxels));
   const std::vector<Ray> rays = silhouetteRays(rig.cameras, masks);
   REQUIRE(rays.size() > 500);
   auto cost = [&](Skeleton pose, const std::vector<Ray>& with) {
@@ -280,7 +280,7 @@ TEST_CASE("model points outside the carved volume are not asked to lie near voxe
   std::vector<Eigen::Vector3f> voxels;
   for (const auto& v : modelVoxels(model, truth))
     if (beyond_max ? v[k] <= edge : v[k] >= edge) voxels.push_back(v);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   ArticulatedFitOptions o;
   o.iterations = 10;
   Skeleton exempt = truth, charged = truth;
@@ -300,7 +300,7 @@ TEST_CASE("with the floor set, model points below the volume's floor are asked t
   const Skeleton truth = walkFrame(10);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   float lowest = voxels.front().z();
   for (const auto& v : voxels) lowest = std::min(lowest, v.z());
   const Box3d volume{Eigen::Vector3d(-10, -10, lowest - 0.05), Eigen::Vector3d::Constant(10)};
@@ -323,7 +323,7 @@ TEST_CASE("with the floor set, model points below the volume's floor are asked t
 TEST_CASE("the distance field's gradient is its interpolant's", "[tracking]") {
   const Skeleton truth = walkFrame(5);
   const auto voxels = modelVoxels(BodyModel::fromSkeleton(truth), truth);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> offset(-0.15, 0.15);
   int compared = 0;
@@ -374,7 +374,7 @@ TEST_CASE("one step with the analytic Jacobian moves the model as the forward-di
   const Skeleton truth = walkFrame(20);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const auto voxels = modelVoxels(model, truth);
-  const DistanceField field(voxels, 0.02);
+  const DistanceField field(voxels, test::gridOf(voxels));
   const Rig rig = test::ringRig(4);
   const std::vector<Ray> rays = silhouetteRays(rig.cameras, voxelMasks(rig, voxels));
   Skeleton start = truth;

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
+#include <set>
+#include <tuple>
 #include <opencv2/imgproc.hpp>
 
 #include "builtin_stages.h"
@@ -8,6 +10,7 @@
 #include "scene.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/init/body_fit.h"
+#include "voxcap/init/init_checks.h"
 #include "voxcap/init/initializer.h"
 #include "voxcap/init/template_init.h"
 #include "voxcap/init/region_model.h"
@@ -23,6 +26,13 @@
 using namespace voxcap;
 
 namespace {
+
+// The initialiser's options on the rig's carving grid at 2 cm, as carve.sfs would hand it.
+InitOptions optionsFor(const Rig& rig) {
+  InitOptions o;
+  o.grid = VoxelGrid(captureVolume(rig), 0.02);
+  return o;
+}
 
 // A neutral standing subject facing the camera (facing -Y towards a camera on -Y).
 // `change`, if given, alters the pose before it is rendered.
@@ -80,7 +90,7 @@ SilhouetteSet renderedSilhouettes(const Rig& rig, const Skeleton& pose) { return
 Skeleton fittedBody(const LabelledCloud& cloud, const Skeleton& start, const BodyFitOptions& options) {
   BodyModel model = BodyModel::fromSkeleton(start);
   Skeleton pose = start;
-  REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, options));
+  REQUIRE(fitBodyToVoxels(cloud, test::gridOf(cloud), pose, model, options));
   return pose;
 }
 
@@ -164,7 +174,7 @@ TEST_CASE("feetPointing follows the soles' long axes away from the shins, labels
   const double turn = 30 * M_PI / 180;
   const Eigen::Vector2d turned(std::cos(turn), std::sin(turn));
   const Eigen::Vector2d both[2] = {turned, turned};
-  const auto pointing = feetPointing(standingFeet(apart, both), 0.02, 1.75);
+  const auto pointing = feetPointing(standingFeet(apart, both), test::gridOf(standingFeet(apart, both)), 1.75);
   REQUIRE(pointing);
   CHECK(pointing->head<2>().dot(turned) > std::cos(3 * M_PI / 180));
   CHECK(pointing->z() == 0.0);
@@ -173,7 +183,7 @@ TEST_CASE("feetPointing follows the soles' long axes away from the shins, labels
   for (int i = 14; i < 28; ++i)
     for (int j = -7; j < 7; ++j)
       for (int k = 0; k < 2; ++k) with_phantom.push_back(VoxelPoint(0.02f * i + 0.01f, 0.02f * j + 0.01f, 0.02f * k + 0.01f));
-  const auto past_phantom = feetPointing(with_phantom, 0.02, 1.75);
+  const auto past_phantom = feetPointing(with_phantom, test::gridOf(with_phantom), 1.75);
   REQUIRE(past_phantom);
   CHECK(past_phantom->head<2>().dot(turned) > std::cos(3 * M_PI / 180));
   // A foot on its toes (its sole's island round, under the shin) has no axis: the other tells alone.
@@ -181,7 +191,7 @@ TEST_CASE("feetPointing follows the soles' long axes away from the shins, labels
   LabelledCloud on_toes;
   for (const VoxelPoint& v : standingFeet(apart, both))
     if (nearAnkle(v, 1) || std::hypot(v.x - apart[0].x(), v.y - apart[0].y()) < 0.2) on_toes.push_back(v);
-  const auto one_foot = feetPointing(on_toes, 0.02, 1.75);
+  const auto one_foot = feetPointing(on_toes, test::gridOf(on_toes), 1.75);
   REQUIRE(one_foot);
   CHECK(one_foot->head<2>().dot(turned) > std::cos(6 * M_PI / 180));  // one rasterised foot: 5 degrees
   // A heel raised: the shin ends 9 cm up and the sole's island is the toes, a band across the foot
@@ -197,16 +207,16 @@ TEST_CASE("feetPointing follows the soles' long axes away from the shins, labels
       if (d.dot(turned) > 0.05 && d.dot(turned) < 0.11 && std::abs(d.dot(side)) < 0.05)
         heel_raised.push_back(VoxelPoint(0.02f * i + 0.01f, 0.02f * j + 0.01f, 0.01f));
     }
-  const auto flat_foot = feetPointing(heel_raised, 0.02, 1.75);
+  const auto flat_foot = feetPointing(heel_raised, test::gridOf(heel_raised), 1.75);
   REQUIRE(flat_foot);
   CHECK(flat_foot->head<2>().dot(turned) > std::cos(30 * M_PI / 180));
   // Feet pointing opposite ways tell nothing, and neither do shins without feet.
   const Eigen::Vector2d opposite[2] = {{1, 0}, {-1, 0}};
-  CHECK_FALSE(feetPointing(standingFeet(apart, opposite), 0.02, 1.75));
+  CHECK_FALSE(feetPointing(standingFeet(apart, opposite), test::gridOf(standingFeet(apart, opposite)), 1.75));
   LabelledCloud shins_only;
   for (const VoxelPoint& v : standingFeet(apart, both))
     if (nearAnkle(v, 0) || nearAnkle(v, 1)) shins_only.push_back(v);
-  CHECK_FALSE(feetPointing(shins_only, 0.02, 1.75));
+  CHECK_FALSE(feetPointing(shins_only, test::gridOf(shins_only), 1.75));
 }
 
 TEST_CASE("the left-right axis for the body fit runs across the feet, not where a reaching arm turns the chest", "[init]") {
@@ -215,7 +225,7 @@ TEST_CASE("the left-right axis for the body fit runs across the feet, not where 
   // such frames were initialised 28 degrees round, at 81 mm); the feet's axis stays within a degree.
   const Rig rig = rigPreset("he4");
   test::TempDir dir;
-  const Initializer init(rig, InitOptions{}, dir.path());
+  const Initializer init(rig, optionsFor(rig), dir.path());
   const auto gestures = builtinMotion("gestures", 120, 60);
   auto degreesOff = [](const Eigen::Vector3d& axis, const Eigen::Vector3d& left) {
     return std::acos(std::min(1.0, std::abs(axis.dot(left)))) * 180 / M_PI;
@@ -247,7 +257,7 @@ TEST_CASE("the body fit squares the torso across the feet however far the juncti
   const auto walk = renderedClip(dir, "cmu_mbfriendly/12_03.bvh");
   const std::vector<PoseRow> truths = walk->truth();
   const Rig& rig = walk->rig();
-  const Initializer init(rig, InitOptions{}, dir.path());
+  const Initializer init(rig, optionsFor(rig), dir.path());
   const test::CarvedBody carver(rig);
   auto degreesOff = [](Eigen::Vector3d axis, const Eigen::Vector3d& left) {
     axis.z() = 0;
@@ -271,7 +281,8 @@ TEST_CASE("the body fit squares the torso across the feet however far the juncti
     o.height = r.height;
     Skeleton fitted = r.pose;
     BodyModel model = r.model;
-    REQUIRE(fitBodyToVoxels(carver.carve(sil.masks), 0.02, fitted, model, o));
+    const LabelledCloud carved = carver.carve(sil.masks);
+    REQUIRE(fitBodyToVoxels(carved, test::gridOf(carved), fitted, model, o));
     const double turned = degreesOff(fitted[Joint::LShoulder] - fitted[Joint::RShoulder], left);
     CAPTURE(turned, poseErrorMm(truth, r.pose), poseErrorMm(truth, fitted));
     CHECK(turned < 12.0);
@@ -425,7 +436,7 @@ TEST_CASE("the initial 3D pose of a standing frame is within 90 mm (Eq. 7) with 
   const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
   const SilhouetteSet sil = renderedSilhouettes(rig, truth);
   test::TempDir dir;
-  Initializer init(rig, InitOptions{}, dir.path());
+  Initializer init(rig, optionsFor(rig), dir.path());
   const InitResult r = init.run(sil);
   CAPTURE(r.reason);
   REQUIRE(r.ok);
@@ -462,7 +473,7 @@ TEST_CASE("the body fit moves a skewed initial skeleton onto the frame's voxels"
   }
   BodyModel model = BodyModel::fromSkeleton(start);
   Skeleton pose = start;
-  REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model));
+  REQUIRE(fitBodyToVoxels(cloud, test::gridOf(cloud), pose, model));
   CAPTURE(poseErrorMm(truth, start), poseErrorMm(truth, pose));
   CHECK(poseErrorMm(truth, start) > 35.0);
   // Measured 42 -> 21 mm with the init fit's 3 cm voxel reach; 42 -> 30 at tracking's 10 cm.
@@ -481,7 +492,7 @@ TEST_CASE("the template initialisation finds a subject whose arms stay by the bo
   for (int f : {5, 35}) {
     const Skeleton& truth = walk.frames[f];
     const LabelledCloud cloud = capture.carve(truth);
-    const TemplateInit t = initFromTemplate(cloud, 0.02);
+    const TemplateInit t = initFromTemplate(cloud, test::gridOf(cloud));
     REQUIRE(t.ok);
     CAPTURE(f, t.reason, poseErrorMm(truth, t.pose));
     CHECK(poseErrorMm(truth, t.pose) < 60.0);
@@ -506,14 +517,14 @@ TEST_CASE("the template faces the way the soles point where the fitted feet and 
   const int f = 29;
   const Skeleton truth = jump->truth().at(f).pose;
   const LabelledCloud cloud = test::CarvedBody(jump->rig()).carve(masksOf(jump->frame(f)));
-  const TemplateInit t = initFromTemplate(cloud, 0.02, *jump->rig().subject_height);
+  const TemplateInit t = initFromTemplate(cloud, test::gridOf(cloud), *jump->rig().subject_height);
   REQUIRE(t.ok);
   CAPTURE(t.reason, poseErrorMm(truth, t.pose));
   CHECK_THAT(t.reason, Catch::Contains("soles"));
   CHECK((t.pose[Joint::LShoulder] - truth[Joint::LShoulder]).norm() < (t.pose[Joint::LShoulder] - truth[Joint::RShoulder]).norm());
   CHECK(truthFacing(t.pose).dot(truthFacing(truth)) > std::cos(45 * M_PI / 180));
   CHECK(poseErrorMm(truth, t.pose) < 80.0);
-  const auto soles = feetPointing(cloud, 0.02, *jump->rig().subject_height);
+  const auto soles = feetPointing(cloud, test::gridOf(cloud), *jump->rig().subject_height);
   REQUIRE(soles);
   CHECK(soles->dot(truthFacing(truth)) > std::cos(10 * M_PI / 180));  // measured 4 degrees
 }
@@ -620,7 +631,7 @@ TEST_CASE("given the height, the body fit finds the short torso and long neck of
   auto fitted = [&](const Skeleton& truth) {
     const SilhouetteSet sil = renderedSilhouettes(rig, truth);
     test::TempDir dir;
-    const InitResult r = Initializer(rig, InitOptions{}, dir.path()).run(sil);
+    const InitResult r = Initializer(rig, optionsFor(rig), dir.path()).run(sil);
     CAPTURE(r.reason);
     REQUIRE(r.ok);
     const LabelledCloud cloud = carver.carve(sil.masks);
@@ -630,7 +641,7 @@ TEST_CASE("given the height, the body fit finds the short torso and long neck of
       o.across = r.across;
       BodyModel model = r.model;
       Skeleton pose = r.pose;
-      REQUIRE(fitBodyToVoxels(cloud, 0.02, pose, model, o));
+      REQUIRE(fitBodyToVoxels(cloud, test::gridOf(cloud), pose, model, o));
       return pose;
     };
     return Fitted{fit(r.height), fit(0.0)};
@@ -662,13 +673,13 @@ TEST_CASE("legs fitted with their sides swapped are told by the voxels fitting b
       crossed.set(l, truth[r]);
       crossed.set(r, truth[l]);
     }
-    const double right = legsSwappedCostRatio(cloud, 0.02, truth, BodyModel::fromSkeleton(truth));
-    const double wrong = legsSwappedCostRatio(cloud, 0.02, crossed, BodyModel::fromSkeleton(crossed));
+    const double right = legsSwappedCostRatio(cloud, test::gridOf(cloud), truth, BodyModel::fromSkeleton(truth));
+    const double wrong = legsSwappedCostRatio(cloud, test::gridOf(cloud), crossed, BodyModel::fromSkeleton(crossed));
     CAPTURE(f, right, wrong, (truth[Joint::LAnkle] - truth[Joint::RAnkle]).norm());
     CHECK(right > 1.05);
     CHECK(wrong < 0.95);
-    CHECK(legsSwappedProblem(cloud, 0.02, truth, BodyModel::fromSkeleton(truth)).empty());
-    CHECK_FALSE(legsSwappedProblem(cloud, 0.02, crossed, BodyModel::fromSkeleton(crossed)).empty());
+    CHECK_FALSE(legsSidesRefusal(cloud, test::gridOf(cloud), truth, BodyModel::fromSkeleton(truth), {}, {}));
+    CHECK(legsSidesRefusal(cloud, test::gridOf(cloud), crossed, BodyModel::fromSkeleton(crossed), {}, {}).check == InitCheck::LegsSides);
   }
 }
 
@@ -739,7 +750,7 @@ TEST_CASE("a stride whose feet stand in line is refused: which shin is left is n
   // rather than guess the shins' sides (CMU 07_01 frame 92: 0.4 cm apart, its shins swapped).
   const Rig rig = rigPreset("he4");
   test::TempDir dir;
-  const Initializer init(rig, InitOptions{}, dir.path());
+  const Initializer init(rig, optionsFor(rig), dir.path());
   auto run = [&](const Skeleton& pose) { return init.run(renderedSilhouettes(rig, pose)); };
   const auto walk = builtinMotion("walk", 60, 60);
   for (int f : {21, 24}) {
@@ -765,7 +776,7 @@ TEST_CASE("a frame whose feet point opposite ways is refused: where the subject 
   // mirrored so, at 243 mm).
   const Rig rig = rigPreset("he4");
   test::TempDir dir;
-  const Initializer init(rig, InitOptions{}, dir.path());
+  const Initializer init(rig, optionsFor(rig), dir.path());
   const auto walk = builtinMotion("walk", 60, 60);
   const Eigen::Matrix3d half_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (int f : {21, 24}) {
@@ -795,20 +806,30 @@ TEST_CASE("the initial ankles stand on the feet, not on the visual hull's phanto
   const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
   LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
   labelByNearestPart(cloud, truth);
-  const Pose3d clean = poseFromLabelledVoxels(cloud, 0.02, 1.75);
+  const Pose3d clean = poseFromLabelledVoxels(cloud, test::gridOf(cloud), 1.75);
   REQUIRE(clean.ok);
   const Eigen::Vector3d feet = 0.5 * (truth[Joint::LAnkle] + truth[Joint::RAnkle]);
   const Eigen::Vector3d forward = truthFacing(truth), left = Eigen::Vector3d::UnitZ().cross(forward);
+  // On the carving grid, as a visual hull's phantom voxels are: each at the centre of its cell.
+  const VoxelGrid grid = test::gridOf(cloud);
+  std::set<std::tuple<int, int, int>> taken;
+  for (const VoxelPoint& v : cloud) {
+    const Eigen::Vector3i c = grid.cellOf(v);
+    taken.emplace(c.x(), c.y(), c.z());
+  }
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j)
       for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d p = feet + forward * (0.12 + 0.02 * i) + left * (0.02 * j - 0.05) + Eigen::Vector3d(0, 0, 0.10 + 0.02 * k - feet.z());
+        const Eigen::Vector3i c = grid.cellOf(Eigen::Vector3d(
+            feet + forward * (0.12 + 0.02 * i) + left * (0.02 * j - 0.05) + Eigen::Vector3d(0, 0, 0.10 + 0.02 * k - feet.z())));
+        if (!taken.emplace(c.x(), c.y(), c.z()).second) continue;
+        const Eigen::Vector3d p = grid.centre(c);
         VoxelPoint v;
         v.x = static_cast<float>(p.x()), v.y = static_cast<float>(p.y()), v.z = static_cast<float>(p.z());
         v.label = static_cast<std::uint32_t>(idx(BodyPart::LLowerLeg));
         cloud.push_back(v);
       }
-  const Pose3d p = poseFromLabelledVoxels(cloud, 0.02, 1.75);
+  const Pose3d p = poseFromLabelledVoxels(cloud, grid, 1.75);
   REQUIRE(p.ok);
   CAPTURE((p.pose[Joint::LAnkle] - clean.pose[Joint::LAnkle]).transpose().eval());
   CHECK((p.pose[Joint::LAnkle] - clean.pose[Joint::LAnkle]).norm() < 0.02);
@@ -841,7 +862,7 @@ TEST_CASE("the initial shoulders stay near the neck when the arms hang against t
       v.label = static_cast<std::uint32_t>(idx(BodyPart::Torso));
   }
   const double H = 1.75;
-  const Pose3d p = poseFromLabelledVoxels(cloud, 0.02, H);
+  const Pose3d p = poseFromLabelledVoxels(cloud, test::gridOf(cloud), H);
   CAPTURE(p.reason);
   REQUIRE(p.ok);
   for (Joint j : {Joint::LShoulder, Joint::RShoulder}) {
@@ -851,9 +872,9 @@ TEST_CASE("the initial shoulders stay near the neck when the arms hang against t
   }
 }
 
-TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
+TEST_CASE("the standing checks name what is not a standing pose, each with its own check", "[init]") {
   const Skeleton truth = builtinMotion("combo", 120, 60).frames[0];
-  CHECK(standingPoseProblem(truth, 1.75).empty());
+  CHECK_FALSE(standingPoseRefusal(truth, 1.75));
   // The left shin set at an angle from straight down, towards the front, its length kept.
   auto shinAt = [&](double degrees) {
     Skeleton s = truth;
@@ -861,34 +882,39 @@ TEST_CASE("standingPoseProblem names what is not a standing pose", "[init]") {
     s.set(Joint::LAnkle, s[Joint::LKnee] + length * (std::sin(a) * truthFacing(truth) - std::cos(a) * Eigen::Vector3d::UnitZ()));
     return s;
   };
-  CHECK(standingPoseProblem(shinAt(50), 1.75).empty());  // a step
-  CHECK_THAT(standingPoseProblem(shinAt(70), 1.75), Catch::Contains("l_ankle"));  // below the knee still
+  CHECK_FALSE(standingPoseRefusal(shinAt(50), 1.75));  // a step
+  CHECK(standingPoseRefusal(shinAt(70), 1.75).check == InitCheck::ShinsDown);
+  CHECK_THAT(standingPoseRefusal(shinAt(70), 1.75).detail, Catch::Contains("l_ankle"));
+  // Its threshold is the option's: a looser cosine lets the same shin through.
+  InitCheckLimits loose;
+  loose.min_shin_down_cos = 0.3;
+  CHECK_FALSE(standingPoseRefusal(shinAt(70), 1.75, loose));
   Skeleton upside = truth;
   std::swap(upside.position[idx(Joint::Head)], upside.position[idx(Joint::Pelvis)]);
-  CHECK_THAT(standingPoseProblem(upside, 1.75), Catch::Contains("upright"));
+  CHECK(standingPoseRefusal(upside, 1.75).check == InitCheck::Upright);
   // The left knee moved next to the right one (its shin still hanging down to its own ankle).
   Skeleton crossed = truth;
   const Eigen::Vector3d inwards = (truth[Joint::RKnee] - truth[Joint::LKnee]).normalized();
   crossed.set(Joint::LKnee, truth[Joint::RKnee] - 0.07 * inwards);  // 0.04 H
-  CHECK_THAT(standingPoseProblem(crossed, 1.75), Catch::Contains("knees"));
+  CHECK(standingPoseRefusal(crossed, 1.75).check == InitCheck::KneesApart);
   crossed.set(Joint::LKnee, truth[Joint::RKnee] - 0.12 * inwards);  // 0.069 H: knees together
-  CHECK(standingPoseProblem(crossed, 1.75).empty());
+  CHECK_FALSE(standingPoseRefusal(crossed, 1.75));
   // A crouch, both knees 12 cm ahead of their hips and ankles; mirrored (left and right exchanged,
   // as a pose read facing the wrong way), they bend backwards.
   Skeleton crouch = truth;
   for (Joint knee : {Joint::LKnee, Joint::RKnee}) crouch.set(knee, crouch[knee] + 0.12 * truthFacing(truth));
-  CHECK(fittedPoseProblem(crouch, 1.75).empty());
+  CHECK_FALSE(fittedPoseRefusal(crouch, 1.75));
   Skeleton mirrored = crouch;
   for (const auto& [l, r] : {std::make_pair(Joint::LShoulder, Joint::RShoulder), std::make_pair(Joint::LElbow, Joint::RElbow),
                              std::make_pair(Joint::LWrist, Joint::RWrist), std::make_pair(Joint::LHip, Joint::RHip),
                              std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)})
     std::swap(mirrored.position[idx(l)], mirrored.position[idx(r)]);
-  CHECK_THAT(fittedPoseProblem(mirrored, 1.75), Catch::Contains("backwards"));
-  CHECK(standingPoseProblem(mirrored, 1.75).empty());  // the junctions' pose, before the fit, is not asked
+  CHECK(fittedPoseRefusal(mirrored, 1.75).check == InitCheck::KneesForward);
+  CHECK_FALSE(standingPoseRefusal(mirrored, 1.75));  // the junctions' pose, before the fit, is not asked
   // One knee a little behind its line (5 cm, as fitted MakeHuman knees sit) is no fault.
   Skeleton straight = truth;
   for (Joint knee : {Joint::LKnee, Joint::RKnee}) straight.set(knee, straight[knee] - 0.05 * truthFacing(truth));
-  CHECK(fittedPoseProblem(straight, 1.75).empty());
+  CHECK_FALSE(fittedPoseRefusal(straight, 1.75));
 }
 
 TEST_CASE("the chest's widest direction is the subject's left-right axis, and the body fit squares the torso to it", "[init]") {
@@ -923,11 +949,11 @@ TEST_CASE("the chest's widest direction is the subject's left-right axis, and th
   with.across = across;
   Skeleton squared = start;
   BodyModel model = BodyModel::fromSkeleton(start);
-  REQUIRE(fitBodyToVoxels(cloud, 0.02, squared, model, with));
+  REQUIRE(fitBodyToVoxels(cloud, test::gridOf(cloud), squared, model, with));
   // Without the axis the fit keeps the turn the start has.
   Skeleton own = start;
   BodyModel own_model = BodyModel::fromSkeleton(start);
-  REQUIRE(fitBodyToVoxels(cloud, 0.02, own, own_model));
+  REQUIRE(fitBodyToVoxels(cloud, test::gridOf(cloud), own, own_model));
   const double turned_with = degreesFrom(squared[Joint::LShoulder] - squared[Joint::RShoulder], left);
   const double turned_own = degreesFrom(own[Joint::LShoulder] - own[Joint::RShoulder], left);
   CAPTURE(turned_with, turned_own, poseErrorMm(truth, start), poseErrorMm(truth, squared), poseErrorMm(truth, own));
@@ -970,15 +996,15 @@ TEST_CASE("the body fit's axis: the feet's however far the junctions turned, the
   pose.set(Joint::RHip, {-0.09, 0, 0.95});
   auto degreesFromX = [](const Eigen::Vector3d& a) { return std::acos(std::min(1.0, std::abs(a.normalized().x()))) * 180 / M_PI; };
   // The chest 20 degrees from the junctions' line: its axis is taken.
-  const auto near = bodyFitAcross(body(20, std::nullopt), 0.02, 1.75, pose);
+  const auto near = bodyFitAcross(body(20, std::nullopt), test::gridOf(body(20, std::nullopt)), 1.75, pose);
   REQUIRE(near);
   CHECK(std::abs(degreesFromX(*near) - 20) < 5);
   CHECK(near->z() == 0.0);
   // 70 degrees from it (a round band's axis at random): none, the fit keeps the junctions' line.
-  CHECK_FALSE(bodyFitAcross(body(70, std::nullopt), 0.02, 1.75, pose));
+  CHECK_FALSE(bodyFitAcross(body(70, std::nullopt), test::gridOf(body(70, std::nullopt)), 1.75, pose));
   // Feet pointing 10 degrees from the y axis: across them, 80 degrees from the junctions' line and
   // whatever the chest says.
-  const auto feet = bodyFitAcross(body(70, 100.0), 0.02, 1.75, pose);
+  const auto feet = bodyFitAcross(body(70, 100.0), test::gridOf(body(70, 100.0)), 1.75, pose);
   REQUIRE(feet);
   CHECK(std::abs(degreesFromX(*feet) - 10) < 5);
 }
@@ -1009,7 +1035,7 @@ TEST_CASE("init.silhouette with fit_from starts the body fit from the file's pos
   stage->initialize(capture.context());
   auto run = [&](int f) {
     FrameContext frame = capture.frame(walk.frames[f], f);
-    return std::get<PosePayload>(stage->process(*frame.cloud(), frame));
+    return std::get<PosePayload>(stage->process(frame.cloud(), frame));
   };
   const PosePayload at21 = run(21);
   REQUIRE_FALSE(at21.pose.empty());

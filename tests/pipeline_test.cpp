@@ -22,10 +22,22 @@ class CloudFromMasks : public Stage {
   double size_ = 0;
 };
 
+// A cloud straight from the frame's files: a pipeline with no silhouette stage.
+class CloudFromFiles : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::FrameSet; }
+  PayloadType outputType() const override { return PayloadType::Cloud; }
+
+ protected:
+  Payload run(const Payload& in, FrameContext&) override { return CloudPayload{}; }
+};
+
 StageRegistry testRegistry() {
   StageRegistry r;
-  r.add("silhouette.load", "", [] { return builtinStages().create("silhouette.load"); });
+  for (const char* builtin : {"silhouette.load", "init.silhouette", "track.hierarchical"})
+    r.add(builtin, "", [builtin] { return builtinStages().create(builtin); });
   r.add<CloudFromMasks>("test.cloud", "masks to cloud");
+  r.add<CloudFromFiles>("test.pcd", "files to cloud");
   return r;
 }
 
@@ -58,9 +70,21 @@ TEST_CASE("adjacent stages whose types do not match are refused at load", "[pipe
              Catch::Contains("p.yaml:3") && Catch::Contains("stage 'test.cloud' gives a labelled cloud"));
 }
 
+TEST_CASE("a stage whose declared reads no earlier stage gives is refused at load, naming it", "[pipeline]") {
+  // init.silhouette takes a cloud and reads the silhouettes behind it; track.hierarchical reads both.
+  CHECK(errorOf("- type: silhouette.load\n- type: test.cloud\n- type: init.silhouette\n- type: track.hierarchical\n").empty());
+  const std::string e = errorOf("- type: test.pcd\n- type: init.silhouette\n- type: track.hierarchical\n");
+  CHECK_THAT(e, Catch::Contains("p.yaml:2: stage 'init.silhouette' reads the frame's silhouette set") &&
+                    Catch::Contains("silhouette.load"));
+  const auto init = builtinStages().create("init.silhouette");
+  CHECK(init->reads() == std::vector<PayloadType>{PayloadType::SilhouetteSet});
+  const auto track = builtinStages().create("track.hierarchical");
+  CHECK(track->reads() == std::vector<PayloadType>{PayloadType::Cloud, PayloadType::SilhouetteSet});
+}
+
 TEST_CASE("unknown stages and options are named with what is valid", "[pipeline]") {
   CHECK_THAT(errorOf("- type: carve.nope\n"),
-             Catch::Contains("p.yaml:1: unknown stage 'carve.nope'; known stages: silhouette.load, test.cloud"));
+             Catch::Contains("p.yaml:1: unknown stage 'carve.nope'; known stages: silhouette.load, init.silhouette, track.hierarchical, test.cloud, test.pcd"));
   CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n  voxelsize: 1\n"),
              Catch::Contains("p.yaml:2") && Catch::Contains("unknown option 'voxelsize'") &&
                  Catch::Contains("valid options: voxel_size, dump"));

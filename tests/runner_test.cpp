@@ -25,7 +25,7 @@ class CountingPose : public Stage {
   Payload run(const Payload& in, FrameContext& frame) override {
     const auto& s = std::get<SilhouetteSet>(in);
     if (s.frame == 2) throw Error("synthetic failure");
-    REQUIRE(frame.silhouettes() != nullptr);  // earlier payloads are visible to later stages
+    REQUIRE(frame.has(PayloadType::SilhouetteSet));  // earlier payloads are visible to later stages
     PosePayload p;
     p.frame = s.frame;
     p.pose.set(Joint::Pelvis, {static_cast<double>(s.available()), static_cast<double>(s.frame), 0.0});

@@ -1,7 +1,5 @@
 // Tracking whole sequences: accuracy on a short clean walk, and what happens when the subject leaves.
 #include <catch2/catch.hpp>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +10,7 @@
 #include <sstream>
 
 #include "builtin_stages.h"
+#include "captured_log.h"
 #include "carved_body.h"
 #include "scene.h"
 #include "voxcap/eval/pose_error.h"
@@ -47,7 +46,8 @@ TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", 
   double sum = 0;
   int n = 0;
   for (int f = 1; f < motion.frameCount(); ++f) {
-    const TrackResult r = tracker.track(capture.carve(motion.frames[f]), 0.02);
+    const LabelledCloud cloud = capture.carve(motion.frames[f]);
+    const TrackResult r = tracker.track(cloud, test::gridOf(cloud));
     REQUIRE(r.ok);
     sum += poseErrorMm(motion.frames[f], r.pose);
     ++n;
@@ -210,17 +210,7 @@ struct Attempts {
   std::vector<int> all, not_kept;
 };
 
-// What the default logger writes while one of these lives.
-class CapturedLog {
- public:
-  CapturedLog() : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)) { spdlog::default_logger()->sinks().push_back(sink_); }
-  ~CapturedLog() { spdlog::default_logger()->sinks().pop_back(); }
-  std::string text() const { return text_.str(); }
-
- private:
-  std::ostringstream text_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
-};
+using test::CapturedLog;
 
 Attempts reinitAttempts(const std::string& dataset, const std::string& out, const std::vector<Override>& overrides) {
   std::string log;
@@ -302,7 +292,7 @@ TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and t
   const CapturedLog log;
   const Payload out = stage->process(next, at24);
   CAPTURE(log.text());
-  CHECK_THAT(log.text(), Catch::Contains("frame 24: re-initialisation refused: the fitted pose"));
+  CHECK_THAT(log.text(), Catch::Contains("frame 24: re-initialisation refused: foot_on_floor:"));
   const PosePayload& tracked = std::get<PosePayload>(out);
   CHECK_FALSE(tracked.pose.empty());
   CHECK_FALSE(tracked.reinitialised);

@@ -6,7 +6,7 @@
 #include <unordered_set>
 
 #include "scene.h"
-#include "voxcap/core/voxel_key.h"
+#include "voxcap/core/voxel_index.h"
 #include "voxcap/fitting/distance_field.h"
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/tracking/global_fit.h"
@@ -141,7 +141,7 @@ TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as bru
     if (p.x() > 0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 3));
   for (const auto& p : solidCylinder({-0.21, -0.207, 1.41}, {-0.41, -0.207, 1.61}, 0.05, 0.02))
     if (p.x() < -0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 5));
-  const VoxelLattice lattice(voxels, 0.02, 0.3);
+  const VoxelLattice lattice(voxels, test::gridOf(*voxels), 0.3);
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> x(-0.6f, 0.6f), y(-0.5f, 0.1f), z(0.8f, 1.8f);
   int found = 0, none = 0;
@@ -167,21 +167,16 @@ TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as bru
   CHECK(none > 500);
 }
 
-TEST_CASE("the voxel lattice refuses points off its grid and two in one cell", "[tracking]") {
-  LabelledCloud::Ptr off(new LabelledCloud);
-  off->push_back(VoxelPoint(0, 0, 0, 1));
-  off->push_back(VoxelPoint(0.02f, 0, 0, 1));
-  off->push_back(VoxelPoint(0.05f, 0, 0, 1));  // half way between two centres
-  CHECK_THROWS_WITH(VoxelLattice(off, 0.02), Catch::Contains("point 2 is not on the grid"));
+TEST_CASE("the voxel lattice refuses two voxels in one cell", "[tracking]") {
   LabelledCloud::Ptr twice(new LabelledCloud);
   twice->push_back(VoxelPoint(0, 0, 0, 1));
   twice->push_back(VoxelPoint(0.04f, 0, 0, 1));
   twice->push_back(VoxelPoint(0.04f, 0, 0, 2));
-  CHECK_THROWS_WITH(VoxelLattice(twice, 0.02), Catch::Contains("points 1 and 2 share one"));
+  CHECK_THROWS_WITH(VoxelLattice(twice, test::centredGrid()), Catch::Contains("points 1 and 2 share one"));
   // A query past the reach it was built for is refused, not cut short.
   LabelledCloud::Ptr one(new LabelledCloud);
   one->push_back(VoxelPoint(0, 0, 0, 1));
-  const VoxelLattice lattice(one, 0.02, 0.08);
+  const VoxelLattice lattice(one, test::gridOf(*one), 0.08);
   float squared = 0;
   CHECK_THROWS_WITH(lattice.nearest(Eigen::Vector3f::Zero(), ~0u, 0.1f, squared), Catch::Contains("past the"));
 }
@@ -200,7 +195,7 @@ TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constr
   pose.set(Joint::LShoulder, shoulder);
   pose.set(Joint::LElbow, elbow);
   BodyModel model = BodyModel::fromSkeleton(pose);
-  const VoxelLattice voxels(target, 0.02, 0.12);
+  const VoxelLattice voxels(target, test::gridOf(*target), 0.12);
   const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), LimbTarget{voxels, ~0u},
                                      shoulder.cast<float>(), LimbFitOptions{30, 0.12f, estimator});
   REQUIRE(fit.ok);
@@ -322,7 +317,7 @@ LabelledCloud modelCloud(const BodyModel& model, const Skeleton& pose, std::init
     Eigen::Vector3d a, e;
     model.axis(c.part, pose, a, e);
     for (const auto& p : solidCylinder(a, e, c.radius, 0.02))
-      if (seen.insert(voxelKey(p.cast<double>(), 0.02)).second) cloud.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
+      if (seen.insert(test::cellKey(p)).second) cloud.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
   }
   return cloud;
 }
@@ -336,7 +331,7 @@ struct SteadyTracker {
   HierarchicalTracker tracker;
   explicit SteadyTracker(const TrackerOptions& options = {}) : tracker(options) {
     tracker.reset(pose, model);
-    for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, 0.02).ok);
+    for (int f = 0; f < 12; ++f) REQUIRE(tracker.track(whole, test::gridOf(whole)).ok);
   }
 };
 
@@ -353,23 +348,23 @@ TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fa
   const LabelledCloud half = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg,
                                                       BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm});
   REQUIRE(half.size() < 0.6 * whole.size());
-  const TrackResult faulty = tracker.track(half, 0.02);
+  const TrackResult faulty = tracker.track(half, test::gridOf(half));
   CHECK_FALSE(faulty.ok);
   CHECK_THAT(faulty.note, Catch::Contains("input fault"));
   for (int j = 0; j < kNumJoints; ++j) CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
-  CHECK(tracker.track(whole, 0.02).ok);
+  CHECK(tracker.track(whole, test::gridOf(whole)).ok);
   // A change that lasts (here: 15 frames) is taken as the subject's own.
   TrackerOptions o;
   o.fault_frames = 3;
   SteadyTracker patient_run(o);
   HierarchicalTracker& patient = patient_run.tracker;
-  for (int f = 0; f < 3; ++f) CHECK_FALSE(patient.track(half, 0.02).ok);
-  CHECK(patient.track(half, 0.02).ok);
+  for (int f = 0; f < 3; ++f) CHECK_FALSE(patient.track(half, test::gridOf(half)).ok);
+  CHECK(patient.track(half, test::gridOf(half)).ok);
   // ... and so are the frames after it: the recent counts start again from the new level, rather than
   // one frame in four getting through against the old median.
   for (int f = 0; f < 6; ++f) {
     CAPTURE(f);
-    CHECK(patient.track(half, 0.02).ok);
+    CHECK(patient.track(half, test::gridOf(half)).ok);
   }
 }
 
@@ -390,16 +385,16 @@ TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an in
     faulty.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
   CAPTURE(faulty.size(), whole.size());
   REQUIRE(faulty.size() > 0.7 * whole.size());  // the count alone would let it through
-  const TrackResult r = tracker.track(faulty, 0.02);
+  const TrackResult r = tracker.track(faulty, test::gridOf(faulty));
   CHECK_FALSE(r.ok);
   CHECK_THAT(r.note, Catch::Contains("cover"));
   for (int j = 0; j < kNumJoints; ++j) CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
   // The next good frame is tracked and says how old its prediction was.
-  const TrackResult next = tracker.track(whole, 0.02);
+  const TrackResult next = tracker.track(whole, test::gridOf(whole));
   CHECK(next.ok);
   CHECK(next.after_faults == 1);
   // The body's cover itself: complete on its own voxels, short by the legs without them.
-  auto field = [](const LabelledCloud& cloud) { return DistanceField(fitVoxels(cloud).all, 0.02); };
+  auto field = [](const LabelledCloud& cloud) { return DistanceField(fitVoxels(cloud).all, test::gridOf(cloud)); };
   CHECK(bodyCover(field(whole), model, pose, 0.08) > 0.99);
   CHECK(bodyCover(field(legless), model, pose, 0.08) < 0.8);
 }
@@ -409,10 +404,10 @@ TEST_CASE("a limb with no voxels near its predicted place is reported missing", 
   const BodyModel model = BodyModel::fromSkeleton(pose);
   std::vector<Eigen::Vector3f> voxels;
   for (const VoxelPoint& v : modelCloud(model, pose)) voxels.emplace_back(v.x, v.y, v.z);
-  CHECK(missingLimbs(DistanceField(voxels, 0.02), pose) == 0u);
+  CHECK(missingLimbs(DistanceField(voxels, test::gridOf(voxels)), pose) == 0u);
   // The left leg's voxels gone; the right leg is more than 5 cm from where the left is predicted.
   const LabelledCloud no_leg = modelCloud(model, pose, {BodyPart::LLowerLeg, BodyPart::LUpperLeg});
   voxels.clear();
   for (const VoxelPoint& v : no_leg) voxels.emplace_back(v.x, v.y, v.z);
-  CHECK(missingLimbs(DistanceField(voxels, 0.02), pose, 0.05) == (1u << 2));  // the left leg only
+  CHECK(missingLimbs(DistanceField(voxels, test::gridOf(voxels)), pose, 0.05) == (1u << 2));  // the left leg only
 }

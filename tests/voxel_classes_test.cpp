@@ -2,6 +2,7 @@
 
 #include "voxcap/voxel_classes/classify_stage.h"
 #include "voxcap/voxel_classes/voxel_classifier.h"
+#include "scene.h"
 
 using namespace voxcap;
 
@@ -28,8 +29,9 @@ TEST_CASE("class counts of a voxelised cube are exact, with either neighbour sea
   for (NeighbourSearch search : {NeighbourSearch::Grid, NeighbourSearch::KdTree}) {
     for (int depth : {1, 2}) {
       VoxelClassifier f;
-      f.setInputCloud(cube(n, 0.02));
-      f.setVoxelSize(0.02);
+      const LabelledCloud::Ptr cloud = cube(n, 0.02);
+      f.setInputCloud(cloud);
+      f.setGrid(test::gridOf(*cloud, 0.02));
       f.setInteriorDepth(depth);
       f.setSearch(search);
       LabelledCloud out;
@@ -51,14 +53,15 @@ TEST_CASE("thin shapes are all surface, deep points are interior", "[voxel_class
   for (int i = 0; i < 20; ++i) line->push_back(VoxelPoint(0.01f * i, 0, 0));
   VoxelClassifier f;
   f.setInputCloud(line);
-  f.setVoxelSize(0.01);
+  f.setGrid(test::gridOf(*line, 0.01));
   for (VoxelClass c : f.classify()) CHECK(c == VoxelClass::Surface);
 }
 
 TEST_CASE("the class mask and VoxelClassSelect keep only the classes asked for", "[voxel_classes]") {
   VoxelClassifier f;
-  f.setInputCloud(cube(6, 0.02));
-  f.setVoxelSize(0.02);
+  const LabelledCloud::Ptr cloud = cube(6, 0.02);
+  f.setInputCloud(cloud);
+  f.setGrid(test::gridOf(*cloud, 0.02));
   f.setInteriorDepth(1);
   f.setClassMask(classBit(VoxelClass::Middle));
   pcl::Indices middle;

@@ -1,4 +1,4 @@
 voxcap_add_module(carving
-  SOURCES src/voxel_grid.cpp src/lookup_table.cpp src/carver.cpp src/sfs_stage.cpp src/voxel_cells.cpp src/components.cpp
+  SOURCES src/lookup_table.cpp src/carver.cpp src/sfs_stage.cpp src/components.cpp
   DEPS voxcap::pipeline opencv_core
   PRIVATE_DEPS opencv_imgproc spdlog::spdlog)

@@ -67,8 +67,10 @@ int runCommand(const RunArgs& args) {
 int stagesCommand() {
   for (const StageRegistry::Entry& e : builtinStages().entries()) {
     auto stage = builtinStages().create(e.type);
-    std::printf("%s  (%s -> %s)\n  %s\n", e.type.c_str(), payloadTypeName(stage->inputType()),
-                payloadTypeName(stage->outputType()), e.description.c_str());
+    std::string reads;
+    for (const PayloadType t : stage->reads()) reads += std::string(reads.empty() ? "; also reads the frame's " : ", ") + payloadTypeName(t);
+    std::printf("%s  (%s -> %s%s)\n  %s\n", e.type.c_str(), payloadTypeName(stage->inputType()),
+                payloadTypeName(stage->outputType()), reads.c_str(), e.description.c_str());
     for (const OptionInfo& o : stage->options().list())
       std::printf("    %-20s %-8s default %-10s %s\n", o.name.c_str(), o.type.c_str(), o.default_value.c_str(),
                   o.help.c_str());

@@ -55,7 +55,7 @@ int main() {
     LabelledCloud classified;
     VoxelClassifier classifier;
     classifier.setInputCloud(cloud);
-    classifier.setVoxelSize(size);
+    classifier.setGrid(grid);
     const double classify_ms = msOf([&] { classifier.filter(classified); }, 50);
     classifier.setSearch(NeighbourSearch::KdTree);
     const double kd_ms = msOf([&] { classifier.filter(classified); }, 3);

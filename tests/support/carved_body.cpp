@@ -26,7 +26,7 @@ LabelledCloud CarvedBody::carve(const std::vector<cv::Mat>& masks) const {
   Carver(table_).carve(masks, {}, 0, *carved);
   VoxelClassifier classes;
   classes.setInputCloud(carved);
-  classes.setVoxelSize(voxel_size_);
+  classes.setGrid(table_.grid());
   LabelledCloud cloud;
   classes.filter(cloud);
   return cloud;
@@ -56,7 +56,7 @@ FrameContext RenderedFrames::frame(const Skeleton& pose, int f) const {
   CloudPayload cloud;
   cloud.frame = f;
   cloud.cloud.reset(new LabelledCloud(carver_.carve(pose)));
-  cloud.voxel_size = carver_.voxelSize();
+  cloud.grid = carver_.grid();
   frame.latest.insert_or_assign(PayloadType::Cloud, cloud);
   return frame;
 }

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "voxcap/carving/lookup_table.h"
-#include "voxcap/carving/voxel_grid.h"
+#include "voxcap/core/voxel_grid.h"
 #include "voxcap/core/voxel_point.h"
 #include "voxcap/pipeline/stage.h"
 #include "scene.h"
@@ -24,6 +24,7 @@ class CarvedBody {
   // The body's silhouette in every camera.
   std::vector<cv::Mat> silhouettes(const Skeleton& pose) const;
   double voxelSize() const { return voxel_size_; }
+  const VoxelGrid& grid() const { return table_.grid(); }
 
  private:
   double voxel_size_;

@@ -189,4 +189,19 @@ std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen
   return out;
 }
 
+VoxelGrid gridOf(const LabelledCloud& cloud, double size) { return VoxelGrid::around(cloud, size); }
+VoxelGrid gridOf(const std::vector<Eigen::Vector3f>& centres, double size) { return VoxelGrid::around(centres, size); }
+
+VoxelGrid centredGrid(double size) {
+  const double half = 0.5 * size, reach = 200 * size;
+  return VoxelGrid(Box3d{Eigen::Vector3d(-reach - half, -reach - half, -reach - half),
+                         Eigen::Vector3d(reach + half, reach + half, reach + half)},
+                   size);
+}
+
+std::int64_t cellKey(const Eigen::Vector3f& p, double size) {
+  const Eigen::Vector3i c = centredGrid(size).cellOf(p);
+  return (static_cast<std::int64_t>(c.z()) * 100000 + c.y()) * 100000 + c.x();
+}
+
 }  // namespace voxcap::test

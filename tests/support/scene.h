@@ -2,6 +2,7 @@
 // Test support: synthetic cameras and analytic shapes rendered by ray casting, so tests know the
 // ground truth exactly (silhouettes, labels, volumes) without going through the code under test.
 
+#include "voxcap/core/voxel_grid.h"
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -72,6 +73,14 @@ cv::Mat renderLabels(const Camera& camera, const Scene& scene);
 
 // Voxel centres (on a grid of `size` metres) inside the capped cylinder from a to b of radius r.
 std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size);
+
+// The grid whose cells `cloud`'s voxels (or `centres`) are centred in (VoxelGrid::around), 2 cm.
+VoxelGrid gridOf(const LabelledCloud& cloud, double size = 0.02);
+VoxelGrid gridOf(const std::vector<Eigen::Vector3f>& centres, double size = 0.02);
+// The grid of `size` whose cell centres lie at the multiples of `size` (solidCylinder's voxels), and
+// a point's cell on it as one number, for sets of distinct cells.
+VoxelGrid centredGrid(double size = 0.02);
+std::int64_t cellKey(const Eigen::Vector3f& p, double size = 0.02);
 
 // Writes a dataset per the spec: rig.yaml and <camera>/silhouette/NNNNNN.png for each frame.
 // masks[frame][camera]; an empty Mat leaves that file out (a dropped frame).

@@ -2,15 +2,15 @@
 
 #include <vector>
 
-#include "voxcap/carving/voxel_cells.h"
+#include "voxcap/core/voxel_index.h"
 
 namespace voxcap {
 
-std::vector<int> componentIds(const LabelledCloud& cloud, double voxel_size, std::vector<int>* sizes) {
+std::vector<int> componentIds(const LabelledCloud& cloud, const VoxelGrid& grid, std::vector<int>* sizes) {
   const int n = static_cast<int>(cloud.size());
   std::vector<int> component(n, -1), size;
   if (n > 0) {
-    const VoxelCells cells(cloud, voxel_size);
+    const VoxelIndex cells(cloud, grid);
     // Flood fill from every unvisited voxel.
     std::vector<std::size_t> stack;
     for (int seed = 0; seed < n; ++seed) {
@@ -18,7 +18,7 @@ std::vector<int> componentIds(const LabelledCloud& cloud, double voxel_size, std
       const int id = static_cast<int>(size.size());
       size.push_back(0);
       component[seed] = id;
-      stack.push_back(cells.cellOf(seed));
+      stack.push_back(cells.slotOf(seed));
       while (!stack.empty()) {
         const std::size_t c = stack.back();
         stack.pop_back();
@@ -36,12 +36,12 @@ std::vector<int> componentIds(const LabelledCloud& cloud, double voxel_size, std
   return component;
 }
 
-LabelledCloud largestComponent(const LabelledCloud& cloud, double voxel_size) {
+LabelledCloud largestComponent(const LabelledCloud& cloud, const VoxelGrid& grid) {
   LabelledCloud out;
   out.header = cloud.header;
   if (cloud.empty()) return out;
   std::vector<int> size;
-  const std::vector<int> component = componentIds(cloud, voxel_size, &size);
+  const std::vector<int> component = componentIds(cloud, grid, &size);
   int best = 0;
   for (int id = 1; id < static_cast<int>(size.size()); ++id)
     if (size[id] > size[best]) best = id;

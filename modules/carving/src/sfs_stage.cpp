@@ -4,6 +4,8 @@
 
 #include <chrono>
 
+#include "voxcap/core/voxel_grid.h"
+
 namespace voxcap {
 
 void SfsStage::declareOptions(Options& options) {
@@ -37,7 +39,7 @@ Payload SfsStage::run(const Payload& input, FrameContext&) {
   const SilhouetteSet& s = std::get<SilhouetteSet>(input);
   CloudPayload out;
   out.frame = s.frame;
-  out.voxel_size = voxel_size_;
+  out.grid = table_->grid();
   out.cloud.reset(new LabelledCloud);
   Carver(*table_).carve(s.masks, s.labelled() ? s.labels : std::vector<cv::Mat>(), min_views_, *out.cloud);
   return out;

@@ -545,9 +545,8 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const 
       g = J.transpose() * r0;
     }
     if (it == 0) out.cost_before = out.cost_after = cost0;
-    // Up to 8 tries, the damping growing tenfold each (5 until session 9: from the floor of 1e-6
-    // that left it at 1e-2, still a Gauss-Newton step, and a 25-iteration fit over rough ground
-    // could stop at its seventh).
+    // Up to 8 tries, the damping growing tenfold each: from the floor of 1e-6, fewer tries leave it
+    // near a Gauss-Newton step, and a long fit over rough ground could stop early.
     bool accepted = false;
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
       Eigen::Matrix<double, kParams, kParams> H = A;

@@ -16,24 +16,27 @@ __attribute__((target_clones("avx2", "default"))) void minPlus(float* out, const
 
 }  // namespace
 
-DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, double margin)
-    : size_(voxel_size), far_(margin) {
+DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, const VoxelGrid& grid, double margin)
+    : size_(grid.voxelSize()), far_(margin) {
+  const double voxel_size = size_;
   if (voxels.empty() || !(voxel_size > 0)) return;
-  Eigen::Vector3d lo = voxels[0].cast<double>(), hi = lo;
-  for (const auto& p : voxels) lo = lo.cwiseMin(p.cast<double>()), hi = hi.cwiseMax(p.cast<double>());
+  std::vector<Eigen::Vector3i> occupied;
+  occupied.reserve(voxels.size());
+  for (const auto& p : voxels) occupied.push_back(grid.cellOf(p));
+  Eigen::Vector3i lo = occupied[0], hi = lo;
+  for (const Eigen::Vector3i& c : occupied) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
   const int pad = static_cast<int>(std::ceil(margin / voxel_size));
-  origin_ = lo - Eigen::Vector3d::Constant((pad + 0.5) * voxel_size);
-  nx_ = static_cast<int>(std::lround((hi.x() - lo.x()) / voxel_size)) + 2 * pad + 1;
-  ny_ = static_cast<int>(std::lround((hi.y() - lo.y()) / voxel_size)) + 2 * pad + 1;
-  nz_ = static_cast<int>(std::lround((hi.z() - lo.z()) / voxel_size)) + 2 * pad + 1;
+  lo -= Eigen::Vector3i::Constant(pad);
+  origin_ = grid.origin() + lo.cast<double>() * voxel_size;
+  nx_ = hi.x() - lo.x() + pad + 1;
+  ny_ = hi.y() - lo.y() + pad + 1;
+  nz_ = hi.z() - lo.z() + pad + 1;
   const float big = 1e10f;
   cells_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, big);
   auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i; };
-  for (const auto& p : voxels) {
-    const Eigen::Vector3d c = (p.cast<double>() - origin_) / voxel_size;
-    const int i = static_cast<int>(std::floor(c.x())), j = static_cast<int>(std::floor(c.y())),
-              k = static_cast<int>(std::floor(c.z()));
-    if (i >= 0 && j >= 0 && k >= 0 && i < nx_ && j < ny_ && k < nz_) cells_[index(i, j, k)] = 0;
+  for (const Eigen::Vector3i& c : occupied) {
+    const Eigen::Vector3i q = c - lo;
+    cells_[index(q.x(), q.y(), q.z())] = 0;
   }
   // Squared distances in cells, one axis at a time: after the passes along z, y and x, a cell
   // holds min over voxels of dz^2 + dy^2 + dx^2. Only distances under the far bound matter (the

@@ -11,40 +11,22 @@
 namespace voxcap {
 namespace {
 
-// The arms measured from the hands (armsFromHandTips). handReach's walk, started at the true
-// wrists of the carved synthetic bodies (arms away from the body), stops 0.109 H past them on the
-// procedural body and 0.098 and 0.116 H on MakeHuman's two arms; the upper arm's share of the arm
-// is 0.56 in Drillis & Contini's proportions, 0.54 in CMU 07's skeleton and 0.51 in MakeHuman's.
+// The arms measured from the hands (armsFromHandTips): how far the hand reaches past the wrist, and
+// the upper arm's share of the arm (measured values: docs/method.md, "Arm lengths").
 constexpr double kHandPastWrist = 0.108;  // fraction of the height
 constexpr double kUpperArmShare = 0.535;
 constexpr double kMinHandReach = 0.03, kMaxHandReach = 0.15;  // fractions of the height
 
-// The torso's length and the neck's, by the fit (ours). The start's neck lies a head-to-neck
-// length (boneLengthRange: at most 0.105 H) below the head, and its torso reaches from there to the
-// pelvis. A subject with a short torso and a long neck is started far off: CMU 12_03's skeleton has
-// a torso of 0.20 H and its head centre 0.17 H above the neck (the built-in body: 0.29 and 0.10),
-// and its start's neck stood 12 cm high, the pelvis 5 cm low. So the fit also runs from the start
-// with the neck lowered down the torso's axis by each of kNeckDrops (fractions of the height; the
-// head, shoulders and pelvis stay), and the best of those is taken when it explains the voxels
-// clearly better, its cost under kNeckDropGain times the start's. A lower neck often costs a little
-// less whatever the truth: by 1-8% on MakeHuman, whose start's neck is already 4-6 cm low, and by
-// up to 4% on the built-in body; on 12_03 by 12-20% (init alone: 55.3 -> 45.7 mm, the neck 117 ->
-// 34 mm; no other bench_init case changed). The middle drop is tried first, and the others only
-// where it cost under kNeckProbeGain times the start's (on 12_03 at most 0.88 of it; the same
-// choices as trying all four on every bench_init case): each fit is a fifth of the whole
-// initialisation's time, and the four on every frame took init alone on the built-in combo from 39
-// to 21 fps (one: 33 -> 23 fps, one core). The MakeHuman combo comes nearest the margin: a lowered
-// neck at 0.923 of its start's cost.
+// The torso's length and the neck's, by the fit (ours). The start hangs the neck a prior
+// head-to-neck length below the head, far off for a subject with a short torso and a long neck. So
+// the fit also runs with the neck lowered down the torso's axis by each of kNeckDrops (fractions of
+// the height; head, shoulders and pelvis kept), and takes the best when its cost is under
+// kNeckDropGain times the start's: a lower neck costs a little less whatever the truth, so a margin
+// is needed. The first drop is a probe: the others run only where it cost under kNeckProbeGain
+// times the start's, since each fit is a fifth of the initialisation's time (docs/method.md,
+// "Neck drops").
 constexpr double kNeckDrops[] = {0.06, 0.03, 0.09, 0.12};
 constexpr double kNeckDropGain = 0.9, kNeckProbeGain = 0.95;
-
-// Legs that fit the voxels better with their sides swapped (legsSwappedProblem). Rendered whole at
-// 20-30 fps, the shared clips gave three such frames that init alone accepted: CMU 131_01 frames 106
-// and 115 (the legs swapped front to back in a stride with the feet nearly in line across the body:
-// 164 and 172 mm; the swapped legs cost 0.78 and 0.89 of them) and 12_03 frame 107 (mirrored whole,
-// 219 mm; 0.77). On the frames bench_init.sh accepts they cost 0.98 of the pose's at least (the
-// MakeHuman combo's frame 49, at 50 mm), 1.02 on the procedural gestures (legs apart and still).
-constexpr double kMinLegsSwappedCost = 0.95;
 
 // `pose` with its neck moved `drop` metres down the torso's axis, nothing else.
 Skeleton withNeckLowered(const Skeleton& pose, double drop) {
@@ -135,7 +117,7 @@ ArticulatedFitOptions articulatedOptions(const BodyFitOptions& options) {
   o.iterations = options.iterations;
   o.max_voxels = 3000;
   o.volume = options.volume;
-  o.floor = true;  // init alone, with the short reach: MakeHuman gestures 62.8 -> 61.3 mm, combo 51.7 -> 50.4
+  o.floor = true;  // the floor holds the legs up (articulated_fit.h)
   o.voxel_reach = options.voxel_reach;
   return o;
 }
@@ -155,12 +137,12 @@ Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
   return out;
 }
 
-bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& pose, BodyModel& model,
+bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton& pose, BodyModel& model,
                      const BodyFitOptions& options, const std::vector<Ray>& rays) {
   // On the subject's own component: the visual hull's phantom islands would pull limbs to them.
-  const FitVoxels voxels = fitVoxels(largestComponent(cloud, voxel_size));
+  const FitVoxels voxels = fitVoxels(largestComponent(cloud, grid));
   if (voxels.boundary.size() < 50 || !pose.complete()) return false;
-  const DistanceField field(voxels.all, voxel_size);
+  const DistanceField field(voxels.all, grid);
   const ArticulatedFitOptions o = articulatedOptions(options);
   Skeleton start = pose;
   if (options.square_torso) squareTorso(start, options.across);
@@ -190,11 +172,11 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, double voxel_size, Skeleton& po
   return true;
 }
 
-double legsSwappedCostRatio(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
+double legsSwappedCostRatio(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose, const BodyModel& model,
                              const BodyFitOptions& options, const std::vector<Ray>& rays) {
-  const FitVoxels voxels = fitVoxels(largestComponent(cloud, voxel_size));
+  const FitVoxels voxels = fitVoxels(largestComponent(cloud, grid));
   if (voxels.boundary.size() < 50 || !pose.complete()) return 1.0;
-  const DistanceField field(voxels.all, voxel_size);
+  const DistanceField field(voxels.all, grid);
   const ArticulatedFitOptions o = articulatedOptions(options);
   Skeleton own = pose, swapped = pose;
   for (const auto& [l, r] : {std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)}) {
@@ -207,20 +189,6 @@ double legsSwappedCostRatio(const LabelledCloud& cloud, double voxel_size, const
   const ArticulatedFit b = fitArticulated(voxels.boundary, field, swapped_model, swapped, o, rays);
   if (!a.applied || !b.applied || a.cost_after <= 0) return 1.0;
   return b.cost_after / a.cost_after;
-}
-
-std::string legsSwappedProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
-                               const BodyFitOptions& options, const std::vector<Ray>& rays) {
-  const double ratio = legsSwappedCostRatio(cloud, voxel_size, pose, model, options, rays);
-  if (ratio >= kMinLegsSwappedCost) return {};
-  return "its legs fit the voxels " + std::to_string(static_cast<int>(std::lround(100 * (1 - ratio)))) +
-         "% better the other way round: which leg is left is not known";
-}
-
-std::string fittedBodyProblem(const LabelledCloud& cloud, double voxel_size, const Skeleton& pose, const BodyModel& model,
-                              double height, const BodyFitOptions& options, const std::vector<Ray>& rays) {
-  if (std::string problem = fittedPoseProblem(pose, height); !problem.empty()) return problem;
-  return legsSwappedProblem(cloud, voxel_size, pose, model, options, rays);
 }
 
 }  // namespace voxcap

@@ -2,36 +2,38 @@
 
 #include <spdlog/spdlog.h>
 
-#include "voxcap/carving/voxel_grid.h"
 #include "voxcap/core/state_codec.h"
-#include "voxcap/fitting/silhouette_rays.h"
-#include "voxcap/init/body_fit.h"
-#include "voxcap/init/pose3d.h"
-#include "voxcap/init/template_init.h"
 #include "voxcap/io/joints_csv.h"
 
 namespace voxcap {
 
 void InitStage::declareOptions(Options& options) {
-  options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &torso_threshold_, 0.5);
+  InitAttemptOptions& a = attempt_options_;
+  options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &a.torso_threshold,
+              InitAttemptOptions{}.torso_threshold);
   options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_, false);
-  options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)", &fit_body_, true);
+  options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)", &a.fit_body, true);
   options.add("template_after", "after this many unusable frames, initialise from a standing template fitted to the voxels (ours, template_init.h; 0: never)", &template_after_, 30);
   options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
   options.add("fit_from", "diagnostic: a joints.csv whose pose of each frame the body fit starts from, instead of the initialiser's (given the truth: the fit's own error floor); empty: off", &fit_from_, "");
+  declareInitCheckOptions(options, a.limits);
 }
 
 void InitStage::checkOptions() const {
-  if (!(torso_threshold_ > 0 && torso_threshold_ < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
+  const double t = attempt_options_.torso_threshold;
+  if (!(t > 0 && t < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
-  if (!fit_from_.empty() && !fit_body_) throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
+  if (!fit_from_.empty() && !attempt_options_.fit_body) throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
+  try {
+    checkInitCheckLimits(attempt_options_.limits);
+  } catch (const Error& e) {
+    throw optionError("check_*", e.what());
+  }
 }
 
 void InitStage::prepare(const StageContext& context) {
-  context_ = context;
-  volume_ = captureVolume(context.rig);
-  initializer_.reset();
+  attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
   done_ = false;
   tries_ = 0;
   fit_from_poses_.clear();
@@ -44,77 +46,42 @@ void InitStage::prepare(const StageContext& context) {
   }
 }
 
-bool InitStage::startFromFile(int frame, Skeleton& pose, BodyModel& model, std::string& reason) const {
-  const auto it = fit_from_poses_.find(frame);
-  if (it == fit_from_poses_.end() || !it->second.complete()) {
-    reason = "fit_from: " + fit_from_ + " has no complete pose for frame " + std::to_string(frame);
-    return false;
-  }
-  pose = it->second;
-  model.updateLengths(pose);
-  return true;
-}
-
 Payload InitStage::run(const Payload& input, FrameContext& frame) {
   const CloudPayload& cloud = std::get<CloudPayload>(input);
   PosePayload out;
   out.frame = cloud.frame;
   if (done_ && !every_frame_) return out;
-  const SilhouetteSet* sil = frame.silhouettes();
-  if (!sil) throw Error("init.silhouette needs a silhouette stage earlier in the pipeline");
-  if (!initializer_ || voxel_size_ != cloud.voxel_size) {
-    InitOptions o;
-    o.skeleton2d.torso_threshold = torso_threshold_;
-    o.voxel_size = cloud.voxel_size;
-    voxel_size_ = cloud.voxel_size;
-    initializer_ = std::make_unique<Initializer>(context_.rig, o, context_.cache_dir);
+  const SilhouetteSet& sil = frame.silhouettes();
+  FitStart start;
+  if (!fit_from_.empty()) {
+    const auto it = fit_from_poses_.find(cloud.frame);
+    start.pose = it == fit_from_poses_.end() ? nullptr : &it->second;
+    start.source = fit_from_;
   }
-  const InitResult r = initializer_->run(*sil);
-  if (!dumpDir().empty()) Initializer::dump(r, cloud.frame, dumpDir());
-  if (!r.ok) return refused(cloud, *sil, r.reason);
-  Skeleton pose = r.pose;
-  BodyModel model = r.model;
-  if (fit_body_ && cloud.cloud) {
-    BodyFitOptions o;
-    o.volume = volume_;
-    o.across = r.across;
-    o.height = r.height;
-    if (!fit_from_.empty()) {
-      std::string why;
-      if (!startFromFile(cloud.frame, pose, model, why)) return refused(cloud, *sil, why);
-      o.height = 0;            // the file's bone lengths kept, the arms' too
-      o.square_torso = false;  // and its shoulders and hips as they are
-    }
-    const std::vector<Ray> rays = silhouetteRays(context_.rig.cameras, sil->masks);
-    fitBodyToVoxels(*cloud.cloud, cloud.voxel_size, pose, model, o, rays);
-    // The fit can turn a poorly labelled limb further wrong (a shin pulled up by phantom voxels).
-    // And legs whose sides the voxels say are the other way round (a stride with the feet in line);
-    // not asked of a start from a file.
-    const std::string problem = fit_from_.empty()
-                                    ? fittedBodyProblem(*cloud.cloud, cloud.voxel_size, pose, model, r.height, o, rays)
-                                    : fittedPoseProblem(pose, r.height);
-    if (!problem.empty()) return refused(cloud, *sil, "the fitted pose: " + problem);
-  }
-  if (!done_) spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame, context_.rig.cameras[r.view].name);
-  return initialised(cloud.frame, pose, model);
+  const InitOutcome r = attempt_->paper(cloud, sil, nullptr, nullptr, fit_from_.empty() ? nullptr : &start);
+  if (!dumpDir().empty()) Initializer::dump(r.paper, cloud.frame, dumpDir());
+  if (!r.ok()) return refused(cloud, sil, r.refusal);
+  if (!done_)
+    spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame,
+                 attempt_->context().rig.cameras[r.paper.view].name);
+  return initialised(cloud.frame, r.pose, r.model);
 }
 
-PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& sil, const std::string& reason) {
+PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& sil, const Refusal& refusal) {
   PosePayload out;
   out.frame = cloud.frame;
   ++tries_;
   if (every_frame_) return out;
-  spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, reason);
-  if (template_after_ > 0 && tries_ >= template_after_ && cloud.cloud) {
-    const TemplateInit t = initFromTemplate(*cloud.cloud, cloud.voxel_size, context_.rig.subject_height.value_or(0.0),
-                                            silhouetteRays(context_.rig.cameras, sil.masks), volume_);
-    if (t.ok) {
+  spdlog::info("init.silhouette: frame {} not usable: {}", cloud.frame, refusal.text());
+  if (template_after_ > 0 && tries_ >= template_after_) {
+    const InitOutcome t = attempt_->standingTemplate(cloud, sil);
+    if (t.ok()) {
       spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
                    "paper's initialisation could not use",
-                   cloud.frame, t.reason, tries_);
+                   cloud.frame, t.note, tries_);
       return initialised(cloud.frame, t.pose, t.model);
     }
-    spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.reason);
+    spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.refusal.detail);
   }
   if (tries_ >= max_tries_) throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
   return out;

@@ -35,13 +35,13 @@ cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which) {
 Initializer::Initializer(const Rig& rig, const InitOptions& options, const std::string& cache_dir)
     : rig_(rig), options_(options) {
   table_ = std::make_shared<LookupTable>(
-      LookupTable::loadOrBuild(rig, VoxelGrid(captureVolume(rig), options.voxel_size), cache_dir));
+      LookupTable::loadOrBuild(rig, options.grid, cache_dir));
 }
 
 void Initializer::carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels,
                                LabelledCloud& voxels) const {
   Carver(*table_).carve(masks, labels, 0, voxels);
-  voxels = largestComponent(voxels, options_.voxel_size);
+  voxels = largestComponent(voxels, options_.grid);
 }
 
 std::vector<cv::Mat> Initializer::sideMatchedLabels(const InitResult& r, const LabelledCloud& voxels) const {
@@ -120,7 +120,7 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   double top = 0;
   for (const VoxelPoint& v : *r.voxels)
     if (v.label == static_cast<std::uint32_t>(idx(BodyPart::Head))) top = std::max(top, static_cast<double>(v.z));
-  r.height = rig_.subject_height ? *rig_.subject_height : top + 0.5 * options_.voxel_size;
+  r.height = rig_.subject_height ? *rig_.subject_height : top + 0.5 * options_.grid.voxelSize();
   if (r.height < 1.0 || r.height > 2.4) {
     r.reason = "implausible subject height " + std::to_string(r.height) + " m";
     return r;
@@ -151,19 +151,17 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
     carveSubject(sil.masks, labels, *r.voxels);
     r.labels = labels[r.view];  // resolveSides may have swapped the chosen view's sides too
   }
-  const Pose3d p = poseFromLabelledVoxels(*r.voxels, options_.voxel_size, r.height);
+  const Pose3d p = poseFromLabelledVoxels(*r.voxels, options_.grid, r.height, options_.limits);
   if (!p.ok) {
     r.reason = "3D pose: " + p.reason;
+    r.check = p.check;
     return r;
   }
   r.pose = p.pose;
   r.model = p.model;
-  // The left-right axis for the body fit (sides.h). Init alone, the feet's first (session 13):
-  // combo 27.1 -> 24.1 mm, gestures 22.7 -> 20.4, CMU 07_01 40.6 -> 35.5, MakeHuman combo 40.2 ->
-  // 37.5, gestures 40.9 -> 34.1 (an arm reaching forward at shoulder height turned the chest's axis:
-  // the torso 28 degrees round, 81 mm); 12_03 69.5 -> 70.9, MakeHuman 07_01 one frame at 42.4 -> two
-  // at 50.1. The feet's however far the junctions lie from it (session 14): 12_03 70.9 -> 55.3.
-  r.across = bodyFitAcross(*r.voxels, options_.voxel_size, r.height, r.pose);
+  // The left-right axis for the body fit (sides.h): the feet's first, however far the junctions lie
+  // from it (docs/method.md, "The body fit's left-right axis").
+  r.across = bodyFitAcross(*r.voxels, options_.grid, r.height, r.pose);
   r.ok = true;
   return r;
 }

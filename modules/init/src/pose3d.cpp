@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "part_voxels.h"
-#include "voxcap/carving/voxel_cells.h"
+#include "voxcap/core/voxel_index.h"
 #include "voxcap/init/region_model.h"
 
 namespace voxcap {
@@ -32,48 +32,10 @@ constexpr double kMaxShoulderDrop = 0.06, kMaxShoulderRise = 0.03;
 // synthetic bodies (truth 0.50): the knees 3-6 cm low.
 constexpr double kThighShareOfLeg = 0.245 / 0.491;
 
-// A standing subject's shins point down: within 60 degrees of the vertical (cos 60 = 0.5).
-constexpr double kMinShinDownCos = 0.5;
-
-// Two knee joints lie at least a knee's breadth apart (about 0.055 H), touching knees included:
-// the truths of all our captures keep them 0.07 H apart or more.
-constexpr double kMinKneeSpacing = 0.05;  // fraction of the height
-
-// A knee bends forwards; straight, it lies on the line from hip to ankle. The more forward of the
-// two knees standing this far behind that line (a fraction of the height: 8.75 cm at 1.75 m) is a
-// pose facing the wrong way, its left and right mirrored: a crouch before a jump (CMU 13_11 on
-// MakeHuman, frames 81-83 and 101: 10-22 cm behind, at 257-277 mm), whose shins lean over the toes
-// so that the toes' cue reads the heel as the toe. Accepted frames of our captures: 5.2 cm behind at
-// most (MakeHuman gestures, whose fitted knees sit behind the line). Checked after the body fit
-// only: the junctions' knees (the leg split by a prior share) sat behind on six good MakeHuman
-// combo frames (278-284, 25-29 mm once fitted).
-constexpr double kMaxKneesBack = 0.05;
-
-// How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
-// (torsoForward, level), metres.
-double kneesAhead(const Skeleton& s) {
-  Eigen::Vector3d forward = torsoForward(s);
-  forward.z() = 0;
-  forward.normalize();
-  double ahead = -1e9;
-  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-    const Eigen::Vector3d chord = (s[ankle] - s[hip]).normalized();
-    const Eigen::Vector3d off = s[knee] - s[hip] - (s[knee] - s[hip]).dot(chord) * chord;
-    ahead = std::max(ahead, off.dot(forward));
-  }
-  return ahead;
-}
+// A head centre this far (a fraction of the height) below the top of the voxels is not at the top.
+constexpr double kMaxHeadBelowTop = 0.2;
 
 }  // namespace
-
-std::string fittedPoseProblem(const Skeleton& s, double H) {
-  if (std::string problem = standingPoseProblem(s, H); !problem.empty()) return problem;
-  if (const double ahead = kneesAhead(s); ahead < -kMaxKneesBack * H)
-    return "the knees bend backwards (" + std::to_string(static_cast<int>(std::lround(-100 * ahead))) +
-           " cm behind the hip-ankle line): the pose faces the wrong way";
-  return {};
-}
 
 std::pair<double, double> boneLengthRange(Joint j) {
   // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
@@ -95,24 +57,7 @@ std::pair<double, double> boneLengthRange(Joint j) {
   }
 }
 
-std::string standingPoseProblem(const Skeleton& s, double H) {
-  if (!(s[Joint::Head].z() > s[Joint::Neck].z() && s[Joint::Neck].z() > s[Joint::Pelvis].z() + 0.15 * H))
-    return "head, neck and pelvis are not stacked upright";
-  if (std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z()) > s[Joint::Pelvis].z() + 0.05 * H) return "a knee above the pelvis";
-  if (std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()) > 0.2 * H) return "no foot near the floor";
-  // One thigh's voxels took in the other leg's knee (MakeHuman 07_01 walking, frame 101: the knees
-  // 0.046 H apart, the left one 29 cm from its own).
-  if ((s[Joint::LKnee] - s[Joint::RKnee]).norm() < kMinKneeSpacing * H) return "the two knees coincide";
-  for (const auto& [knee, ankle] : {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
-    const Eigen::Vector3d shin = s[ankle] - s[knee];
-    // A shin more than 60 degrees from straight down: the lower leg's voxels took in the other
-    // leg's or the visual hull's phantom volume between the feet.
-    if (shin.z() > -kMinShinDownCos * shin.norm()) return std::string("the ") + jointName(ankle) + " is not below its knee";
-  }
-  return {};
-}
-
-Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, double H) {
+Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, double H, const InitCheckLimits& limits) {
   Pose3d out;
   const PartVoxels parts(cloud);
   for (int p = 1; p <= kNumParts; ++p)
@@ -123,13 +68,13 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
   // Junction voxels: 26-neighbours with another label; a joint is their centroid, or that of the
   // highest `top_fraction` of them (see kShoulderJunctionTop).
   // The voxels' own grid (voxel_cells.h): a neighbour is one array read.
-  const VoxelCells cells(cloud, voxel_size);
+  const VoxelIndex cells(cloud, grid);
   auto junction = [&](BodyPart a, BodyPart b, double top_fraction = 1.0) {
     std::vector<Eigen::Vector3d> found;
     for (BodyPart self : {a, b}) {
       const std::uint32_t other = static_cast<std::uint32_t>(idx(self == a ? b : a));
       for (const Eigen::Vector3d& p : parts.of(self)) {
-        const std::size_t c = cells.cellOf(p);
+        const std::size_t c = static_cast<std::size_t>(cells.slotAt(p));
         const auto& around = cells.neighbours();
         if (std::any_of(around.begin(), around.end(), [&](std::ptrdiff_t o) {
               const int j = cells.voxelAt(c + o);
@@ -257,10 +202,13 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, dou
   // floor. A wrong 2D skeleton gives something else; the frame is then refused.
   double top = -1e9;
   for (const VoxelPoint& v : cloud) top = std::max(top, static_cast<double>(v.z));
-  std::string insane = standingPoseProblem(s, H);
-  if (insane.empty() && s[Joint::Head].z() < top - 0.2 * H) insane = "the head is not at the top of the voxels";
-  if (!insane.empty()) {
-    out.reason = insane;
+  if (const Refusal standing = standingPoseRefusal(s, H, limits)) {
+    out.reason = standing.detail;
+    out.check = standing.check;
+    return out;
+  }
+  if (s[Joint::Head].z() < top - kMaxHeadBelowTop * H) {
+    out.reason = "the head is not at the top of the voxels";
     return out;
   }
   out.model = BodyModel::fromSkeleton(s);

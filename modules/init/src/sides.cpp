@@ -16,8 +16,7 @@ using init_detail::centroid;
 using init_detail::PartVoxels;
 
 // The two feet's toe vectors (facingFromFeet) contradict each other when their sum is shorter than
-// this fraction of their lengths' sum: 0.08 on the built-in combo's frame 16, mirrored at 243 mm
-// until session 12; 0.23 and more on every other frame our captures accept.
+// this fraction of their lengths' sum (measured values: docs/method.md).
 constexpr double kMinToeAgreement = 0.15;
 
 // Both foot readers' bands, fractions of the height above the lowest voxel: the foot below the
@@ -66,8 +65,7 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
     }
     if (foot.size() < 4 || shin.size() < 4) continue;
     // Towards the toe: the foot voxel farthest from the shin, seen from above. The foot's centroid
-    // lies only a few centimetres ahead of the ankle, less than a leaning shin moves it (until
-    // session 11: the MakeHuman combo's frame 38, its upper body mirrored at 300 mm).
+    // lies only a few centimetres ahead of the ankle, less than a leaning shin moves it.
     const Eigen::Vector3d above = horizontal(centroid(shin));
     Eigen::Vector3d toe = above;
     for (const auto& p : foot)
@@ -80,7 +78,7 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
   return forward.normalized();
 }
 
-std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double voxel_size, double height) {
+std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, const VoxelGrid& grid, double height) {
   if (cloud.empty()) return std::nullopt;
   double lo = 1e9;
   for (const VoxelPoint& v : cloud) lo = std::min(lo, static_cast<double>(v.z));
@@ -91,7 +89,7 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double v
     else if (v.z > lo + kShinBottom * height && v.z < lo + kShinTop * height) shins.emplace_back(v.x, v.y);
   }
   std::vector<int> sizes;
-  const std::vector<int> island = componentIds(soles, voxel_size, &sizes);
+  const std::vector<int> island = componentIds(soles, grid, &sizes);
   std::vector<int> largest(sizes.size());
   std::iota(largest.begin(), largest.end(), 0);
   std::sort(largest.begin(), largest.end(), [&](int a, int b) { return sizes[a] > sizes[b]; });
@@ -165,13 +163,10 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, Side
 }
 
 std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose) {
-  // The voxels 45% to 70% of the way up from pelvis to neck (below the shoulders, above the hips),
-  // within 30 cm of the torso's axis, whatever their labels: the one view's Step 2 gives the chest's
-  // sides to the arms' regions, and the torso's label alone ran along that view's line of sight
-  // (procedural gestures 31 -> 44 mm). Arms by the body only add to the width. MakeHuman gestures
-  // 96 -> 82 mm with this axis; within 20 cm 92 mm, within 40 cm 83. Until session 11 the band was
-  // 55-80%, where an arm reaching forward at shoulder height turned the axis towards it (MakeHuman
-  // gestures: the shoulders turned 30 degrees; 50.0 -> 41.2 mm with squareTorso's 45-degree check).
+  // The voxels 45% to 70% of the way up from pelvis to neck (below the shoulders, above the hips,
+  // where a reaching arm would turn the axis), within 30 cm of the torso's axis, whatever their
+  // labels: the one view's Step 2 gives the chest's sides to the arms' regions, so the torso's label
+  // alone runs along that view's line of sight. Arms by the body only add to the width.
   const Eigen::Vector3d mid = 0.5 * (pose[Joint::Neck] + pose[Joint::Pelvis]);
   const double z0 = pose[Joint::Pelvis].z(), dz = pose[Joint::Neck].z() - z0;
   std::vector<Eigen::Vector2d> chest;
@@ -184,14 +179,14 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
   return Eigen::Vector3d(a.x(), a.y(), 0.0);
 }
 
-std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, double voxel_size, double height, const Skeleton& pose) {
+std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const Skeleton& pose) {
   // The feet's axis overrules the junctions' shoulder and hip line however far it lies from it: the
   // junctions can be 30-70 degrees round (CMU 12_03, six of nine frames: squared to them, 70.9 mm;
   // to the feet, 55.3). A round chest band (the procedural body with its arms raised: widest over
   // narrowest spread 1.03-1.06, against 1.3-1.4 otherwise) gives an axis at random, and squared to
   // it the torso turned 90 degrees (procedural gestures, four frames at 130 mm): the chest's is
   // taken only near the junctions' line.
-  if (const auto feet = feetPointing(cloud, voxel_size, height)) return Eigen::Vector3d::UnitZ().cross(*feet);
+  if (const auto feet = feetPointing(cloud, grid, height)) return Eigen::Vector3d::UnitZ().cross(*feet);
   Eigen::Vector3d junctions = torsoLeft(pose);
   junctions.z() = 0;
   const auto chest = chestAcross(cloud, pose);

@@ -24,12 +24,11 @@ const double kMinSolesCos = std::cos(M_PI / 4);
 
 }  // namespace
 
-TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height, const std::vector<Ray>& rays,
+TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const std::vector<Ray>& rays,
                               const Box3d& volume) {
   TemplateInit out;
-  // On the whole cloud, phantom islands included, unlike fitBodyToVoxels: on the subject's largest
-  // component alone (session 12) tracking lost on the cases that start from the template (MakeHuman
-  // 02_03 with three cameras 49.3 -> 55.7 mm, MakeHuman 12_03 83.0 -> 86.1).
+  // On the whole cloud, phantom islands included, unlike fitBodyToVoxels: on the largest component
+  // alone, tracking from the template did worse (docs/method.md, "Standing template").
   const auto [all, boundary] = fitVoxels(cloud);
   double top = -1e9;
   for (const auto& p : all) top = std::max(top, static_cast<double>(p.z()));
@@ -37,7 +36,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
     out.reason = "too few voxels (" + std::to_string(boundary.size()) + ")";
     return out;
   }
-  const double H = height > 0 ? height : top + 0.5 * voxel_size;
+  const double H = height > 0 ? height : top + 0.5 * grid.voxelSize();
   if (H < 1.0 || H > 2.4) {
     out.reason = "implausible subject height " + std::to_string(H) + " m";
     return out;
@@ -50,8 +49,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
   };
   const Eigen::Vector2d centre = centroidXY(band(0.45, 0.75));
   // Left-right: the widest horizontal direction of the shoulder band. Not across the feet, as the
-  // initial pose has it (init/sides.h): here that made tracking worse (CMU 16_01 53.1 -> 172.1 mm,
-  // MakeHuman 02_03 with three cameras 49.3 -> 79.0; session 13).
+  // initial pose has it (init/sides.h): here that made tracking worse (docs/method.md).
   const std::vector<Eigen::Vector3f> shoulders = band(0.72, 0.80);
   if (shoulders.size() < 20) {
     out.reason = "no shoulder band";
@@ -65,7 +63,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
   // Both facings fitted; the feet then tell which is right: the voxels of each foot (the lowest 6% of
   // the height, within 20 cm of the fitted ankle) lie ahead of its ankle. The fit's cost decides
   // only when the feet do not tell.
-  const DistanceField field(all, voxel_size);
+  const DistanceField field(all, grid);
   const BodyDimensions dims = BodyDimensions::fromHeight(H);
   const std::vector<Eigen::Vector3f> lowest = band(-1.0, 0.06);
   struct Candidate {
@@ -113,7 +111,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, dou
   // tracking 243.2 mm (procedural) and 280.5 (MakeHuman) over 120 frames, 49.3 and 54.4 with the
   // soles. In a run (CMU 16_01) the soles' axis came out 84 degrees from the facings and is passed
   // over (taken, tracking went 53.1 -> 246.4 mm).
-  const std::optional<Eigen::Vector3d> soles_point = feetPointing(cloud, voxel_size, H);
+  const std::optional<Eigen::Vector3d> soles_point = feetPointing(cloud, grid, H);
   auto soles = [&](const Candidate& c) { return c.ahead.dot(soles_point->head<2>()); };  // along its forward
   if (candidates.size() == 2 && soles_point && std::abs(soles(candidates[0])) >= kMinSolesCos) {
     const int pick = soles(candidates[0]) >= soles(candidates[1]) ? 0 : 1;

@@ -106,15 +106,22 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
     }
   }
 
-  // Typed graph check: the dataset gives a frame set; each stage takes what the previous gives.
+  // Typed graph check: the dataset gives a frame set; each stage takes what the previous gives, and
+  // every payload it reads beside its input was given by an earlier stage.
   PayloadType previous = PayloadType::FrameSet;
   std::string previous_name = "the dataset reader";
+  std::set<PayloadType> given = {PayloadType::FrameSet};
   for (const PipelineStep& step : p.steps_) {
+    const std::string where = name + ":" + std::to_string(step.line) + ": stage '" + step.stage->type() + "'";
     if (step.stage->inputType() != previous)
-      throw Error(name + ":" + std::to_string(step.line) + ": stage '" + step.stage->type() + "' takes a " +
-                  payloadTypeName(step.stage->inputType()) + " but " + previous_name + " gives a " +
-                  payloadTypeName(previous));
+      throw Error(where + " takes a " + payloadTypeName(step.stage->inputType()) + " but " + previous_name +
+                  " gives a " + payloadTypeName(previous));
+    for (const PayloadType t : step.stage->reads())
+      if (!given.count(t))
+        throw Error(where + " reads the frame's " + payloadTypeName(t) + ", which no stage before it gives" +
+                    (t == PayloadType::SilhouetteSet ? " (add silhouette.load or silhouette.extract before it)" : ""));
     previous = step.stage->outputType();
+    given.insert(previous);
     previous_name = "stage '" + step.stage->type() + "'";
   }
   return p;

@@ -4,15 +4,16 @@
 
 namespace voxcap {
 
-const SilhouetteSet* FrameContext::silhouettes() const {
-  const auto it = latest.find(PayloadType::SilhouetteSet);
-  return it == latest.end() ? nullptr : &std::get<SilhouetteSet>(it->second);
+const Payload& FrameContext::get(PayloadType type) const {
+  const auto it = latest.find(type);
+  if (it == latest.end())
+    throw Error(std::string("no ") + payloadTypeName(type) + " for this frame: no earlier stage gave one");
+  return it->second;
 }
 
-const CloudPayload* FrameContext::cloud() const {
-  const auto it = latest.find(PayloadType::Cloud);
-  return it == latest.end() ? nullptr : &std::get<CloudPayload>(it->second);
-}
+const SilhouetteSet& FrameContext::silhouettes() const { return std::get<SilhouetteSet>(get(PayloadType::SilhouetteSet)); }
+
+const CloudPayload& FrameContext::cloud() const { return std::get<CloudPayload>(get(PayloadType::Cloud)); }
 
 void Stage::initialize(const StageContext& context) {
   checkOptions();

@@ -288,8 +288,8 @@ MakeHumanBody loadMakeHuman(const std::string& asset_dir, const MakeHumanShape& 
   }
 
   // The head joint at the eyes' height along the Head bone (the eye joint cubes, helper geometry).
-  // The bone runs from the skull's base to the crown; its midpoint, used until session 10, lay 4-5 cm
-  // above the centre of the head, 8 cm below the crown.
+  // The bone runs from the skull's base to the crown; its midpoint lies 4-5 cm above the centre of
+  // the head, so it is not used.
   {
     const int h = body.boneIndex("Head");
     if (h < 0) throw fileError(rig_file, "has no Head bone (not the cmu_mb rig?)");

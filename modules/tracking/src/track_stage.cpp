@@ -6,10 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "voxcap/carving/voxel_grid.h"
-#include "voxcap/init/body_fit.h"
-#include "voxcap/init/pose3d.h"
-#include "voxcap/init/template_init.h"
+#include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
 #include "voxcap/plot/pose_overlay.h"
@@ -19,28 +16,28 @@ namespace fs = std::filesystem;
 namespace voxcap {
 
 void TrackStage::declareOptions(Options& o) {
+  TrackerOptions& t = tracker_options_;
+  const TrackerOptions d;
   o.add("labelling", "voxel labelling: mahalanobis (paper Eq. 5) or cylinder (distance to the model)", &labelling_,
         std::string("mahalanobis"));
-  o.add("constant_velocity", "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}", &constant_velocity_, false);
-  o.add("articulated_fit", "refine all segments together so model and voxels agree both ways (ours, docs/method.md)", &articulated_fit_, true);
-  o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it lowers the residual but moves joints away on our data (docs/method.md)", &global_fit_, false);
-  o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &surface_for_limbs_, true);
-  // 0.37 (0.40 until session 9): tracked frames measured 0.45-0.70 on the clean bench cases and down to
-  // 0.34 on the noisy combo, where attempts at 0.37-0.40 were refused or kept for a frame or two and did
-  // not help (35.2 mm with them, 32.3 without); the lost frames of MakeHuman 12_03 fall to 0.28.
-  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this", &reinit_fitness_, 0.37);
-  o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, 0.08);
-  o.add("icp_iterations", "ICP iterations per limb segment (4: 12 measured no better, the articulated fit refining after it)", &icp_iterations_, 4);
+  o.add("constant_velocity", "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}", &t.constant_velocity, d.constant_velocity);
+  o.add("articulated_fit", "refine all segments together so model and voxels agree both ways (ours, docs/method.md)", &t.articulated_fit, d.articulated_fit);
+  o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it lowers the residual but moves joints away on our data (docs/method.md)", &t.global_fit, d.global_fit);
+  o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &t.surface_for_limbs, d.surface_for_limbs);
+  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this (docs/method.md)", &reinit_fitness_, 0.37);
+  o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, static_cast<double>(d.limb.max_distance));
+  o.add("icp_iterations", "ICP iterations per limb segment (the articulated fit refines after it)", &t.limb.iterations, d.limb.iterations);
   o.add("limb_estimator", "the limb ICP's rotation about the joint: svd (closed form) or lm (pcl's TransformationEstimationLM with a pivot warp)",
         &limb_estimator_, std::string("svd"));
-  o.add("head_search", "radius (metres) around the previous head searched for the crust template", &head_search_, 0.12);
+  o.add("head_search", "radius (metres) around the previous head searched for the crust template", &t.head.search_radius, d.head.search_radius);
   o.add("refine_passes", "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton", &refine_passes_, 3);
-  o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &fault_ratio_, 0.6);
-  o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &fault_frames_, 15);
-  o.add("fault_cover", "a frame whose voxels lie within 8 cm of less than this fraction of the fitted body's surface is an input fault, skipped", &fault_cover_, 0.8);
+  o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &t.fault_ratio, d.fault_ratio);
+  o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &t.fault_frames, d.fault_frames);
+  o.add("fault_cover", "a frame whose voxels lie within fault_reach of less than this fraction of the fitted body's surface is an input fault, skipped", &t.fault_cover, d.fault_cover);
   o.add("reinit_after_faults", "re-initialise on the first good frame after this many input-fault frames (the prediction is that old), keeping the re-initialisation if it succeeds", &reinit_after_faults_, 5);
-  o.add("reinit_retry_frames", "after a re-initialisation that is refused or not kept, frames tracked before the next attempt (an attempt costs ~10 ms, ~65 ms when it succeeds)", &reinit_retry_frames_, 5);
-  o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &torso_delta_, 0.10);
+  o.add("reinit_retry_frames", "after a re-initialisation that is refused or not kept, frames tracked before the next attempt (the initialiser's reasons last several frames)", &reinit_retry_frames_, 5);
+  o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &t.torso.delta, d.torso.delta);
+  declareInitCheckOptions(o, attempt_options_.limits);
 }
 
 void TrackStage::checkOptions() const {
@@ -49,58 +46,47 @@ void TrackStage::checkOptions() const {
   } catch (const Error& e) {
     throw optionError("labelling", e.what());
   }
+  const TrackerOptions& t = tracker_options_;
   if (!(reinit_fitness_ >= 0 && reinit_fitness_ < 1)) throw optionError("reinit_fitness", "must be in [0, 1)");
   requirePositive("max_pair_distance", max_pair_distance_);
-  requirePositive("head_search", head_search_);
-  requirePositive("torso_delta", torso_delta_);
-  if (icp_iterations_ < 1) throw optionError("icp_iterations", "must be at least 1");
+  requirePositive("head_search", t.head.search_radius);
+  requirePositive("torso_delta", t.torso.delta);
+  if (t.limb.iterations < 1) throw optionError("icp_iterations", "must be at least 1");
   try {
     parseLimbEstimator(limb_estimator_);
   } catch (const Error& e) {
     throw optionError("limb_estimator", e.what());
   }
   requireNonNegative("refine_passes", refine_passes_);
-  if (!(fault_ratio_ > 0 && fault_ratio_ <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
-  requireNonNegative("fault_frames", fault_frames_);
-  if (!(fault_cover_ >= 0 && fault_cover_ <= 1)) throw optionError("fault_cover", "must be in [0, 1]");
+  if (!(t.fault_ratio > 0 && t.fault_ratio <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
+  requireNonNegative("fault_frames", t.fault_frames);
+  if (!(t.fault_cover >= 0 && t.fault_cover <= 1)) throw optionError("fault_cover", "must be in [0, 1]");
   if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
   requireNonNegative("reinit_retry_frames", reinit_retry_frames_);
+  try {
+    checkInitCheckLimits(attempt_options_.limits);
+  } catch (const Error& e) {
+    throw optionError("check_*", e.what());
+  }
 }
 
 void TrackStage::prepare(const StageContext& context) {
   context_ = context;
-  TrackerOptions o;
+  TrackerOptions o = tracker_options_;
   o.labelling = parseLabelMethod(labelling_);
-  o.constant_velocity = constant_velocity_;
-  o.global_fit = global_fit_;
-  o.articulated_fit = articulated_fit_;
-  o.surface_for_limbs = surface_for_limbs_;
   o.limb.max_distance = static_cast<float>(max_pair_distance_);
-  o.limb.iterations = icp_iterations_;
   o.limb.estimator = parseLimbEstimator(limb_estimator_);
-  o.head.search_radius = head_search_;
-  o.torso.delta = torso_delta_;
-  o.fault_ratio = fault_ratio_;
-  o.fault_frames = fault_frames_;
-  o.fault_cover = fault_cover_;
   o.articulated.volume = captureVolume(context.rig);
   tracker_ = std::make_unique<HierarchicalTracker>(o);
-  initializer_.reset();
+  attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
   lost_ = false;
 }
 
-std::vector<Ray> TrackStage::rays(const FrameContext& frame) const {
-  const SilhouetteSet* sil = frame.silhouettes();
-  return sil ? silhouetteRays(context_.rig.cameras, sil->masks) : std::vector<Ray>{};
-}
-
-PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameContext& frame, const std::vector<Ray>& rays) {
-  // The initial skeleton corrected against the same frame's voxels: a few tracking passes.
-  const CloudPayload* cloud = frame.cloud();
+PosePayload TrackStage::refineInitial(const PosePayload& initial, const CloudPayload& cloud, const std::vector<Ray>& rays) {
   PosePayload out = initial;
-  if (!cloud || !cloud->cloud) return out;
+  if (!cloud.cloud) return out;
   for (int pass = 0; pass < refine_passes_; ++pass) {
-    const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, rays);
+    const TrackResult r = tracker_->track(*cloud.cloud, cloud.grid, rays);
     if (!r.ok) break;
     out.pose = r.pose;
     out.fitness = r.fitness;
@@ -108,87 +94,62 @@ PosePayload TrackStage::refineInitial(const PosePayload& initial, const FrameCon
   return out;
 }
 
-PosePayload TrackStage::reinitialise(const FrameContext& frame, double voxel_size, int f, const std::vector<Ray>& rays,
-                                     bool from_template) {
+PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vector<Ray>& rays, bool from_template) {
+  const CloudPayload& cloud = frame.cloud();
+  const int f = cloud.frame;
   PosePayload out;
   out.frame = f;
-  const SilhouetteSet* sil = frame.silhouettes();
-  if (!sil) return out;
-  if (!initializer_ || init_voxel_size_ != voxel_size) {
-    InitOptions o;
-    o.voxel_size = voxel_size;
-    init_voxel_size_ = voxel_size;
-    initializer_ = std::make_unique<Initializer>(context_.rig, o, context_.cache_dir);
-  }
-  const InitResult r = initializer_->run(*sil);
-  const CloudPayload* cloud = frame.cloud();
-  Skeleton pose = r.pose;
-  BodyModel model = r.model;
-  if (!r.ok) {
+  // The subject stays who the first initialisation found: its bone lengths and radii are kept.
+  const KnownSubject subject{tracker_->pose(), tracker_->model()};
+  const KnownSubject* known = tracker_->initialised() ? &subject : nullptr;
+  InitOutcome r = attempt_->paper(cloud, frame.silhouettes(), &rays, known);
+  if (!r.ok() && !r.paper.ok) {  // the paper's steps refused the frame, before any fit
     // After a run of input faults (the prediction that many frames old), as at the start
-    // (init.silhouette's template_after): where the paper's initialisation finds no usable view (the
-    // arms by the body), a standing template fitted to the voxels. MakeHuman 12_03 (the subject
-    // walks into the volume, 15 frames skipped): 87.2 -> 83.3 mm, no frame over 150 mm (3 before).
-    // Not on every low-fitness frame: on the noisy combo the templates explained the voxels better
-    // than the tracked poses and were worse (35.6 -> 40.7 mm).
-    const TemplateInit t = from_template && cloud && cloud->cloud && tracker_->initialised()
-                               ? initFromTemplate(*cloud->cloud, voxel_size, context_.rig.subject_height.value_or(0.0), rays,
-                                                  tracker_->options().articulated.volume)
-                               : TemplateInit{};
-    if (!t.ok) {
-      spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.reason);
+    // (init.silhouette's template_after): a standing template fitted to the voxels. Not on every
+    // low-fitness frame: there the template often explains the voxels better than the tracked pose
+    // and is further from the truth (docs/method.md).
+    const InitOutcome t = from_template && known ? attempt_->standingTemplate(cloud, frame.silhouettes(), &rays, known)
+                                                 : InitOutcome{};
+    if (!t.from_template || !t.ok()) {
+      spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.refusal.text());
       return out;
     }
-    spdlog::info("track.hierarchical: frame {}: re-initialising from a standing template (the paper's: {})", f, r.reason);
-    pose = t.pose;
-    model = t.model;
+    spdlog::info("track.hierarchical: frame {}: re-initialising from a standing template (the paper's: {})", f,
+                 r.refusal.text());
+    r = t;
+  } else if (!r.ok()) {
+    spdlog::info("track.hierarchical: frame {}: re-initialisation refused: {}", f, r.refusal.text());
+    return out;
   }
-  // The subject stays who the first initialisation found: its bone lengths and radii are kept, the
-  // new pose taking only its directions from the initialiser; then fitted to the frame's voxels.
-  if (tracker_->initialised()) {
-    pose = withBoneLengths(pose, tracker_->pose());
-    model = tracker_->model();
-  }
-  if (cloud && cloud->cloud) {
-    BodyFitOptions o;
-    o.volume = tracker_->options().articulated.volume;
-    if (r.ok) o.across = r.across;
-    fitBodyToVoxels(*cloud->cloud, voxel_size, pose, model, o, rays);
-    // As init.silhouette does: the fit can turn a poorly labelled limb further wrong, and the legs
-    // may fit the voxels better the other way round.
-    if (const std::string problem = r.ok ? fittedBodyProblem(*cloud->cloud, voxel_size, pose, model, r.height, o, rays) : std::string();
-        !problem.empty()) {
-      spdlog::info("track.hierarchical: frame {}: re-initialisation refused: the fitted pose: {}", f, problem);
-      return out;
-    }
-  }
-  tracker_->reset(pose, model);
-  out.pose = pose;
-  out.model = model;
+  tracker_->reset(r.pose, r.model);
+  out.pose = r.pose;
+  out.model = r.model;
   out.reinitialised = true;
-  out = refineInitial(out, frame, rays);
+  out = refineInitial(out, cloud, rays);
   spdlog::info("track.hierarchical: frame {}: re-initialised (fitness {:.2f})", f, out.fitness);
   return out;
 }
 
 Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   const PosePayload& in = std::get<PosePayload>(input);
+  const CloudPayload& cloud = frame.cloud();
   if (in.reinitialised && !in.pose.empty() && in.model) {
     tracker_->reset(in.pose, *in.model);
     lost_ = false;
-    return refineInitial(in, frame, rays(frame));
+    return refineInitial(in, cloud, silhouetteRays(context_.rig.cameras, frame.silhouettes().masks));
   }
   PosePayload out;
   out.frame = in.frame;
-  const CloudPayload* cloud = frame.cloud();
-  if (!tracker_->initialised() || !cloud || !cloud->cloud) return out;
-  const std::vector<Ray> frame_rays = rays(frame);  // once a frame, for every fit below
+  if (!tracker_->initialised() || !cloud.cloud) return out;
+  // Once a frame, for every fit below.
+  const std::vector<Ray> frame_rays = silhouetteRays(context_.rig.cameras, frame.silhouettes().masks);
   if (lost_) {
-    out = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays);
+    out = reinitialise(frame, frame_rays);
+    out.frame = in.frame;
     lost_ = out.pose.empty();
     return out;
   }
-  const TrackResult r = tracker_->track(*cloud->cloud, cloud->voxel_size, frame_rays);
+  const TrackResult r = tracker_->track(*cloud.cloud, cloud.grid, frame_rays);
   if (!dumpDir().empty()) dumpFrame(r, frame, r.ok ? r.pose : Skeleton(), in.frame);
   if (!r.ok) {
     spdlog::info("track.hierarchical: frame {}: {}", in.frame, r.note);
@@ -200,11 +161,9 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   out.pose = r.pose;
   const bool stale = r.after_faults >= reinit_after_faults_;
   // A failed attempt is seldom followed by a good one on the next frame: the initialiser's reasons
-  // (an arm by the torso, no junction between two parts) last for several frames. The attempts wait
-  // `reinit_retry_frames` after one that is refused or not kept (not after faults: the prediction is
-  // stale then). The bench's noisy combo, at reinit_fitness 0.40: 31 attempts in 300 frames -> 14,
-  // the stage 21.1 -> 17.5 ms a frame; the other bench cases make no attempts close together and
-  // give the same poses.
+  // (an arm by the torso, no junction between two parts) last for several frames. So attempts wait
+  // `reinit_retry_frames` after one that is refused or not kept (not after faults: the prediction
+  // is stale then).
   const bool may_retry = retry_wait_ == 0;
   if (retry_wait_ > 0) --retry_wait_;
   if ((r.fitness < reinit_fitness_ && may_retry) || stale) {
@@ -217,7 +176,8 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
       spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
                    reinit_fitness_);
     const HierarchicalTracker tracked = *tracker_;
-    PosePayload re = reinitialise(frame, cloud->voxel_size, in.frame, frame_rays, stale);
+    PosePayload re = reinitialise(frame, frame_rays, stale);
+    re.frame = in.frame;
     if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_))) return re;
     retry_wait_ = reinit_retry_frames_;
     if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
@@ -237,12 +197,11 @@ void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, cons
     model.push_back(VoxelPoint(static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
                                static_cast<float>(p.position.z()), static_cast<std::uint32_t>(idx(p.part))));
   savePcd(stem + "_model.pcd", model);
-  const SilhouetteSet* sil = frame.silhouettes();
-  if (!sil) return;
-  for (std::size_t c = 0; c < sil->masks.size() && c < context_.rig.cameras.size(); ++c) {
-    if (sil->masks[c].empty()) continue;
+  const SilhouetteSet& sil = frame.silhouettes();
+  for (std::size_t c = 0; c < sil.masks.size() && c < context_.rig.cameras.size(); ++c) {
+    if (sil.masks[c].empty()) continue;
     const Camera& cam = context_.rig.cameras[c];
-    const cv::Mat img = drawPoseOverlay(cam, sil->masks[c], pose, &tracker_->model());
+    const cv::Mat img = drawPoseOverlay(cam, sil.masks[c], pose, &tracker_->model());
     cv::imwrite(stem + "_" + cam.name + ".png", img);
   }
 }

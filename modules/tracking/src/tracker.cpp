@@ -5,9 +5,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <unordered_set>
 
-#include "voxcap/core/voxel_key.h"
+#include "voxcap/core/voxel_index.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/joint_limits.h"
 #include "voxcap/tracking/limb_search.h"
@@ -173,7 +172,8 @@ void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, Bo
   if (fit.ok) pose.set(c, transformPoint(fit.transform, pose[c]));
 }
 
-TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_size, const std::vector<Ray>& rays) {
+TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGrid& grid, const std::vector<Ray>& rays) {
+  const double voxel_size = grid.voxelSize();
   TrackResult r;
   if (!initialised_) {
     r.note = "not initialised";
@@ -209,7 +209,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     r.note = "input fault: " + fault + "; frame skipped";
     return r;
   }
-  const DistanceField field(all_voxels, voxel_size);
+  const DistanceField field(all_voxels, grid);
 
   // Step 1 of 4.3 (the prediction), used by every level below.
   // Constant velocity moves the whole body by the root's last displacement, keeping bone lengths.
@@ -278,7 +278,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   r.labelled = *target;
 
   // Step 3: bottom-up constrained ICP, limb by limb.
-  const VoxelLattice lattice(target, voxel_size, options_.limb.max_distance);
+  const VoxelLattice lattice(target, grid, options_.limb.max_distance);
   fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, lattice, pose);
   fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, lattice, pose);
   fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, lattice, pose);
@@ -333,9 +333,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
   const double voxels_explained = tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
   // ... and how much of the model the voxels support: a model drifted into empty space is lost
   // however well the few voxels near it fit.
-  std::unordered_set<std::int64_t> occupied;
-  auto key = [voxel_size](const Eigen::Vector3d& p) { return voxelKey(p, voxel_size); };
-  for (const auto& p : body) occupied.insert(key(p.cast<double>()));
+  const VoxelIndex occupied(body, grid);
   const std::vector<ModelPoint> surface_samples = model_.sampleSurface(pose, 0.05);  // also for the cover below
   int supported = 0;
   const double reach = options_.explained_distance;
@@ -345,7 +343,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, double voxel_
     for (int k = 0; k < 7 && !near; ++k) {
       Eigen::Vector3d q = m.position;
       if (k > 0) q[(k - 1) / 2] += (k % 2 ? 1 : -1) * reach;
-      near = occupied.count(key(q)) > 0;
+      near = occupied.voxelAt(q) >= 0;
     }
     supported += near;
   }

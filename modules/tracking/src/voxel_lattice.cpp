@@ -13,31 +13,30 @@ constexpr float kHalfDiagonal = 0.8660254f;
 
 }  // namespace
 
-VoxelLattice::VoxelLattice(LabelledCloud::ConstPtr cloud, double voxel_size, double reach)
-    : cloud_(std::move(cloud)), size_(static_cast<float>(voxel_size)), reach_(static_cast<float>(reach)) {
-  if (!cloud_ || cloud_->empty() || !(voxel_size > 0) || !(reach >= 0)) return;
+VoxelLattice::VoxelLattice(LabelledCloud::ConstPtr cloud, const VoxelGrid& grid, double reach)
+    : cloud_(std::move(cloud)), grid_(grid), size_(static_cast<float>(grid.voxelSize())), reach_(static_cast<float>(reach)) {
+  if (!cloud_ || cloud_->empty() || !(grid.voxelSize() > 0) || !(reach >= 0)) return;
   radius_ = static_cast<int>(std::ceil(reach_ / size_ + kHalfDiagonal));
-  Eigen::Vector3f lo = (*cloud_)[0].getVector3fMap(), hi = lo;
-  for (const VoxelPoint& p : *cloud_) lo = lo.cwiseMin(p.getVector3fMap()), hi = hi.cwiseMax(p.getVector3fMap());
-  origin_ = lo - Eigen::Vector3f::Constant(radius_ * size_);
-  nx_ = static_cast<int>(std::lround((hi.x() - lo.x()) / size_)) + 1 + 2 * radius_;
-  ny_ = static_cast<int>(std::lround((hi.y() - lo.y()) / size_)) + 1 + 2 * radius_;
-  nz_ = static_cast<int>(std::lround((hi.z() - lo.z()) / size_)) + 1 + 2 * radius_;
+  std::vector<Eigen::Vector3i> cells;
+  cells.reserve(cloud_->size());
+  for (const VoxelPoint& p : *cloud_) cells.push_back(grid.cellOf(p));
+  Eigen::Vector3i lo = cells[0], hi = lo;
+  for (const Eigen::Vector3i& c : cells) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  lo_ = lo - Eigen::Vector3i::Constant(radius_);
+  nx_ = hi.x() - lo.x() + 1 + 2 * radius_;
+  ny_ = hi.y() - lo.y() + 1 + 2 * radius_;
+  nz_ = hi.z() - lo.z() + 1 + 2 * radius_;
   cells_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, -1);
   for (std::size_t n = 0; n < cloud_->size(); ++n) {
     const VoxelPoint& p = (*cloud_)[n];
-    const Eigen::Vector3f c = (p.getVector3fMap() - origin_) / size_;
-    const Eigen::Vector3f r = c.array().round();
-    if ((c - r).cwiseAbs().maxCoeff() > 0.25f)
-      throw std::invalid_argument("VoxelLattice: point " + std::to_string(n) + " is not on the grid of " +
-                                  std::to_string(voxel_size) + " m voxels");
+    const Eigen::Vector3i r = cells[n] - lo_;
     if (p.label >= 32) throw std::invalid_argument("VoxelLattice: point " + std::to_string(n) + " has label " +
                                                    std::to_string(p.label) + " (at most 31)");
     std::int32_t& cell = cells_[(static_cast<std::size_t>(r.z()) * ny_ + static_cast<std::size_t>(r.y())) * nx_ +
                                 static_cast<std::size_t>(r.x())];
     if (cell >= 0)
       throw std::invalid_argument("VoxelLattice: points " + std::to_string(cell >> 5) + " and " + std::to_string(n) +
-                                  " share one " + std::to_string(voxel_size) + " m voxel");
+                                  " share one " + std::to_string(grid.voxelSize()) + " m voxel");
     cell = static_cast<std::int32_t>(n << 5 | p.label);
   }
   for (int dz = -radius_; dz <= radius_; ++dz)
@@ -56,10 +55,10 @@ int VoxelLattice::nearest(const Eigen::Vector3f& x, unsigned labels, float max_d
   if (max_distance > reach_)
     throw std::invalid_argument("VoxelLattice: a query reaching " + std::to_string(max_distance) + " m, past the " +
                                 std::to_string(reach_) + " m it was built for");
-  const Eigen::Vector3f c = (x - origin_) / size_;
-  if ((c.array() < -1e6f).any() || (c.array() > 1e6f).any()) return -1;  // far outside: nothing within reach
-  const int i = static_cast<int>(std::lround(c.x())), j = static_cast<int>(std::lround(c.y())),
-            k = static_cast<int>(std::lround(c.z()));
+  const Eigen::Vector3i c = grid_.cellOf(x) - lo_;
+  const int i = c.x(), j = c.y(), k = c.z();
+  // Past the empty border every cell within reach is outside the voxels' box.
+  if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) return -1;
   // Inside the voxels' box (the grid less its empty border) no offset leaves the grid.
   const bool inner = i >= radius_ && j >= radius_ && k >= radius_ && i < nx_ - radius_ && j < ny_ - radius_ &&
                      k < nz_ - radius_;

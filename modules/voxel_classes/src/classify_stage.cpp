@@ -38,7 +38,7 @@ Payload ClassifyStage::run(const Payload& input, FrameContext&) {
   if (!in.cloud || in.cloud->empty()) return out;
   VoxelClassifier classifier;
   classifier.setInputCloud(in.cloud);
-  classifier.setVoxelSize(in.voxel_size);
+  classifier.setGrid(in.grid);
   classifier.setInteriorDepth(interior_depth_);
   classifier.setSearch(search_ == "grid" ? NeighbourSearch::Grid : NeighbourSearch::KdTree);
   classifier.filter(*out.cloud);

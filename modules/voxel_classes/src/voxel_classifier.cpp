@@ -8,12 +8,13 @@
 #include <limits>
 
 #include "voxcap/core/error.h"
+#include "voxcap/core/voxel_index.h"
 
 namespace voxcap {
 
 std::vector<VoxelClass> VoxelClassifier::classify() {
   if (!initCompute()) throw Error("VoxelClassifier: no input cloud");
-  if (!(voxel_size_ > 0)) throw Error("VoxelClassifier: voxel size must be > 0");
+  if (!(grid_.voxelSize() > 0)) throw Error("VoxelClassifier: voxel size must be > 0");
   if (interior_depth_ < 0) throw Error("VoxelClassifier: interior depth must be >= 0");
   const std::size_t n = indices_->size();
   std::vector<std::array<int, 6>> nb(n);
@@ -54,42 +55,25 @@ std::vector<VoxelClass> VoxelClassifier::classify() {
 void VoxelClassifier::neighboursGrid(std::vector<std::array<int, 6>>& nb) const {
   const std::size_t n = indices_->size();
   if (n == 0) return;
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-  Eigen::Vector3f hi = -lo;
-  for (const int i : *indices_) {
-    lo = lo.cwiseMin((*input_)[i].getVector3fMap());
-    hi = hi.cwiseMax((*input_)[i].getVector3fMap());
-  }
-  const float inv = static_cast<float>(1.0 / voxel_size_);
-  // One empty cell of padding on each side so that every neighbour look-up stays in the array.
-  const Eigen::Vector3i dims = (((hi - lo) * inv).array().round().cast<int>() + 3).matrix();
-  const std::int64_t cells = static_cast<std::int64_t>(dims.x()) * dims.y() * dims.z();
-  if (cells > 400'000'000) throw Error("VoxelClassifier: the cloud spans too many voxels for a grid index; use the kd-tree");
-  std::vector<int> grid(static_cast<std::size_t>(cells), -1);
-  std::vector<std::int64_t> cell(n);
-  auto at = [&](int x, int y, int z) { return (static_cast<std::int64_t>(z) * dims.y() + y) * dims.x() + x; };
-  for (std::size_t s = 0; s < n; ++s) {
-    const Eigen::Vector3i c = (((*input_)[(*indices_)[s]].getVector3fMap() - lo) * inv).array().round().cast<int>() + 1;
-    cell[s] = at(c.x(), c.y(), c.z());
-    grid[cell[s]] = static_cast<int>(s);
-  }
-  const std::int64_t step[6] = {1, -1, dims.x(), -dims.x(), static_cast<std::int64_t>(dims.x()) * dims.y(),
-                                -static_cast<std::int64_t>(dims.x()) * dims.y()};
+  std::vector<Eigen::Vector3f> centres;
+  centres.reserve(n);
+  for (const int i : *indices_) centres.push_back((*input_)[i].getVector3fMap());
+  const VoxelIndex index(centres, grid_);
   for (std::size_t s = 0; s < n; ++s)
-    for (int f = 0; f < 6; ++f) nb[s][f] = grid[cell[s] + step[f]];
+    for (int f = 0; f < 6; ++f) nb[s][f] = index.voxelAt(index.slotOf(static_cast<int>(s)) + index.faces()[f]);
 }
 
 void VoxelClassifier::neighboursKdTree(std::vector<std::array<int, 6>>& nb) const {
   pcl::KdTreeFLANN<VoxelPoint> tree;
   tree.setInputCloud(input_, indices_);
   // Face neighbours are one voxel away; edge neighbours sqrt(2) voxels: search between.
-  const double radius = 1.2 * voxel_size_;
+  const double radius = 1.2 * grid_.voxelSize();
   pcl::Indices found;
   std::vector<float> dist2;
   // The tree answers with cloud indices; map them back to positions in the selection.
   std::vector<int> position(input_->size(), -1);
   for (std::size_t s = 0; s < indices_->size(); ++s) position[(*indices_)[s]] = static_cast<int>(s);
-  const float min2 = static_cast<float>(0.25 * voxel_size_ * voxel_size_);
+  const float min2 = static_cast<float>(0.25 * grid_.voxelSize() * grid_.voxelSize());
   for (std::size_t s = 0; s < indices_->size(); ++s) {
     nb[s].fill(-1);
     tree.radiusSearch((*input_)[(*indices_)[s]], radius, found, dist2);

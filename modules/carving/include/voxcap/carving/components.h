@@ -6,16 +6,15 @@
 
 #include <vector>
 
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
 
-// Each voxel's 26-connected component (ids 0, 1, ... in the order of their first voxel) on the grid
-// of `voxel_size` metres; `sizes`, if given, gets each component's voxel count.
-std::vector<int> componentIds(const LabelledCloud& cloud, double voxel_size, std::vector<int>* sizes = nullptr);
+// Each voxel's 26-connected component on `grid` (ids 0, 1, ... in the order of their first voxel);
+// `sizes`, if given, gets each component's voxel count.
+std::vector<int> componentIds(const LabelledCloud& cloud, const VoxelGrid& grid, std::vector<int>* sizes = nullptr);
 
-// The points of `cloud` in its largest 26-connected component, in their order; `voxel_size` is the
-// grid spacing, metres (centres at multiples of it, as the carver writes them).
-LabelledCloud largestComponent(const LabelledCloud& cloud, double voxel_size);
+// The points of `cloud` in its largest 26-connected component on `grid`, in their order.
+LabelledCloud largestComponent(const LabelledCloud& cloud, const VoxelGrid& grid);
 
 }  // namespace voxcap

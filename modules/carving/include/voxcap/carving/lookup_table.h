@@ -12,7 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "voxcap/carving/voxel_grid.h"
+#include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
 

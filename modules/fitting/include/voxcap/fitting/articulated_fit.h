@@ -39,7 +39,7 @@ namespace voxcap {
 struct ArticulatedFitOptions {
   int iterations = 4;
   int max_voxels = 800;       // voxels in the first term (an even subsample beyond that)
-  double voxel_reach = 0.10;  // a, metres (5 cm until session 5: a forearm lost from its voxels cost too little)
+  double voxel_reach = 0.10;  // a, metres (shorter: a forearm lost from its voxels costs too little)
   double model_reach = 0.10;  // b, metres
   double model_weight = 2.0;  // w
   double spacing = 0.03;      // model surface samples, metres apart
@@ -55,8 +55,8 @@ struct ArticulatedFitOptions {
   Box3d volume;
   // The floor (the volume's bottom) is no edge of what the cameras see but a known empty half
   // space: with this set, model points below it are asked to lie near voxels like any other, so a
-  // leg cannot sink through it (the initial fit, body_fit.h). Tracking leaves it off: set there
-  // (session 12), MakeHuman 02_03 with three cameras went 49.3 -> 76.2 mm (MakeHuman combo 43.7 -> 42.8).
+  // leg cannot sink through it (the initial fit, body_fit.h). Tracking leaves it off: there it did
+  // worse (docs/method.md).
   bool floor = false;
   // The Jacobian: analytic (the voxel, model-sample and ray rows from their points' gradients), or
   // by forward differences (every column recomputed; kept to check the analytic one against).

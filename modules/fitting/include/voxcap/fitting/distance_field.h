@@ -10,13 +10,18 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "voxcap/core/voxel_grid.h"
+
 namespace voxcap {
 
 class DistanceField {
  public:
-  // `voxels`: voxel centres on a grid of `voxel_size` metres. The field covers their bounding box
-  // grown by `margin` metres; outside it the distance is `margin` (a far bound, not exact).
-  DistanceField(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, double margin = 0.16);
+  // `voxels`: voxel centres on `grid`. The field's cells are the grid's, over the voxels' cells
+  // grown by `margin` metres; outside them the distance is `margin` (a far bound, not exact).
+  DistanceField(const std::vector<Eigen::Vector3f>& voxels, const VoxelGrid& grid, double margin = kDefaultMargin);
+
+  // The far bound by default, metres: farther than any fit looks for voxels.
+  static constexpr double kDefaultMargin = 0.16;
 
   // Metres; trilinear between cell centres. With `gradient`, also the interpolant's gradient
   // there (zero outside the grid, where the distance is the constant far bound).
@@ -25,7 +30,7 @@ class DistanceField {
 
  private:
   double at(int i, int j, int k) const;
-  Eigen::Vector3d origin_;  // corner of cell (0, 0, 0)
+  Eigen::Vector3d origin_;  // min corner of the field's cell (0, 0, 0)
   double size_ = 0, far_ = 0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<float> cells_;  // metres, x fastest

@@ -14,7 +14,7 @@
 #include <memory>
 #include <string>
 
-#include "voxcap/init/initializer.h"
+#include "voxcap/init/init_attempt.h"
 #include "voxcap/pipeline/stage.h"
 
 namespace voxcap {
@@ -23,6 +23,7 @@ class InitStage : public Stage {
  public:
   PayloadType inputType() const override { return PayloadType::Cloud; }
   PayloadType outputType() const override { return PayloadType::Pose; }
+  std::vector<PayloadType> reads() const override { return {PayloadType::SilhouetteSet}; }
 
  protected:
   void declareOptions(Options& options) override;
@@ -36,22 +37,16 @@ class InitStage : public Stage {
  private:
   // The payload of a successful initialisation on `frame` (and no more tries after it).
   PosePayload initialised(int frame, const Skeleton& pose, const BodyModel& model);
-  // The payload of a frame the initialisation could not use, for `reason`: logged and counted; after
-  // template_after such frames the standing template is tried; after max_tries, an error.
-  PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes, const std::string& reason);
+  // The payload of a frame the initialisation could not use, for `refusal`: logged and counted;
+  // after template_after such frames the standing template is tried; after max_tries, an error.
+  PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes, const Refusal& refusal);
 
-  // The fit's start on `frame` from fit_from's poses; false (and `reason`) when the file has none.
-  bool startFromFile(int frame, Skeleton& pose, BodyModel& model, std::string& reason) const;
-
-  double torso_threshold_ = 0.5;
+  InitAttemptOptions attempt_options_;
   std::string fit_from_;
   std::map<int, Skeleton> fit_from_poses_;
-  bool every_frame_ = false, fit_body_ = true;
-  int max_tries_ = 120, template_after_ = 30;
-  StageContext context_;
-  Box3d volume_;  // the carved volume, for the body fit
-  std::unique_ptr<Initializer> initializer_;
-  double voxel_size_ = 0;
+  bool every_frame_ = false;
+  int max_tries_ = 0, template_after_ = 0;
+  std::unique_ptr<InitAttempt> attempt_;
   bool done_ = false;
   int tries_ = 0;
 };

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "voxcap/carving/lookup_table.h"
+#include "voxcap/init/init_checks.h"
 #include "voxcap/init/pose3d.h"
 #include "voxcap/init/sides.h"
 #include "voxcap/init/region_model.h"
@@ -27,7 +28,8 @@ namespace voxcap {
 
 struct InitOptions {
   Skeleton2dOptions skeleton2d;
-  double voxel_size = 0.02;
+  VoxelGrid grid;  // the carving grid (CloudPayload::grid)
+  InitCheckLimits limits;  // the standing checks asked of the 3D pose
   bool multi_view = true;  // after the sides are known, every well-spread view votes on labels
 };
 
@@ -37,6 +39,7 @@ cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which);
 struct InitResult {
   bool ok = false;
   std::string reason;
+  InitCheck check = InitCheck::PaperSteps;  // a standing check (init_checks.h) when that refused the 3D pose
   int view = -1;  // the camera whose silhouette labelled the voxels
   Skeleton pose;
   BodyModel model;

@@ -14,31 +14,23 @@
 #include <utility>
 
 #include "voxcap/core/body_model.h"
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
+#include "voxcap/init/init_checks.h"
 
 namespace voxcap {
 
 struct Pose3d {
   bool ok = false;
   std::string reason;
+  InitCheck check = InitCheck::PaperSteps;  // which check refused it, when a standing check did
   Skeleton pose;
   BodyModel model;
 };
 
-// What makes `pose` implausible for a subject standing, as the paper's initialisation needs, in words;
-// empty if nothing: head, neck and pelvis stacked upright, the knees below the pelvis and a knee's
-// breadth apart, a foot near the floor (z = 0), each shin within 60 degrees of straight down.
-// `height`: the subject's, metres.
-std::string standingPoseProblem(const Skeleton& pose, double height);
-
-// For a pose fitted to the voxels (body_fit.h): standingPoseProblem's, and the knees not both bent
-// backwards (the more forward one over 0.05 H behind its hip-ankle line: a pose facing the wrong
-// way, its sides mirrored).
-std::string fittedPoseProblem(const Skeleton& pose, double height);
-
-// Needs a cloud whose labels already follow the subject's sides. Refuses a result that
-// standingPoseProblem faults, or whose head is not at the top of the voxels.
-Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, double voxel_size, double height);
+// Needs a cloud whose labels already follow the subject's sides. Refuses a result that the standing
+// checks refuse (init_checks.h), or whose head is not at the top of the voxels.
+Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, double height,
+                              const InitCheckLimits& limits = {});
 
 // Anthropometric limits (fraction of height) of the bone ending at joint j; for shoulders and hips,
 // half their spacing; {0, 0} for the pelvis.

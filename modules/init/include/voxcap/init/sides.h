@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "voxcap/core/body_model.h"
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
 
@@ -28,7 +28,7 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
 // 12 cm of the island's centre), each along its long axis, pointing away from its shin, weighted
 // by how long it is for its width. None when no foot is seen so, or when two point opposite ways.
 // `voxel_size`: the voxels' grid, metres.
-std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, double voxel_size, double height);
+std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, const VoxelGrid& grid, double height);
 
 // Which left/right pairs a side swap applies to: the arms (upper and lower), the thighs, the shins.
 struct LimbSides {
@@ -58,6 +58,6 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
 // The subject's left-right axis for the body fit (unit, horizontal, sign free: InitResult::across):
 // across the feet (feetPointing), however far `pose`'s shoulder and hip line lies from it; else the
 // chest's widest direction (chestAcross) where it lies within 45 degrees of that line; else none.
-std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, double voxel_size, double height, const Skeleton& pose);
+std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const Skeleton& pose);
 
 }  // namespace voxcap

@@ -16,7 +16,7 @@
 
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/camera.h"
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
 
@@ -29,7 +29,7 @@ struct TemplateInit {
 
 // `height` 0: from the voxels. `rays` and `volume`: the frame's silhouette rays and the carved volume,
 // for the fit (articulated_fit.h; none: not used).
-TemplateInit initFromTemplate(const LabelledCloud& cloud, double voxel_size, double height = 0,
+TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid, double height = 0,
                               const std::vector<Ray>& rays = {}, const Box3d& volume = {});
 
 }  // namespace voxcap

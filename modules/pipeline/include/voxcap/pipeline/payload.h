@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "voxcap/core/body_model.h"
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 #include "voxcap/io/dataset.h"
 
 namespace voxcap {
@@ -26,11 +26,13 @@ struct SilhouetteSet {
   bool labelled() const;
 };
 
-// A voxel cloud: voxel centres with `label` and `voxel_class`.
+// A voxel cloud: voxel centres with `label` and `voxel_class`, and the grid they were carved on
+// (every voxel is the centre of its cell, grid.cellOf).
 struct CloudPayload {
   int frame = 0;
   LabelledCloud::Ptr cloud;
-  double voxel_size = 0.0;  // metres
+  VoxelGrid grid;
+  double voxelSize() const { return grid.voxelSize(); }
 };
 
 // A pose estimate. `pose` may be empty (nobody found); `model` is the subject's body model once known.

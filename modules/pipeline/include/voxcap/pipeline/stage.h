@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "voxcap/core/camera.h"
 #include "voxcap/core/error.h"
@@ -21,13 +22,17 @@ struct StageContext {
 };
 
 // What a stage may read of the frame beyond its input: the frame's files, and the last payload of
-// each type produced earlier in this frame (so init can use the silhouettes behind a cloud).
+// each type produced earlier in this frame (so init can use the silhouettes behind a cloud). A stage
+// names the types it reads in Stage::reads(); the pipeline checks an earlier stage gives each.
 struct FrameContext {
   explicit FrameContext(FrameSet frame_set) : frames(std::move(frame_set)) {}
   FrameSet frames;
   std::map<PayloadType, Payload> latest;
-  const SilhouetteSet* silhouettes() const;
-  const CloudPayload* cloud() const;
+  bool has(PayloadType type) const { return latest.count(type) > 0; }
+  // The latest payload of a type; throws voxcap::Error when no stage gave one this frame.
+  const Payload& get(PayloadType type) const;
+  const SilhouetteSet& silhouettes() const;
+  const CloudPayload& cloud() const;
 };
 
 class Stage {
@@ -37,6 +42,9 @@ class Stage {
   const std::string& type() const { return type_; }
   virtual PayloadType inputType() const = 0;
   virtual PayloadType outputType() const = 0;
+  // The payloads beyond its input that the stage reads from the FrameContext; Pipeline::parse refuses
+  // a pipeline where no earlier stage gives one of them.
+  virtual std::vector<PayloadType> reads() const { return {}; }
 
   Options& options() { return options_; }
   const Options& options() const { return options_; }

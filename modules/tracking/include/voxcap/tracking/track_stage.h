@@ -6,7 +6,7 @@
 
 #include <memory>
 
-#include "voxcap/init/initializer.h"
+#include "voxcap/init/init_attempt.h"
 #include "voxcap/pipeline/stage.h"
 #include "voxcap/tracking/tracker.h"
 
@@ -16,6 +16,7 @@ class TrackStage : public Stage {
  public:
   PayloadType inputType() const override { return PayloadType::Pose; }
   PayloadType outputType() const override { return PayloadType::Pose; }
+  std::vector<PayloadType> reads() const override { return {PayloadType::Cloud, PayloadType::SilhouetteSet}; }
 
  protected:
   void declareOptions(Options& options) override;
@@ -27,25 +28,21 @@ class TrackStage : public Stage {
   void restoreState(const std::string& state) override;
 
  private:
-  // The frame's silhouette rays for the articulated fit (silhouette_rays.h).
-  std::vector<Ray> rays(const FrameContext& frame) const;
-  // `rays`: the frame's silhouette rays, computed once a frame.
-  PosePayload refineInitial(const PosePayload& initial, const FrameContext& frame, const std::vector<Ray>& rays);
+  // The initial skeleton corrected against the same frame's voxels: a few tracking passes.
+  PosePayload refineInitial(const PosePayload& initial, const CloudPayload& cloud, const std::vector<Ray>& rays);
   // `from_template`: when the paper's initialisation fails, try the standing template (template_init.h).
-  PosePayload reinitialise(const FrameContext& frame, double voxel_size, int frame_index, const std::vector<Ray>& rays,
-                           bool from_template = false);
+  PosePayload reinitialise(const FrameContext& frame, const std::vector<Ray>& rays, bool from_template = false);
   void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose, int frame_index) const;
 
+  TrackerOptions tracker_options_;
+  InitAttemptOptions attempt_options_;
   std::string labelling_, limb_estimator_;
-  bool constant_velocity_ = false, global_fit_ = false, articulated_fit_ = true, surface_for_limbs_ = true;
-  double fault_ratio_ = 0.6, fault_cover_ = 0.8;
-  int fault_frames_ = 15, reinit_after_faults_ = 5, reinit_retry_frames_ = 5;
-  double reinit_fitness_ = 0.37, max_pair_distance_ = 0.08, head_search_ = 0.12, torso_delta_ = 0.1;
-  int icp_iterations_ = 4, refine_passes_ = 3;
+  double max_pair_distance_ = 0;
+  int reinit_after_faults_ = 0, reinit_retry_frames_ = 0, refine_passes_ = 0;
+  double reinit_fitness_ = 0;
   StageContext context_;
   std::unique_ptr<HierarchicalTracker> tracker_;
-  std::unique_ptr<Initializer> initializer_;
-  double init_voxel_size_ = 0;
+  std::unique_ptr<InitAttempt> attempt_;
   bool lost_ = false;
   int retry_wait_ = 0;  // frames before the next re-initialisation attempt may be made
 };

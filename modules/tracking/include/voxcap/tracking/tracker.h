@@ -18,7 +18,7 @@
 
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/state_codec.h"
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/tracking/head_tracker.h"
 #include "voxcap/tracking/limb_icp.h"
@@ -66,7 +66,7 @@ class HierarchicalTracker {
   const TrackerOptions& options() const { return options_; }
   // `rays`: the frame's silhouette rays, for the articulated fit's silhouette term (silhouette_rays.h;
   // none: the term is off).
-  TrackResult track(const LabelledCloud& cloud, double voxel_size, const std::vector<Ray>& rays = {});
+  TrackResult track(const LabelledCloud& cloud, const VoxelGrid& grid, const std::vector<Ray>& rays = {});
 
   // Everything track() carries to the next frame, exactly (for --resume).
   void save(StateWriter& out) const;

@@ -9,16 +9,15 @@
 #include <cstdint>
 #include <vector>
 
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
 
 class VoxelLattice {
  public:
-  // `cloud`: voxel centres on one grid of `voxel_size` metres (as carved), labels under 32; throws
-  // std::invalid_argument for a point off that grid, two in one cell, or a larger label. `reach`:
-  // the farthest any query will look, in metres.
-  VoxelLattice(LabelledCloud::ConstPtr cloud, double voxel_size, double reach = 0.08);
+  // `cloud`: voxel centres on `grid` (as carved), labels under 32; throws std::invalid_argument for
+  // two in one cell or a larger label. `reach`: the farthest any query will look, in metres.
+  VoxelLattice(LabelledCloud::ConstPtr cloud, const VoxelGrid& grid, double reach = 0.08);
 
   // The index in cloud() of the voxel nearest x among those whose label l has bit l set in
   // `labels`, no farther than `max_distance` metres (at most the reach); -1 if none. `squared`: its
@@ -34,7 +33,8 @@ class VoxelLattice {
     float length;         // cells
   };
   LabelledCloud::ConstPtr cloud_;
-  Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();  // centre of cell (0, 0, 0)
+  VoxelGrid grid_;
+  Eigen::Vector3i lo_ = Eigen::Vector3i::Zero();  // the grid cell at cells_[0]
   float size_ = 0, reach_ = 0;
   int radius_ = 0;  // cells: the offsets reach
   int nx_ = 0, ny_ = 0, nz_ = 0;

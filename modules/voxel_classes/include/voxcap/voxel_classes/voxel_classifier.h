@@ -6,15 +6,15 @@
 //   middle   - the rest.
 // filter(cloud) gives every input point with its voxel_class set; filter(indices) gives the indices
 // of the points whose class is in the class mask (all classes by default).
-// Neighbours come from the voxel grid itself (a dense index over the cloud's bounding box: fast) or
-// from a pcl::KdTreeFLANN radius search; both give the same classes.
+// Neighbours come from the carving grid (core/voxel_index.h: fast) or from a pcl::KdTreeFLANN radius
+// search; both give the same classes.
 
 #include <pcl/filters/filter_indices.h>
 
 #include <cstdint>
 #include <vector>
 
-#include "voxcap/core/voxel_point.h"
+#include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
 
@@ -27,8 +27,9 @@ class VoxelClassifier : public pcl::FilterIndices<VoxelPoint> {
  public:
   VoxelClassifier() { filter_name_ = "VoxelClassifier"; }
 
-  void setVoxelSize(double size) { voxel_size_ = size; }
-  double getVoxelSize() const { return voxel_size_; }
+  // The grid the voxels were carved on (CloudPayload::grid).
+  void setGrid(const VoxelGrid& grid) { grid_ = grid; }
+  const VoxelGrid& getGrid() const { return grid_; }
   void setInteriorDepth(int depth) { interior_depth_ = depth; }
   int getInteriorDepth() const { return interior_depth_; }
   void setSearch(NeighbourSearch s) { search_ = s; }
@@ -46,7 +47,7 @@ class VoxelClassifier : public pcl::FilterIndices<VoxelPoint> {
   void neighboursGrid(std::vector<std::array<int, 6>>& nb) const;
   void neighboursKdTree(std::vector<std::array<int, 6>>& nb) const;
 
-  double voxel_size_ = 0.02;
+  VoxelGrid grid_;
   int interior_depth_ = 2;
   NeighbourSearch search_ = NeighbourSearch::Grid;
   unsigned class_mask_ = kAllClasses;

@@ -1,4 +1,4 @@
-#include "voxcap/carving/voxel_grid.h"
+#include "voxcap/core/voxel_grid.h"
 
 #include <cmath>
 
@@ -12,6 +12,38 @@ VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size) : origin_(volume.mi
     const int n = static_cast<int>(std::ceil((volume.max[a] - volume.min[a]) / voxel_size - 1e-9));
     n_[a] = std::max(1, (n + kBlock - 1) / kBlock) * kBlock;
   }
+}
+
+VoxelGrid VoxelGrid::around(const std::vector<Eigen::Vector3f>& centres, double voxel_size) {
+  if (!(voxel_size > 0)) throw Error("voxel size must be > 0");
+  if (centres.empty()) return VoxelGrid(Box3d{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(voxel_size)}, voxel_size);
+  const Eigen::Vector3d first = centres[0].cast<double>();
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = lo;
+  for (const Eigen::Vector3f& p : centres) {
+    const Eigen::Vector3d q = (p.cast<double>() - first) / voxel_size;
+    const Eigen::Vector3i c(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
+                            static_cast<int>(std::lround(q.z())));
+    lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  }
+  Box3d box;
+  box.min = first + (lo.cast<double>() - Eigen::Vector3d::Constant(0.5)) * voxel_size;
+  box.max = first + (hi.cast<double>() + Eigen::Vector3d::Constant(0.5)) * voxel_size;
+  return VoxelGrid(box, voxel_size);
+}
+
+VoxelGrid VoxelGrid::around(const LabelledCloud& cloud, double voxel_size) {
+  std::vector<Eigen::Vector3f> centres;
+  centres.reserve(cloud.size());
+  for (const VoxelPoint& p : cloud) centres.push_back(p.getVector3fMap());
+  return around(centres, voxel_size);
+}
+
+Eigen::Vector3i VoxelGrid::cellOfPoint(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) return Eigen::Vector3i::Constant(-1000000000);
+  const Eigen::Vector3d q = ((p - origin_) / voxel_size_).array().floor();
+  // Clamped so that a point far outside gives a cell outside, never an overflow.
+  const Eigen::Vector3d c = q.cwiseMax(-1e9).cwiseMin(1e9);
+  return Eigen::Vector3i(static_cast<int>(c.x()), static_cast<int>(c.y()), static_cast<int>(c.z()));
 }
 
 void VoxelGrid::voxelOfBlock(int b, int v, int& i, int& j, int& k) const {

@@ -1,0 +1,94 @@
+#include "voxcap/init/init_attempt.h"
+
+#include "voxcap/fitting/silhouette_rays.h"
+#include "voxcap/init/body_fit.h"
+#include "voxcap/init/template_init.h"
+
+namespace voxcap {
+
+InitAttempt::InitAttempt(const StageContext& context, const InitAttemptOptions& options)
+    : context_(context), options_(options), volume_(captureVolume(context.rig)) {}
+
+const Initializer& InitAttempt::initializer(const VoxelGrid& grid) {
+  if (!initializer_ || grid_ != grid) {
+    InitOptions o;
+    o.skeleton2d.torso_threshold = options_.torso_threshold;
+    o.grid = grid;
+    o.limits = options_.limits;
+    grid_ = grid;
+    initializer_ = std::make_unique<Initializer>(context_.rig, o, context_.cache_dir);
+  }
+  return *initializer_;
+}
+
+InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& sil, const std::vector<Ray>* rays,
+                               const KnownSubject* subject, const FitStart* start) {
+  InitOutcome out;
+  out.paper = initializer(cloud.grid).run(sil);
+  const InitResult& r = out.paper;
+  if (!r.ok) {
+    out.refusal = {r.check, r.reason};
+    return out;
+  }
+  out.pose = r.pose;
+  out.model = r.model;
+  if (!options_.fit_body || !cloud.cloud) return out;
+  BodyFitOptions o;
+  o.volume = volume_;
+  o.across = r.across;
+  if (start) {
+    if (!start->pose || !start->pose->complete()) {
+      out.refusal = {InitCheck::StartPose,
+                     "fit_from: " + start->source + " has no complete pose for frame " + std::to_string(cloud.frame)};
+      return out;
+    }
+    out.pose = *start->pose;  // the file's bone lengths kept, its shoulders and hips as they are
+    out.model.updateLengths(out.pose);
+    o.square_torso = false;
+  } else if (subject) {
+    out.pose = withBoneLengths(out.pose, subject->lengths);
+    out.model = subject->model;
+  } else {
+    o.height = r.height;  // a first initialisation measures the arms and the torso
+  }
+  std::vector<Ray> own;
+  if (!rays) own = silhouetteRays(context_.rig.cameras, sil.masks), rays = &own;
+  fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays);
+  // The fit can turn a poorly labelled limb further wrong, and the legs' sides may be wrong; a start
+  // from a file is known to have them right.
+  out.refusal = fittedPoseRefusal(out.pose, r.height, options_.limits);
+  if (!out.refusal && !start)
+    out.refusal = legsSidesRefusal(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays, options_.limits);
+  return out;
+}
+
+InitOutcome InitAttempt::standingTemplate(const CloudPayload& cloud, const SilhouetteSet& sil, const std::vector<Ray>* rays,
+                                          const KnownSubject* subject) {
+  InitOutcome out;
+  out.from_template = true;
+  if (!cloud.cloud) {
+    out.refusal = {InitCheck::Template, "no voxels"};
+    return out;
+  }
+  std::vector<Ray> own;
+  if (!rays) own = silhouetteRays(context_.rig.cameras, sil.masks), rays = &own;
+  const TemplateInit t =
+      initFromTemplate(*cloud.cloud, cloud.grid, context_.rig.subject_height.value_or(0.0), *rays, volume_);
+  if (!t.ok) {
+    out.refusal = {InitCheck::Template, t.reason};
+    return out;
+  }
+  out.note = t.reason;
+  out.pose = t.pose;
+  out.model = t.model;
+  if (subject) {
+    out.pose = withBoneLengths(out.pose, subject->lengths);
+    out.model = subject->model;
+    BodyFitOptions o;
+    o.volume = volume_;
+    fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays);
+  }
+  return out;
+}
+
+}  // namespace voxcap
