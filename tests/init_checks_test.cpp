@@ -26,7 +26,7 @@ const Forced kForced[] = {
     {InitCheck::KneesApart, "check_knee_spacing", "1"},
     {InitCheck::ShinsDown, "check_shin_down_cos", "1"},
     {InitCheck::KneesForward, "check_knees_back", "-0.5"},     // every knee counts as behind its line
-    {InitCheck::LegsSides, "check_legs_swapped_cost", "2"},    // any swapped fit is "clearly better"
+    {InitCheck::LegsSides, "check_legs_swapped_cost", "1000"},  // any swapped fit is "clearly better"
 };
 
 // A walking frame the initialisation accepts with the default checks (init_test's fit_from case).

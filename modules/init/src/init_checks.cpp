@@ -72,8 +72,8 @@ void checkInitCheckLimits(const InitCheckLimits& l) {
   fraction("check_shin_down_cos", l.min_shin_down_cos);
   if (!(std::abs(l.max_knees_back) <= 1))
     throw Error("option 'check_knees_back' must be in [-1, 1], got " + std::to_string(l.max_knees_back));
-  if (!(l.min_legs_swapped_cost >= 0 && l.min_legs_swapped_cost <= 2))
-    throw Error("option 'check_legs_swapped_cost' must be in [0, 2], got " + std::to_string(l.min_legs_swapped_cost));
+  if (!(l.min_legs_swapped_cost >= 0))
+    throw Error("option 'check_legs_swapped_cost' must be 0 or more, got " + std::to_string(l.min_legs_swapped_cost));
 }
 
 Refusal standingPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& l) {

@@ -18,7 +18,11 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-constexpr double kMinShinsAcross = 0.012;  // fraction of the height: 2 cm at 1.75 m
+// The shins must lie this far apart across the facing (a fraction of the height: 2 cm at 1.75 m)
+// for their sides to be told.
+constexpr double kMinShinsAcross = 0.012;
+// Step 5: a view whose 2D skeleton spreads at least this fraction of the chosen view's votes too.
+constexpr double kVotingSpread = 0.6;
 
 }  // namespace
 
@@ -67,7 +71,7 @@ std::vector<cv::Mat> Initializer::sideMatchedLabels(const InitResult& r, const L
   const double best = r.views[r.view].spread;
   for (int c = 0; c < nc; ++c) {
     const Skeleton2d& s = r.views[c];
-    if (!s.ok || s.spread < 0.6 * best) continue;
+    if (!s.ok || s.spread < kVotingSpread * best) continue;
     const Camera& cam = rig_.cameras[c];
     // Whether the left one of a pair projects on the +v2 side of the right one (side 0, which
     // Step 2 labels left).

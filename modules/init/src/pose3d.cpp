@@ -35,6 +35,16 @@ constexpr double kThighShareOfLeg = 0.245 / 0.491;
 // A head centre this far (a fraction of the height) below the top of the voxels is not at the top.
 constexpr double kMaxHeadBelowTop = 0.2;
 
+// Placing the ends and measuring the model, fractions of the height H unless said otherwise.
+constexpr double kForearmPrior = 0.146;   // elbow to wrist, before the rigid constraints settle it
+constexpr double kFootLayer = 0.03;       // the foot: shin/foot voxels this far above their lowest
+constexpr double kAnkleAboveFoot = 0.045;  // an ankle's height above the foot's centroid
+constexpr double kSkullPastNeck = 0.07;    // head voxels this far past the neck, along the head, are the skull
+constexpr double kMinLengthOfRange = 0.5, kMaxLengthOfRange = 1.6;  // a raw bone outside these
+                                                                    // multiples of its range is refused
+constexpr double kRadiusSpanLo = 0.15, kRadiusSpanHi = 0.85;  // the part of a segment whose voxels give its radius
+constexpr double kMinRadiusOfPrior = 0.7, kMaxRadiusOfPrior = 1.3;  // a measured radius stays within these of the prior
+
 }  // namespace
 
 std::pair<double, double> boneLengthRange(Joint j) {
@@ -118,24 +128,23 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     // Wrist: along the lower arm's axis (elbow to the centroid of its voxels, robust to stray
     // voxels), at the forearm's length; the rigid constraints below settle the length.
     const Eigen::Vector3d fore = (centroid(parts.of(la[i])) - s[el[i]]).normalized();
-    s.set(wr[i], s[el[i]] + fore * 0.146 * H);
-    // Ankle: an ankle's height (0.045 H) above the centroid of the foot, the shin/foot voxels
-    // within 0.03 H of their lowest. The shin's axis through all its voxels leaned towards the
-    // phantom volume between the feet that a visual hull keeps (MakeHuman gestures: ankles 112 ->
-    // 35 mm); phantoms float, the foot stands on the floor.
+    s.set(wr[i], s[el[i]] + fore * kForearmPrior * H);
+    // Ankle: an ankle's height above the centroid of the foot, not on the shin's axis through all
+    // its voxels, which leans towards the phantom volume between the feet that a visual hull keeps:
+    // phantoms float, the foot stands on the floor.
     double lo = 1e9;
     for (const auto& p : parts.of(ll[i])) lo = std::min(lo, p.z());
     std::vector<Eigen::Vector3d> foot;
     for (const auto& p : parts.of(ll[i]))
-      if (p.z() < lo + 0.03 * H) foot.push_back(p);
-    s.set(an[i], centroid(foot) + 0.045 * H * Eigen::Vector3d::UnitZ());
+      if (p.z() < lo + kFootLayer * H) foot.push_back(p);
+    s.set(an[i], centroid(foot) + kAnkleAboveFoot * H * Eigen::Vector3d::UnitZ());
   }
   s.set(Joint::Pelvis, 0.5 * (s[Joint::LHip] + s[Joint::RHip]));
   // Head centre: the head voxels beyond the neck part.
   const Eigen::Vector3d head_dir = (centroid(parts.of(BodyPart::Head)) - s[Joint::Neck]).normalized();
   std::vector<Eigen::Vector3d> skull;
   for (const auto& p : parts.of(BodyPart::Head))
-    if ((p - s[Joint::Neck]).dot(head_dir) > 0.07 * H) skull.push_back(p);
+    if ((p - s[Joint::Neck]).dot(head_dir) > kSkullPastNeck * H) skull.push_back(p);
   s.set(Joint::Head, skull.size() > 5 ? centroid(skull) : centroid(parts.of(BodyPart::Head)));
 
   // Rigid-body constraints, from the root outwards: every bone keeps the direction the junctions
@@ -181,7 +190,7 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     for (int k = 1; k < 3; ++k) {
       const auto [raw, len] = clampedLength(chains[c][k], chains[c + 1][k]);
       const auto [lo, hi] = boneLengthRange(chains[c][k]);
-      if (raw < 0.5 * lo * H || raw > 1.6 * hi * H) {
+      if (raw < kMinLengthOfRange * lo * H || raw > kMaxLengthOfRange * hi * H) {
         out.reason = std::string("implausible ") + jointName(chains[c][k]) + " bone length " + std::to_string(raw) + " m";
         return out;
       }
@@ -222,13 +231,13 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     std::vector<double> dist;
     for (const auto& q : parts.of(part)) {
       const double t = (q - a).dot(d) / std::max(d.squaredNorm(), 1e-12);
-      if (t < 0.15 || t > 0.85) continue;
+      if (t < kRadiusSpanLo || t > kRadiusSpanHi) continue;
       dist.push_back((q - (a + t * d)).norm());
     }
     Cylinder& cyl = out.model.cylinder(part);
     if (dist.size() > 5) {
       std::nth_element(dist.begin(), dist.begin() + dist.size() / 2, dist.end());
-      cyl.radius = std::clamp(std::sqrt(2.0) * dist[dist.size() / 2], 0.7 * cyl.radius, 1.3 * cyl.radius);
+      cyl.radius = std::clamp(std::sqrt(2.0) * dist[dist.size() / 2], kMinRadiusOfPrior * cyl.radius, kMaxRadiusOfPrior * cyl.radius);
     }
   }
   out.ok = true;

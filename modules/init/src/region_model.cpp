@@ -38,21 +38,31 @@ bool inside(const Eigen::Vector2d& p, const Region& r) {
 
 }  // namespace
 
+namespace {
+
+// The regions' half-widths across their bones, fractions of the body's image height (Eq. 2's
+// rectangles), and how far the torso's reaches past the shoulder and hip joints.
+constexpr double kHeadHalfWidth = 0.065, kTorsoOutset = 0.03;
+constexpr double kUpperArmHalfWidth = 0.035, kLowerArmHalfWidth = 0.03;
+constexpr double kUpperLegHalfWidth = 0.05, kLowerLegHalfWidth = 0.04;
+
+}  // namespace
+
 std::vector<Region> regionModel(const Skeleton2d& s) {
   const double H = s.height_px;
   std::vector<Region> r;
-  r.push_back(band(s.neck, s.head_top, 0.065 * H, 0.0, BodyPart::Head));
+  r.push_back(band(s.neck, s.head_top, kHeadHalfWidth * H, 0.0, BodyPart::Head));
   // Torso: shoulders to hips, a little wider than the joints, and reaching a little below the hip
   // joints, as the pelvis does.
-  const Eigen::Vector2d out = 0.03 * H * s.v2, down = kPelvisBelowHips * H * s.v1;
+  const Eigen::Vector2d out = kTorsoOutset * H * s.v2, down = kPelvisBelowHips * H * s.v1;
   r.push_back({{s.shoulder[0] + out, s.hip[0] + out + down, s.hip[1] - out + down, s.shoulder[1] - out}, BodyPart::Torso});
   const BodyPart upper_arm[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm}, lower_arm[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
   const BodyPart upper_leg[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg}, lower_leg[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
   for (int side = 0; side < 2; ++side) {
-    r.push_back(band(s.shoulder[side], s.elbow[side], 0.035 * H, 0.0, upper_arm[side]));
-    r.push_back(band(s.elbow[side], s.hand_tip[side], 0.03 * H, 0.0, lower_arm[side]));
-    r.push_back(band(s.hip[side], s.knee[side], 0.05 * H, 0.0, upper_leg[side]));
-    r.push_back(band(s.knee[side], s.sole[side], 0.04 * H, 0.0, lower_leg[side]));
+    r.push_back(band(s.shoulder[side], s.elbow[side], kUpperArmHalfWidth * H, 0.0, upper_arm[side]));
+    r.push_back(band(s.elbow[side], s.hand_tip[side], kLowerArmHalfWidth * H, 0.0, lower_arm[side]));
+    r.push_back(band(s.hip[side], s.knee[side], kUpperLegHalfWidth * H, 0.0, upper_leg[side]));
+    r.push_back(band(s.knee[side], s.sole[side], kLowerLegHalfWidth * H, 0.0, lower_leg[side]));
   }
   return r;
 }

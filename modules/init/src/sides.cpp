@@ -18,6 +18,11 @@ using init_detail::PartVoxels;
 // The two feet's toe vectors (facingFromFeet) contradict each other when their sum is shorter than
 // this fraction of their lengths' sum (measured values: docs/method.md).
 constexpr double kMinToeAgreement = 0.15;
+// Toe vectors summing to under this many metres point nowhere: the fallback facing is taken.
+constexpr double kMinToeReach = 0.02;
+// The chest band: from kChestBandLo to kChestBandHi of the way from pelvis to neck, within
+// kChestReach metres of the torso's axis.
+constexpr double kChestBandLo = 0.45, kChestBandHi = 0.70, kChestReach = 0.3;
 
 // Both foot readers' bands, fractions of the height above the lowest voxel: the foot below the
 // first, the shin just above it between the other two.
@@ -74,7 +79,7 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
     toes_length += (toe - above).norm();
   }
   if (forward.norm() < kMinToeAgreement * toes_length) return std::nullopt;  // the feet point opposite ways
-  if (forward.norm() < 0.02) return horizontal(fallback).normalized();
+  if (forward.norm() < kMinToeReach) return horizontal(fallback).normalized();
   return forward.normalized();
 }
 
@@ -172,7 +177,8 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
   std::vector<Eigen::Vector2d> chest;
   for (const VoxelPoint& v : cloud) {
     const Eigen::Vector2d p(v.x, v.y);
-    if (v.z >= z0 + 0.45 * dz && v.z <= z0 + 0.70 * dz && (p - mid.head<2>()).norm() <= 0.3) chest.push_back(p);
+    if (v.z >= z0 + kChestBandLo * dz && v.z <= z0 + kChestBandHi * dz && (p - mid.head<2>()).norm() <= kChestReach)
+      chest.push_back(p);
   }
   if (chest.size() < 20) return std::nullopt;
   const Eigen::Vector2d a = principalAxis(chest).axis;

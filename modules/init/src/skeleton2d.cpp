@@ -72,6 +72,36 @@ Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vecto
   return n > 3 ? Eigen::Vector2d(sum / n) : fallback;
 }
 
+// Step 1's proportions and limits. Lengths are fractions of the body's image height H (head top to
+// soles), after Drillis & Contini where they are body proportions; distances across the torso axis
+// are also in H unless they scale with the distance transform's maximum (dt_max, the torso's
+// half-width).
+constexpr double kHeadTopDt = 0.6;          // head top: the highest pixel within this many dt_max of the axis
+constexpr double kMinBodyPixels = 40;       // an image height under this many pixels is too small to read
+constexpr double kTorsoPrior = 0.19;        // L_torso: chest (DT maximum) to root, the paper's prior
+constexpr double kRectHalfWidthDt = 0.5;    // delta of the paper's rectangle constraint, in dt_max
+constexpr double kRectRowsTorso = 1.8;      // rows of the rectangle walked down, in L_torso
+constexpr double kCrotchSearchStart = 0.3;  // the crotch is looked for from this far down, in L_torso
+constexpr double kRootAboveCrotch = 0.06;   // the root sits this far above the crotch
+constexpr double kLegHoleHalfWidth = 0.15;  // holes this far across the axis count as between the legs
+constexpr double kNeckBelowTop = 0.17;      // neck joint below the head top
+constexpr double kHeadBelowTop = 0.07;      // head centre below the head top
+constexpr double kShoulderBelowNeck = 0.02;
+constexpr double kShoulderHalfSpan = 0.105;  // shoulder joints either side of the axis
+constexpr double kHipHalfSpan = 0.05;        // hip joints either side of the axis
+constexpr double kTorsoHalfDt = 1.1;         // the torso's half-width, in dt_max: pixels past it are arms
+constexpr double kRaisedArmOut = 0.13;       // above the neck, pixels this far out are raised arms
+constexpr double kLowArmOut = 0.17;          // below the root, pixels this far out are a hand
+constexpr double kLegBelowRoot = 0.04;       // leg pixels start this far below the root
+constexpr int kMinArmPixels = 40, kMinLegPixels = 60;  // pixels an arm and a leg need in a view
+constexpr double kHandClearOfTorso = 0.04;  // the hand's tip must lie this far out past the torso's side
+constexpr double kMinArmReach = 0.22;       // shoulder to hand tip, at least
+constexpr double kWristOfReach = 0.332 / 0.432;  // shoulder-wrist over shoulder-fingertip (Drillis & Contini)
+constexpr double kUpperArmMin = 0.16, kUpperArmMax = 0.21;  // the elbow's ring around the shoulder
+constexpr double kAnkleOfReach = 0.491 / 0.530;  // hip-ankle over hip-sole
+constexpr double kThighMin = 0.22, kThighMax = 0.27;  // the knee's ring around the hip
+constexpr double kMinFeetApart = 0.05;               // the soles across the axis, at least
+
 // How far below the root an arm's pixels may reach, in body heights.
 constexpr double kArmBelowRoot = 0.2;
 // The largest hole between the legs below the crotch that is not taken for crossed legs, in body
@@ -131,22 +161,22 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
   // Head top (the highest pixel near the axis) and soles (the lowest pixel): the body's image height.
   double a_top = 1e9, a_bottom = -1e9;
   for (const Pixel& q : pixels) {
-    if (std::fabs(q.b - b_dt) < 0.6 * s.dt_max) a_top = std::min(a_top, q.a);
+    if (std::fabs(q.b - b_dt) < kHeadTopDt * s.dt_max) a_top = std::min(a_top, q.a);
     a_bottom = std::max(a_bottom, q.a);
   }
   const double H = a_bottom - a_top;
   s.height_px = H;
-  if (H < 40) {
+  if (H < kMinBodyPixels) {
     s.reason = "body too small in this view";
     return s;
   }
   // Paper: P_root2d = P_dt_max + L_torso * v1, with L_torso the chest-to-root length prior.
-  const double L_torso = 0.19 * H;
+  const double L_torso = kTorsoPrior * H;
   s.root_prior = s.p_dt_max + L_torso * s.v1;
 
   // Rectangle constraint: rows of Rect(P_dt_max, P, delta) across the torso axis, walking down.
-  const double delta = 0.5 * s.dt_max;
-  const int rows = static_cast<int>(std::ceil(1.8 * L_torso)) + 1;
+  const double delta = kRectHalfWidthDt * s.dt_max;
+  const int rows = static_cast<int>(std::ceil(kRectRowsTorso * L_torso)) + 1;
   std::vector<int> filled(rows, 0);
   for (const Pixel& q : pixels) {
     const int r = static_cast<int>(std::floor(q.a - a_dt));
@@ -154,7 +184,7 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
   }
   const double width = 2 * delta + 1;
   int crotch = -1;
-  for (int r = static_cast<int>(0.3 * L_torso); r < rows; ++r)
+  for (int r = static_cast<int>(kCrotchSearchStart * L_torso); r < rows; ++r)
     if (filled[r] < opt.row_fill * width) {
       crotch = r;
       break;
@@ -163,7 +193,7 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     s.reason = "legs not apart: no gap below the torso";
     return s;
   }
-  const double a_root = a_dt + crotch - 0.06 * H;
+  const double a_root = a_dt + crotch - kRootAboveCrotch * H;
   // Legs that cross in the image (a walker seen from the side or at an angle) close a hole between
   // them below the crotch, which cleaning filled. Step 1 gives each image side of the torso axis
   // one leg, which would then be half of each.
@@ -174,7 +204,7 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     int below_crotch = 0;
     for (const cv::Point& q : hole_pixels) {
       const Eigen::Vector2d p = corner + Eigen::Vector2d(q.x, q.y);
-      if ((p - mean).dot(s.v1) > a_root && std::fabs((p - mean).dot(s.v2) - b_dt) < 0.15 * H) ++below_crotch;
+      if ((p - mean).dot(s.v1) > a_root && std::fabs((p - mean).dot(s.v2) - b_dt) < kLegHoleHalfWidth * H) ++below_crotch;
     }
     if (below_crotch > kMaxLegHole * H * H) {
       s.reason = "the legs cross in this view (a hole between them below the crotch)";
@@ -183,41 +213,41 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
   }
   s.root = point(a_root, b_dt);
   s.head_top = point(a_top, b_dt);
-  s.neck = point(a_top + 0.17 * H, b_dt);
-  s.head = point(a_top + 0.07 * H, b_dt);
-  const double a_neck = a_top + 0.17 * H;
+  s.neck = point(a_top + kNeckBelowTop * H, b_dt);
+  s.head = point(a_top + kHeadBelowTop * H, b_dt);
+  const double a_neck = a_top + kNeckBelowTop * H;
   for (int side = 0; side < 2; ++side) {
     const double sign = side == 0 ? 1.0 : -1.0;
-    s.shoulder[side] = point(a_neck + 0.02 * H, b_dt + sign * 0.105 * H);
-    s.hip[side] = point(a_root, b_dt + sign * 0.05 * H);
+    s.shoulder[side] = point(a_neck + kShoulderBelowNeck * H, b_dt + sign * kShoulderHalfSpan * H);
+    s.hip[side] = point(a_root, b_dt + sign * kHipHalfSpan * H);
   }
 
   // Remaining pixels: arms beside the torso (above the root) or far out (below it), legs below.
-  const double torso_half = 1.1 * s.dt_max;
+  const double torso_half = kTorsoHalfDt * s.dt_max;
   std::vector<const Pixel*> arm[2], leg[2];
   for (const Pixel& q : pixels) {
     const double b = q.b - b_dt;
     const int side = b >= 0 ? 0 : 1;
     if (q.a < a_neck) {
-      if (std::fabs(b) > 0.13 * H) arm[side].push_back(&q);  // raised arms, clear of head and shoulders
+      if (std::fabs(b) > kRaisedArmOut * H) arm[side].push_back(&q);  // raised arms, clear of head and shoulders
     } else if (q.a < a_root) {
       if (std::fabs(b) > torso_half) arm[side].push_back(&q);
-    } else if (std::fabs(b) > 0.17 * H && q.a < a_root + kArmBelowRoot * H) {
+    } else if (std::fabs(b) > kLowArmOut * H && q.a < a_root + kArmBelowRoot * H) {
       // Far out below the root: a hand hanging or held out, whose fingertips end some 0.15 H below
-      // the root; further down it is a leg stepping out sideways in the image (CMU 07_01: 88 -> 74 mm).
+      // the root; further down it is a leg stepping out sideways in the image.
       arm[side].push_back(&q);
-    } else if (q.a > a_root + 0.04 * H) {
+    } else if (q.a > a_root + kLegBelowRoot * H) {
       leg[side].push_back(&q);
     }
   }
   double separation = 0;
   for (int side = 0; side < 2; ++side) {
     const char* name = side == 0 ? "image-right" : "image-left";
-    if (arm[side].size() < 40) {
+    if (arm[side].size() < kMinArmPixels) {
       s.reason = std::string("the ") + name + " arm is not separated from the torso";
       return s;
     }
-    if (leg[side].size() < 60) {
+    if (leg[side].size() < kMinLegPixels) {
       s.reason = std::string("the ") + name + " leg is not separated";
       return s;
     }
@@ -228,27 +258,27 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     s.hand_tip[side] = tip->p;
     const double reach = (tip->p - s.shoulder[side]).norm();
     // The hand must stand out from the torso's side, or the arm is not really separated.
-    if (std::fabs((tip->p - mean).dot(s.v2) - b_dt) < torso_half + 0.04 * H) {
+    if (std::fabs((tip->p - mean).dot(s.v2) - b_dt) < torso_half + kHandClearOfTorso * H) {
       s.reason = std::string("the ") + name + " hand is not away from the torso";
       return s;
     }
-    if (reach < 0.22 * H) {
+    if (reach < kMinArmReach * H) {
       s.reason = std::string("the ") + name + " arm is too short in this view";
       return s;
     }
-    s.wrist[side] = s.shoulder[side] + (tip->p - s.shoulder[side]) * (0.332 / 0.432);
-    s.elbow[side] = ringMean(arm[side], s.shoulder[side], 0.16 * H, 0.21 * H,
+    s.wrist[side] = s.shoulder[side] + (tip->p - s.shoulder[side]) * kWristOfReach;
+    s.elbow[side] = ringMean(arm[side], s.shoulder[side], kUpperArmMin * H, kUpperArmMax * H,
                              0.5 * (s.shoulder[side] + s.wrist[side]));
     // Leg: the lowest pixel is the sole; knee on the ring of thigh length around the hip.
     const Pixel* low = leg[side].front();
     for (const Pixel* q : leg[side])
       if (q->a > low->a) low = q;
     s.sole[side] = low->p;
-    s.ankle[side] = s.hip[side] + (low->p - s.hip[side]) * (0.491 / 0.530);
-    s.knee[side] = ringMean(leg[side], s.hip[side], 0.22 * H, 0.27 * H, 0.5 * (s.hip[side] + s.ankle[side]));
+    s.ankle[side] = s.hip[side] + (low->p - s.hip[side]) * kAnkleOfReach;
+    s.knee[side] = ringMean(leg[side], s.hip[side], kThighMin * H, kThighMax * H, 0.5 * (s.hip[side] + s.ankle[side]));
     separation += std::fabs((tip->p - mean).dot(s.v2)) + std::fabs((low->p - mean).dot(s.v2));
   }
-  if (std::fabs((s.sole[0] - s.sole[1]).dot(s.v2)) < 0.05 * H) {
+  if (std::fabs((s.sole[0] - s.sole[1]).dot(s.v2)) < kMinFeetApart * H) {
     s.reason = "feet too close together";
     return s;
   }

@@ -22,6 +22,17 @@ Eigen::Vector2d centroidXY(const std::vector<Eigen::Vector3f>& pts) {
 // The soles' way decides the facing only within 45 degrees of the facings' line.
 const double kMinSolesCos = std::cos(M_PI / 4);
 
+// Bands of the voxels, fractions of the height: the torso's, for where the template stands, and
+// the shoulders', for which way is left-right.
+constexpr double kCentreBandLo = 0.45, kCentreBandHi = 0.75;
+constexpr double kShoulderBandLo = 0.72, kShoulderBandHi = 0.80;
+// The template's start: arms a little out and bent, legs a little apart (radians).
+constexpr double kStartShoulderAbduction = 0.15, kStartElbowBend = 0.2, kStartHipAbduction = 0.05;
+// A foot's voxels lie within this many metres of its fitted ankle, seen from above.
+constexpr double kFootReach = 0.2;
+// The two facings' toes must differ by this many metres for the feet to tell which is right.
+constexpr double kMinToesDifference = 0.03;
+
 }  // namespace
 
 TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const std::vector<Ray>& rays,
@@ -47,10 +58,10 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
       if (p.z() >= lo * H && p.z() < hi * H) pts.push_back(p);
     return pts;
   };
-  const Eigen::Vector2d centre = centroidXY(band(0.45, 0.75));
+  const Eigen::Vector2d centre = centroidXY(band(kCentreBandLo, kCentreBandHi));
   // Left-right: the widest horizontal direction of the shoulder band. Not across the feet, as the
   // initial pose has it (init/sides.h): here that made tracking worse (docs/method.md).
-  const std::vector<Eigen::Vector3f> shoulders = band(0.72, 0.80);
+  const std::vector<Eigen::Vector3f> shoulders = band(kShoulderBandLo, kShoulderBandHi);
   if (shoulders.size() < 20) {
     out.reason = "no shoulder band";
     return out;
@@ -77,7 +88,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
     KinematicPose kp;
     kp.pelvis = Eigen::Vector3d(centre.x(), centre.y(), dims.pelvis_height);
     kp.heading = std::atan2(f.y(), f.x());
-    for (int i = 0; i < 2; ++i) kp.shoulder_abd[i] = 0.15, kp.elbow[i] = 0.2, kp.hip_abd[i] = 0.05;
+    for (int i = 0; i < 2; ++i) kp.shoulder_abd[i] = kStartShoulderAbduction, kp.elbow[i] = kStartElbowBend, kp.hip_abd[i] = kStartHipAbduction;
     Candidate c;
     c.pose = forwardKinematics(dims, kp);
     c.model = BodyModel::fromSkeleton(c.pose);
@@ -94,7 +105,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
       const Eigen::Vector2d a = c.pose[ankle].head<2>();
       std::vector<Eigen::Vector3f> foot;
       for (const auto& p : lowest)
-        if ((p.head<2>().cast<double>() - a).norm() < 0.2) foot.push_back(p);
+        if ((p.head<2>().cast<double>() - a).norm() < kFootReach) foot.push_back(p);
       if (foot.size() > 3) c.toes += (centroidXY(foot) - a).dot(ahead);
     }
     // ... and knees bend backwards: a shank ahead of its thigh's line says the facing is wrong.
@@ -120,7 +131,7 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
     out.model = candidates[pick].model;
     out.reason = "facing from the soles";
   } else if (candidates.size() == 2) {
-    const bool feet_tell = std::abs(candidates[0].toes - candidates[1].toes) > 0.03;
+    const bool feet_tell = std::abs(candidates[0].toes - candidates[1].toes) > kMinToesDifference;
     const int pick = feet_tell ? (candidates[0].toes > candidates[1].toes ? 0 : 1) : (candidates[0].cost <= candidates[1].cost ? 0 : 1);
     out.ok = true;
     out.pose = candidates[pick].pose;

@@ -5,6 +5,13 @@
 namespace voxcap {
 namespace {
 
+// The neck's junction voxels lie in a shell just outside the head's sphere: kNeckRingVoxels voxels
+// plus kNeckRing metres thick.
+constexpr double kNeckRingVoxels = 1.5, kNeckRing = 0.02;
+
+}  // namespace
+namespace {
+
 Eigen::Vector3d centroidWithin(const std::vector<Eigen::Vector3f>& v, const Eigen::Vector3d& c, double r, int* n) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   *n = 0;
@@ -73,7 +80,7 @@ HeadFit fitHead(const std::vector<Eigen::Vector3f>& all, double voxel_size, cons
   const Eigen::Vector3d down = (prev_neck - prev_head).normalized();
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int m = 0;
-  const double lo = r, hi = r + 1.5 * voxel_size + 0.02;
+  const double lo = r, hi = r + kNeckRingVoxels * voxel_size + kNeckRing;
   for (const auto& p : v) {
     const Eigen::Vector3d d = p.cast<double>() - N;
     const double len = d.norm();

@@ -8,6 +8,17 @@
 #include "voxcap/tracking/segment_count.h"
 
 namespace voxcap {
+namespace {
+
+// The shoulder band, whose widest direction is the torso's left: voxels from kShoulderBandTop to
+// kShoulderBandBottom of the torso's length below the neck, within kShoulderBandRadius of the
+// (slimmed) torso radius of its axis; its spread must be kMinBandElongation times longer across
+// than deep to tell left-right from front-back.
+constexpr double kShoulderBandTop = 0.03, kShoulderBandBottom = 0.14;
+constexpr double kShoulderBandRadius = 2.25;
+constexpr double kMinBandElongation = 1.3;
+
+}  // namespace
 
 std::vector<Eigen::Vector3d> discSamples(const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, double radius, int n) {
   const Eigen::Vector3d a = normal.unitOrthogonal(), b = normal.normalized().cross(a);
@@ -51,11 +62,11 @@ TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vecto
   int m = 0;
   // The shoulder band just below the neck: the shoulder girdle is far wider than deep, and the
   // arms pivot there rather than swing through it.
-  const double r2 = 2.25 * radius * 2.25 * radius;  // radius here is the slimmed one (0.75 r)
+  const double r2 = kShoulderBandRadius * radius * kShoulderBandRadius * radius;
   for (const auto& pf : voxels) {
     const Eigen::Vector3d q = pf.cast<double>() - neck;
     const double t = q.dot(axis);
-    if (t < 0.03 * L || t > 0.14 * L) continue;
+    if (t < kShoulderBandTop * L || t > kShoulderBandBottom * L) continue;
     const Eigen::Vector3d radial = q - t * axis;
     if (radial.squaredNorm() > r2) continue;
     const Eigen::Vector2d x(radial.dot(lp), radial.dot(fp));
@@ -66,7 +77,7 @@ TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vecto
   if (m > 20) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
     const double ratio = eig.eigenvalues()(1) / std::max(eig.eigenvalues()(0), 1e-12);
-    if (ratio > 1.3) {  // elongated enough to tell left-right from front-back
+    if (ratio > kMinBandElongation) {
       Eigen::Vector2d w = eig.eigenvectors().col(1);
       if (w.x() < 0) w = -w;
       const double angle = std::clamp(std::atan2(w.y(), w.x()), -opt.max_twist, opt.max_twist);

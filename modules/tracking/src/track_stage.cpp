@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -108,15 +109,15 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vecto
     // (init.silhouette's template_after): a standing template fitted to the voxels. Not on every
     // low-fitness frame: there the template often explains the voxels better than the tracked pose
     // and is further from the truth (docs/method.md).
-    const InitOutcome t = from_template && known ? attempt_->standingTemplate(cloud, frame.silhouettes(), &rays, known)
-                                                 : InitOutcome{};
-    if (!t.from_template || !t.ok()) {
+    std::optional<InitOutcome> t;
+    if (from_template && known) t = attempt_->standingTemplate(cloud, frame.silhouettes(), &rays, known);
+    if (!t || !t->ok()) {
       spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.refusal.text());
       return out;
     }
     spdlog::info("track.hierarchical: frame {}: re-initialising from a standing template (the paper's: {})", f,
                  r.refusal.text());
-    r = t;
+    r = *t;
   } else if (!r.ok()) {
     spdlog::info("track.hierarchical: frame {}: re-initialisation refused: {}", f, r.refusal.text());
     return out;

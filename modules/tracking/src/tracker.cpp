@@ -14,6 +14,27 @@
 namespace voxcap {
 namespace {
 
+// A segment longer than this (metres) is a broken pose, sampled as no points.
+constexpr double kMaxSegmentLength = 3.0;
+// missingLimbs: a limb with under this fraction of its samples near voxels has none.
+constexpr double kMinLimbSamplesNear = 0.3;
+// Model surface samples, metres apart: for the fitness's support and the cover, and for Eq. (6).
+constexpr double kSupportSpacing = 0.05, kGlobalFitSpacing = 0.04;
+// Limb ICP model points, metres apart along and around a segment.
+constexpr double kLimbPointSpacing = 0.025;
+// The direction-set search's limits (limb_search.h): how far a thigh's direction may point towards
+// the other leg, and how far a lower segment may fold back on its upper one (cosines).
+constexpr double kThighInwardCos = -0.2, kMaxFoldCos = -0.85;
+// Constant velocity: a root displacement over this (metres a frame) is not taken as motion.
+constexpr double kMaxRootStep = 0.3;
+// The torso's direction count uses a slimmer radius than the torso's, so arms beside it do not pull
+// it; the limbs' search leaves out voxels within a slightly slimmer torso too.
+constexpr double kTorsoSearchSlim = 0.75, kTorsoClaimSlim = 0.9;
+// The input-fault checks apply once this many frames' voxel counts are known.
+constexpr std::size_t kMinRecentCounts = 10;
+// Voxel counts kept for the fault check's median.
+constexpr std::size_t kRecentCounts = 30;
+
 Eigen::Vector3d transformPoint(const Eigen::Matrix4f& T, const Eigen::Vector3d& x) {
   return (T.topLeftCorner<3, 3>().cast<double>() * x + T.block<3, 1>(0, 3).cast<double>());
 }
@@ -42,7 +63,7 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
   const Eigen::Vector3d u = len > 1e-9 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d v = u.unitOrthogonal(), w = u.cross(v);
   const double r = model.cylinder(part).radius;
-  if (!std::isfinite(len) || len > 3.0 || !std::isfinite(r)) return cloud;  // a broken pose: no points
+  if (!std::isfinite(len) || len > kMaxSegmentLength || !std::isfinite(r)) return cloud;
   const int rings = std::max(2, static_cast<int>(std::ceil(len / spacing)) + 1);
   for (int i = 0; i < rings; ++i) {
     const Eigen::Vector3d c = a + d * (static_cast<double>(i) / (rings - 1));
@@ -84,7 +105,7 @@ unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double r
       near += field.distance(pose[ch.a] + t * (pose[ch.b] - pose[ch.a])) <= reach;
     }
     for (int k = 0; k <= 10; ++k, ++n) near += field.distance(pose[ch.b] + 0.1 * k * (pose[ch.c] - pose[ch.b])) <= reach;
-    if (near < 0.3 * n) missing |= 1u << i;
+    if (near < kMinLimbSamplesNear * n) missing |= 1u << i;
   }
   return missing;
 }
@@ -96,11 +117,11 @@ double bodyCover(const DistanceField& field, const std::vector<ModelPoint>& surf
 }
 
 double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach) {
-  return bodyCover(field, model.sampleSurface(pose, 0.05), reach);
+  return bodyCover(field, model.sampleSurface(pose, kSupportSpacing), reach);
 }
 
 bool HierarchicalTracker::faultChecksApply() const {
-  return recent_counts_.size() >= 10 && consecutive_faults_ < options_.fault_frames;
+  return recent_counts_.size() >= kMinRecentCounts && consecutive_faults_ < options_.fault_frames;
 }
 
 std::string HierarchicalTracker::countFault(std::size_t count) const {
@@ -122,7 +143,7 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   const Eigen::Vector3d outward = (upper == BodyPart::LUpperLeg ? 1.0 : -1.0) * left_;
   const SegmentSearch s1 = searchSegmentDirection(free_voxels, pose[a], d1, d1.norm(), model_.cylinder(upper).radius,
                                                   options_.search_angle, options_.search_samples,
-                                                  leg ? outward : Eigen::Vector3d::Zero(), -0.2);
+                                                  leg ? outward : Eigen::Vector3d::Zero(), kThighInwardCos);
   const Eigen::Matrix3d R1 = Eigen::Quaterniond::FromTwoVectors(d1, s1.direction).toRotationMatrix();
   pose.set(b, pose[a] + R1 * d1);
   pose.set(c, pose[a] + R1 * (pose[c] - pose[a]));
@@ -141,7 +162,7 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   const Eigen::Vector3d d2 = pose[c] - pose[b];
   const SegmentSearch s2 = searchSegmentDirection(rest, pose[b], d2, d2.norm(), model_.cylinder(lower).radius,
                                                   options_.search_angle, options_.search_samples,
-                                                  (pose[b] - pose[a]).normalized(), -0.85);
+                                                  (pose[b] - pose[a]).normalized(), kMaxFoldCos);
   pose.set(c, pose[b] + s2.direction * d2.norm());
   // The voxels this chain now explains are not for the chains after it.
   std::vector<Eigen::Vector3f> left_over;
@@ -158,7 +179,7 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
 
 void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const VoxelLattice& voxels,
                                    Skeleton& pose) const {
-  const double spacing = 0.025;
+  const double spacing = kLimbPointSpacing;
   // Pairs with the chain's own voxels and the torso's; those with the wrong part are rejected, not
   // pulled to.
   const LimbTarget target{voxels, 1u << idx(upper) | 1u << idx(lower) | 1u << idx(BodyPart::Torso)};
@@ -216,7 +237,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   Skeleton pred = pose_;
   if (options_.constant_velocity) {
     const Eigen::Vector3d v = pose_[Joint::Pelvis] - previous_[Joint::Pelvis];
-    if (v.allFinite() && v.norm() < 0.3)
+    if (v.allFinite() && v.norm() < kMaxRootStep)
       for (int j = 0; j < kNumJoints; ++j) pred.position[j] += v;
   }
 
@@ -231,7 +252,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // 4.2 Torso direction, root, and the torso frame that carries shoulders, hips and limbs.
   // The direction count uses a slimmer radius than the torso's, so arms beside it do not pull it.
   const TorsoFit torso = fitTorso(body, head.neck, pred[Joint::Neck], pred[Joint::Pelvis], left_, torso_length_,
-                                  0.75 * model_.cylinder(BodyPart::Torso).radius, options_.torso);
+                                  kTorsoSearchSlim * model_.cylinder(BodyPart::Torso).radius, options_.torso);
   if (!torso.ok) {
     r.note = "torso not found";
     return r;
@@ -252,7 +273,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // not explain, so that fast limbs start the ICP near their voxels.
   {
     std::vector<Eigen::Vector3f> free_voxels;  // shrinks as each chain claims its voxels
-    const double torso_r = 0.9 * model_.cylinder(BodyPart::Torso).radius, head_r = model_.cylinder(BodyPart::Head).radius;
+    const double torso_r = kTorsoClaimSlim * model_.cylinder(BodyPart::Torso).radius, head_r = model_.cylinder(BodyPart::Head).radius;
     const PartSolid torso_solid = model_.solid(BodyPart::Torso, pose);
     for (const auto& p : tracking) {
       const Eigen::Vector3d x = p.cast<double>();
@@ -314,7 +335,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // Step 4: the global fit on the surface voxels (Eq. 6).
   if (options_.global_fit && surface.size() > 50) {
     std::vector<Eigen::Vector3f> model_points;
-    for (const ModelPoint& p : model_.sampleSurface(pose, 0.04)) model_points.push_back(p.position.cast<float>());
+    for (const ModelPoint& p : model_.sampleSurface(pose, kGlobalFitSpacing)) model_points.push_back(p.position.cast<float>());
     const GlobalFit g = globalFit(model_points, surface);
     if (g.applied)
       for (int j = 0; j < kNumJoints; ++j) pose.position[j] = transformPoint(g.transform, pose.position[j]);
@@ -334,7 +355,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // ... and how much of the model the voxels support: a model drifted into empty space is lost
   // however well the few voxels near it fit.
   const VoxelIndex occupied(body, grid);
-  const std::vector<ModelPoint> surface_samples = model_.sampleSurface(pose, 0.05);  // also for the cover below
+  const std::vector<ModelPoint> surface_samples = model_.sampleSurface(pose, kSupportSpacing);  // also for the cover below
   int supported = 0;
   const double reach = options_.explained_distance;
   for (const ModelPoint& m : surface_samples) {
@@ -371,7 +392,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   if (consecutive_faults_ >= options_.fault_frames) recent_counts_.clear();
   consecutive_faults_ = 0;
   recent_counts_.push_back(static_cast<int>(body.size()));
-  if (recent_counts_.size() > 30) recent_counts_.pop_front();
+  if (recent_counts_.size() > kRecentCounts) recent_counts_.pop_front();
 
   previous_ = pose_;
   pose_ = pose;

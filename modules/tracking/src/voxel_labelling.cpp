@@ -6,6 +6,15 @@
 #include "voxcap/core/error.h"
 
 namespace voxcap {
+namespace {
+
+// Eq. (5)'s statistics come from model surface samples this many metres apart (and the axis).
+constexpr double kSampleSpacing = 0.03;
+// The cylinder labelling leaves a voxel unlabelled when no part lies within this reach:
+// kCylinderReachVoxels voxels plus kCylinderReach metres.
+constexpr double kCylinderReachVoxels = 2.5, kCylinderReach = 0.03;
+
+}  // namespace
 
 LabelMethod parseLabelMethod(const std::string& name) {
   if (name == "mahalanobis") return LabelMethod::Mahalanobis;
@@ -41,7 +50,7 @@ std::vector<std::uint8_t> labelVoxels(const std::vector<Eigen::Vector3f>& voxels
   std::vector<std::uint8_t> labels(voxels.size(), 0);
   if (method == LabelMethod::Mahalanobis) {
     // Volume samples: the axis and two rings, so the statistics describe a solid cylinder.
-    std::vector<ModelPoint> pts = model.sampleSurface(pose, 0.03);
+    std::vector<ModelPoint> pts = model.sampleSurface(pose, kSampleSpacing);
     for (const Cylinder& c : model.cylinders()) {
       Eigen::Vector3d a, b;
       model.axis(c.part, pose, a, b);
@@ -61,7 +70,7 @@ std::vector<std::uint8_t> labelVoxels(const std::vector<Eigen::Vector3f>& voxels
   }
   for (std::size_t v = 0; v < voxels.size(); ++v) {
     const Eigen::Vector3d x = voxels[v].cast<double>();
-    double best = 2.5 * voxel_size + 0.03;
+    double best = kCylinderReachVoxels * voxel_size + kCylinderReach;
     for (int i = 0; i < kNumParts; ++i) {
       const double d = model.distanceToPart(partAt(i), pose, x);
       if (d < best) best = d, labels[v] = static_cast<std::uint8_t>(i + 1);
