@@ -2,7 +2,7 @@
 add_library(voxcap_builtin_stages STATIC runner/builtin_stages.cpp)
 target_include_directories(voxcap_builtin_stages PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 target_compile_options(voxcap_builtin_stages PRIVATE ${VOXCAP_WARNINGS})
-target_link_libraries(voxcap_builtin_stages PUBLIC voxcap::pipeline PRIVATE voxcap::silhouette voxcap::carving voxcap::voxel_classes voxcap::init voxcap::tracking)
+target_link_libraries(voxcap_builtin_stages PUBLIC voxcap::pipeline PRIVATE voxcap::silhouette voxcap::carving voxcap::voxel_classes voxcap::init voxcap::tracking voxcap::exports voxcap::report)
 
 add_executable(voxcap runner/main.cpp runner/commands.cpp runner/import_commands.cpp runner/calibrate_commands.cpp)
 target_compile_options(voxcap PRIVATE ${VOXCAP_WARNINGS})

@@ -34,6 +34,7 @@ TEST_CASE("voxcap stages lists stages with their options", "[cli]") {
                            Catch::Contains("frame set -> silhouette set"));
   // What a stage reads beside its input.
   CHECK_THAT(r.output, Catch::Contains("init.silhouette  (labelled cloud -> pose; also reads the frame's silhouette set)"));
+  CHECK_THAT(r.output, Catch::Contains("run sinks") && Catch::Contains("poses.bvh poses.trc poses.json stage_ms.png"));
 }
 
 TEST_CASE("voxcap validate names the problem and exits non-zero", "[cli]") {

@@ -67,6 +67,7 @@ TEST_CASE("a run's overlays, video and report.html open, with every figure loade
   RunOptions opt;
   opt.out_dir = dir.file("out");
   opt.progress = false;
+  opt.sinks = builtinSinks();
   const RunSummary s = runPipeline(p, ds, opt);
   FinishOptions fo;
   fo.pipeline_file = test::sourceDir() + "/pipelines/track.yaml";

@@ -60,6 +60,7 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   RunOptions opt;
   opt.out_dir = dir.file("out");
   opt.progress = false;
+  opt.sinks = builtinSinks();
   const RunSummary s = runPipeline(p, ds, opt);
   CHECK(s.frames_total == 5);
   CHECK(s.frames_failed == 1);
@@ -77,7 +78,7 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   // Exports: TRC and JSON of every frame; no BVH, as no frame has a whole skeleton (a warning says so).
   CHECK(fs::exists(dir.file("out/poses.trc")));
   CHECK_FALSE(fs::exists(dir.file("out/poses.bvh")));
-  CHECK(s.exports.size() == 2);
+  CHECK(s.outputs.size() == 3);  // and stage_ms.png
   const cv::Mat timing = cv::imread(dir.file("out/stage_ms.png"));
   CHECK(timing.cols == 900);  // the timing plot of run.json
   std::ifstream pj(dir.file("out/poses.json"));
@@ -138,4 +139,49 @@ TEST_CASE("too few cameras fail the frame in silhouette.load", "[runner]") {
   const RunSummary s = runPipeline(p, ds, opt);
   CHECK(s.stages[0].frames_failed == 1);
   CHECK_THAT(s.failures[0], Catch::Contains("frame 1: stage silhouette.load: only 2 of 3 cameras"));
+}
+
+namespace {
+
+// A sink of its own format: the frames with a pose, one line each; and one that always fails.
+class FramesSink : public RunSink {
+ public:
+  std::string file() const override { return "frames.txt"; }
+  bool wants(const RunSummary& s) const override { return !s.joints_csv.empty(); }
+  void write(const std::string& path, const RunSummary& s) const override {
+    std::ofstream out(path);
+    for (const PoseRecord& r : s.poses.frames)
+      if (!r.pose.empty()) out << r.frame << "\n";
+  }
+};
+class BrokenSink : public RunSink {
+ public:
+  std::string file() const override { return "broken.bin"; }
+  void write(const std::string&, const RunSummary&) const override { throw Error("disk full"); }
+};
+
+}  // namespace
+
+TEST_CASE("run sinks write their files from the finished run; a failed one loses nothing else", "[runner]") {
+  test::TempDir dir;
+  auto ds = fixture(dir);
+  RunOptions opt;
+  opt.out_dir = dir.file("out");
+  opt.progress = false;
+  opt.sinks = {std::make_shared<BrokenSink>(), std::make_shared<FramesSink>()};
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
+  const RunSummary s = runPipeline(p, ds, opt);
+  REQUIRE(s.outputs.size() == 1);
+  CHECK(s.outputs[0] == dir.file("out/frames.txt"));
+  std::ifstream in(dir.file("out/frames.txt"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(text == "0\n1\n3\n4\n");  // frame 2 failed in its stage
+  CHECK(fs::exists(dir.file("out/joints.csv")));
+  CHECK_FALSE(fs::exists(dir.file("out/broken.bin")));
+  // A pipeline without a pose: the pose sink is not asked.
+  RunOptions masks_only = opt;
+  masks_only.out_dir = dir.file("masks");
+  Pipeline q = Pipeline::parse("- type: silhouette.load\n", "q.yaml", testRegistry());
+  CHECK(runPipeline(q, ds, masks_only).outputs.empty());
+  CHECK_FALSE(fs::exists(dir.file("masks/frames.txt")));
 }

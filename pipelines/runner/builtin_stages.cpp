@@ -1,10 +1,12 @@
 #include "builtin_stages.h"
 
 #include "voxcap/carving/sfs_stage.h"
+#include "voxcap/exports/pose_sinks.h"
 #include "voxcap/init/init_stage.h"
 #include "voxcap/silhouette/extract_stage.h"
 #include "voxcap/silhouette/load_stage.h"
 #include "voxcap/tracking/track_stage.h"
+#include "voxcap/report/stage_plot.h"
 #include "voxcap/voxel_classes/classify_stage.h"
 
 namespace voxcap {
@@ -22,6 +24,12 @@ const StageRegistry& builtinStages() {
     return r;
   }();
   return registry;
+}
+
+RunSinks builtinSinks() {
+  RunSinks sinks = poseFileSinks();
+  sinks.push_back(stagePlotSink());
+  return sinks;
 }
 
 }  // namespace voxcap

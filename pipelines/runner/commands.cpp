@@ -37,6 +37,7 @@ int runCommand(const RunArgs& args) {
   opt.out_dir = args.out;
   opt.progress = !args.quiet;
   opt.resume = args.resume;
+  opt.sinks = builtinSinks();
   if (!args.frames.empty()) parseFrameRange(args.frames, opt.first_frame, opt.end_frame);
   spdlog::info("pipeline {} on {} ({} cameras, {} frames)", args.pipeline, args.dataset,
                dataset->rig().cameras.size(), dataset->frameCount());
@@ -47,9 +48,8 @@ int runCommand(const RunArgs& args) {
     std::printf("  %-22s %8.2f ms mean  %8.2f ms max  %d failed\n", st.type.c_str(), st.meanMs(), st.max_ms,
                 st.frames_failed);
   if (!s.joints_csv.empty()) std::printf("poses:   %s\n", s.joints_csv.c_str());
-  for (const std::string& e : s.exports) std::printf("export:  %s\n", e.c_str());
+  for (const std::string& e : s.outputs) std::printf("output:  %s\n", e.c_str());
   std::printf("summary: %s\n", s.run_json.c_str());
-  if (!s.stage_plot.empty()) std::printf("timing:  %s\n", s.stage_plot.c_str());
   std::printf("dumps:   %s\n", (std::filesystem::path(args.out) / "dumps").string().c_str());
   FinishOptions finish;
   finish.pipeline_file = args.pipeline;
@@ -77,6 +77,9 @@ int stagesCommand() {
     std::printf("    %-20s %-8s default %-10s %s\n\n", "dump", "bool", "false",
                 "write this stage's output under <out>/dumps/<stage>/");
   }
+  std::printf("run sinks (written in <out> once the frames are done):");
+  for (const auto& sink : builtinSinks()) std::printf(" %s", sink->file().c_str());
+  std::printf("\n");
   return 0;
 }
 

@@ -12,13 +12,9 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
-#include "voxcap/exports/bvh_export.h"
-#include "voxcap/exports/poses_json.h"
-#include "voxcap/exports/trc_export.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/pipeline/checkpoint.h"
 #include "voxcap/pipeline/dump_writer.h"
-#include "voxcap/plot/line_plot.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -85,15 +81,14 @@ std::vector<PoseRecord> finishedFrames(const std::string& records_path, int last
   return out;
 }
 
-// The poses in the formats other tools open; a failed export is reported, the run is not lost.
-void exportPoses(const PoseTrack& track, const std::string& out_dir, RunSummary& summary) {
-  const std::pair<const char*, void (*)(const std::string&, const PoseTrack&)> formats[] = {
-      {"poses.bvh", writeBvh}, {"poses.trc", writeTrc}, {"poses.json", writePosesJson}};
-  for (const auto& [name, write] : formats) {
-    const std::string path = (fs::path(out_dir) / name).string();
+// The sinks' outputs; a failed one is reported, the run is not lost.
+void writeSinks(const RunSinks& sinks, const std::string& out_dir, RunSummary& summary) {
+  for (const auto& sink : sinks) {
+    if (!sink->wants(summary)) continue;
+    const std::string path = (fs::path(out_dir) / sink->file()).string();
     try {
-      write(path, track);
-      summary.exports.push_back(path);
+      sink->write(path, summary);
+      summary.outputs.push_back(path);
     } catch (const std::exception& e) {
       spdlog::warn("{} not written: {}", path, e.what());
     }
@@ -225,25 +220,13 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
   if (tty) std::fprintf(stderr, "\n");
   if (joints) {
     joints->close();
-    exportPoses(track, options.out_dir, summary);
     summary.poses = std::move(track);
   }
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - run_start).count();
   summary.fps = summary.wall_seconds > 0 ? summary.frames_total / summary.wall_seconds : 0.0;
   summary.run_json = (fs::path(options.out_dir) / "run.json").string();
   writeTextFile(summary.run_json, summaryJson(pipeline, *dataset, options, summary, first, end).dump(2) + "\n");
-  try {
-    LinePlot plot("Milliseconds per frame per stage (mean)", "stage", "ms per frame");
-    std::vector<double> ms;
-    std::vector<std::string> names;
-    for (const StageStats& st : summary.stages) ms.push_back(st.meanMs()), names.push_back(st.type);
-    plot.addBars(ms, names, cv::Scalar(180, 110, 40));
-    summary.stage_plot = (fs::path(options.out_dir) / "stage_ms.png").string();
-    plot.savePng(summary.stage_plot);
-  } catch (const std::exception& e) {
-    spdlog::warn("stage_ms.png not written: {}", e.what());
-    summary.stage_plot.clear();
-  }
+  writeSinks(options.sinks, options.out_dir, summary);
   return summary;
 }
 

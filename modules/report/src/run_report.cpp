@@ -78,7 +78,9 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
     h += row({escape(st.type), number(st.meanMs(), "%.2f"), number(st.max_ms, "%.2f"), std::to_string(st.frames_processed),
               std::to_string(st.frames_failed)});
   h += "</table>\n";
-  if (!s.stage_plot.empty()) h += figure(fs::path(s.stage_plot).filename().string(), "mean milliseconds per frame per stage");
+  for (const std::string& p : s.outputs)
+    if (fs::path(p).extension() == ".png")
+      h += figure(fs::path(p).filename().string(), "mean milliseconds per frame per stage");
 
   h += "<h2>Accuracy</h2>\n";
   if (in.eval && in.eval->frames_evaluated > 0) {
@@ -106,7 +108,7 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
   h += "<h2>Outputs</h2>\n<ul>\n";
   for (const std::string& p : {s.joints_csv, s.run_json})
     if (!p.empty()) h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" + escape(fs::path(p).filename().string()) + "</a></li>\n";
-  for (const std::string& p : s.exports)
+  for (const std::string& p : s.outputs)
     h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" + escape(fs::path(p).filename().string()) + "</a></li>\n";
   h += "</ul>\n";
   h += R"(<script>

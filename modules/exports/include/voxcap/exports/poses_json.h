@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "voxcap/exports/pose_track.h"
+#include "voxcap/io/pose_track.h"
 
 namespace voxcap {
 

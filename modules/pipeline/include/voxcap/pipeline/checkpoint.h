@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "voxcap/exports/pose_track.h"
+#include "voxcap/io/pose_track.h"
 
 namespace voxcap {
 

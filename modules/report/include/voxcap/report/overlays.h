@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "voxcap/exports/pose_track.h"
+#include "voxcap/io/pose_track.h"
 #include "voxcap/io/dataset.h"
 
 namespace voxcap {

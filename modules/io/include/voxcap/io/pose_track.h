@@ -1,5 +1,6 @@
 #pragma once
-// A tracked sequence as the exporters take it: one record per frame, in frame order.
+// A tracked sequence: one record per frame, in frame order, as a run records it (for --resume) and
+// its pose files take it.
 
 #include <optional>
 #include <vector>
