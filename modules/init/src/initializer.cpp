@@ -141,8 +141,7 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   SideVotes sides;
   resolveSides(*r.voxels, *facing, &sides);
   // Left from right by the shins needs them apart across the facing: in a stride with the feet in
-  // line a few degrees of facing decide it (CMU 07_01 frame 92: 0.4 cm, the shins swapped, 172 mm;
-  // 4 cm and more on every other frame our captures accept).
+  // line a few degrees of facing decide it.
   if (const double across = sides.shins; across < kMinShinsAcross * r.height) {
     r.reason = "the shins lie in line (" + std::to_string(static_cast<int>(std::lround(100 * across))) +
                " cm apart across the facing): which is left is not known";

@@ -15,16 +15,13 @@ using init_detail::centroid;
 using init_detail::PartVoxels;
 
 // The torso/upper-arm junction runs down the side of the torso from the top of the shoulder to the
-// armpit (further still when the arm hangs by the body); the shoulder joint is near its top. Taken
-// as the centroid of the whole junction, the shoulders came out 6-8 cm low on the procedural body
-// and 3 cm low on the MakeHuman one; from its highest third, tracking errors fell (built-in combo
-// 43 -> 35 mm, MakeHuman combo 76 -> 58 mm; a half or a fifth did worse).
+// armpit (further still when the arm hangs by the body); the shoulder joint is near its top, so the
+// joint is the centroid of the junction's highest part (docs/method.md, Sec. 3.3).
 constexpr double kShoulderJunctionTop = 1.0 / 3.0;
 
-// How far the shoulder joints sit below the neck joint, along the torso's axis (fractions of the
-// height): 0.015 H on the procedural body, 0.056 H on MakeHuman's, 0.030 H and -0.024 H (above it)
-// in the CMU 07 and 12 skeletons. When the arms hang by the body the torso/upper-arm junction runs
-// down to the hip and even its highest third lies low: CMU 07_01 walking 0.10 H below the neck.
+// How far the shoulder joints may sit below (and above) the neck joint, along the torso's axis, in
+// fractions of the height: the skeletons we know range from 0.024 H above to 0.056 H below. With
+// the arms by the body the junction runs down to the hip and even its highest part lies low.
 constexpr double kMaxShoulderDrop = 0.06, kMaxShoulderRise = 0.03;
 
 // Thigh over thigh plus shin: 0.245 H and 0.246 H in Drillis & Contini's proportions. Measured as
@@ -49,11 +46,9 @@ constexpr double kMinRadiusOfPrior = 0.7, kMaxRadiusOfPrior = 1.3;  // a measure
 
 std::pair<double, double> boneLengthRange(Joint j) {
   // About +-10% around the Drillis & Contini proportions (shoulder and hip: half the joint spacing;
-  // neck: the torso, neck to root; head: neck to head centre). Wider (+-18%, +-25%) let the
-  // junctions' lengths through and did worse on both bodies (MakeHuman gestures 96 -> 106, 113 mm).
-  // The upper arm reaches lower, to 0.14 H: MakeHuman's is 0.146 H (its shoulder joint sits further
-  // out), CMU 07's 0.175 H, and at 0.168 H the clamp held it 4-5 cm long (init alone: MakeHuman
-  // gestures 61.3 -> 59.1 mm, CMU 07_01 74.5 -> 65.0, 12_03 74.6 -> 67.3; the combos the same).
+  // neck: the torso, neck to root; head: neck to head centre); the upper arm reaches lower, to
+  // 0.14 H, as some skeletons' shoulder joints sit further out. Wider ranges let the junctions'
+  // lengths through (docs/method.md, Sec. 3.3).
   switch (j) {
     case Joint::LElbow: case Joint::RElbow: return {0.140, 0.205};
     case Joint::LWrist: case Joint::RWrist: return {0.131, 0.161};

@@ -113,9 +113,7 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, const Vo
     if (n < 4) continue;
     // The shin stands over the heel: the toes lie the other way. Each foot weighs as its island is
     // long for its width (spread along over across): a heel raised leaves the toes, an island
-    // nearly as wide as long whose axis can run across the foot (MakeHuman 07_01 frame 97: one foot
-    // 1.6 times as long as wide pointing 60 degrees from the other, 5.8 times; the two alike, the
-    // torso was squared 35 degrees round).
+    // nearly as wide as long whose axis can run across the foot.
     const double weight = a.along / a.across;
     sum += weight * ((a.mean - shin / n).dot(a.axis) >= 0 ? a.axis : Eigen::Vector2d(-a.axis));
     weights += weight;
@@ -147,8 +145,8 @@ SideVotes sideVotes(const LabelledCloud& cloud, const Eigen::Vector3d& facing) {
 
 LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, SideVotes* after) {
   // The shins on their own: seen at an angle, a walker's legs cross in depth, and the view's image
-  // side that holds one thigh holds the other leg's shin (CMU 07_01 walking: 123 -> 88 mm). The
-  // arms, judged the same way, changed nothing.
+  // side that holds one thigh holds the other leg's shin. The arms, judged the same way, gained
+  // nothing (docs/method.md).
   const SideVotes votes = sideVotes(cloud, facing);
   LimbSides swap;
   swap.arms = votes.arms < 0;
@@ -187,11 +185,9 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
 
 std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const Skeleton& pose) {
   // The feet's axis overrules the junctions' shoulder and hip line however far it lies from it: the
-  // junctions can be 30-70 degrees round (CMU 12_03, six of nine frames: squared to them, 70.9 mm;
-  // to the feet, 55.3). A round chest band (the procedural body with its arms raised: widest over
-  // narrowest spread 1.03-1.06, against 1.3-1.4 otherwise) gives an axis at random, and squared to
-  // it the torso turned 90 degrees (procedural gestures, four frames at 130 mm): the chest's is
-  // taken only near the junctions' line.
+  // junctions can be 30-70 degrees round. A round chest band (arms raised) gives an axis at random,
+  // so the chest's is taken only near the junctions' line (docs/method.md, "The body fit's
+  // left-right axis").
   if (const auto feet = feetPointing(cloud, grid, height)) return Eigen::Vector3d::UnitZ().cross(*feet);
   Eigen::Vector3d junctions = torsoLeft(pose);
   junctions.z() = 0;

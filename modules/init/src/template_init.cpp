@@ -117,11 +117,9 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
     candidates.push_back(c);
   }
   // First the way the feet's soles point (feetPointing, sides.h), where it lies within 45 degrees of
-  // the two facings' line. The fitted feet and knees read the toe from the foot's centroid, and in
-  // CMU 13_11's standing frames (before a jump) they chose the wrong facing on both bodies:
-  // tracking 243.2 mm (procedural) and 280.5 (MakeHuman) over 120 frames, 49.3 and 54.4 with the
-  // soles. In a run (CMU 16_01) the soles' axis came out 84 degrees from the facings and is passed
-  // over (taken, tracking went 53.1 -> 246.4 mm).
+  // the two facings' line: the fitted feet and knees read the toe from the foot's centroid, which a
+  // standing subject's feet leave ambiguous; a soles' axis far from both facings is passed over
+  // (docs/method.md, "Standing template").
   const std::optional<Eigen::Vector3d> soles_point = feetPointing(cloud, grid, H);
   auto soles = [&](const Candidate& c) { return c.ahead.dot(soles_point->head<2>()); };  // along its forward
   if (candidates.size() == 2 && soles_point && std::abs(soles(candidates[0])) >= kMinSolesCos) {

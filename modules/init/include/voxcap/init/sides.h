@@ -18,8 +18,8 @@ namespace voxcap {
 // do not tell (flat or missing); none when they contradict each other, pointing opposite ways (the
 // foot voxels of one leg took in the other foot, or the visual hull's phantom volume between them).
 // Coarse: each toe is the labelled foot's voxel farthest from its shin, and the one view's labels
-// and the phantom volume can turn it by 45 degrees (MakeHuman standing: the left shin's label took
-// in a phantom between the feet). Enough to tell which way is forward; feetPointing gives the way.
+// and the phantom volume between the feet can turn it by 45 degrees. Enough to tell which way is
+// forward; feetPointing gives the way.
 std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback);
 
 // The direction the feet point (unit, horizontal, towards the toes), labels aside: the two

@@ -4,7 +4,7 @@
 //  - Knees: the shank may not swing to the front of the thigh's line, in the plane the knee bends
 //    in, whose axis is the hips' left-right: hyper-extension is (thigh x shank) . left < 0. Set
 //    against the body's forward direction instead, the rule turned over whenever the thigh rose
-//    above the horizontal (a deep lunge: CMU 131_01 had the shin folded up, the ankle 30-60 cm off).
+//    above the horizontal (a deep lunge).
 //  - Elbows: the forearm may not bend behind the upper arm's line while the upper arm hangs down.
 // A limb over the limit is straightened to it, keeping its length and its sideways component.
 
