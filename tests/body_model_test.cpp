@@ -64,7 +64,8 @@ TEST_CASE("distance to a part is zero inside and grows outside", "[body_model]")
   CHECK(m.distanceToPart(BodyPart::Head, s, {0, 0, 1.62 + 0.10 + 0.2}) == Approx(0.2));
 }
 
-TEST_CASE("a part's distance gradient matches central differences outside it, and is zero inside", "[body_model]") {
+TEST_CASE("a part's distance gradient matches central differences outside it, and is zero inside",
+          "[body_model]") {
   PartSolid s;
   s.start = Eigen::Vector3d(0.1, -0.2, 0.3);
   s.along = Eigen::Vector3d(0.05, 0.1, 0.4);
@@ -74,7 +75,8 @@ TEST_CASE("a part's distance gradient matches central differences outside it, an
   int outside = 0;
   for (int i = 0; i < 400; ++i) {
     // Points around the capsule: beside it, past either end, and inside.
-    const double t = -0.4 + 1.8 * ((i * 37) % 100) / 100.0, a = 0.1 * i, r = 0.02 + 0.002 * (i % 60);
+    const double t = -0.4 + 1.8 * ((i * 37) % 100) / 100.0, a = 0.1 * i,
+                 r = 0.02 + 0.002 * (i % 60);
     const Eigen::Vector3d u = s.along / s.len, v = u.unitOrthogonal(), w = u.cross(v);
     const Eigen::Vector3d x = s.start + t * s.along + r * (std::cos(a) * v + std::sin(a) * w);
     const Eigen::Vector3d g = s.gradient(x);
@@ -87,7 +89,8 @@ TEST_CASE("a part's distance gradient matches central differences outside it, an
       const Eigen::Vector3d e = 1e-7 * Eigen::Vector3d::Unit(k);
       central[k] = (s.distance(x + e) - s.distance(x - e)) / 2e-7;
     }
-    if (std::abs(central.norm() - 1) > 1e-3) continue;  // on a kink (an end's rim): either side's gradient
+    if (std::abs(central.norm() - 1) > 1e-3)
+      continue;  // on a kink (an end's rim): either side's gradient
     ++outside;
     CAPTURE(t, r, g.transpose(), central.transpose());
     CHECK((g - central).norm() < 1e-5);

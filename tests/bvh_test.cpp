@@ -67,17 +67,24 @@ TEST_CASE("BVH forward kinematics composes channels in the listed order", "[bvh]
 }
 
 TEST_CASE("malformed BVH files are reported with the line", "[bvh]") {
-  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 x\n}\n"), Catch::Contains("x.bvh:4") && Catch::Contains("'x' is not a number"));
-  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n}\n"), Catch::Contains("unknown channel 'Wrotation'"));
-  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 3\nFrame Time: 0.1\n1\n2\n"),
+  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 x\n}\n"),
+             Catch::Contains("x.bvh:4") && Catch::Contains("'x' is not a number"));
+  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n}\n"),
+             Catch::Contains("unknown channel 'Wrotation'"));
+  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 "
+                     "Xrotation\n}\nMOTION\nFrames: 3\nFrame Time: 0.1\n1\n2\n"),
              Catch::Contains("file ends after 2 of 3 frames"));
-  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n"),
+  CHECK_THAT(errorOf("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 "
+                     "Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n"),
              Catch::Contains("extra values"));
-  CHECK_THAT(errorOf("MOTION\n"), Catch::Contains("x.bvh:1") && Catch::Contains("expected 'HIERARCHY'"));
-  CHECK_THROWS_WITH(readBvh("/nonexistent.bvh"), Catch::Contains("/nonexistent.bvh: cannot be opened"));
+  CHECK_THAT(errorOf("MOTION\n"),
+             Catch::Contains("x.bvh:1") && Catch::Contains("expected 'HIERARCHY'"));
+  CHECK_THROWS_WITH(readBvh("/nonexistent.bvh"),
+                    Catch::Contains("/nonexistent.bvh: cannot be opened"));
 }
 
-TEST_CASE("the shared CMU clips load with their frame counts, rates and naming schemes", "[bvh][shared]") {
+TEST_CASE("the shared CMU clips load with their frame counts, rates and naming schemes",
+          "[bvh][shared]") {
   if (test::sharedDir().empty()) {
     WARN("skipped: ../shared/data is absent");
     return;
@@ -106,8 +113,9 @@ TEST_CASE("CMU clips become plausible metric Z-up motions", "[bvh][shared]") {
     WARN("skipped: ../shared/data is absent");
     return;
   }
-  for (const char* file : {"cmu_mbfriendly/12_03.bvh", "cmu_mbfriendly/131_01.bvh", "cmu_dazfriendly/02_01.bvh",
-                           "cmu_dazfriendly/07_01.bvh", "cmu_asfnames/16_01.bvh"}) {
+  for (const char* file :
+       {"cmu_mbfriendly/12_03.bvh", "cmu_mbfriendly/131_01.bvh", "cmu_dazfriendly/02_01.bvh",
+        "cmu_dazfriendly/07_01.bvh", "cmu_asfnames/16_01.bvh"}) {
     INFO(file);
     const BvhClip clip = readBvh(shared(file));
     BvhImportOptions opt;
@@ -120,7 +128,8 @@ TEST_CASE("CMU clips become plausible metric Z-up motions", "[bvh][shared]") {
     CHECK(s0[Joint::Head].z() - std::min(s0[Joint::LAnkle].z(), s0[Joint::RAnkle].z()) < 1.9);
     for (Joint j : {Joint::LKnee, Joint::RAnkle, Joint::LElbow, Joint::RWrist}) {
       double lo = 1e9, hi = 0;
-      for (const Skeleton& s : m.frames) lo = std::min(lo, s.boneLength(j)), hi = std::max(hi, s.boneLength(j));
+      for (const Skeleton& s : m.frames)
+        lo = std::min(lo, s.boneLength(j)), hi = std::max(hi, s.boneLength(j));
       CHECK(hi - lo < 0.001);
       CHECK(lo > 0.15);
     }
@@ -145,7 +154,8 @@ TEST_CASE("12_03: the T-pose frame is skipped and the walk travels about 3.9 m",
   opt.fps = 120;
   const Motion m = motionFromBvh(clip, opt);
   CHECK(m.frameCount() == 565);
-  const double travel = (m.frames.back()[Joint::Pelvis] - m.frames.front()[Joint::Pelvis]).head<2>().norm();
+  const double travel =
+      (m.frames.back()[Joint::Pelvis] - m.frames.front()[Joint::Pelvis]).head<2>().norm();
   CHECK(travel == Approx(3.9).margin(0.25));
   // Walking forwards, the subject's left hip is on the left of the direction of travel.
   int left = 0, frames = 0;
@@ -162,7 +172,8 @@ TEST_CASE("12_03: the T-pose frame is skipped and the walk travels about 3.9 m",
   opt.fps = 60;
   const Motion half = motionFromBvh(clip, opt);
   CHECK(std::abs(half.frameCount() - 283) <= 1);
-  CHECK((half.frames.back()[Joint::Pelvis] - m.frames[2 * (half.frameCount() - 1)][Joint::Pelvis]).norm() < 1e-4);  // the file says .0083333 s, not 1/120
+  CHECK((half.frames.back()[Joint::Pelvis] - m.frames[2 * (half.frameCount() - 1)][Joint::Pelvis])
+            .norm() < 1e-4);  // the file says .0083333 s, not 1/120
 }
 
 TEST_CASE("daz clips are in centimetres and skip their T-pose", "[bvh][shared]") {
@@ -183,7 +194,8 @@ TEST_CASE("daz clips are in centimetres and skip their T-pose", "[bvh][shared]")
   CHECK(m.frameCount() == 174 - rest);
   auto step = [&](int f) {
     double s = 0;
-    for (int j = 0; j < kNumJoints; ++j) s = std::max(s, (m.frames[f + 1].position[j] - m.frames[f].position[j]).norm());
+    for (int j = 0; j < kNumJoints; ++j)
+      s = std::max(s, (m.frames[f + 1].position[j] - m.frames[f].position[j]).norm());
     return s;
   };
   CHECK(step(0) < 2 * step(20));  // the first kept frame moves like the rest of the run

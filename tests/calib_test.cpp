@@ -60,7 +60,8 @@ const std::string& he4Session() {
 
 TEST_CASE("board patterns are read and their symmetry known", "[calib]") {
   CHECK(BoardSpec::parsePattern("9x6") == cv::Size(9, 6));
-  CHECK_THROWS_WITH(BoardSpec::parsePattern("9-6"), Catch::Contains("expected COLSxROWS of inner corners"));
+  CHECK_THROWS_WITH(BoardSpec::parsePattern("9-6"),
+                    Catch::Contains("expected COLSxROWS of inner corners"));
   CHECK_THROWS_WITH(BoardSpec::parsePattern("1x6"), Catch::Contains("9x6"));
   BoardSpec s = board();
   CHECK_FALSE(s.symmetric());
@@ -71,7 +72,8 @@ TEST_CASE("board patterns are read and their symmetry known", "[calib]") {
   CHECK(board().objectPoints()[10].y == Approx(0.15));
 }
 
-TEST_CASE("corners of a rendered board are found where the camera projects them, in board order", "[calib]") {
+TEST_CASE("corners of a rendered board are found where the camera projects them, in board order",
+          "[calib]") {
   Camera cam = Camera::lookAt("C1", {0, -3, 1.2}, {0, 0, 1.2}, 600, 656, 490);
   cam.dist = {-0.15, 0.05, 0, 0, 0};
   const BoardSpec spec = board();
@@ -79,8 +81,10 @@ TEST_CASE("corners of a rendered board are found where the camera projects them,
     // The board upright facing the camera (its z away from it), turned by `roll` in its plane.
     Rigid3d world_from_board;
     const Eigen::Matrix3d facing = (Eigen::Matrix3d() << 1, 0, 0, 0, 0, 1, 0, -1, 0).finished();
-    world_from_board.rotation = facing * Eigen::AngleAxisd(roll * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    world_from_board.translation = Eigen::Vector3d(0, 0, 1.2) - world_from_board.rotation * Eigen::Vector3d(0.6, 0.375, 0);
+    world_from_board.rotation =
+        facing * Eigen::AngleAxisd(roll * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    world_from_board.translation =
+        Eigen::Vector3d(0, 0, 1.2) - world_from_board.rotation * Eigen::Vector3d(0.6, 0.375, 0);
     const cv::Mat img = renderBoard(cam, spec, world_from_board);
     const std::vector<cv::Point2f> corners = findBoardCorners(img, spec);
     INFO("roll " << roll);
@@ -88,9 +92,11 @@ TEST_CASE("corners of a rendered board are found where the camera projects them,
     const auto object = spec.objectPoints();
     double worst = 0, sum = 0;
     for (std::size_t i = 0; i < corners.size(); ++i) {
-      const Eigen::Vector2d p = *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
+      const Eigen::Vector2d p =
+          *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
       // OpenCV's pixel centres are 0.5 px before voxcap's (core/camera.h).
-      const double e = (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm();
+      const double e =
+          (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm();
       worst = std::max(worst, e);
       sum += e;
     }
@@ -103,7 +109,8 @@ TEST_CASE("Zhang intrinsics recover focal length, principal point and distortion
   const Rig truth = rigPreset("he4");
   const CalibrationFolder folder = scanCalibrationFolder(he4Session());
   for (const Camera& cam : {truth.cameras[0], truth.cameras[1]}) {  // C2 has lens distortion
-    const IntrinsicsResult r = calibrateIntrinsics(cam.name, folder.intrinsics.at(cam.name), board());
+    const IntrinsicsResult r =
+        calibrateIntrinsics(cam.name, folder.intrinsics.at(cam.name), board());
     INFO(r.report());
     CHECK(r.rms_px < 0.2);
     CHECK(std::abs(r.camera.K(0, 0) / cam.K(0, 0) - 1) < 0.01);
@@ -114,14 +121,16 @@ TEST_CASE("Zhang intrinsics recover focal length, principal point and distortion
     Camera calibrated = cam;
     calibrated.K = r.camera.K;
     calibrated.dist = r.camera.dist;
-    const Eigen::Vector3d edge = cam.cam_from_world.inverse() * Eigen::Vector3d(0.4, 0.3, 1.0);  // 80% out to the corner
+    const Eigen::Vector3d edge =
+        cam.cam_from_world.inverse() * Eigen::Vector3d(0.4, 0.3, 1.0);  // 80% out to the corner
     CHECK((*calibrated.project(edge) - *cam.project(edge)).norm() < 2.0);
     CHECK(r.views.size() + r.rejected.size() + r.not_found.size() == 30);
     CHECK(r.views.size() >= 27);
   }
 }
 
-TEST_CASE("the rig's extrinsics come out within 1 degree and 1 cm, Z up on the floor board", "[calib]") {
+TEST_CASE("the rig's extrinsics come out within 1 degree and 1 cm, Z up on the floor board",
+          "[calib]") {
   const Rig truth = rigPreset("he4");
   const SessionResult r = calibrateSession(he4Session(), board());
   INFO(r.report());
@@ -131,14 +140,17 @@ TEST_CASE("the rig's extrinsics come out within 1 degree and 1 cm, Z up on the f
     INFO("camera " << cam.name);
     CHECK(angleDeg(got.cam_from_world.rotation, cam.cam_from_world.rotation) < 1.0);
     CHECK((got.centre() - cam.centre()).norm() < 0.01);
-    WARN("calibrated " << cam.name << ": centre off by " << (got.centre() - cam.centre()).norm() * 1000 << " mm, axes by "
-                       << angleDeg(got.cam_from_world.rotation, cam.cam_from_world.rotation) << " degrees");
+    WARN("calibrated " << cam.name << ": centre off by "
+                       << (got.centre() - cam.centre()).norm() * 1000 << " mm, axes by "
+                       << angleDeg(got.cam_from_world.rotation, cam.cam_from_world.rotation)
+                       << " degrees");
     CHECK(std::abs(got.K(0, 0) / cam.K(0, 0) - 1) < 0.01);
     CHECK(r.rig.rms_px.at(cam.name) < 0.3);
   }
 }
 
-TEST_CASE("a camera that does not see the floor board is chained in through shared views", "[calib]") {
+TEST_CASE("a camera that does not see the floor board is chained in through shared views",
+          "[calib]") {
   test::TempDir dir;
   fs::copy(he4Session(), dir.file("s"), fs::copy_options::recursive);
   fs::remove(dir.file("s/floor/C3.png"));
@@ -153,8 +165,9 @@ TEST_CASE("a camera that does not see the floor board is chained in through shar
   CHECK((c3.centre() - truth.cameras[2].centre()).norm() < 0.01);
   // Without the shared views C3 cannot be placed, and the error says what to record.
   fs::remove_all(dir.file("s/views"));
-  CHECK_THROWS_WITH(calibrateSession(dir.file("s"), board(), {}, truth.cameras),
-                    Catch::Contains("camera(s) C3 see neither the floor board nor a board view shared"));
+  CHECK_THROWS_WITH(
+      calibrateSession(dir.file("s"), board(), {}, truth.cameras),
+      Catch::Contains("camera(s) C3 see neither the floor board nor a board view shared"));
 }
 
 TEST_CASE("calibrate check passes the true rig and names a camera that moved", "[calib]") {
@@ -167,11 +180,14 @@ TEST_CASE("calibrate check passes the true rig and names a camera that moved", "
   // Pan C2 by half a degree about its own centre (a knock on the tripod head).
   Camera& c2 = rig.cameras[1];
   const Eigen::Vector3d centre = c2.centre();
-  c2.cam_from_world.rotation = Eigen::AngleAxisd(0.5 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * c2.cam_from_world.rotation;
+  c2.cam_from_world.rotation =
+      Eigen::AngleAxisd(0.5 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+      c2.cam_from_world.rotation;
   c2.cam_from_world.translation = -(c2.cam_from_world.rotation * centre);
   const RigCheck moved = checkRig(rig, he4Session(), board());
   CHECK(moved.camera_rms_px.at("C2") > 1.0);
-  CHECK_THAT(moved.report(), Catch::Contains("camera C2 reprojects the board") && Catch::Contains("has it moved"));
+  CHECK_THAT(moved.report(),
+             Catch::Contains("camera C2 reprojects the board") && Catch::Contains("has it moved"));
 }
 
 TEST_CASE("common calibration mistakes get messages that say what to fix", "[calib]") {
@@ -185,7 +201,8 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
                           Catch::Contains("A board of 9x6 inner corners is found there"));
   }
   SECTION("too few views") {
-    const IntrinsicsResult r = calibrateIntrinsics("C1", {images.begin(), images.begin() + 6}, board());
+    const IntrinsicsResult r =
+        calibrateIntrinsics("C1", {images.begin(), images.begin() + 6}, board());
     CHECK_THAT(r.report(), Catch::Contains("only 6 usable views"));
   }
   SECTION("a symmetric board") {
@@ -195,15 +212,19 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
     std::vector<BoardView> views;
     for (int i = 0; i < 5; ++i) {
       Rigid3d cam_from_board;
-      cam_from_board.rotation = Eigen::AngleAxisd(0.3 * (i - 2), Eigen::Vector3d::UnitY()).toRotationMatrix();
+      cam_from_board.rotation =
+          Eigen::AngleAxisd(0.3 * (i - 2), Eigen::Vector3d::UnitY()).toRotationMatrix();
       cam_from_board.translation = Eigen::Vector3d(-0.5 + 0.1 * i, -0.4, 3.0);
       const Rigid3d world_from_cam = cam.cam_from_world.inverse();
-      const Rigid3d world_from_board{world_from_cam.rotation * cam_from_board.rotation, world_from_cam * cam_from_board.translation};
-      views.push_back({"sym_" + std::to_string(i), findBoardCorners(renderBoard(cam, sym, world_from_board), sym)});
+      const Rigid3d world_from_board{world_from_cam.rotation * cam_from_board.rotation,
+                                     world_from_cam * cam_from_board.translation};
+      views.push_back({"sym_" + std::to_string(i),
+                       findBoardCorners(renderBoard(cam, sym, world_from_board), sym)});
       REQUIRE(views.back().corners.size() == 48);
     }
     const IntrinsicsResult r = calibrateFromViews("C1", {656, 490}, views, sym);
-    CHECK_THAT(r.report(), Catch::Contains("is symmetric") && Catch::Contains("one even and one odd"));
+    CHECK_THAT(r.report(),
+               Catch::Contains("is symmetric") && Catch::Contains("one even and one odd"));
   }
   SECTION("square size in millimetres instead of metres") {
     BoardSpec mm = board();
@@ -213,30 +234,39 @@ TEST_CASE("common calibration mistakes get messages that say what to fix", "[cal
   }
   SECTION("an outlier view is rejected") {
     std::vector<BoardView> views;
-    for (const std::string& path : images) views.push_back({path, findBoardCorners(cv::imread(path, cv::IMREAD_GRAYSCALE), board())});
-    for (cv::Point2f& p : views[3].corners) p += cv::Point2f(static_cast<float>(std::sin(p.y) * 4), static_cast<float>(std::cos(p.x) * 4));
+    for (const std::string& path : images)
+      views.push_back({path, findBoardCorners(cv::imread(path, cv::IMREAD_GRAYSCALE), board())});
+    for (cv::Point2f& p : views[3].corners)
+      p +=
+          cv::Point2f(static_cast<float>(std::sin(p.y) * 4), static_cast<float>(std::cos(p.x) * 4));
     const IntrinsicsResult r = calibrateFromViews("C1", {656, 490}, views, board());
     REQUIRE(r.rejected.size() == 1);
     CHECK(r.rejected[0].name == images[3]);
     CHECK(r.rms_px < 0.2);
   }
-  CHECK_THROWS_WITH(scanCalibrationFolder(he4Session() + "/intrinsics"), Catch::Contains("floor: not found"));
+  CHECK_THROWS_WITH(scanCalibrationFolder(he4Session() + "/intrinsics"),
+                    Catch::Contains("floor: not found"));
 }
 
-TEST_CASE("a ChArUco board calibrates intrinsics too, and counts when only partly in view", "[calib][charuco]") {
+TEST_CASE("a ChArUco board calibrates intrinsics too, and counts when only partly in view",
+          "[calib][charuco]") {
   const BoardSpec spec = BoardSpec::charuco({10, 7}, 0.15, 0.11, "DICT_5X5_100");
   CHECK(spec.inner_corners == cv::Size(9, 6));
   CHECK_FALSE(spec.symmetric());
-  CHECK_THROWS_WITH(BoardSpec::charuco({10, 7}, 0.15, 0.11, "DICT_9X9_1"), Catch::Contains("valid: DICT_4X4_50"));
-  CHECK_THROWS_WITH(BoardSpec::charuco({30, 20}, 0.15, 0.11, "DICT_4X4_50"), Catch::Contains("more than DICT_4X4_50 holds"));
+  CHECK_THROWS_WITH(BoardSpec::charuco({10, 7}, 0.15, 0.11, "DICT_9X9_1"),
+                    Catch::Contains("valid: DICT_4X4_50"));
+  CHECK_THROWS_WITH(BoardSpec::charuco({30, 20}, 0.15, 0.11, "DICT_4X4_50"),
+                    Catch::Contains("more than DICT_4X4_50 holds"));
   const Camera cam = rigPreset("he4").cameras[1];  // with lens distortion
   // Half the board outside the image: the corners that are seen are found, the others are NaN.
   Rigid3d cam_from_board;
   cam_from_board.rotation = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix();
   cam_from_board.translation = Eigen::Vector3d(0.1, -0.5, 2.2);
   const Rigid3d world_from_cam = cam.cam_from_world.inverse();
-  const Rigid3d world_from_board{world_from_cam.rotation * cam_from_board.rotation, world_from_cam * cam_from_board.translation};
-  const std::vector<cv::Point2f> corners = findBoardCorners(renderBoard(cam, spec, world_from_board), spec);
+  const Rigid3d world_from_board{world_from_cam.rotation * cam_from_board.rotation,
+                                 world_from_cam * cam_from_board.translation};
+  const std::vector<cv::Point2f> corners =
+      findBoardCorners(renderBoard(cam, spec, world_from_board), spec);
   REQUIRE(corners.size() == 54);
   const int seen = cornersSeen(corners);
   CHECK(seen >= 12);
@@ -245,8 +275,11 @@ TEST_CASE("a ChArUco board calibrates intrinsics too, and counts when only partl
   double worst = 0;
   for (std::size_t i = 0; i < corners.size(); ++i) {
     if (!cornerSeen(corners[i])) continue;
-    const Eigen::Vector2d p = *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
-    worst = std::max(worst, (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm());
+    const Eigen::Vector2d p =
+        *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
+    worst = std::max(
+        worst,
+        (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm());
   }
   CHECK(worst < 0.5);
 
@@ -254,11 +287,13 @@ TEST_CASE("a ChArUco board calibrates intrinsics too, and counts when only partl
   Rig one;
   one.cameras = {cam};
   writeSyntheticSession(one, spec, dir.file("s"), 15, 3, 0);
-  const IntrinsicsResult r = calibrateIntrinsics(cam.name, scanCalibrationFolder(dir.file("s")).intrinsics.at(cam.name), spec);
+  const IntrinsicsResult r = calibrateIntrinsics(
+      cam.name, scanCalibrationFolder(dir.file("s")).intrinsics.at(cam.name), spec);
   INFO(r.report());
   CHECK(r.views.size() >= 12);
   CHECK(std::abs(r.camera.K(0, 0) / cam.K(0, 0) - 1) < 0.01);
   CHECK(std::abs(r.camera.K(0, 2) - cam.K(0, 2)) < 0.01 * cam.width);
   CHECK(std::abs(r.camera.K(1, 2) - cam.K(1, 2)) < 0.01 * cam.height);
-  WARN("ChArUco intrinsics of " << cam.name << ": fx " << r.camera.K(0, 0) << " (true " << cam.K(0, 0) << "), RMS " << r.rms_px << " px");
+  WARN("ChArUco intrinsics of " << cam.name << ": fx " << r.camera.K(0, 0) << " (true "
+                                << cam.K(0, 0) << "), RMS " << r.rms_px << " px");
 }

@@ -21,7 +21,8 @@ TEST_CASE("project() agrees with cv::projectPoints to 1e-6 px, with distortion",
   const Camera cam = distortedCamera();
   cv::Mat K(3, 3, CV_64F), dist(1, 5, CV_64F), R(3, 3, CV_64F), rvec, tvec(3, 1, CV_64F);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) K.at<double>(i, j) = cam.K(i, j), R.at<double>(i, j) = cam.cam_from_world.rotation(i, j);
+    for (int j = 0; j < 3; ++j)
+      K.at<double>(i, j) = cam.K(i, j), R.at<double>(i, j) = cam.cam_from_world.rotation(i, j);
     tvec.at<double>(i) = cam.cam_from_world.translation(i);
   }
   for (int i = 0; i < 5; ++i) dist.at<double>(i) = cam.dist[i];
@@ -49,7 +50,8 @@ TEST_CASE("points behind the camera do not project", "[camera]") {
 
 TEST_CASE("the ray of a pixel passes through the world point that projects there", "[camera]") {
   const Camera cam = distortedCamera();
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(-0.8, 0.6, 0.2), Eigen::Vector3d(0, 0, 1)}) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.3, -0.2, 1.4), Eigen::Vector3d(-0.8, 0.6, 0.2),
+                                   Eigen::Vector3d(0, 0, 1)}) {
     const auto px = cam.project(p);
     REQUIRE(px);
     const Ray r = cam.ray(*px);

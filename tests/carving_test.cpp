@@ -24,10 +24,13 @@ Rig domeRig(int n, int size = 320) {
   for (int i = 0; i < n; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / n;
     const double a = i * M_PI * (3.0 - std::sqrt(5.0));
-    const Eigen::Vector3d dir(std::sqrt(1 - z * z) * std::cos(a), std::sqrt(1 - z * z) * std::sin(a), z);
+    const Eigen::Vector3d dir(std::sqrt(1 - z * z) * std::cos(a),
+                              std::sqrt(1 - z * z) * std::sin(a), z);
     // Avoid a camera looking straight down the world Z axis (its "right" vector is undefined).
-    const Eigen::Vector3d d = std::fabs(dir.z()) > 0.99 ? Eigen::Vector3d(0.14, 0, dir.z()).normalized() : dir;
-    rig.cameras.push_back(test::lookAtCamera("C" + std::to_string(i), target + 3.0 * d, target, 1.1 * size, size, size));
+    const Eigen::Vector3d d =
+        std::fabs(dir.z()) > 0.99 ? Eigen::Vector3d(0.14, 0, dir.z()).normalized() : dir;
+    rig.cameras.push_back(test::lookAtCamera("C" + std::to_string(i), target + 3.0 * d, target,
+                                             1.1 * size, size, size));
   }
   return rig;
 }
@@ -39,7 +42,8 @@ std::vector<cv::Mat> render(const Rig& rig, const test::Scene& scene) {
 }
 
 // Every voxel whose whole cube lies inside `shape` is in `cloud`.
-bool keepsInterior(const LabelledCloud& cloud, const VoxelGrid& grid, const test::Shape& shape, int* count) {
+bool keepsInterior(const LabelledCloud& cloud, const VoxelGrid& grid, const test::Shape& shape,
+                   int* count) {
   std::set<std::tuple<int, int, int>> kept;
   for (const VoxelPoint& p : cloud)
     kept.emplace(static_cast<int>(std::floor((p.x - grid.origin().x()) / grid.voxelSize())),
@@ -53,7 +57,8 @@ bool keepsInterior(const LabelledCloud& cloud, const VoxelGrid& grid, const test
         const Eigen::Vector3d c = grid.centre(i, j, k);
         bool inside = true;
         for (int corner = 0; corner < 8 && inside; ++corner)
-          inside = shape.contains(c + Eigen::Vector3d(corner & 1 ? h : -h, corner & 2 ? h : -h, corner & 4 ? h : -h));
+          inside = shape.contains(
+              c + Eigen::Vector3d(corner & 1 ? h : -h, corner & 2 ? h : -h, corner & 4 ? h : -h));
         if (!inside) continue;
         ++*count;
         if (!kept.count({i, j, k})) return false;
@@ -63,7 +68,8 @@ bool keepsInterior(const LabelledCloud& cloud, const VoxelGrid& grid, const test
 
 }  // namespace
 
-TEST_CASE("a carved sphere has the analytic volume at 1 cm and keeps every inside voxel", "[carving]") {
+TEST_CASE("a carved sphere has the analytic volume at 1 cm and keeps every inside voxel",
+          "[carving]") {
   const Rig rig = domeRig(16);
   const test::Sphere sphere({0.02, -0.03, 1.0}, 0.30);
   const test::Scene scene{std::make_shared<test::Sphere>(sphere)};
@@ -99,17 +105,22 @@ TEST_CASE("a carved cylinder has the analytic volume at 1 cm", "[carving]") {
   CHECK(keepsInterior(cloud, grid, cyl, &inside));
 }
 
-TEST_CASE("the look-up table carver agrees with projecting every voxel, lens distortion included", "[carving]") {
+TEST_CASE("the look-up table carver agrees with projecting every voxel, lens distortion included",
+          "[carving]") {
   const Rig rig = test::ringRig(4, 3.5, 2.0, 328, 245, /*distort=*/true);
-  const test::Scene scene{std::make_shared<test::Sphere>(Eigen::Vector3d(0.1, 0, 1.1), 0.25),
-                          std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(-0.1, 0.05), 0.12, 0.1, 1.0)};
+  const test::Scene scene{
+      std::make_shared<test::Sphere>(Eigen::Vector3d(0.1, 0, 1.1), 0.25),
+      std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(-0.1, 0.05), 0.12, 0.1, 1.0)};
   const VoxelGrid grid(Box3d{{-0.6, -0.6, 0.0}, {0.6, 0.6, 1.6}}, 0.02);
   const auto masks = render(rig, scene);
   for (int min_views : {0, 3}) {
     LabelledCloud fast, slow;
     Carver(LookupTable::build(rig, grid)).carve(masks, {}, min_views, fast);
     carveNaive(rig, grid, masks, min_views, slow);
-    auto key = [](const VoxelPoint& p) { return std::make_tuple(std::lround(p.x * 1000), std::lround(p.y * 1000), std::lround(p.z * 1000)); };
+    auto key = [](const VoxelPoint& p) {
+      return std::make_tuple(std::lround(p.x * 1000), std::lround(p.y * 1000),
+                             std::lround(p.z * 1000));
+    };
     std::set<std::tuple<long, long, long>> a, b;
     for (const auto& p : fast) a.insert(key(p));
     for (const auto& p : slow) b.insert(key(p));
@@ -121,7 +132,8 @@ TEST_CASE("the look-up table carver agrees with projecting every voxel, lens dis
 TEST_CASE("labelled carving gives each part's voxels its label", "[carving]") {
   const Rig rig = test::ringRig(4, 3.5, 1.0, 320, 240);
   const test::Sphere head({0, 0, 1.45}, 0.15, 1), body({0, 0, 0.9}, 0.3, 2);
-  const test::Scene scene{std::make_shared<test::Sphere>(head), std::make_shared<test::Sphere>(body)};
+  const test::Scene scene{std::make_shared<test::Sphere>(head),
+                          std::make_shared<test::Sphere>(body)};
   std::vector<cv::Mat> masks, labels;
   for (const Camera& cam : rig.cameras) {
     masks.push_back(test::renderMask(cam, scene));
@@ -182,9 +194,11 @@ TEST_CASE("the look-up table is cached on disk keyed by rig and grid", "[carving
   CHECK(loaded);
   for (int c = 0; c < 3; ++c)
     for (int blk = 0; blk < grid.blockCount(); blk += 7)
-      for (int v = 0; v < LookupTable::kVoxelsPerBlock; v += 13) CHECK(a.pixel(c, blk, v) == b.pixel(c, blk, v));
+      for (int v = 0; v < LookupTable::kVoxelsPerBlock; v += 13)
+        CHECK(a.pixel(c, blk, v) == b.pixel(c, blk, v));
   rig.cameras[0].K(0, 0) += 1.0;
-  CHECK(LookupTable::key(rig, grid) != LookupTable::key(test::ringRig(3, 3.5, 2.0, 200, 150), grid));
+  CHECK(LookupTable::key(rig, grid) !=
+        LookupTable::key(test::ringRig(3, 3.5, 2.0, 200, 150), grid));
   LookupTable::loadOrBuild(rig, grid, dir.path(), &loaded);
   CHECK_FALSE(loaded);
 }
@@ -200,7 +214,8 @@ TEST_CASE("the capture volume comes from rig.yaml or from what every camera sees
   CHECK(captureVolume(rig).max.x() == 1.0);
 }
 
-TEST_CASE("carve.sfs carves labelled silhouettes and its PCD dump reloads with labels", "[carving]") {
+TEST_CASE("carve.sfs carves labelled silhouettes and its PCD dump reloads with labels",
+          "[carving]") {
   test::TempDir dir;
   Rig rig = test::ringRig(4, 3.5, 1.0, 240, 180);
   rig.volume = Box3d{{-0.5, -0.5, 0.4}, {0.5, 0.5, 1.7}};
@@ -240,18 +255,22 @@ TEST_CASE("carve.sfs carves labelled silhouettes and its PCD dump reloads with l
   CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("option 'voxel_size' must be > 0"));
 }
 
-TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the carver's half-offset grid, and componentIds names each voxel's", "[carving]") {
+TEST_CASE(
+    "largestComponent keeps the biggest 26-connected blob of voxels on the carver's half-offset "
+    "grid, and componentIds names each voxel's",
+    "[carving]") {
   // Centres half a cell off the multiples of 2 cm, as the carver writes them (-1.59, -1.57, ...).
   const double size = 0.02;
   LabelledCloud cloud;
   auto add = [&](int i, int j, int k, std::uint32_t label) {
     VoxelPoint v;
-    v.x = static_cast<float>((i + 0.5) * size), v.y = static_cast<float>((j + 0.5) * size), v.z = static_cast<float>((k + 0.5) * size);
+    v.x = static_cast<float>((i + 0.5) * size), v.y = static_cast<float>((j + 0.5) * size),
+    v.z = static_cast<float>((k + 0.5) * size);
     v.label = label;
     cloud.push_back(v);
   };
-  // The subject: a 5x5x5 block from cell -3 (where rounding p / size gives -3, -1, 0, ...: neighbours
-  // two apart) and a diagonal chain that touches it only at corners.
+  // The subject: a 5x5x5 block from cell -3 (where rounding p / size gives -3, -1, 0, ...:
+  // neighbours two apart) and a diagonal chain that touches it only at corners.
   for (int i = -3; i < 2; ++i)
     for (int j = -3; j < 2; ++j)
       for (int k = 0; k < 5; ++k) add(i, j, k, 2);
@@ -263,7 +282,8 @@ TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the
   const LabelledCloud kept = largestComponent(cloud, test::gridOf(cloud, size));
   CHECK(kept.size() == 125 + 4);
   CHECK(std::none_of(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 9; }));
-  CHECK(std::count_if(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 5; }) == 4);
+  CHECK(std::count_if(kept.begin(), kept.end(), [](const VoxelPoint& v) { return v.label == 5; }) ==
+        4);
   CHECK(largestComponent(LabelledCloud(), test::gridOf(cloud, size)).empty());
   // Every voxel's island: the block with its chain, and the phantom.
   std::vector<int> sizes;
@@ -273,6 +293,7 @@ TEST_CASE("largestComponent keeps the biggest 26-connected blob of voxels on the
   CHECK(sizes[island.front()] == 125 + 4);
   CHECK(sizes[island.back()] == 27);
   int misplaced = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i) misplaced += (island[i] == island.back()) != (cloud[i].label == 9);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    misplaced += (island[i] == island.back()) != (cloud[i].label == 9);
   CHECK(misplaced == 0);
 }

@@ -33,8 +33,12 @@ TEST_CASE("voxcap stages lists stages with their options", "[cli]") {
   CHECK_THAT(r.output, Catch::Contains("silhouette.load") && Catch::Contains("min_cameras") &&
                            Catch::Contains("frame set -> silhouette set"));
   // What a stage reads beside its input.
-  CHECK_THAT(r.output, Catch::Contains("init.silhouette  (labelled cloud -> pose; also reads the frame's silhouette set)"));
-  CHECK_THAT(r.output, Catch::Contains("run sinks") && Catch::Contains("poses.bvh poses.trc poses.json stage_ms.png"));
+  CHECK_THAT(
+      r.output,
+      Catch::Contains(
+          "init.silhouette  (labelled cloud -> pose; also reads the frame's silhouette set)"));
+  CHECK_THAT(r.output, Catch::Contains("run sinks") &&
+                           Catch::Contains("poses.bvh poses.trc poses.json stage_ms.png"));
 }
 
 TEST_CASE("voxcap validate names the problem and exits non-zero", "[cli]") {
@@ -42,7 +46,8 @@ TEST_CASE("voxcap validate names the problem and exits non-zero", "[cli]") {
   std::ofstream(dir.file("bad.yaml")) << "- type: silhouette.load\n  treshold: 3\n";
   const Result r = run("validate " + dir.file("bad.yaml"));
   CHECK(r.code != 0);
-  CHECK_THAT(r.output, Catch::Contains("bad.yaml:1") && Catch::Contains("unknown option 'treshold'") &&
+  CHECK_THAT(r.output, Catch::Contains("bad.yaml:1") &&
+                           Catch::Contains("unknown option 'treshold'") &&
                            Catch::Contains("valid options: threshold, min_cameras"));
   std::ofstream(dir.file("good.yaml")) << "- type: silhouette.load\n";
   CHECK(run("validate " + dir.file("good.yaml")).code == 0);
@@ -62,12 +67,14 @@ TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
       est.write(f, b);
     }
   }
-  const Result r = run("eval --truth " + dir.file("truth.csv") + " --estimate " + dir.file("est.csv") + " --out " + dir.file("ev"));
+  const Result r = run("eval --truth " + dir.file("truth.csv") + " --estimate " +
+                       dir.file("est.csv") + " --out " + dir.file("ev"));
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("mean error 10.0 mm over 5 frames"));
   CHECK(std::filesystem::exists(dir.file("ev/eval.json")));
   CHECK(std::filesystem::exists(dir.file("ev/error_over_frames.png")));
-  const Result bad = run("eval --truth " + dir.file("none.csv") + " --estimate " + dir.file("est.csv"));
+  const Result bad =
+      run("eval --truth " + dir.file("none.csv") + " --estimate " + dir.file("est.csv"));
   CHECK(bad.code != 0);
   CHECK_THAT(bad.output, Catch::Contains("none.csv: cannot be opened"));
 }
@@ -81,16 +88,18 @@ TEST_CASE("voxcap run on a fixture dataset writes run.json and refuses a bad ove
     for (const Camera& cam : rig.cameras) f.push_back(test::renderMask(cam, scene));
   test::writeDataset(dir.file("ds"), rig, masks);
   std::ofstream(dir.file("p.yaml")) << "- type: silhouette.load\n";
-  const Result ok = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") + " --out " + dir.file("out") + " --quiet");
+  const Result ok = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") + " --out " +
+                        dir.file("out") + " --quiet");
   CHECK(ok.code == 0);
   CHECK_THAT(ok.output, Catch::Contains("3 frames (3 ok, 0 failed"));
   CHECK(std::filesystem::exists(dir.file("out/run.json")));
-  const Result bad = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") + " --out " + dir.file("out2") +
-                         " --silhouette.load.thresh=4");
+  const Result bad = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") + " --out " +
+                         dir.file("out2") + " --silhouette.load.thresh=4");
   CHECK(bad.code != 0);
   CHECK_THAT(bad.output, Catch::Contains("has no option 'thresh'"));
   CHECK_FALSE(std::filesystem::exists(dir.file("out2/run.json")));
-  const Result nods = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("nothing") + " --out " + dir.file("out3"));
+  const Result nods = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("nothing") +
+                          " --out " + dir.file("out3"));
   CHECK(nods.code != 0);
   CHECK_THAT(nods.output, Catch::Contains("dataset folder not found"));
 }
@@ -111,10 +120,12 @@ std::string slurp(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an uninterrupted run", "[cli][resume]") {
+TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an uninterrupted run",
+          "[cli][resume]") {
   test::TempDir dir;
   const std::string ds = dir.file("ds");
-  REQUIRE(run("synth --motion builtin:combo --rig tri3 --frames 150 --quiet --out " + ds).code == 0);
+  REQUIRE(run("synth --motion builtin:combo --rig tri3 --frames 150 --quiet --out " + ds).code ==
+          0);
   const std::string pipeline = test::sourceDir() + "/pipelines/track.yaml";
   const std::string common = "run " + pipeline + " --dataset " + ds + " --quiet --out ";
   REQUIRE(run(common + dir.file("whole")).code == 0);
@@ -122,11 +133,14 @@ TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an un
   // Start a second run in the background and kill it (SIGKILL: no clean-up at all) once it is
   // well into the sequence.
   const std::string killed = dir.file("killed");
-  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + common + killed + " >/dev/null 2>&1 & echo $! > " +
-                       dir.file("pid") + ")").c_str()) == 0);
+  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + common + killed +
+                       " >/dev/null 2>&1 & echo $! > " + dir.file("pid") + ")")
+                          .c_str()) == 0);
   const std::string partial = killed + "/joints.csv.partial";
   // Well in: 40 frames done and a checkpoint written (about a second into the run).
-  for (int i = 0; i < 600 && (lineCount(partial) < 40 || !std::filesystem::exists(killed + "/.voxcap-checkpoint")); ++i)
+  for (int i = 0; i < 600 && (lineCount(partial) < 40 ||
+                              !std::filesystem::exists(killed + "/.voxcap-checkpoint"));
+       ++i)
     std::system("sleep 0.1");
   REQUIRE(std::system(("kill -9 $(cat " + dir.file("pid") + ")").c_str()) == 0);
   std::system("sleep 0.3");
@@ -151,50 +165,64 @@ TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an un
   CHECK_THAT(other.output, Catch::Contains("is from another run"));
 }
 
-TEST_CASE("own footage end to end: frames and a rig in, silhouettes out, poses tracked", "[cli][import]") {
+TEST_CASE("own footage end to end: frames and a rig in, silhouettes out, poses tracked",
+          "[cli][import]") {
   test::TempDir dir;
   const std::string d = dir.path();
   REQUIRE(run("synth --images --quiet --rig tri3 --frames 40 --out " + d + "/truth").code == 0);
   // What a user has: a rig.yaml and a folder of frames per camera, no masks.
   std::string videos;
   for (const char* cam : {"C1", "C2", "C3"})
-    videos += std::string(" --video ") + cam + "=" + d + "/truth/" + cam + "/image --background " + cam + "=" + d + "/truth/" + cam +
-              "/background.png";
-  const Result imported = run("import video --quiet --rig " + d + "/truth/rig.yaml" + videos + " --out " + d + "/mine");
+    videos += std::string(" --video ") + cam + "=" + d + "/truth/" + cam + "/image --background " +
+              cam + "=" + d + "/truth/" + cam + "/background.png";
+  const Result imported =
+      run("import video --quiet --rig " + d + "/truth/rig.yaml" + videos + " --out " + d + "/mine");
   INFO(imported.output);
   REQUIRE(imported.code == 0);
   CHECK_THAT(imported.output, Catch::Contains("40 frames x 3 cameras (0 camera frames missing)"));
   CHECK(std::filesystem::exists(d + "/mine/C2/silhouette/000039.png"));
-  const Result tracked = run("run " + test::sourceDir() + "/pipelines/track.yaml --quiet --dataset " + d + "/mine --out " + d + "/run");
+  const Result tracked =
+      run("run " + test::sourceDir() + "/pipelines/track.yaml --quiet --dataset " + d +
+          "/mine --out " + d + "/run");
   INFO(tracked.output);
   REQUIRE(tracked.code == 0);
-  const Result eval = run("eval --truth " + d + "/truth/joints.csv --estimate " + d + "/run/joints.csv");
+  const Result eval =
+      run("eval --truth " + d + "/truth/joints.csv --estimate " + d + "/run/joints.csv");
   INFO(eval.output);
   REQUIRE(eval.code == 0);
   CHECK_THAT(eval.output, Catch::Contains("40 frames"));
 
   CHECK_THAT(run("import video --rig " + d + "/truth/rig.yaml --video C1 --out " + d + "/x").output,
              Catch::Contains("--video 'C1': expected CAMERA=VALUE"));
-  CHECK_THAT(run("import video --rig " + d + "/truth/rig.yaml --video C1=" + d + "/truth/C1/image --offset C5=2 --out " + d + "/x").output,
+  CHECK_THAT(run("import video --rig " + d + "/truth/rig.yaml --video C1=" + d +
+                 "/truth/C1/image --offset C5=2 --out " + d + "/x")
+                 .output,
              Catch::Contains("--offset names camera 'C5', which has no --video"));
 }
 
-TEST_CASE("voxcap calibrate on a rendered session writes a rig that its check passes", "[cli][calib]") {
+TEST_CASE("voxcap calibrate on a rendered session writes a rig that its check passes",
+          "[cli][calib]") {
   test::TempDir dir;
   const std::string d = dir.path();
-  REQUIRE(run("calibrate synth --rig tri3 --views 15 --square 0.15 --out " + d + "/session").code == 0);
-  const Result cal = run("calibrate --images " + d + "/session --square 0.15 --out " + d + "/rig.yaml");
+  REQUIRE(run("calibrate synth --rig tri3 --views 15 --square 0.15 --out " + d + "/session").code ==
+          0);
+  const Result cal =
+      run("calibrate --images " + d + "/session --square 0.15 --out " + d + "/rig.yaml");
   INFO(cal.output);
   REQUIRE(cal.code == 0);
-  CHECK_THAT(cal.output, Catch::Contains("RMS reprojection error") && Catch::Contains("C3: from the floor board"));
+  CHECK_THAT(cal.output, Catch::Contains("RMS reprojection error") &&
+                             Catch::Contains("C3: from the floor board"));
   CHECK(std::filesystem::exists(d + "/calibration/floor_axes_C1.png"));
-  const Result check = run("calibrate check --rig " + d + "/rig.yaml --images " + d + "/session --square 0.15");
+  const Result check =
+      run("calibrate check --rig " + d + "/rig.yaml --images " + d + "/session --square 0.15");
   INFO(check.output);
   CHECK(check.code == 0);
   // The rig of another setup does not pass.
-  const Result other = run("calibrate check --rig " + d + "/session/true_rig.yaml --images " + d + "/session --square 0.2");
+  const Result other = run("calibrate check --rig " + d + "/session/true_rig.yaml --images " + d +
+                           "/session --square 0.2");
   CHECK(other.code == 3);
   CHECK_THAT(other.output, Catch::Contains("has it moved"));
-  CHECK_THAT(run("calibrate --images " + d + "/session --pattern 9by6 --out " + d + "/r.yaml").output,
-             Catch::Contains("expected COLSxROWS"));
+  CHECK_THAT(
+      run("calibrate --images " + d + "/session --pattern 9by6 --out " + d + "/r.yaml").output,
+      Catch::Contains("expected COLSxROWS"));
 }

@@ -49,7 +49,8 @@ TEST_CASE("a dropped camera frame is reported and the other cameras remain", "[d
   CHECK(f.silhouette(1).empty());
   CHECK_FALSE(f.silhouette(2).empty());
   REQUIRE(f.problems().size() == 1);
-  CHECK_THAT(f.problem(1), Catch::Contains("C2/silhouette/000001.png") && Catch::Contains("missing"));
+  CHECK_THAT(f.problem(1),
+             Catch::Contains("C2/silhouette/000001.png") && Catch::Contains("missing"));
 }
 
 TEST_CASE("wrong-size and corrupt frames are reported, not fatal", "[dataset]") {
@@ -57,7 +58,8 @@ TEST_CASE("wrong-size and corrupt frames are reported, not fatal", "[dataset]") 
   const std::string path = makeDataset(dir);
   cv::imwrite(path + "/C1/silhouette/000002.png", cv::Mat(50, 60, CV_8UC1, cv::Scalar(0)));
   {
-    std::ofstream(path + "/C3/silhouette/000002.png", std::ios::binary | std::ios::trunc) << "\x89PNG\r\n garbage";
+    std::ofstream(path + "/C3/silhouette/000002.png", std::ios::binary | std::ios::trunc)
+        << "\x89PNG\r\n garbage";
   }
   auto ds = Dataset::open(path);
   const FrameSet f = ds->frame(2);
@@ -72,9 +74,11 @@ TEST_CASE("wrong-size and corrupt frames are reported, not fatal", "[dataset]") 
     std::ifstream good(path + "/C2/silhouette/000003.png", std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(good)), {});
     good.close();
-    std::ofstream(path + "/C2/silhouette/000003.png", std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+    std::ofstream(path + "/C2/silhouette/000003.png", std::ios::binary | std::ios::trunc)
+        << bytes.substr(0, bytes.size() / 2);
     fs::create_directories(path + "/C1/image");
-    std::ofstream(path + "/C1/image/000003.jpg", std::ios::binary) << "\xff\xd8\xff\xe0 not really a JPEG";
+    std::ofstream(path + "/C1/image/000003.jpg", std::ios::binary)
+        << "\xff\xd8\xff\xe0 not really a JPEG";
   }
   const FrameSet f3 = ds->frame(3);
   CHECK(f3.silhouette(1).empty());

@@ -20,7 +20,8 @@ namespace {
 PoseTrack trackOf(const Motion& m) {
   PoseTrack t;
   t.fps = m.fps;
-  for (int f = 0; f < m.frameCount(); ++f) t.frames.push_back({f, m.frames[f], 0.5 + 0.001 * f, f % 50 == 0, std::nullopt});
+  for (int f = 0; f < m.frameCount(); ++f)
+    t.frames.push_back({f, m.frames[f], 0.5 + 0.001 * f, f % 50 == 0, std::nullopt});
   return t;
 }
 
@@ -39,7 +40,8 @@ double roundTripError(const PoseTrack& track) {
   for (std::size_t f = 0; f < track.frames.size(); ++f)
     for (int j = 0; j < kNumJoints; ++j)
       if (track.frames[f].pose.valid[j])
-        worst = std::max(worst, (back.frames[f].position[j] - track.frames[f].pose.position[j]).norm());
+        worst =
+            std::max(worst, (back.frames[f].position[j] - track.frames[f].pose.position[j]).norm());
   return worst;
 }
 
@@ -56,14 +58,16 @@ TEST_CASE("a BVH export reads back to the same joints within 5 mm", "[exports]")
   CHECK(clip.fps() == Approx(60).epsilon(1e-6));
 }
 
-TEST_CASE("a BVH export of a real clip with a bending spine reads back within 5 mm", "[exports][shared]") {
+TEST_CASE("a BVH export of a real clip with a bending spine reads back within 5 mm",
+          "[exports][shared]") {
   if (test::sharedDir().empty()) {
     WARN("skipped: ../shared/data is absent");
     return;
   }
   BvhImportOptions opt;
   opt.fps = 60;
-  Motion m = motionFromBvh(readBvh(test::sharedDir() + "/data/mocap/cmu_mbfriendly/131_01.bvh"), opt);
+  Motion m =
+      motionFromBvh(readBvh(test::sharedDir() + "/data/mocap/cmu_mbfriendly/131_01.bvh"), opt);
   m.frames.resize(200);
   const PoseTrack track = trackOf(m);
   // The clip's own 15-joint skeleton is not rigid (its neck-to-shoulder and neck-to-head spans
@@ -83,15 +87,19 @@ TEST_CASE("a BVH export of a real clip with a bending spine reads back within 5 
       const Joint joint = static_cast<Joint>(j);
       worst_mm = std::max(worst_mm, 1000 * (a[joint] - b[joint]).norm());
       if (joint == Joint::Pelvis || joint == Joint::LHip || joint == Joint::RHip) continue;
-      const Eigen::Vector3d da = a[joint] - a[jointParent(joint)], db = b[joint] - b[jointParent(joint)];
-      worst_deg = std::max(worst_deg, std::acos(std::clamp(da.normalized().dot(db.normalized()), -1.0, 1.0)) * 180 / M_PI);
+      const Eigen::Vector3d da = a[joint] - a[jointParent(joint)],
+                            db = b[joint] - b[jointParent(joint)];
+      worst_deg = std::max(
+          worst_deg,
+          std::acos(std::clamp(da.normalized().dot(db.normalized()), -1.0, 1.0)) * 180 / M_PI);
     }
   }
   CHECK(worst_deg < 0.5);
   CHECK(worst_mm < 60);
 }
 
-TEST_CASE("frames without a pose repeat the last pose in BVH and stay empty in TRC and JSON", "[exports]") {
+TEST_CASE("frames without a pose repeat the last pose in BVH and stay empty in TRC and JSON",
+          "[exports]") {
   PoseTrack t = trackOf(builtinMotion("walk", 30, 60));
   t.frames[10].pose = Skeleton();
   t.frames[0].pose = Skeleton();

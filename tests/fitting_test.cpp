@@ -1,5 +1,6 @@
 // The articulated fit (modules/fitting): the distance field of a voxel set, and the whole-body fit
-// of the cylinder model, on voxels made from the model itself (the truth is the pose they were made at).
+// of the cylinder model, on voxels made from the model itself (the truth is the pose they were made
+// at).
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
 #include <array>
@@ -24,11 +25,15 @@ using test::solidCylinder;
 
 }  // namespace
 
-TEST_CASE("the distance field is the exact Euclidean distance to the nearest voxel, less half a voxel", "[tracking]") {
+TEST_CASE(
+    "the distance field is the exact Euclidean distance to the nearest voxel, less half a voxel",
+    "[tracking]") {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> cell(-10, 10);
   std::vector<Eigen::Vector3f> voxels;
-  for (int i = 0; i < 40; ++i) voxels.emplace_back(0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f);
+  for (int i = 0; i < 40; ++i)
+    voxels.emplace_back(0.02f * cell(rng) + 0.01f, 0.02f * cell(rng) + 0.01f,
+                        0.02f * cell(rng) + 0.01f);
   // A far bound past every distance sampled, and the default one (0.16 m), under which the
   // transform is truncated.
   const double far = GENERATE(0.3, 0.16);
@@ -43,7 +48,8 @@ TEST_CASE("the distance field is the exact Euclidean distance to the nearest vox
   // At cell centres the transform is exact; between them it interpolates a 1-Lipschitz function.
   std::uniform_real_distribution<double> u(-0.35, 0.35);
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d centre(0.02 * cell(rng) + 0.01, 0.02 * cell(rng) + 0.01, 0.02 * cell(rng) + 0.01);
+    const Eigen::Vector3d centre(0.02 * cell(rng) + 0.01, 0.02 * cell(rng) + 0.01,
+                                 0.02 * cell(rng) + 0.01);
     CHECK(field.distance(centre) == Approx(expected(centre)).margin(1e-5));
     const Eigen::Vector3d x(u(rng), u(rng), u(rng));
     CHECK(std::abs(field.distance(x) - expected(x)) < 0.02);
@@ -76,7 +82,9 @@ std::vector<cv::Mat> voxelMasks(const Rig& rig, const std::vector<Eigen::Vector3
     for (const auto& v : voxels)
       if (const auto px = cam.project(v.cast<double>()); px && cam.inImage(*px))
         cv::circle(m, cv::Point(static_cast<int>(px->x()), static_cast<int>(px->y())),
-                   static_cast<int>(std::ceil(0.6 * cam.K(0, 0) * 0.02 / cam.toCamera(v.cast<double>()).z())), 255, cv::FILLED);
+                   static_cast<int>(
+                       std::ceil(0.6 * cam.K(0, 0) * 0.02 / cam.toCamera(v.cast<double>()).z())),
+                   255, cv::FILLED);
     masks.push_back(m);
   }
   return masks;
@@ -84,16 +92,19 @@ std::vector<cv::Mat> voxelMasks(const Rig& rig, const std::vector<Eigen::Vector3
 
 }  // namespace
 
-TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bones unchanged", "[tracking]") {
+TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bones unchanged",
+          "[tracking]") {
   const Skeleton truth = walkFrame(20);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const auto voxels = modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
-  // Start: the body 4 cm aside, the left arm swung 20 degrees forward, the right knee bent 20 degrees.
+  // Start: the body 4 cm aside, the left arm swung 20 degrees forward, the right knee bent 20
+  // degrees.
   Skeleton start = truth;
   for (auto& p : start.position) p += Eigen::Vector3d(0.03, -0.025, 0.0);
   auto swing = [&](Joint pivot, std::initializer_list<Joint> moved, double degrees) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
     for (Joint j : moved) start.set(j, start[pivot] + R * (start[j] - start[pivot]));
   };
   swing(Joint::LShoulder, {Joint::LElbow, Joint::LWrist}, 20);
@@ -110,26 +121,32 @@ TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bo
   CHECK(poseErrorMm(truth, pose) < 10.0);
   for (int j = 0; j < kNumJoints; ++j)
     if (static_cast<Joint>(j) != Joint::Pelvis)
-      CHECK(pose.boneLength(static_cast<Joint>(j)) == Approx(truth.boneLength(static_cast<Joint>(j))).epsilon(1e-6));
+      CHECK(pose.boneLength(static_cast<Joint>(j)) ==
+            Approx(truth.boneLength(static_cast<Joint>(j))).epsilon(1e-6));
 }
 
 TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") {
-  // The fit starts with the right forearm folded into the torso, where the two-sided terms alone are
-  // content (inside voxels; the forearm's own voxels beyond their reach). The penetration term must
-  // push it out (where to is the other terms' and the tracker's business: here, with the forearm's
-  // voxels out of reach, it comes out wherever the push sends it).
+  // The fit starts with the right forearm folded into the torso, where the two-sided terms alone
+  // are content (inside voxels; the forearm's own voxels beyond their reach). The penetration term
+  // must push it out (where to is the other terms' and the tracker's business: here, with the
+  // forearm's voxels out of reach, it comes out wherever the push sends it).
   const Skeleton truth = walkFrame(0);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   Skeleton folded = truth;
-  const Eigen::Vector3d into_torso = (truth[Joint::Pelvis] + 0.3 * (truth[Joint::Neck] - truth[Joint::Pelvis]) - truth[Joint::RElbow]).normalized();
-  folded.set(Joint::RWrist, truth[Joint::RElbow] + into_torso * (truth[Joint::RWrist] - truth[Joint::RElbow]).norm());
+  const Eigen::Vector3d into_torso =
+      (truth[Joint::Pelvis] + 0.3 * (truth[Joint::Neck] - truth[Joint::Pelvis]) -
+       truth[Joint::RElbow])
+          .normalized();
+  folded.set(Joint::RWrist, truth[Joint::RElbow] +
+                                into_torso * (truth[Joint::RWrist] - truth[Joint::RElbow]).norm());
   const auto voxels = modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
-  auto axisGap = [&](const Skeleton& s) {  // distance of the wrist from the torso axis, in torso radii
-    const Eigen::Vector3d a = s[Joint::Neck], d = s[Joint::Pelvis] - s[Joint::Neck];
-    const double t = std::clamp((s[Joint::RWrist] - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    return (s[Joint::RWrist] - (a + t * d)).norm() / model.cylinder(BodyPart::Torso).radius;
-  };
+  auto axisGap =
+      [&](const Skeleton& s) {  // distance of the wrist from the torso axis, in torso radii
+        const Eigen::Vector3d a = s[Joint::Neck], d = s[Joint::Pelvis] - s[Joint::Neck];
+        const double t = std::clamp((s[Joint::RWrist] - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        return (s[Joint::RWrist] - (a + t * d)).norm() / model.cylinder(BodyPart::Torso).radius;
+      };
   REQUIRE(axisGap(folded) < 0.6);
   Skeleton pose = folded;
   ArticulatedFitOptions o;
@@ -144,9 +161,10 @@ TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") 
   CHECK(axisGap(unguarded) < 0.6);
 }
 
-
-TEST_CASE("the articulated fit's cost tells crossed legs from the true ones, and leaves uncrossed legs alone",
-          "[tracking]") {
+TEST_CASE(
+    "the articulated fit's cost tells crossed legs from the true ones, and leaves uncrossed legs "
+    "alone",
+    "[tracking]") {
   // Mid-stride the knees and ankles are far apart; swapped (each thigh reaching across to the other
   // leg's knee) the legs still lie in leg voxels, and the two-sided terms hardly tell them apart.
   const Skeleton truth = walkFrame(15);
@@ -162,8 +180,9 @@ TEST_CASE("the articulated fit's cost tells crossed legs from the true ones, and
   const double knees = (truth[Joint::LKnee] - truth[Joint::RKnee]).dot(left);
   const double ankles = (truth[Joint::LAnkle] - truth[Joint::RAnkle]).dot(left);
   ArticulatedFitOptions defaults;
-  const double m = defaults.crossing_margin;  // crossing by less is allowed (feet set down on one line)
-  REQUIRE(knees > m + 0.03);  // the true legs are side by side, the left one on the left
+  const double m =
+      defaults.crossing_margin;  // crossing by less is allowed (feet set down on one line)
+  REQUIRE(knees > m + 0.03);     // the true legs are side by side, the left one on the left
   REQUIRE(ankles > m + 0.03);
   auto cost = [&](Skeleton pose, double weight) {
     ArticulatedFitOptions o;
@@ -176,7 +195,8 @@ TEST_CASE("the articulated fit's cost tells crossed legs from the true ones, and
   // The crossed one pays for how far each joint lies across, beyond the margin.
   const double penalty = cost(crossed, 4.0) - cost(crossed, 0.0);
   CAPTURE(cost(truth, 0.0), cost(crossed, 0.0), penalty);
-  CHECK(penalty == Approx(4.0 * ((knees - m) * (knees - m) + (ankles - m) * (ankles - m))).epsilon(1e-6));
+  CHECK(penalty ==
+        Approx(4.0 * ((knees - m) * (knees - m) + (ankles - m) * (ankles - m))).epsilon(1e-6));
   CHECK(cost(crossed, 4.0) > cost(truth, 4.0) + 0.5 * penalty);
 }
 
@@ -186,8 +206,10 @@ TEST_CASE("the distance from a segment to a viewing ray matches dense sampling",
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::Vector3d a(u(rng), u(rng), u(rng));
     // Every fifth segment is parallel to its ray (the closed form's degenerate case).
-    const Ray ray{Eigen::Vector3d(u(rng), u(rng), u(rng)), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()};
-    const Eigen::Vector3d b = trial % 5 == 0 ? Eigen::Vector3d(a + 0.7 * ray.direction) : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Ray ray{Eigen::Vector3d(u(rng), u(rng), u(rng)),
+                  Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()};
+    const Eigen::Vector3d b = trial % 5 == 0 ? Eigen::Vector3d(a + 0.7 * ray.direction)
+                                             : Eigen::Vector3d(u(rng), u(rng), u(rng));
     double best = 1e9;
     for (int k = 0; k <= 4000; ++k) {
       const Eigen::Vector3d p = a + (k / 4000.0) * (b - a) - ray.origin;
@@ -197,10 +219,13 @@ TEST_CASE("the distance from a segment to a viewing ray matches dense sampling",
   }
 }
 
-TEST_CASE("silhouette rays pass through their masks' pixels, about max_rays of them, none from a camera left out",
-          "[tracking]") {
+TEST_CASE(
+    "silhouette rays pass through their masks' pixels, about max_rays of them, none from a camera "
+    "left out",
+    "[tracking]") {
   const Rig rig = test::ringRig(4);
-  const test::Scene scene{std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(0.1, -0.1), 0.25, 0.0, 1.8)};
+  const test::Scene scene{
+      std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(0.1, -0.1), 0.25, 0.0, 1.8)};
   std::vector<cv::Mat> masks;
   for (const Camera& cam : rig.cameras) masks.push_back(test::renderMask(cam, scene));
   masks[2] = cv::Mat();  // C3 left out
@@ -223,11 +248,12 @@ TEST_CASE("silhouette rays pass through their masks' pixels, about max_rays of t
   for (int c : {0, 1, 3}) CHECK(per_camera[c] > 100);
 }
 
-TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the voxel terms prefer", "[tracking]") {
+TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the voxel terms prefer",
+          "[tracking]") {
   // A visual hull from few cameras has phantom volume beside the body. Here: the true body's voxels
   // plus a phantom blob, thicker than a forearm, where the right forearm would be bent 50 degrees
-  // forward. The voxel terms rate the bent forearm better (it explains the blob and lies in voxels);
-  // the silhouettes (the true voxels' projections) are covered only by the straight one.
+  // forward. The voxel terms rate the bent forearm better (it explains the blob and lies in
+  // voxels); the silhouettes (the true voxels' projections) are covered only by the straight one.
   const Skeleton truth = walkFrame(0);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const Eigen::Vector3d up = (truth[Joint::Neck] - truth[Joint::Pelvis]).normalized();
@@ -255,7 +281,9 @@ TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the vo
   CAPTURE(cost(truth, {}), cost(bent, {}), cost(truth, rays), cost(bent, rays));
   REQUIRE(cost(bent, {}) < cost(truth, {}));  // the premise: voxels alone prefer the phantom
   CHECK(cost(truth, rays) < cost(bent, rays));
-  auto wristError = [&](const Skeleton& s) { return (s[Joint::RWrist] - truth[Joint::RWrist]).norm(); };
+  auto wristError = [&](const Skeleton& s) {
+    return (s[Joint::RWrist] - truth[Joint::RWrist]).norm();
+  };
   ArticulatedFitOptions o;
   o.iterations = 25;
   Skeleton with_rays = bent, without = bent;
@@ -272,7 +300,9 @@ TEST_CASE("model points outside the carved volume are not asked to lie near voxe
   const Skeleton truth = walkFrame(10);
   const BodyModel model = BodyModel::fromSkeleton(truth);
   const Eigen::Vector3d elbow = truth[Joint::RElbow], wrist = truth[Joint::RWrist];
-  const int k = std::abs(wrist.x() - elbow.x()) > std::abs(wrist.y() - elbow.y()) ? 0 : 1;  // the axis it reaches along most
+  const int k = std::abs(wrist.x() - elbow.x()) > std::abs(wrist.y() - elbow.y())
+                    ? 0
+                    : 1;  // the axis it reaches along most
   const double edge = 0.5 * (elbow[k] + wrist[k]);
   const bool beyond_max = wrist[k] > elbow[k];
   Box3d volume{Eigen::Vector3d::Constant(-10), Eigen::Vector3d::Constant(10)};
@@ -294,7 +324,8 @@ TEST_CASE("model points outside the carved volume are not asked to lie near voxe
   CHECK(wristMoved(charged) > 0.04);  // charged for the missing voxels, the forearm is pulled in
 }
 
-TEST_CASE("with the floor set, model points below the volume's floor are asked to lie near voxels", "[tracking]") {
+TEST_CASE("with the floor set, model points below the volume's floor are asked to lie near voxels",
+          "[tracking]") {
   // The model sunk 12 cm: its shins' ends pass below the floor, under the lowest voxels. Exempt as
   // outside the volume they cost nothing; with `floor` set they cost their distance to the voxels.
   const Skeleton truth = walkFrame(10);
@@ -328,7 +359,8 @@ TEST_CASE("the distance field's gradient is its interpolant's", "[tracking]") {
   std::uniform_real_distribution<double> offset(-0.15, 0.15);
   int compared = 0;
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d x = voxels[rng() % voxels.size()].cast<double>() + Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
+    const Eigen::Vector3d x = voxels[rng() % voxels.size()].cast<double>() +
+                              Eigen::Vector3d(offset(rng), offset(rng), offset(rng));
     Eigen::Vector3d gradient;
     const double d = field.distance(x, &gradient);
     CHECK(d == field.distance(x));
@@ -348,7 +380,8 @@ TEST_CASE("the distance field's gradient is its interpolant's", "[tracking]") {
   CHECK(compared > 100);
 }
 
-TEST_CASE("the segment-to-ray distance's gradient moves its closest point away from the ray", "[tracking]") {
+TEST_CASE("the segment-to-ray distance's gradient moves its closest point away from the ray",
+          "[tracking]") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int i = 0; i < 100; ++i) {
@@ -368,7 +401,8 @@ TEST_CASE("the segment-to-ray distance's gradient moves its closest point away f
   }
 }
 
-TEST_CASE("one step with the analytic Jacobian moves the model as the forward-difference one does", "[tracking]") {
+TEST_CASE("one step with the analytic Jacobian moves the model as the forward-difference one does",
+          "[tracking]") {
   // Every term active: voxels, model samples, silhouette rays, an arm in the torso (penetration),
   // crossed knees and the twist; a limb held.
   const Skeleton truth = walkFrame(20);
@@ -379,9 +413,13 @@ TEST_CASE("one step with the analytic Jacobian moves the model as the forward-di
   const std::vector<Ray> rays = silhouetteRays(rig.cameras, voxelMasks(rig, voxels));
   Skeleton start = truth;
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  for (auto& p : start.position) p = truth[Joint::Pelvis] + turn * (p - truth[Joint::Pelvis]) + Eigen::Vector3d(0.03, -0.02, 0.01);
-  auto swing = [&](Joint pivot, std::initializer_list<Joint> moved, double degrees, const Eigen::Vector3d& axis) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
+  for (auto& p : start.position)
+    p = truth[Joint::Pelvis] + turn * (p - truth[Joint::Pelvis]) +
+        Eigen::Vector3d(0.03, -0.02, 0.01);
+  auto swing = [&](Joint pivot, std::initializer_list<Joint> moved, double degrees,
+                   const Eigen::Vector3d& axis) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
     for (Joint j : moved) start.set(j, start[pivot] + R * (start[j] - start[pivot]));
   };
   swing(Joint::LShoulder, {Joint::LElbow, Joint::LWrist}, 25, Eigen::Vector3d::UnitY());
@@ -405,16 +443,22 @@ TEST_CASE("one step with the analytic Jacobian moves the model as the forward-di
     apart = std::max(apart, (a.position[j] - n.position[j]).norm());
   }
   CAPTURE(moved, apart, fa.cost_after, fn.cost_after);
-  CHECK(moved > 0.02);   // a real step, not a standstill
+  CHECK(moved > 0.02);          // a real step, not a standstill
   CHECK(apart < 0.05 * moved);  // the same step, to a few per cent (the min over parts has kinks)
   CHECK(fa.cost_after == Approx(fn.cost_after).epsilon(0.05));
   // The held leg turns only with the body: its angles to the torso axis and at the knee stay.
-  auto angle = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v) { return std::acos(u.normalized().dot(v.normalized())); };
+  auto angle = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    return std::acos(u.normalized().dot(v.normalized()));
+  };
   for (const Skeleton* s : {&a, &n}) {
     const Skeleton& p = *s;
     CHECK(angle(p[Joint::RKnee] - p[Joint::RHip], p[Joint::Neck] - p[Joint::Pelvis]) ==
-          Approx(angle(start[Joint::RKnee] - start[Joint::RHip], start[Joint::Neck] - start[Joint::Pelvis])).margin(1e-6));
+          Approx(angle(start[Joint::RKnee] - start[Joint::RHip],
+                       start[Joint::Neck] - start[Joint::Pelvis]))
+              .margin(1e-6));
     CHECK(angle(p[Joint::RAnkle] - p[Joint::RKnee], p[Joint::RKnee] - p[Joint::RHip]) ==
-          Approx(angle(start[Joint::RAnkle] - start[Joint::RKnee], start[Joint::RKnee] - start[Joint::RHip])).margin(1e-6));
+          Approx(angle(start[Joint::RAnkle] - start[Joint::RKnee],
+                       start[Joint::RKnee] - start[Joint::RHip]))
+              .margin(1e-6));
   }
 }

@@ -17,11 +17,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// BVH seeds: a short export of a built-in motion, the same cut in half, and with a wrong frame count.
+// BVH seeds: a short export of a built-in motion, the same cut in half, and with a wrong frame
+// count.
 std::vector<std::string> bvhSeeds() {
   voxcap::PoseTrack track;
   const voxcap::Motion m = voxcap::builtinMotion("walk", 3, 60);
-  for (int f = 0; f < m.frameCount(); ++f) track.frames.push_back({f, m.frames[f], 0.0, false, std::nullopt});
+  for (int f = 0; f < m.frameCount(); ++f)
+    track.frames.push_back({f, m.frames[f], 0.0, false, std::nullopt});
   const std::string good = voxcap::bvhText(track);
   std::string wrong_count = good;
   wrong_count.replace(wrong_count.find("Frames: 3"), 9, "Frames: 4");
@@ -52,7 +54,9 @@ int runCorpus(const std::string& reader, bool (*parse)(const std::string&), int*
 
 TEST_CASE("every fuzz corpus input is accepted or refused with a clear error", "[fuzz]") {
   const std::pair<const char*, bool (*)(const std::string&)> readers[] = {
-      {"rig", voxcap::fuzz::rigYaml}, {"bvh", voxcap::fuzz::bvh}, {"joints_csv", voxcap::fuzz::jointsCsv},
+      {"rig", voxcap::fuzz::rigYaml},
+      {"bvh", voxcap::fuzz::bvh},
+      {"joints_csv", voxcap::fuzz::jointsCsv},
       {"pipeline", voxcap::fuzz::pipelineYaml}};
   for (const auto& [name, parse] : readers) {
     INFO(name);

@@ -1,6 +1,7 @@
 // Importers (modules/importers): HumanEva .cal / .ofs from hand-written files, checked against the
-// toolkit's projection formula as ../shared/data/humaneva-formats.md describes it; recordings (videos,
-// image folders, offsets) into datasets, checked against the synthetic frames they were made from.
+// toolkit's projection formula as ../shared/data/humaneva-formats.md describes it; recordings
+// (videos, image folders, offsets) into datasets, checked against the synthetic frames they were
+// made from.
 
 #include <catch2/catch.hpp>
 
@@ -53,10 +54,12 @@ void writeVideo(const std::string& path, const std::vector<cv::Mat>& frames) {
 
 }  // namespace
 
-TEST_CASE("a HumanEva .cal camera projects world points where the toolkit's formula does", "[importers]") {
+TEST_CASE("a HumanEva .cal camera projects world points where the toolkit's formula does",
+          "[importers]") {
   const BouguetCalibration cal = parseBouguetCal(kCal, "C1.cal");
   const Camera cam = cameraFromBouguet(cal, "C1", 640, 480);
-  // The rotation was rounded to 7 digits in the file; the importer's nearest rotation differs by ~1e-7.
+  // The rotation was rounded to 7 digits in the file; the importer's nearest rotation differs by
+  // ~1e-7.
   int checked = 0;
   for (double x = -1000; x <= 1000; x += 500)
     for (double y = -1000; y <= 1000; y += 500)
@@ -64,7 +67,8 @@ TEST_CASE("a HumanEva .cal camera projects world points where the toolkit's form
         const Eigen::Vector2d expected = toolkitProject({x, y, z});
         const auto ours = cam.project(Eigen::Vector3d(x, y, z) / 1000.0);
         REQUIRE(ours);
-        if (expected.x() < 0 || expected.y() < 0 || expected.x() > 640 || expected.y() > 480) continue;
+        if (expected.x() < 0 || expected.y() < 0 || expected.x() > 640 || expected.y() > 480)
+          continue;
         // voxcap puts pixel centres at +0.5 (core/camera.h): the same point of the image.
         CHECK((*ours - Eigen::Vector2d(0.5, 0.5) - expected).norm() < 1e-3);
         ++checked;
@@ -84,20 +88,25 @@ TEST_CASE("a HumanEva .cal camera projects world points where the toolkit's form
 }
 
 TEST_CASE("malformed .cal and .ofs files are named with what is wrong", "[importers]") {
-  CHECK_THROWS_WITH(parseBouguetCal("1 2 3", "S2/Calibration_Data/C1.cal"),
-                    Catch::Contains("C1.cal: has 3 numbers, expected 22") && Catch::Contains("fc(2) cc(2)"));
+  CHECK_THROWS_WITH(
+      parseBouguetCal("1 2 3", "S2/Calibration_Data/C1.cal"),
+      Catch::Contains("C1.cal: has 3 numbers, expected 22") && Catch::Contains("fc(2) cc(2)"));
   std::string bad = kCal;
   bad.replace(bad.find("322.4"), 5, "32x.4");
   CHECK_THROWS_WITH(parseBouguetCal(bad, "C1.cal"), Catch::Contains("'32x.4' is not a number"));
-  CHECK_THROWS_WITH(parseBouguetCal("1 1 0 0 0 0 0 0 0 0 2 0 0 0 1 0 0 0 1 0 0 0", "C2.cal"), Catch::Contains("R is not a rotation"));
-  CHECK_THROWS_WITH(parseOfs("1 2", "x.ofs"), Catch::Contains("x.ofs: has 2 numbers, expected 3: IM_ST MC_ST MC_SC"));
+  CHECK_THROWS_WITH(parseBouguetCal("1 1 0 0 0 0 0 0 0 0 2 0 0 0 1 0 0 0 1 0 0 0", "C2.cal"),
+                    Catch::Contains("R is not a rotation"));
+  CHECK_THROWS_WITH(parseOfs("1 2", "x.ofs"),
+                    Catch::Contains("x.ofs: has 2 numbers, expected 3: IM_ST MC_ST MC_SC"));
   CHECK_THROWS_WITH(parseOfs("1 2 0", "x.ofs"), Catch::Contains("MC_SC"));
 }
 
-TEST_CASE(".ofs files synchronise the cameras to the nearest frame of the same mocap instant", "[importers]") {
+TEST_CASE(".ofs files synchronise the cameras to the nearest frame of the same mocap instant",
+          "[importers]") {
   // C1's image 5 is mocap frame 11; C2 started recording 3 frames later (its image 2 is mocap 11),
   // C3 is half a frame off.
-  const SyncOffsets c1 = parseOfs("5 11 2", "C1.ofs"), c2 = parseOfs("2 11 2", "C2.ofs"), c3 = parseOfs("1 10 2", "C3.ofs");
+  const SyncOffsets c1 = parseOfs("5 11 2", "C1.ofs"), c2 = parseOfs("2 11 2", "C2.ofs"),
+                    c3 = parseOfs("1 10 2", "C3.ofs");
   CHECK(c1.mocapIndex(7) == 15);
   CHECK(c1.imageIndex(15) == 7);
   const CameraSync s = synchroniseCameras({c1, c2, c3}, 1);
@@ -110,7 +119,8 @@ TEST_CASE(".ofs files synchronise the cameras to the nearest frame of the same m
   CHECK(synchroniseCameras({c1, c2}, 1).max_residual == 0);
 }
 
-TEST_CASE("a HumanEva-layout subject folder imports into a dataset that matches its source", "[importers][synth]") {
+TEST_CASE("a HumanEva-layout subject folder imports into a dataset that matches its source",
+          "[importers][synth]") {
   test::TempDir dir;
   SynthOptions o;
   o.frames = 24;
@@ -123,28 +133,33 @@ TEST_CASE("a HumanEva-layout subject folder imports into a dataset that matches 
   // S9 in HumanEva's layout: .cal per camera, .ofs per camera, an AVI per camera whose recording
   // started `lead[c]` frames before the synchronised sequence, and an empty-scene AVI.
   const fs::path s9 = dir.file("S9");
-  for (const char* d : {"Calibration_Data", "Sync_Data", "Image_Data"}) fs::create_directories(s9 / d);
+  for (const char* d : {"Calibration_Data", "Sync_Data", "Image_Data"})
+    fs::create_directories(s9 / d);
   const int lead[3] = {2, 5, 0};
   for (int c = 0; c < 3; ++c) {
     const Camera& cam = truth->rig().cameras[c];
     const BouguetCalibration cal = bouguetFromCamera(cam);
     std::ostringstream text;
     text.precision(17);
-    text << cal.fc.x() << " " << cal.fc.y() << "\n" << cal.cc.x() << " " << cal.cc.y() << "\n" << cal.alpha_c << "\n";
+    text << cal.fc.x() << " " << cal.fc.y() << "\n"
+         << cal.cc.x() << " " << cal.cc.y() << "\n"
+         << cal.alpha_c << "\n";
     for (double k : cal.kc) text << k << " ";
     text << "\n";
     for (int i = 0; i < 9; ++i) text << cal.R(i / 3, i % 3) << (i % 3 == 2 ? "\n" : " ");
     text << cal.T_mm.x() << " " << cal.T_mm.y() << " " << cal.T_mm.z() << "\n";
     writeText((s9 / "Calibration_Data" / (cam.name + ".cal")).string(), text.str());
     // Image numbers start at 1 (MATLAB); image lead+1 is mocap frame 100 for every camera.
-    writeText((s9 / "Sync_Data" / ("Walking_1_(" + cam.name + ").ofs")).string(), std::to_string(lead[c] + 1) + " 100 2\n");
+    writeText((s9 / "Sync_Data" / ("Walking_1_(" + cam.name + ").ofs")).string(),
+              std::to_string(lead[c] + 1) + " 100 2\n");
     std::vector<cv::Mat> frames, background;
     const cv::Mat bg = cv::imread(dir.file("truth/" + cam.name + "/background.png"));
     for (int i = 0; i < lead[c]; ++i) frames.push_back(bg);  // frames before the sequence
     std::string problem;
     for (int f = 0; f < 24; ++f) frames.push_back(truth->loadImage(c, f, problem));
     writeVideo((s9 / "Image_Data" / ("Walking_1_(" + cam.name + ").avi")).string(), frames);
-    writeVideo((s9 / "Image_Data" / ("Background_1_(" + cam.name + ").avi")).string(), {bg, bg, bg});
+    writeVideo((s9 / "Image_Data" / ("Background_1_(" + cam.name + ").avi")).string(),
+               {bg, bg, bg});
   }
   // A fourth camera with calibration but no video is skipped, not fatal.
   fs::copy_file(s9 / "Calibration_Data" / "C1.cal", s9 / "Calibration_Data" / "C9.cal");
@@ -172,13 +187,15 @@ TEST_CASE("a HumanEva-layout subject folder imports into a dataset that matches 
     double sum = 0;
     for (int f = 0; f < 24; ++f) {
       std::string problem;
-      const cv::Mat mine = ds->loadSilhouette(c, f, problem), theirs = truth->loadSilhouette(c, f, problem);
+      const cv::Mat mine = ds->loadSilhouette(c, f, problem),
+                    theirs = truth->loadSilhouette(c, f, problem);
       REQUIRE_FALSE(mine.empty());
       const double iou = maskIoU(mine, theirs);
       sum += iou;
       if (f == 0) continue;
       const cv::Mat previous = truth->loadSilhouette(c, f - 1, problem);
-      if (maskIoU(theirs, previous) < 0.95) CHECK(iou > maskIoU(mine, previous));  // where the subject moved
+      if (maskIoU(theirs, previous) < 0.95)
+        CHECK(iou > maskIoU(mine, previous));  // where the subject moved
     }
     INFO("camera " << c);
     CHECK(sum / 24 > 0.95);  // through MJPG compression
@@ -190,13 +207,15 @@ TEST_CASE("a HumanEva-layout subject folder imports into a dataset that matches 
   CHECK_THAT(json, Catch::Contains("\"mocap_index_of_frame_0\": 100"));
 
   imp.cameras = {"C1", "C9"};
-  CHECK_THROWS_WITH(importHumanEva(imp), Catch::Contains("Sync_Data/Walking_1_(C9).ofs: not found for camera C9"));
+  CHECK_THROWS_WITH(importHumanEva(imp),
+                    Catch::Contains("Sync_Data/Walking_1_(C9).ofs: not found for camera C9"));
   imp.cameras.clear();
   imp.sequence = "Jog_1";
   CHECK_THROWS_WITH(importHumanEva(imp), Catch::Contains("no camera has all of"));
 }
 
-TEST_CASE("a recording with a missing frame and a camera offset imports the rest", "[importers][synth]") {
+TEST_CASE("a recording with a missing frame and a camera offset imports the rest",
+          "[importers][synth]") {
   test::TempDir dir;
   SynthOptions o;
   o.frames = 8;
@@ -212,21 +231,26 @@ TEST_CASE("a recording with a missing frame and a camera offset imports the rest
     const fs::path src = dir.file(std::string("rec_") + cam);
     fs::create_directories(src);
     const int shift = std::string(cam) == "C2" ? 1 : 0;
-    if (shift) fs::copy_file(dir.file(std::string("truth/") + cam + "/background.png"), src / "shot_0000.png");
+    if (shift)
+      fs::copy_file(dir.file(std::string("truth/") + cam + "/background.png"),
+                    src / "shot_0000.png");
     for (int f = 0; f < 8; ++f) {
       if (std::string(cam) == "C2" && f == 3) continue;
       char name[32];
       std::snprintf(name, sizeof(name), "shot_%04d.png", f + shift);
-      fs::copy_file(dir.file(std::string("truth/") + cam + "/image/" + frameFileName(f)), src / name);
+      fs::copy_file(dir.file(std::string("truth/") + cam + "/image/" + frameFileName(f)),
+                    src / name);
     }
-    rec.recordings.push_back({cam, src.string(), shift, dir.file(std::string("truth/") + cam + "/background.png")});
+    rec.recordings.push_back(
+        {cam, src.string(), shift, dir.file(std::string("truth/") + cam + "/background.png")});
   }
   rec.out = dir.file("ds");
   const ImportSummary s = importRecording(rec);
   CHECK(s.frames == 8);
   CHECK(s.camera_frames_missing == 1);
   REQUIRE(s.problems.size() == 1);
-  CHECK_THAT(s.problems[0], Catch::Contains("camera C2, frame 3") && Catch::Contains("gap in the numbering"));
+  CHECK_THAT(s.problems[0],
+             Catch::Contains("camera C2, frame 3") && Catch::Contains("gap in the numbering"));
   const auto truth = Dataset::open(dir.file("truth"));
   const auto ds = Dataset::open(dir.file("ds"));
   for (int c = 0; c < 3; ++c)
@@ -242,9 +266,11 @@ TEST_CASE("a recording with a missing frame and a camera offset imports the rest
     }
   cv::imwrite(dir.file("small.png"), cv::Mat(10, 10, CV_8UC3, cv::Scalar(0)));
   rec.recordings[0].background = dir.file("small.png");
-  CHECK_THROWS_WITH(importRecording(rec), Catch::Contains("small.png: background is 10x10 but camera C1 is 656x490"));
+  CHECK_THROWS_WITH(importRecording(rec),
+                    Catch::Contains("small.png: background is 10x10 but camera C1 is 656x490"));
   rec.recordings[1].source = dir.file("nothing");
   CHECK_THROWS_WITH(importRecording(rec), Catch::Contains("nothing: not found"));
   rec.recordings[1].camera = "C7";
-  CHECK_THROWS_WITH(importRecording(rec), Catch::Contains("camera 'C7' is not in the rig (cameras: C1, C2, C3)"));
+  CHECK_THROWS_WITH(importRecording(rec),
+                    Catch::Contains("camera 'C7' is not in the rig (cameras: C1, C2, C3)"));
 }

@@ -20,13 +20,15 @@ struct Forced {
 };
 
 const Forced kForced[] = {
-    {InitCheck::Upright, "check_neck_above_pelvis", "1"},       // the neck a whole height above the pelvis
+    {InitCheck::Upright, "check_neck_above_pelvis",
+     "1"},  // the neck a whole height above the pelvis
     {InitCheck::KneeAbovePelvis, "check_knee_above_pelvis", "-0.5"},
     {InitCheck::FootOnFloor, "check_lowest_ankle", "0"},
     {InitCheck::KneesApart, "check_knee_spacing", "1"},
     {InitCheck::ShinsDown, "check_shin_down_cos", "1"},
-    {InitCheck::KneesForward, "check_knees_back", "-0.5"},     // every knee counts as behind its line
-    {InitCheck::LegsSides, "check_legs_swapped_cost", "1000"},  // any swapped fit is "clearly better"
+    {InitCheck::KneesForward, "check_knees_back", "-0.5"},  // every knee counts as behind its line
+    {InitCheck::LegsSides, "check_legs_swapped_cost",
+     "1000"},  // any swapped fit is "clearly better"
 };
 
 // A walking frame the initialisation accepts with the default checks (init_test's fit_from case).
@@ -34,7 +36,8 @@ constexpr int kGoodFrame = 21;
 
 }  // namespace
 
-TEST_CASE("each refusal check refuses the initialisation through init.silhouette, by its own name", "[init]") {
+TEST_CASE("each refusal check refuses the initialisation through init.silhouette, by its own name",
+          "[init]") {
   const test::RenderedFrames capture(rigPreset("he4"));
   const auto walk = builtinMotion("walk", 60, 60);
   auto attempt = [&](const char* option, const char* value) {
@@ -52,16 +55,20 @@ TEST_CASE("each refusal check refuses the initialisation through init.silhouette
     CAPTURE(f.option);
     const auto [pose, log] = attempt(f.option, f.value);
     CHECK(pose.pose.empty());
-    CHECK_THAT(log, Catch::Contains("frame 21 not usable: " + std::string(initCheckName(f.check)) + ":"));
+    CHECK_THAT(
+        log, Catch::Contains("frame 21 not usable: " + std::string(initCheckName(f.check)) + ":"));
   }
 }
 
-TEST_CASE("each refusal check refuses a re-initialisation through track.hierarchical, by its own name", "[tracking]") {
+TEST_CASE(
+    "each refusal check refuses a re-initialisation through track.hierarchical, by its own name",
+    "[tracking]") {
   const test::RenderedFrames capture(rigPreset("he4"));
   const auto walk = builtinMotion("walk", 60, 60);
   auto reinitialise = [&](const char* option, const char* value) {
     auto stage = builtinStages().create("track.hierarchical");
-    stage->options().set("reinit_fitness", "0.99");  // every tracked frame asks for a re-initialisation
+    stage->options().set("reinit_fitness",
+                         "0.99");  // every tracked frame asks for a re-initialisation
     stage->options().set("reinit_retry_frames", "0");
     if (option) stage->options().set(option, value);
     stage->initialize(capture.context());
@@ -83,16 +90,18 @@ TEST_CASE("each refusal check refuses a re-initialisation through track.hierarch
   // With the defaults the attempt is made and not refused by any check.
   const auto [ok_pose, ok_log] = reinitialise(nullptr, nullptr);
   CHECK_FALSE(ok_pose.pose.empty());
-  CHECK_THAT(ok_log, Catch::Contains("frame 21: fitness") && !Catch::Contains("refused") && !Catch::Contains("failed"));
+  CHECK_THAT(ok_log, Catch::Contains("frame 21: fitness") && !Catch::Contains("refused") &&
+                         !Catch::Contains("failed"));
   for (const Forced& f : kForced) {
     CAPTURE(f.option);
     const auto [pose, log] = reinitialise(f.option, f.value);
     CHECK_FALSE(pose.pose.empty());  // the tracked pose is kept
     const std::string name = initCheckName(f.check);
-    // A standing check refuses already the paper's 3D pose ("failed"); the fitted-pose checks refuse
-    // after the fit ("refused").
+    // A standing check refuses already the paper's 3D pose ("failed"); the fitted-pose checks
+    // refuse after the fit ("refused").
     const bool fitted = f.check == InitCheck::KneesForward || f.check == InitCheck::LegsSides;
-    CHECK_THAT(log, Catch::Contains("frame 21: re-initialisation " + std::string(fitted ? "refused: " : "failed: ") + name + ":"));
+    CHECK_THAT(log, Catch::Contains("frame 21: re-initialisation " +
+                                    std::string(fitted ? "refused: " : "failed: ") + name + ":"));
   }
 }
 
@@ -100,6 +109,7 @@ TEST_CASE("the refusal checks' options are range-checked, naming the option", "[
   for (const char* stage_type : {"init.silhouette", "track.hierarchical"}) {
     auto stage = builtinStages().create(stage_type);
     stage->options().set("check_shin_down_cos", "1.5");
-    CHECK_THROWS_WITH(stage->validate(), Catch::Contains("check_shin_down_cos") && Catch::Contains("[0, 1]"));
+    CHECK_THROWS_WITH(stage->validate(),
+                      Catch::Contains("check_shin_down_cos") && Catch::Contains("[0, 1]"));
   }
 }

@@ -20,7 +20,8 @@ std::string errorOf(const std::string& text) {
 TEST_CASE("joints.csv round trip keeps values and empty cells", "[joints_csv]") {
   test::TempDir dir;
   Skeleton a, b;
-  for (int j = 0; j < kNumJoints; ++j) a.set(static_cast<Joint>(j), {0.1 * j, -0.2 * j, 1.0 + 0.01 * j});
+  for (int j = 0; j < kNumJoints; ++j)
+    a.set(static_cast<Joint>(j), {0.1 * j, -0.2 * j, 1.0 + 0.01 * j});
   b.set(Joint::Head, {0.5, 0.25, 1.7});
   {
     JointsCsvWriter w(dir.file("joints.csv"));
@@ -53,9 +54,13 @@ TEST_CASE("malformed joints.csv names the line, column and problem", "[joints_cs
   CHECK_THAT(errorOf("frame,toe_x,toe_y,toe_z\n"), Catch::Contains("unknown column 'toe_x'"));
   CHECK_THAT(errorOf("frame,head_x,head_y\n"), Catch::Contains("needs all of _x, _y, _z"));
   CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n0,1,2,3\n1,1,abc,3\n"),
-             Catch::Contains("joints.csv:3") && Catch::Contains("'head_y'") && Catch::Contains("'abc' is not a finite number"));
+             Catch::Contains("joints.csv:3") && Catch::Contains("'head_y'") &&
+                 Catch::Contains("'abc' is not a finite number"));
   CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n0,1,2\n"), Catch::Contains("has 3 cells"));
-  CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n0,1,,3\n"), Catch::Contains("some coordinates empty"));
-  CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n3,1,2,3\n2,1,2,3\n"), Catch::Contains("frames must increase"));
-  CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n0,nan,2,3\n"), Catch::Contains("not a finite number"));
+  CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n0,1,,3\n"),
+             Catch::Contains("some coordinates empty"));
+  CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n3,1,2,3\n2,1,2,3\n"),
+             Catch::Contains("frames must increase"));
+  CHECK_THAT(errorOf("frame,head_x,head_y,head_z\n0,nan,2,3\n"),
+             Catch::Contains("not a finite number"));
 }

@@ -38,8 +38,10 @@ TEST_CASE("an unknown option names the valid ones; a bad value names the type", 
   o.add("min_views", "", &views, 0);
   o.add("fast", "", &fast, true);
   CHECK_THROWS_WITH(o.set("voxelsize", "1"),
-                    Catch::Contains("stage 'carve.sfs': unknown option 'voxelsize'; valid options: voxel_size, min_views, fast"));
-  CHECK_THROWS_WITH(o.set("voxel_size", "big"), Catch::Contains("option 'voxel_size' must be a number, got 'big'"));
+                    Catch::Contains("stage 'carve.sfs': unknown option 'voxelsize'; valid options: "
+                                    "voxel_size, min_views, fast"));
+  CHECK_THROWS_WITH(o.set("voxel_size", "big"),
+                    Catch::Contains("option 'voxel_size' must be a number, got 'big'"));
   CHECK_THROWS_WITH(o.set("min_views", "2.5"), Catch::Contains("must be an integer"));
   CHECK_THROWS_WITH(o.set("fast", "maybe"), Catch::Contains("must be true or false"));
   CHECK(size == 0.02);

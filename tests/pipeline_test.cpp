@@ -53,8 +53,9 @@ std::string errorOf(const std::string& text, const std::vector<Override>& o = {}
 }  // namespace
 
 TEST_CASE("a good pipeline loads with its options and dump flags", "[pipeline]") {
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0.01\n  dump: true\n",
-                               "p.yaml", testRegistry());
+  Pipeline p = Pipeline::parse(
+      "- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0.01\n  dump: true\n", "p.yaml",
+      testRegistry());
   REQUIRE(p.steps().size() == 2);
   CHECK(p.outputType() == PayloadType::Cloud);
   CHECK_FALSE(p.steps()[0].dump);
@@ -65,17 +66,25 @@ TEST_CASE("a good pipeline loads with its options and dump flags", "[pipeline]")
 
 TEST_CASE("adjacent stages whose types do not match are refused at load", "[pipeline]") {
   CHECK_THAT(errorOf("- type: test.cloud\n"),
-             Catch::Contains("p.yaml:1: stage 'test.cloud' takes a silhouette set but the dataset reader gives a frame set"));
-  CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n- type: test.cloud\n"),
-             Catch::Contains("p.yaml:3") && Catch::Contains("stage 'test.cloud' gives a labelled cloud"));
+             Catch::Contains("p.yaml:1: stage 'test.cloud' takes a silhouette set but the dataset "
+                             "reader gives a frame set"));
+  CHECK_THAT(
+      errorOf("- type: silhouette.load\n- type: test.cloud\n- type: test.cloud\n"),
+      Catch::Contains("p.yaml:3") && Catch::Contains("stage 'test.cloud' gives a labelled cloud"));
 }
 
-TEST_CASE("a stage whose declared reads no earlier stage gives is refused at load, naming it", "[pipeline]") {
-  // init.silhouette takes a cloud and reads the silhouettes behind it; track.hierarchical reads both.
-  CHECK(errorOf("- type: silhouette.load\n- type: test.cloud\n- type: init.silhouette\n- type: track.hierarchical\n").empty());
-  const std::string e = errorOf("- type: test.pcd\n- type: init.silhouette\n- type: track.hierarchical\n");
-  CHECK_THAT(e, Catch::Contains("p.yaml:2: stage 'init.silhouette' reads the frame's silhouette set") &&
-                    Catch::Contains("silhouette.load"));
+TEST_CASE("a stage whose declared reads no earlier stage gives is refused at load, naming it",
+          "[pipeline]") {
+  // init.silhouette takes a cloud and reads the silhouettes behind it; track.hierarchical reads
+  // both.
+  CHECK(errorOf("- type: silhouette.load\n- type: test.cloud\n- type: init.silhouette\n- type: "
+                "track.hierarchical\n")
+            .empty());
+  const std::string e =
+      errorOf("- type: test.pcd\n- type: init.silhouette\n- type: track.hierarchical\n");
+  CHECK_THAT(
+      e, Catch::Contains("p.yaml:2: stage 'init.silhouette' reads the frame's silhouette set") &&
+             Catch::Contains("silhouette.load"));
   const auto init = builtinStages().create("init.silhouette");
   CHECK(init->reads() == std::vector<PayloadType>{PayloadType::SilhouetteSet});
   const auto track = builtinStages().create("track.hierarchical");
@@ -84,19 +93,23 @@ TEST_CASE("a stage whose declared reads no earlier stage gives is refused at loa
 
 TEST_CASE("unknown stages and options are named with what is valid", "[pipeline]") {
   CHECK_THAT(errorOf("- type: carve.nope\n"),
-             Catch::Contains("p.yaml:1: unknown stage 'carve.nope'; known stages: silhouette.load, init.silhouette, track.hierarchical, test.cloud, test.pcd"));
+             Catch::Contains("p.yaml:1: unknown stage 'carve.nope'; known stages: silhouette.load, "
+                             "init.silhouette, track.hierarchical, test.cloud, test.pcd"));
   CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n  voxelsize: 1\n"),
              Catch::Contains("p.yaml:2") && Catch::Contains("unknown option 'voxelsize'") &&
                  Catch::Contains("valid options: voxel_size, dump"));
-  CHECK_THAT(errorOf("- type: silhouette.load\n  threshold: high\n"), Catch::Contains("must be an integer, got 'high'"));
+  CHECK_THAT(errorOf("- type: silhouette.load\n  threshold: high\n"),
+             Catch::Contains("must be an integer, got 'high'"));
   CHECK_THAT(errorOf("- voxel_size: 1\n"), Catch::Contains("stage has no 'type'"));
 }
 
 TEST_CASE("empty, non-YAML and non-list files are refused", "[pipeline]") {
   CHECK_THAT(errorOf(""), Catch::Contains("empty pipeline"));
   CHECK_THAT(errorOf("- type: [unclosed\n"), Catch::Contains("not valid YAML"));
-  CHECK_THAT(errorOf("type: silhouette.load\n"), Catch::Contains("a pipeline is a YAML list of stages"));
-  CHECK_THROWS_WITH(Pipeline::load("/nonexistent/p.yaml", testRegistry()), Catch::Contains("/nonexistent/p.yaml"));
+  CHECK_THAT(errorOf("type: silhouette.load\n"),
+             Catch::Contains("a pipeline is a YAML list of stages"));
+  CHECK_THROWS_WITH(Pipeline::load("/nonexistent/p.yaml", testRegistry()),
+                    Catch::Contains("/nonexistent/p.yaml"));
 }
 
 TEST_CASE("overrides parse as --<stage>.<option>=value and apply", "[pipeline]") {
@@ -108,33 +121,46 @@ TEST_CASE("overrides parse as --<stage>.<option>=value and apply", "[pipeline]")
   CHECK_THROWS_WITH(parseOverride("--voxel_size=1"), Catch::Contains("--<stage>.<option>=<value>"));
   CHECK_THROWS(parseOverride("--carve.sfs.voxel_size"));
 
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n", "p.yaml", testRegistry(),
-                               {parseOverride("--test.cloud.voxel_size=0.005"), parseOverride("--test.cloud.dump=true")});
+  Pipeline p = Pipeline::parse(
+      "- type: silhouette.load\n- type: test.cloud\n", "p.yaml", testRegistry(),
+      {parseOverride("--test.cloud.voxel_size=0.005"), parseOverride("--test.cloud.dump=true")});
   CHECK(p.steps()[1].stage->options().list()[0].value == "0.005");
   CHECK(p.steps()[1].dump);
   CHECK_THAT(errorOf("- type: silhouette.load\n", {parseOverride("--test.cloud.voxel_size=1")}),
              Catch::Contains("no stage 'test.cloud' in p.yaml"));
-  CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n", {parseOverride("--test.cloud.size=1")}),
+  CHECK_THAT(errorOf("- type: silhouette.load\n- type: test.cloud\n",
+                     {parseOverride("--test.cloud.size=1")}),
              Catch::Contains("has no option 'size'"));
 }
 
 TEST_CASE("out-of-range option values fail at initialisation, naming the stage", "[pipeline]") {
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0\n", "p.yaml", testRegistry());
-  CHECK_THROWS_WITH(p.initialize(StageContext{}),
-                    Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 (got 0)"));
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0\n",
+                               "p.yaml", testRegistry());
+  CHECK_THROWS_WITH(
+      p.initialize(StageContext{}),
+      Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 (got 0)"));
 }
 
-TEST_CASE("the built-in stages refuse a zero voxel size, a negative radius and an unknown limb estimator, naming each", "[pipeline]") {
+TEST_CASE(
+    "the built-in stages refuse a zero voxel size, a negative radius and an unknown limb "
+    "estimator, naming each",
+    "[pipeline]") {
   const std::string path = test::sourceDir() + "/pipelines/track.yaml";
-  Pipeline zero = Pipeline::load(path, builtinStages(), {parseOverride("--carve.sfs.voxel_size=0")});
-  CHECK_THROWS_WITH(zero.initialize(StageContext{}),
-                    Catch::Contains("track.yaml") && Catch::Contains("carve.sfs") && Catch::Contains("voxel_size"));
-  Pipeline negative = Pipeline::load(path, builtinStages(), {parseOverride("--track.hierarchical.head_search=-0.1")});
+  Pipeline zero =
+      Pipeline::load(path, builtinStages(), {parseOverride("--carve.sfs.voxel_size=0")});
+  CHECK_THROWS_WITH(zero.initialize(StageContext{}), Catch::Contains("track.yaml") &&
+                                                         Catch::Contains("carve.sfs") &&
+                                                         Catch::Contains("voxel_size"));
+  Pipeline negative = Pipeline::load(path, builtinStages(),
+                                     {parseOverride("--track.hierarchical.head_search=-0.1")});
   CHECK_THROWS_WITH(negative.initialize(StageContext{}), Catch::Contains("track.hierarchical") &&
-                                                             Catch::Contains("head_search") && Catch::Contains("> 0"));
-  Pipeline estimator = Pipeline::load(path, builtinStages(), {parseOverride("--track.hierarchical.limb_estimator=gauss")});
-  CHECK_THROWS_WITH(estimator.initialize(StageContext{}),
-                    Catch::Contains("limb_estimator") && Catch::Contains("svd or lm") && Catch::Contains("gauss"));
+                                                             Catch::Contains("head_search") &&
+                                                             Catch::Contains("> 0"));
+  Pipeline estimator = Pipeline::load(path, builtinStages(),
+                                      {parseOverride("--track.hierarchical.limb_estimator=gauss")});
+  CHECK_THROWS_WITH(estimator.initialize(StageContext{}), Catch::Contains("limb_estimator") &&
+                                                              Catch::Contains("svd or lm") &&
+                                                              Catch::Contains("gauss"));
 }
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {

@@ -13,7 +13,8 @@ using namespace voxcap;
 namespace {
 Skeleton fullPose(double shift_x) {
   Skeleton s;
-  for (int j = 0; j < kNumJoints; ++j) s.set(static_cast<Joint>(j), {0.05 * j + shift_x, 0.1, 0.1 * j});
+  for (int j = 0; j < kNumJoints; ++j)
+    s.set(static_cast<Joint>(j), {0.05 * j + shift_x, 0.1, 0.1 * j});
   return s;
 }
 std::vector<PoseRow> track(int frames, double shift_x) {
@@ -66,7 +67,8 @@ TEST_CASE("frames missing from the estimate are counted separately", "[eval]") {
   // An estimate with no pose at all says so instead of printing "nan mm".
   const EvalResult none = evaluatePoses(truth, {});
   CHECK(none.frames_missing == 10);
-  CHECK_THAT(evalSummaryText(none), Catch::Contains("no frame to compare") && !Catch::Contains("nan"));
+  CHECK_THAT(evalSummaryText(none),
+             Catch::Contains("no frame to compare") && !Catch::Contains("nan"));
 }
 
 TEST_CASE("percentiles and thresholds", "[eval]") {

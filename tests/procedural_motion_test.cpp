@@ -6,7 +6,8 @@
 
 using namespace voxcap;
 
-TEST_CASE("forward kinematics: a neutral pose stands upright with the left side on the left", "[procedural_motion]") {
+TEST_CASE("forward kinematics: a neutral pose stands upright with the left side on the left",
+          "[procedural_motion]") {
   const BodyDimensions b = BodyDimensions::fromHeight(1.75);
   KinematicPose p;
   p.heading = 0;  // facing +X, so the subject's left is +Y
@@ -26,10 +27,12 @@ TEST_CASE("forward kinematics: a neutral pose stands upright with the left side 
   CHECK(t[Joint::RElbow].x() - t[Joint::RShoulder].x() == Approx(b.upper_arm).margin(1e-9));
   // Knees bend backwards.
   p.knee[0] = M_PI / 2;
-  CHECK(forwardKinematics(b, p)[Joint::LAnkle].x() < forwardKinematics(b, p)[Joint::LKnee].x() - 0.3);
+  CHECK(forwardKinematics(b, p)[Joint::LAnkle].x() <
+        forwardKinematics(b, p)[Joint::LKnee].x() - 0.3);
 }
 
-TEST_CASE("built-in motions start neutral, keep bone lengths and stay in the capture area", "[procedural_motion]") {
+TEST_CASE("built-in motions start neutral, keep bone lengths and stay in the capture area",
+          "[procedural_motion]") {
   for (const std::string& name : builtinMotionNames()) {
     INFO(name);
     const Motion m = builtinMotion(name, 600, 60);
@@ -46,12 +49,15 @@ TEST_CASE("built-in motions start neutral, keep bone lengths and stay in the cap
       CHECK(std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()) > 0.03);
     }
   }
-  CHECK_THROWS_WITH(builtinMotion("dance", 10, 60), Catch::Contains("valid: walk, jog, balance, gestures, combo"));
+  CHECK_THROWS_WITH(builtinMotion("dance", 10, 60),
+                    Catch::Contains("valid: walk, jog, balance, gestures, combo"));
 }
 
-TEST_CASE("walk moves at walking speed with the left side on the left of travel", "[procedural_motion]") {
+TEST_CASE("walk moves at walking speed with the left side on the left of travel",
+          "[procedural_motion]") {
   const Motion m = builtinMotion("walk", 300, 60);
-  const double path = (m.frames[299][Joint::Pelvis] - m.frames[100][Joint::Pelvis]).head<2>().norm();
+  const double path =
+      (m.frames[299][Joint::Pelvis] - m.frames[100][Joint::Pelvis]).head<2>().norm();
   CHECK(path > 1.0);
   for (int f = 60; f < 290; f += 10) {
     const Eigen::Vector3d v = m.frames[f + 5][Joint::Pelvis] - m.frames[f - 5][Joint::Pelvis];

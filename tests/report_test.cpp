@@ -48,10 +48,12 @@ TEST_CASE("a pose overlay draws the joints where the camera sees them", "[report
   REQUIRE(img.type() == CV_8UC3);
   const auto p = rig.cameras[0].project(pose[Joint::LKnee]);
   REQUIRE(p);
-  const cv::Vec3b at = img.at<cv::Vec3b>(static_cast<int>(std::lround(p->y())), static_cast<int>(std::lround(p->x())));
+  const cv::Vec3b at = img.at<cv::Vec3b>(static_cast<int>(std::lround(p->y())),
+                                         static_cast<int>(std::lround(p->x())));
   CHECK(at[2] > 200);  // a red joint dot
   CHECK(at[0] < 60);
-  CHECK(img.at<cv::Vec3b>(2, 2) == cv::Vec3b(85, 85, 85));  // the silhouette dimmed, nothing drawn there
+  CHECK(img.at<cv::Vec3b>(2, 2) ==
+        cv::Vec3b(85, 85, 85));  // the silhouette dimmed, nothing drawn there
 }
 
 TEST_CASE("a run's overlays, video and report.html open, with every figure loaded", "[report]") {
@@ -90,19 +92,24 @@ TEST_CASE("a run's overlays, video and report.html open, with every figure loade
   REQUIRE_FALSE(done.report.empty());
   std::ifstream in(done.report);
   const std::string html((std::istreambuf_iterator<char>(in)), {});
-  CHECK_THAT(html, Catch::Contains("track.hierarchical") && Catch::Contains("eval/error_over_frames.png") &&
+  CHECK_THAT(html, Catch::Contains("track.hierarchical") &&
+                       Catch::Contains("eval/error_over_frames.png") &&
                        Catch::Contains("overlays/C1/"));
 
   const std::string browser = chromium();
   if (browser.empty()) {
-    WARN("headless check skipped: Debian's chromium is not installed (scripts/setup.sh tries to install it)");
+    WARN(
+        "headless check skipped: Debian's chromium is not installed (scripts/setup.sh tries to "
+        "install it)");
     return;
   }
-  const std::string dom = runCommand("timeout 120 " + browser +
-                                     " --headless --no-sandbox --disable-gpu --virtual-time-budget=10000 --dump-dom 'file://" +
-                                     fs::absolute(done.report).string() + "' 2>/dev/null");
+  const std::string dom = runCommand(
+      "timeout 120 " + browser +
+      " --headless --no-sandbox --disable-gpu --virtual-time-budget=10000 --dump-dom 'file://" +
+      fs::absolute(done.report).string() + "' 2>/dev/null");
   std::smatch m;
-  REQUIRE(std::regex_search(dom, m, std::regex("data-figures-loaded=\"(\\d+)\" data-figures=\"(\\d+)\"")));
+  REQUIRE(std::regex_search(dom, m,
+                            std::regex("data-figures-loaded=\"(\\d+)\" data-figures=\"(\\d+)\"")));
   const int loaded = std::stoi(m[1]), total = std::stoi(m[2]);
   CHECK(total >= 3 + 3);  // timing, two error plots, overlays
   CHECK(loaded == total);

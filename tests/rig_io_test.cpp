@@ -109,7 +109,9 @@ cameras:
 
 TEST_CASE("bad rig files are rejected with the file, camera and problem named", "[rig_io]") {
   test::TempDir dir;
-  SECTION("missing file") { CHECK_THAT(errorOf(dir.file("nope.yaml")), Catch::Contains("nope.yaml: file not found")); }
+  SECTION("missing file") {
+    CHECK_THAT(errorOf(dir.file("nope.yaml")), Catch::Contains("nope.yaml: file not found"));
+  }
   SECTION("not YAML") {
     spit(dir.file("bad.yaml"), "%YAML:1.0\n---\ncameras: [ {name: \n");
     CHECK_THAT(errorOf(dir.file("bad.yaml")), Catch::Contains("bad.yaml"));
@@ -117,21 +119,26 @@ TEST_CASE("bad rig files are rejected with the file, camera and problem named", 
   SECTION("missing key") {
     const std::string path = brokenRig(dir, "height:", "heigth:");
     const std::string e = errorOf(path);
-    CHECK_THAT(e, Catch::Contains("bad.yaml") && Catch::Contains("cameras[0] (C1)") && Catch::Contains("missing key 'height'"));
+    CHECK_THAT(e, Catch::Contains("bad.yaml") && Catch::Contains("cameras[0] (C1)") &&
+                      Catch::Contains("missing key 'height'"));
   }
   SECTION("wrong matrix shape") {
-    const std::string path = brokenRig(dir, "rows: 3\n         cols: 1", "rows: 1\n         cols: 3");
+    const std::string path =
+        brokenRig(dir, "rows: 3\n         cols: 1", "rows: 1\n         cols: 3");
     // t given as 1x3 is accepted (a vector either way); K as 3x1 is not.
     CHECK(errorOf(path).empty());
-    const std::string path2 = brokenRig(dir, "rows: 3\n         cols: 3", "rows: 1\n         cols: 9");
+    const std::string path2 =
+        brokenRig(dir, "rows: 3\n         cols: 3", "rows: 1\n         cols: 9");
     CHECK_THAT(errorOf(path2), Catch::Contains("'K' must be 3x3, got 1x9"));
   }
   SECTION("NaN") {
     Rig rig = test::ringRig(1);
     writeRig(dir.file("good.yaml"), rig);
     std::string text = slurp(dir.file("good.yaml"));
-    text = std::regex_replace(text, std::regex("dist: !!opencv-matrix\n(.*\n){3}.*data: \\[ [^,]+,"),
-                              "dist: !!opencv-matrix\n         rows: 1\n         cols: 5\n         dt: d\n         data: [ .Nan,");
+    text =
+        std::regex_replace(text, std::regex("dist: !!opencv-matrix\n(.*\n){3}.*data: \\[ [^,]+,"),
+                           "dist: !!opencv-matrix\n         rows: 1\n         cols: 5\n         "
+                           "dt: d\n         data: [ .Nan,");
     spit(dir.file("bad.yaml"), text);
     CHECK_THAT(errorOf(dir.file("bad.yaml")), Catch::Contains("'dist' contains NaN"));
   }
@@ -153,7 +160,8 @@ TEST_CASE("bad rig files are rejected with the file, camera and problem named", 
     rig.cameras[1].cam_from_world.rotation = flip * rig.cameras[1].cam_from_world.rotation;
     rig.cameras[1].cam_from_world.translation = flip * rig.cameras[1].cam_from_world.translation;
     writeRig(dir.file("bad.yaml"), rig);
-    CHECK_THAT(errorOf(dir.file("bad.yaml")), Catch::Contains("camera 'C2': the capture volume is behind it"));
+    CHECK_THAT(errorOf(dir.file("bad.yaml")),
+               Catch::Contains("camera 'C2': the capture volume is behind it"));
   }
   SECTION("wrong format tag") {
     const std::string path = brokenRig(dir, "voxcap-dataset-1", "voxcap-dataset-9");

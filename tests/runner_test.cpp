@@ -28,7 +28,8 @@ class CountingPose : public Stage {
     REQUIRE(frame.has(PayloadType::SilhouetteSet));  // earlier payloads are visible to later stages
     PosePayload p;
     p.frame = s.frame;
-    p.pose.set(Joint::Pelvis, {static_cast<double>(s.available()), static_cast<double>(s.frame), 0.0});
+    p.pose.set(Joint::Pelvis,
+               {static_cast<double>(s.available()), static_cast<double>(s.frame), 0.0});
     return p;
   }
 };
@@ -56,7 +57,8 @@ std::shared_ptr<Dataset> fixture(const test::TempDir& dir) {
 TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", "[runner]") {
   test::TempDir dir;
   auto ds = fixture(dir);
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n  dump: true\n- type: test.pose\n", "p.yaml", testRegistry());
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n  dump: true\n- type: test.pose\n",
+                               "p.yaml", testRegistry());
   RunOptions opt;
   opt.out_dir = dir.file("out");
   opt.progress = false;
@@ -75,7 +77,8 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   CHECK(rows[2].pose.empty());                  // the failed frame is an empty row
   CHECK(rows[4].pose[Joint::Pelvis].y() == 4);
 
-  // Exports: TRC and JSON of every frame; no BVH, as no frame has a whole skeleton (a warning says so).
+  // Exports: TRC and JSON of every frame; no BVH, as no frame has a whole skeleton (a warning says
+  // so).
   CHECK(fs::exists(dir.file("out/poses.trc")));
   CHECK_FALSE(fs::exists(dir.file("out/poses.bvh")));
   CHECK(s.outputs.size() == 3);  // and stage_ms.png
@@ -100,7 +103,8 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   CHECK(j["fps_end_to_end"].get<double>() > 0);
 
   // Dumps: a PNG per camera and frame for the stage with dump: true, only for present cameras.
-  const cv::Mat dumped = cv::imread(dir.file("out/dumps/silhouette.load/000000_cam0.png"), cv::IMREAD_UNCHANGED);
+  const cv::Mat dumped =
+      cv::imread(dir.file("out/dumps/silhouette.load/000000_cam0.png"), cv::IMREAD_UNCHANGED);
   REQUIRE_FALSE(dumped.empty());
   CHECK(cv::countNonZero(dumped) == cv::countNonZero(ds->frame(0).silhouette(0)));
   CHECK_FALSE(fs::exists(dir.file("out/dumps/silhouette.load/000001_cam0.png")));
@@ -111,7 +115,8 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
 TEST_CASE("a frame range runs only those frames", "[runner]") {
   test::TempDir dir;
   auto ds = fixture(dir);
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
+  Pipeline p =
+      Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
   RunOptions opt;
   opt.out_dir = dir.file("out");
   opt.progress = false;
@@ -132,7 +137,8 @@ TEST_CASE("a frame range runs only those frames", "[runner]") {
 TEST_CASE("too few cameras fail the frame in silhouette.load", "[runner]") {
   test::TempDir dir;
   auto ds = fixture(dir);
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n  min_cameras: 3\n- type: test.pose\n", "p.yaml", testRegistry());
+  Pipeline p = Pipeline::parse("- type: silhouette.load\n  min_cameras: 3\n- type: test.pose\n",
+                               "p.yaml", testRegistry());
   RunOptions opt;
   opt.out_dir = dir.file("out");
   opt.progress = false;
@@ -162,14 +168,16 @@ class BrokenSink : public RunSink {
 
 }  // namespace
 
-TEST_CASE("run sinks write their files from the finished run; a failed one loses nothing else", "[runner]") {
+TEST_CASE("run sinks write their files from the finished run; a failed one loses nothing else",
+          "[runner]") {
   test::TempDir dir;
   auto ds = fixture(dir);
   RunOptions opt;
   opt.out_dir = dir.file("out");
   opt.progress = false;
   opt.sinks = {std::make_shared<BrokenSink>(), std::make_shared<FramesSink>()};
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
+  Pipeline p =
+      Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
   const RunSummary s = runPipeline(p, ds, opt);
   REQUIRE(s.outputs.size() == 1);
   CHECK(s.outputs[0] == dir.file("out/frames.txt"));

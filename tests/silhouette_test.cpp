@@ -34,7 +34,8 @@ struct IoUFigures {
   double mean = 0, min = 1;
   int camera_frames = 0;
 };
-IoUFigures extractAndCompare(const std::string& images_dir, const std::string& truth_dir, int frames,
+IoUFigures extractAndCompare(const std::string& images_dir, const std::string& truth_dir,
+                             int frames,
                              const std::vector<std::pair<std::string, std::string>>& options) {
   auto stage = builtinStages().create("silhouette.extract");
   for (const auto& [k, v] : options) stage->options().set(k, v);
@@ -67,21 +68,25 @@ IoUFigures extractAndCompare(const std::string& images_dir, const std::string& t
 
 }  // namespace
 
-TEST_CASE("the median of frames is the background wherever the subject stays under half the time", "[silhouette]") {
+TEST_CASE("the median of frames is the background wherever the subject stays under half the time",
+          "[silhouette]") {
   const cv::Mat bg = texturedBackground(80, 60);
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 9; ++i) {
     cv::Mat f = bg.clone();
-    cv::rectangle(f, cv::Rect(5 + 7 * i, 20, 10, 20), cv::Scalar(0, 0, 255), cv::FILLED);  // a moving red block
+    cv::rectangle(f, cv::Rect(5 + 7 * i, 20, 10, 20), cv::Scalar(0, 0, 255),
+                  cv::FILLED);  // a moving red block
     frames.push_back(f);
   }
   const cv::Mat median = medianBackground(frames);
   CHECK(cv::norm(median, bg, cv::NORM_INF) == 0);
   // Stand the block still for most frames and it becomes background, as it should.
-  for (int i = 0; i < 6; ++i) cv::rectangle(frames[i], cv::Rect(30, 20, 10, 20), cv::Scalar(0, 0, 255), cv::FILLED);
+  for (int i = 0; i < 6; ++i)
+    cv::rectangle(frames[i], cv::Rect(30, 20, 10, 20), cv::Scalar(0, 0, 255), cv::FILLED);
   CHECK(medianBackground(frames).at<cv::Vec3b>(25, 35) == cv::Vec3b(0, 0, 255));
   CHECK(medianFrameIndices(100, 25, 10) == std::vector<int>{0, 10, 20, 30, 40, 50, 60, 70, 80, 90});
-  CHECK_THROWS_WITH(medianBackground({bg, cv::Mat(10, 10, CV_8UC3)}), Catch::Contains("differ in size"));
+  CHECK_THROWS_WITH(medianBackground({bg, cv::Mat(10, 10, CV_8UC3)}),
+                    Catch::Contains("differ in size"));
 }
 
 TEST_CASE("a cast shadow is told from the person by its chromaticity", "[silhouette]") {
@@ -102,16 +107,19 @@ TEST_CASE("a cast shadow is told from the person by its chromaticity", "[silhoue
   cv::Mat outside = fg.clone();
   outside(person).setTo(0);
   CHECK(cv::countNonZero(outside) == 0);
-  CHECK_THROWS_WITH(subtractBackground(img, bg(cv::Rect(0, 0, 40, 30)).clone(), o), Catch::Contains("one size"));
+  CHECK_THROWS_WITH(subtractBackground(img, bg(cv::Rect(0, 0, 40, 30)).clone(), o),
+                    Catch::Contains("one size"));
 }
 
-TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large ones", "[silhouette]") {
+TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large ones",
+          "[silhouette]") {
   cv::Mat raw(200, 200, CV_8UC1, cv::Scalar(0));
   cv::rectangle(raw, cv::Rect(50, 20, 60, 160), cv::Scalar(255), cv::FILLED);  // the person
   cv::rectangle(raw, cv::Rect(70, 60, 4, 4), cv::Scalar(0), cv::FILLED);       // a small hole
-  cv::rectangle(raw, cv::Rect(60, 100, 40, 40), cv::Scalar(0), cv::FILLED);    // a large hole (arm gap)
-  cv::rectangle(raw, cv::Rect(150, 150, 8, 8), cv::Scalar(255), cv::FILLED);   // a false blob
-  raw.at<uchar>(5, 5) = 255;                                                   // a speck
+  cv::rectangle(raw, cv::Rect(60, 100, 40, 40), cv::Scalar(0),
+                cv::FILLED);  // a large hole (arm gap)
+  cv::rectangle(raw, cv::Rect(150, 150, 8, 8), cv::Scalar(255), cv::FILLED);  // a false blob
+  raw.at<uchar>(5, 5) = 255;                                                  // a speck
   CleanupOptions o;
   o.max_hole_fraction = 0.005;
   const cv::Mat clean = cleanMask(raw, o);
@@ -122,12 +130,14 @@ TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large
   CleanupOptions two = o;
   two.max_components = 2;
   two.min_component_fraction = 0.001;
-  CHECK(cv::countNonZero(cleanMask(raw, two)(cv::Rect(150, 150, 8, 8))) > 56);  // the opening rounds its corners
+  CHECK(cv::countNonZero(cleanMask(raw, two)(cv::Rect(150, 150, 8, 8))) >
+        56);  // the opening rounds its corners
   CHECK(maskIoU(clean, clean) == 1.0);
   CHECK(maskIoU(raw, cv::Mat(200, 200, CV_8UC1, cv::Scalar(0))) == 0.0);
 }
 
-TEST_CASE("silhouette.extract recovers the rendered masks from synthetic colour frames", "[silhouette][synth]") {
+TEST_CASE("silhouette.extract recovers the rendered masks from synthetic colour frames",
+          "[silhouette][synth]") {
   test::TempDir dir;
   SynthOptions o;
   o.frames = 30;
@@ -140,29 +150,37 @@ TEST_CASE("silhouette.extract recovers the rendered masks from synthetic colour 
 
   SECTION("static model on background.png, clean frames") {
     const IoUFigures fig = extractAndCompare(dir.file("clean"), dir.file("clean"), 30, {});
-    INFO("clean frames: mean IoU " << fig.mean << ", worst " << fig.min << " over " << fig.camera_frames);
+    INFO("clean frames: mean IoU " << fig.mean << ", worst " << fig.min << " over "
+                                   << fig.camera_frames);
     CHECK(fig.mean > 0.95);
     CHECK(fig.min > 0.9);
-    WARN("silhouette.extract, clean synthetic frames: mean IoU " << fig.mean << ", worst " << fig.min);
+    WARN("silhouette.extract, clean synthetic frames: mean IoU " << fig.mean << ", worst "
+                                                                 << fig.min);
   }
-  SECTION("static model on noisy frames (sensor noise, flicker, cast shadow), against the clean masks") {
+  SECTION(
+      "static model on noisy frames (sensor noise, flicker, cast shadow), against the clean "
+      "masks") {
     const IoUFigures fig = extractAndCompare(dir.file("noisy"), dir.file("clean"), 30, {});
     CHECK(fig.mean > 0.92);
-    WARN("silhouette.extract, noisy synthetic frames: mean IoU " << fig.mean << ", worst " << fig.min);
+    WARN("silhouette.extract, noisy synthetic frames: mean IoU " << fig.mean << ", worst "
+                                                                 << fig.min);
     // Without the chromaticity test, the cast shadow becomes part of the person.
-    const IoUFigures no_shadow = extractAndCompare(dir.file("noisy"), dir.file("clean"), 30, {{"shadows", "false"}});
+    const IoUFigures no_shadow =
+        extractAndCompare(dir.file("noisy"), dir.file("clean"), 30, {{"shadows", "false"}});
     CHECK(no_shadow.mean < fig.mean - 0.02);
   }
   SECTION("MOG2 and KNN, started from background.png") {
     for (const char* method : {"mog2", "knn"}) {
-      const IoUFigures fig = extractAndCompare(dir.file("clean"), dir.file("clean"), 30, {{"method", method}});
+      const IoUFigures fig =
+          extractAndCompare(dir.file("clean"), dir.file("clean"), 30, {{"method", method}});
       CHECK(fig.mean > 0.85);
       WARN("silhouette.extract method " << method << ": mean IoU " << fig.mean);
     }
   }
 }
 
-TEST_CASE("without background.png, the median of frames spread over the sequence serves", "[silhouette][synth]") {
+TEST_CASE("without background.png, the median of frames spread over the sequence serves",
+          "[silhouette][synth]") {
   test::TempDir dir;
   SynthOptions o;
   o.motion = "builtin:walk";
@@ -171,15 +189,19 @@ TEST_CASE("without background.png, the median of frames spread over the sequence
   o.rig = "tri3";
   o.out = dir.file("ds");
   generateDataset(o);
-  for (const char* cam : {"C1", "C2", "C3"}) fs::remove(dir.file(std::string("ds/") + cam + "/background.png"));
-  const IoUFigures fig = extractAndCompare(dir.file("ds"), dir.file("ds"), 150, {{"median_stride", "6"}});
+  for (const char* cam : {"C1", "C2", "C3"})
+    fs::remove(dir.file(std::string("ds/") + cam + "/background.png"));
+  const IoUFigures fig =
+      extractAndCompare(dir.file("ds"), dir.file("ds"), 150, {{"median_stride", "6"}});
   CHECK(fig.mean > 0.95);
-  WARN("silhouette.extract, median background of 25 frames: mean IoU " << fig.mean << ", worst " << fig.min);
+  WARN("silhouette.extract, median background of 25 frames: mean IoU " << fig.mean << ", worst "
+                                                                       << fig.min);
   CHECK_THROWS_WITH(extractAndCompare(dir.file("ds"), dir.file("ds"), 1, {{"background", "file"}}),
                     Catch::Contains("background.png: not found"));
 }
 
-TEST_CASE("silhouette.extract leaves out a camera without a colour frame and names bad options", "[silhouette]") {
+TEST_CASE("silhouette.extract leaves out a camera without a colour frame and names bad options",
+          "[silhouette]") {
   test::TempDir dir;
   SynthOptions o;
   o.frames = 3;

@@ -46,7 +46,8 @@ TEST_CASE("bone length needs both ends", "[skeleton]") {
   CHECK_FALSE(s.complete());
 }
 
-TEST_CASE("the torso's left and forward follow the shoulders and hips, square to the torso", "[skeleton]") {
+TEST_CASE("the torso's left and forward follow the shoulders and hips, square to the torso",
+          "[skeleton]") {
   // Facing +y with its left towards -x, the torso leaning 30 degrees forwards, the shoulders turned
   // 20 degrees against the hips (the mean of the two lines is what counts), the left hip lower: the
   // sum of the two lines is not square to the torso until made so.
@@ -76,7 +77,8 @@ TEST_CASE("the torso's left and forward follow the shoulders and hips, square to
 
   // Mirrored (left and right swapped), both turn round.
   Skeleton m = s;
-  for (Joint j : {Joint::LHip, Joint::LShoulder}) m.set(j, s[jointMirror(j)]), m.set(jointMirror(j), s[j]);
+  for (Joint j : {Joint::LHip, Joint::LShoulder})
+    m.set(j, s[jointMirror(j)]), m.set(jointMirror(j), s[j]);
   CHECK(torsoLeft(m).dot(left) == Approx(-1.0));
   CHECK(torsoForward(m).dot(forward) == Approx(-1.0));
 }

@@ -42,8 +42,9 @@ double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 Eigen::Vector3d subjectLeft(const MakeHumanBody& body, const RigPose& pose) {
   std::size_t nose = 0;
   for (std::size_t v = 0; v < body.rest_vertices.size(); ++v)
-    if (body.vertex_part[v] == BodyPart::Head && (body.vertex_part[nose] != BodyPart::Head ||
-                                                  body.rest_vertices[v].y() < body.rest_vertices[nose].y()))
+    if (body.vertex_part[v] == BodyPart::Head &&
+        (body.vertex_part[nose] != BodyPart::Head ||
+         body.rest_vertices[v].y() < body.rest_vertices[nose].y()))
       nose = v;
   std::vector<Eigen::Vector3d> skin_now;
   skin(body, pose, skin_now);
@@ -52,8 +53,9 @@ Eigen::Vector3d subjectLeft(const MakeHumanBody& body, const RigPose& pose) {
 }
 
 const std::pair<Joint, Joint> kLimbs[] = {
-    {Joint::LShoulder, Joint::LElbow}, {Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow},
-    {Joint::RElbow, Joint::RWrist},    {Joint::LHip, Joint::LKnee},    {Joint::LKnee, Joint::LAnkle},
+    {Joint::LShoulder, Joint::LElbow}, {Joint::LElbow, Joint::LWrist},
+    {Joint::RShoulder, Joint::RElbow}, {Joint::RElbow, Joint::RWrist},
+    {Joint::LHip, Joint::LKnee},       {Joint::LKnee, Joint::LAnkle},
     {Joint::RHip, Joint::RKnee},       {Joint::RKnee, Joint::RAnkle},
 };
 
@@ -78,7 +80,8 @@ double jointsInsideSilhouettes(const Dataset& ds, int* cases) {
 
 }  // namespace
 
-TEST_CASE("the MakeHuman body loads in world Z-up metres, facing -Y, left at +X", "[synth][makehuman][shared]") {
+TEST_CASE("the MakeHuman body loads in world Z-up metres, facing -Y, left at +X",
+          "[synth][makehuman][shared]") {
   SKIP_WITHOUT_ASSETS();
   const MakeHumanBody& body = averageBody();
   CHECK(body.rest_vertices.size() == 13380);  // the README's "body" group, helpers dropped
@@ -94,7 +97,8 @@ TEST_CASE("the MakeHuman body loads in world Z-up metres, facing -Y, left at +X"
   CHECK(rest[Joint::Head].z() > rest[Joint::Neck].z());
   CHECK(rest[Joint::LAnkle].z() == Approx(0.07).margin(0.03));
   // A-pose: the wrists hang about 45 degrees below the shoulders.
-  const double arm = angleDeg(rest[Joint::LWrist] - rest[Joint::LShoulder], Eigen::Vector3d::UnitX());
+  const double arm =
+      angleDeg(rest[Joint::LWrist] - rest[Joint::LShoulder], Eigen::Vector3d::UnitX());
   CHECK(arm > 30);
   CHECK(arm < 60);
   // Every tracker part has skin, and it sits around its own bones.
@@ -111,10 +115,11 @@ TEST_CASE("the MakeHuman body loads in world Z-up metres, facing -Y, left at +X"
   CHECK((sum[idx(BodyPart::RLowerArm)] / count[idx(BodyPart::RLowerArm)]).x() < -0.2);
 }
 
-TEST_CASE("the MakeHuman head joint is the centre of the head, midway between the ears", "[synth][makehuman][shared]") {
+TEST_CASE("the MakeHuman head joint is the centre of the head, midway between the ears",
+          "[synth][makehuman][shared]") {
   // dataset-format.md: `head` is the centre of the head. From the crown down to the ear canals is
-  // about 13 cm on an adult, to the eyes 11-12; the Head bone's midpoint (until session 10) lay 8 cm
-  // below the crown.
+  // about 13 cm on an adult, to the eyes 11-12; the Head bone's midpoint (until session 10) lay 8
+  // cm below the crown.
   SKIP_WITHOUT_ASSETS();
   const MakeHumanBody& body = averageBody();
   const Skeleton rest = rigJoints(body, restPose(body));
@@ -126,23 +131,26 @@ TEST_CASE("the MakeHuman head joint is the centre of the head, midway between th
   // Midway between the ears: on the head's left-right middle, inside the skull.
   double lo = 1e9, hi = -1e9;
   for (std::size_t v = 0; v < body.rest_vertices.size(); ++v)
-    if (body.vertex_part[v] == BodyPart::Head && std::fabs(body.rest_vertices[v].z() - rest[Joint::Head].z()) < 0.01)
+    if (body.vertex_part[v] == BodyPart::Head &&
+        std::fabs(body.rest_vertices[v].z() - rest[Joint::Head].z()) < 0.01)
       lo = std::min(lo, body.rest_vertices[v].x()), hi = std::max(hi, body.rest_vertices[v].x());
   CHECK(rest[Joint::Head].x() == Approx(0.5 * (lo + hi)).margin(0.01));
 }
 
-TEST_CASE("MakeHuman shape targets change the body as their names say", "[synth][makehuman][shared]") {
+TEST_CASE("MakeHuman shape targets change the body as their names say",
+          "[synth][makehuman][shared]") {
   SKIP_WITHOUT_ASSETS();
-  auto waist = [](const MakeHumanBody& b) {  // mean horizontal distance of belly-height skin from the axis
-    const Skeleton rest = rigJoints(b, restPose(b));
-    const double z = rest[Joint::Pelvis].z() + 0.15;
-    double sum = 0;
-    int n = 0;
-    for (std::size_t v = 0; v < b.rest_vertices.size(); ++v)
-      if (b.vertex_part[v] == BodyPart::Torso && std::abs(b.rest_vertices[v].z() - z) < 0.02)
-        sum += b.rest_vertices[v].head<2>().norm(), ++n;
-    return sum / n;
-  };
+  auto waist =
+      [](const MakeHumanBody& b) {  // mean horizontal distance of belly-height skin from the axis
+        const Skeleton rest = rigJoints(b, restPose(b));
+        const double z = rest[Joint::Pelvis].z() + 0.15;
+        double sum = 0;
+        int n = 0;
+        for (std::size_t v = 0; v < b.rest_vertices.size(); ++v)
+          if (b.vertex_part[v] == BodyPart::Torso && std::abs(b.rest_vertices[v].z() - z) < 0.02)
+            sum += b.rest_vertices[v].head<2>().norm(), ++n;
+        return sum / n;
+      };
   MakeHumanShape thin, heavy, tall;
   thin.weight = 0;
   heavy.weight = 1;
@@ -155,7 +163,8 @@ TEST_CASE("MakeHuman shape targets change the body as their names say", "[synth]
   CHECK_THROWS_WITH(loadMakeHuman("/nonexistent"), Catch::Contains("/nonexistent/base.obj"));
 }
 
-TEST_CASE("retargeting by directions points every MakeHuman limb along the motion's", "[synth][makehuman][shared]") {
+TEST_CASE("retargeting by directions points every MakeHuman limb along the motion's",
+          "[synth][makehuman][shared]") {
   SKIP_WITHOUT_ASSETS();
   const MakeHumanBody& body = averageBody();
   const Motion motion = builtinMotion("combo", 600, 60);
@@ -165,8 +174,10 @@ TEST_CASE("retargeting by directions points every MakeHuman limb along the motio
     const Skeleton& target = motion.frames[f];
     const RigPose pose = retargetByDirections(body, target, 1.0);
     const Skeleton posed = rigJoints(body, pose);
-    for (const auto& [a, b] : kLimbs) worst = std::max(worst, angleDeg(posed[b] - posed[a], target[b] - target[a]));
-    worst = std::max(worst, angleDeg(posed[Joint::Head] - posed[Joint::Neck], target[Joint::Head] - target[Joint::Neck]));
+    for (const auto& [a, b] : kLimbs)
+      worst = std::max(worst, angleDeg(posed[b] - posed[a], target[b] - target[a]));
+    worst = std::max(worst, angleDeg(posed[Joint::Head] - posed[Joint::Neck],
+                                     target[Joint::Head] - target[Joint::Neck]));
     CHECK((posed[Joint::Pelvis] - target[Joint::Pelvis]).norm() < 1e-9);
     ++frames;
     left_ok += (posed[Joint::LShoulder] - posed[Joint::RShoulder]).dot(subjectLeft(body, pose)) > 0;
@@ -180,11 +191,13 @@ TEST_CASE("retargeting by directions points every MakeHuman limb along the motio
   std::vector<Eigen::Vector3d> v;
   skin(body, retargetByDirections(body, shifted, 1.0), v);
   double err = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) err = std::max(err, (v[i] - body.rest_vertices[i] - Eigen::Vector3d(1, 2, 0)).norm());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    err = std::max(err, (v[i] - body.rest_vertices[i] - Eigen::Vector3d(1, 2, 0)).norm());
   CHECK(err < 1e-5);  // float skin weights
 }
 
-TEST_CASE("retargeting a Motionbuilder clip by names follows the clip's own bones", "[synth][makehuman][shared]") {
+TEST_CASE("retargeting a Motionbuilder clip by names follows the clip's own bones",
+          "[synth][makehuman][shared]") {
   SKIP_WITHOUT_ASSETS();
   const MakeHumanBody& body = averageBody();
   const BvhClip clip = readBvh(test::sharedDir() + "/data/mocap/cmu_mbfriendly/12_03.bvh");
@@ -199,11 +212,15 @@ TEST_CASE("retargeting a Motionbuilder clip by names follows the clip's own bone
     const Skeleton posed = rigJoints(body, pose);
     Skeleton truth = bvhFrameJoints(clip, f);
     for (auto& p : truth.position) p = to_world * p;
-    for (const auto& [a, b] : kLimbs) worst = std::max(worst, angleDeg(posed[b] - posed[a], truth[b] - truth[a]));
+    for (const auto& [a, b] : kLimbs)
+      worst = std::max(worst, angleDeg(posed[b] - posed[a], truth[b] - truth[a]));
     // The twist comes from the clip: the knee bends forward, the way the foot points.
-    const Eigen::Vector3d thigh = posed[Joint::LKnee] - posed[Joint::LHip], shin = posed[Joint::LAnkle] - posed[Joint::LKnee];
-    const Eigen::Vector3d toe = pose.head[body.boneIndex("LeftToeBase")] - pose.head[body.boneIndex("LeftFoot")];
-    if (angleDeg(thigh, shin) > 15) CHECK(thigh.cross(shin).dot(toe.cross(Eigen::Vector3d::UnitZ())) < 0);
+    const Eigen::Vector3d thigh = posed[Joint::LKnee] - posed[Joint::LHip],
+                          shin = posed[Joint::LAnkle] - posed[Joint::LKnee];
+    const Eigen::Vector3d toe =
+        pose.head[body.boneIndex("LeftToeBase")] - pose.head[body.boneIndex("LeftFoot")];
+    if (angleDeg(thigh, shin) > 15)
+      CHECK(thigh.cross(shin).dot(toe.cross(Eigen::Vector3d::UnitZ())) < 0);
     ++frames;
     left_ok += (posed[Joint::LShoulder] - posed[Joint::RShoulder]).dot(subjectLeft(body, pose)) > 0;
   }
@@ -214,11 +231,14 @@ TEST_CASE("retargeting a Motionbuilder clip by names follows the clip's own bone
 TEST_CASE("MakeHuman datasets: every truth joint inside its silhouettes, labels on their joints",
           "[synth][makehuman][shared]") {
   SKIP_WITHOUT_ASSETS();
-  for (const char* motion : {"builtin:combo", "cmu_mbfriendly/12_03.bvh", "cmu_dazfriendly/02_01.bvh"}) {
+  for (const char* motion :
+       {"builtin:combo", "cmu_mbfriendly/12_03.bvh", "cmu_dazfriendly/02_01.bvh"}) {
     INFO(motion);
     test::TempDir dir;
     SynthOptions o;
-    o.motion = std::string(motion).rfind("builtin:", 0) == 0 ? motion : test::sharedDir() + "/data/mocap/" + motion;
+    o.motion = std::string(motion).rfind("builtin:", 0) == 0
+                   ? motion
+                   : test::sharedDir() + "/data/mocap/" + motion;
     o.body = "makehuman:weight=0.7";
     o.body_assets = assets();
     o.frames = 40;
@@ -250,7 +270,8 @@ TEST_CASE("MakeHuman datasets: every truth joint inside its silhouettes, labels 
     cv::Mat mask, labels;
     r.render({v, body.triangles, body.vertex_part}, mask, &labels);
     const Skeleton truth = rigJoints(body, pose);
-    for (const auto& [j, part] : {std::pair{Joint::Head, BodyPart::Head}, std::pair{Joint::Pelvis, BodyPart::Torso}}) {
+    for (const auto& [j, part] :
+         {std::pair{Joint::Head, BodyPart::Head}, std::pair{Joint::Pelvis, BodyPart::Torso}}) {
       const auto p = rig.cameras[0].project(truth[j]);
       ++cases;
       right += labels.at<uchar>(static_cast<int>(p->y()), static_cast<int>(p->x())) == idx(part);

@@ -65,7 +65,8 @@ TEST_CASE("a built-in combo dataset round-trips through the reader with its trut
   CHECK(cases > 90 * 3 * 14);
 }
 
-TEST_CASE("every ground-truth joint of a CMU clip projects inside its silhouette", "[synth][shared]") {
+TEST_CASE("every ground-truth joint of a CMU clip projects inside its silhouette",
+          "[synth][shared]") {
   if (test::sharedDir().empty()) {
     WARN("skipped: ../shared/data is absent");
     return;
@@ -97,7 +98,8 @@ TEST_CASE("the body's part labels sit on their own joints", "[synth]") {
       const auto p = rig.cameras[0].project(m.frames[f][j]);
       return static_cast<int>(labels.at<uchar>(static_cast<int>(p->y()), static_cast<int>(p->x())));
     };
-    const std::pair<Joint, BodyPart> checks[] = {{Joint::Head, BodyPart::Head}, {Joint::Pelvis, BodyPart::Torso}};
+    const std::pair<Joint, BodyPart> checks[] = {{Joint::Head, BodyPart::Head},
+                                                 {Joint::Pelvis, BodyPart::Torso}};
     for (const auto& [j, part] : checks) {
       ++cases;
       right += at(j) == idx(part);
@@ -165,7 +167,8 @@ TEST_CASE("colour frames come with a background, and bad options are named", "[s
   o.body = "procedural:height=9";
   CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("height must be"));
   o.body = "cylinders";
-  CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("valid: procedural[:height=H,build=B], makehuman"));
+  CHECK_THROWS_WITH(generateDataset(o),
+                    Catch::Contains("valid: procedural[:height=H,build=B], makehuman"));
   o.body = "makehuman:weight=2";
   CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("out of range"));
   o.body = "procedural";

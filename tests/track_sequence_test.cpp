@@ -1,4 +1,5 @@
-// Tracking whole sequences: accuracy on a short clean walk, and what happens when the subject leaves.
+// Tracking whole sequences: accuracy on a short clean walk, and what happens when the subject
+// leaves.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -36,7 +37,8 @@ void makeDataset(const std::string& out, const std::string& motion, int frames) 
 
 }  // namespace
 
-TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", "[track_sequence]") {
+TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose",
+          "[track_sequence]") {
   // The tracker alone (Sec. 4), started from the generator's first pose: initialisation is tested
   // on its own in init_test.cpp.
   const Motion motion = builtinMotion("walk", 60, 60);
@@ -56,14 +58,16 @@ TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose", 
   CHECK(sum / n < 40.0);  // the issue's figure; measured 16.6 mm (44.7 before the articulated fit)
 }
 
-TEST_CASE("frames without the subject give empty rows and tracking resumes when it returns", "[track_sequence]") {
+TEST_CASE("frames without the subject give empty rows and tracking resumes when it returns",
+          "[track_sequence]") {
   test::TempDir dir;
   makeDataset(dir.file("ds"), "builtin:balance", 70);
   // The subject leaves for frames 20-29: empty masks in every camera.
   const Rig rig = rigPreset("he4");
   for (int f = 20; f < 30; ++f)
     for (const Camera& cam : rig.cameras)
-      cv::imwrite(dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f)), cv::Mat::zeros(cam.height, cam.width, CV_8UC1));
+      cv::imwrite(dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f)),
+                  cv::Mat::zeros(cam.height, cam.width, CV_8UC1));
   Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages());
   RunOptions run;
   run.out_dir = dir.file("out");
@@ -79,7 +83,8 @@ TEST_CASE("frames without the subject give empty rows and tracking resumes when 
   CHECK(back == 30);
   // And the poses after the return are near the truth again.
   const auto truth = readJointsCsv(dir.file("ds/joints.csv"));
-  std::vector<PoseRow> late_truth(truth.begin() + 45, truth.end()), late(rows.begin() + 45, rows.end());
+  std::vector<PoseRow> late_truth(truth.begin() + 45, truth.end()),
+      late(rows.begin() + 45, rows.end());
   const EvalResult e = evaluatePoses(late_truth, late);
   CAPTURE(e.mean_mm);
   CHECK(e.mean_mm < 120.0);
@@ -139,14 +144,16 @@ double meanOver(const std::vector<double>& e, int from, int to, int* missing) {
 // Measured: dark camera 30.8 mm during (clean 26.0), 30.2 after (clean 29.9); corrupted silhouettes
 // (all 10 frames skipped, re-initialised on frame 40) 34.0 mm over frames 70-120 (clean 31.5; clean
 // tracked from frame 40: 34.6).
-TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[track_sequence][faults]") {
+TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on",
+          "[track_sequence][faults]") {
   const CleanRun& clean = cleanRun();
   test::TempDir dir;
   makeWalk(dir.file("ds"));
   const Rig rig = rigPreset("he4");
   const Camera& cam = rig.cameras[1];
   for (int f = 30; f < 60; ++f)
-    cv::imwrite(dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f)), cv::Mat::zeros(cam.height, cam.width, CV_8UC1));
+    cv::imwrite(dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f)),
+                cv::Mat::zeros(cam.height, cam.width, CV_8UC1));
   const std::vector<double> e = runTrack(dir.file("ds"), dir.file("out"));
   int missing = 0;
   const double during = meanOver(e, 30, 60, &missing);
@@ -155,7 +162,8 @@ TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on", "[tr
   CAPTURE(during, clean_during);
   CHECK(during < clean_during + 40);
   // Within 30 frames of the camera's return, the errors are back to the clean run's.
-  const double after = meanOver(e, 90, 120, &missing), clean_after = meanOver(clean.error_mm, 90, 120, &missing);
+  const double after = meanOver(e, 90, 120, &missing),
+               clean_after = meanOver(clean.error_mm, 90, 120, &missing);
   CAPTURE(after, clean_after);
   CHECK(missing == 0);
   CHECK(after < clean_after + 15);
@@ -176,7 +184,8 @@ TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers wi
       const cv::Rect box = cv::boundingRect(m);
       m(cv::Rect(box.x, box.y + box.height / 2, box.width, box.height - box.height / 2)).setTo(0);
       for (int k = 0; k < 4; ++k)
-        cv::circle(m, {rng.uniform(0, m.cols), rng.uniform(0, m.rows)}, rng.uniform(20, 60), cv::Scalar(255), cv::FILLED);
+        cv::circle(m, {rng.uniform(0, m.cols), rng.uniform(0, m.rows)}, rng.uniform(20, 60),
+                   cv::Scalar(255), cv::FILLED);
       cv::imwrite(path, m);
     }
   const std::vector<double> e = runTrack(dir.file("ds"), dir.file("out"));
@@ -185,13 +194,15 @@ TEST_CASE("after 10 frames of heavily corrupted silhouettes tracking recovers wi
     CAPTURE(f);
     CHECK(std::isnan(e[f]) == (f >= 30 && f < 40));
   }
-  // Within 30 frames of the last corrupted one the errors are within 5 mm of the clean walk's (tracked
-  // from frame 0, the same subject model). Which frame's state tracking restarts from moves the
-  // settled error by a few mm either way: session 5, 34.0 against 31.5 (and 34.6 for the clean walk
-  // initialised on frame 40); session 6, with the silhouette term, 34.2 against 31.9 (31.9 from frame
-  // 40), the extra error mostly in the knees (58/66 mm against the clean walk's 52/60).
+  // Within 30 frames of the last corrupted one the errors are within 5 mm of the clean walk's
+  // (tracked from frame 0, the same subject model). Which frame's state tracking restarts from
+  // moves the settled error by a few mm either way: session 5, 34.0 against 31.5 (and 34.6 for the
+  // clean walk initialised on frame 40); session 6, with the silhouette term, 34.2 against 31.9
+  // (31.9 from frame 40), the extra error mostly in the knees (58/66 mm against the clean walk's
+  // 52/60).
   int missing = 0;
-  const double after = meanOver(e, 70, 120, &missing), clean_after = meanOver(clean.error_mm, 70, 120, &missing);
+  const double after = meanOver(e, 70, 120, &missing),
+               clean_after = meanOver(clean.error_mm, 70, 120, &missing);
   CAPTURE(after, clean_after, missing);
   CHECK(missing == 0);
   CHECK(after < clean_after + 5);
@@ -212,11 +223,13 @@ struct Attempts {
 
 using test::CapturedLog;
 
-Attempts reinitAttempts(const std::string& dataset, const std::string& out, const std::vector<Override>& overrides) {
+Attempts reinitAttempts(const std::string& dataset, const std::string& out,
+                        const std::vector<Override>& overrides) {
   std::string log;
   {
     const CapturedLog captured;
-    Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages(), overrides);
+    Pipeline p =
+        Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages(), overrides);
     RunOptions run;
     run.out_dir = out;
     run.progress = false;
@@ -232,7 +245,8 @@ Attempts reinitAttempts(const std::string& dataset, const std::string& out, cons
     const int f = std::stoi(m[1]);
     const std::string what = m[2];
     if (what.find(", re-initialising") != std::string::npos) a.all.push_back(f);
-    if (what.find("re-initialisation failed") != std::string::npos || what.find("kept the tracked pose") != std::string::npos)
+    if (what.find("re-initialisation failed") != std::string::npos ||
+        what.find("kept the tracked pose") != std::string::npos)
       a.not_kept.push_back(f);
   }
   return a;
@@ -240,19 +254,24 @@ Attempts reinitAttempts(const std::string& dataset, const std::string& out, cons
 
 }  // namespace
 
-TEST_CASE("after a re-initialisation that is not kept, the next attempt waits reinit_retry_frames", "[track_sequence]") {
+TEST_CASE("after a re-initialisation that is not kept, the next attempt waits reinit_retry_frames",
+          "[track_sequence]") {
   test::TempDir dir;
   makeDataset(dir.file("ds"), "builtin:balance", 40);
   // A fitness threshold no tracked frame reaches: every frame asks for a re-initialisation.
   const Override always{"track.hierarchical", "reinit_fitness", "0.99"};
-  const Attempts eager = reinitAttempts(dir.file("ds"), dir.file("eager"), {always, {"track.hierarchical", "reinit_retry_frames", "0"}});
+  const Attempts eager =
+      reinitAttempts(dir.file("ds"), dir.file("eager"),
+                     {always, {"track.hierarchical", "reinit_retry_frames", "0"}});
   // Without the wait, attempts follow a refused one on the next frame.
   REQUIRE_FALSE(eager.not_kept.empty());
   int next_frame = 0;
   for (int f : eager.not_kept) next_frame += std::count(eager.all.begin(), eager.all.end(), f + 1);
   CHECK(next_frame > 0);
 
-  const Attempts patient = reinitAttempts(dir.file("ds"), dir.file("patient"), {always, {"track.hierarchical", "reinit_retry_frames", "5"}});
+  const Attempts patient =
+      reinitAttempts(dir.file("ds"), dir.file("patient"),
+                     {always, {"track.hierarchical", "reinit_retry_frames", "5"}});
   REQUIRE_FALSE(patient.not_kept.empty());
   CHECK(patient.all.size() < eager.all.size());
   for (int f : patient.not_kept) {
@@ -262,10 +281,12 @@ TEST_CASE("after a re-initialisation that is not kept, the next attempt waits re
   }
 }
 
-TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and tracking goes on", "[track_sequence]") {
+TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and tracking goes on",
+          "[track_sequence]") {
   // Tracking starts with legs a third of their length; a re-initialisation keeps the subject's bone
-  // lengths, so at walking frame 24 (one the initialiser accepts, init_test.cpp) its fitted pose has
-  // no foot near the floor: the stage refuses it, as init.silhouette does, and goes on tracking.
+  // lengths, so at walking frame 24 (one the initialiser accepts, init_test.cpp) its fitted pose
+  // has no foot near the floor: the stage refuses it, as init.silhouette does, and goes on
+  // tracking.
   const test::RenderedFrames capture(rigPreset("he4"));
   auto stage = builtinStages().create("track.hierarchical");
   stage->options().set("reinit_fitness", "0.99");  // every tracked frame asks for one

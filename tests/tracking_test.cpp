@@ -26,7 +26,8 @@ namespace {
 using test::solidCylinder;
 
 // The outer layer (one grid step thick) of a solid capped cylinder: what surface voxels look like.
-std::vector<Eigen::Vector3f> shellCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size) {
+std::vector<Eigen::Vector3f> shellCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                           double r, double size) {
   std::vector<Eigen::Vector3f> out;
   const Eigen::Vector3d d = b - a;
   for (const auto& p : solidCylinder(a, b, r, size)) {
@@ -49,7 +50,8 @@ std::vector<Eigen::Vector3f> solidSphere(const Eigen::Vector3d& c, double r, dou
 
 LabelledCloud::Ptr labelled(const std::vector<Eigen::Vector3f>& pts, int label) {
   LabelledCloud::Ptr c(new LabelledCloud);
-  for (const auto& p : pts) c->push_back(VoxelPoint(p.x(), p.y(), p.z(), static_cast<std::uint32_t>(label)));
+  for (const auto& p : pts)
+    c->push_back(VoxelPoint(p.x(), p.y(), p.z(), static_cast<std::uint32_t>(label)));
   return c;
 }
 
@@ -85,9 +87,11 @@ TEST_CASE("the label-distance rejector drops pairs of other parts or too far apa
   CHECK(out[0].index_query == 0);
 }
 
-TEST_CASE("the pivot estimation finds a rotation about its pivot exactly, in closed form", "[tracking]") {
+TEST_CASE("the pivot estimation finds a rotation about its pivot exactly, in closed form",
+          "[tracking]") {
   const Eigen::Vector3f pivot(0.3f, -0.2f, 1.1f);
-  const Eigen::Matrix3f R = Eigen::AngleAxisf(0.6f, Eigen::Vector3f(0.2f, -1.0f, 0.5f).normalized()).toRotationMatrix();
+  const Eigen::Matrix3f R =
+      Eigen::AngleAxisf(0.6f, Eigen::Vector3f(0.2f, -1.0f, 0.5f).normalized()).toRotationMatrix();
   pcl::PointCloud<VoxelPoint> src, tgt;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-0.3f, 0.3f);
@@ -97,17 +101,20 @@ TEST_CASE("the pivot estimation finds a rotation about its pivot exactly, in clo
     const Eigen::Vector3f q = pivot + R * (p - pivot);
     src.push_back(VoxelPoint(p.x(), p.y(), p.z()));
     tgt.push_back(VoxelPoint(q.x(), q.y(), q.z()));
-    pairs.emplace_back(i, 39 - i, 0.0f);  // the target stored in reverse: pairs, not positions, decide
+    pairs.emplace_back(i, 39 - i,
+                       0.0f);  // the target stored in reverse: pairs, not positions, decide
   }
   std::reverse(tgt.begin(), tgt.end());
   PivotRotationEstimation estimation(pivot);
   Eigen::Matrix4f T;
   estimation.estimateRigidTransformation(src, tgt, pairs, T);
   CHECK(T.topLeftCorner<3, 3>().isApprox(R, 1e-4f));
-  CHECK((T.topLeftCorner<3, 3>() * pivot + T.block<3, 1>(0, 3) - pivot).norm() < 1e-5f);  // the pivot stays
+  CHECK((T.topLeftCorner<3, 3>() * pivot + T.block<3, 1>(0, 3) - pivot).norm() <
+        1e-5f);  // the pivot stays
 }
 
-TEST_CASE("pivot voxels count those inside a segment's cylinder, as a direct test of each does", "[tracking]") {
+TEST_CASE("pivot voxels count those inside a segment's cylinder, as a direct test of each does",
+          "[tracking]") {
   std::mt19937 rng(17);
   std::uniform_real_distribution<float> u(-0.5f, 0.5f);
   std::vector<Eigen::Vector3f> voxels;
@@ -133,10 +140,13 @@ TEST_CASE("pivot voxels count those inside a segment's cylinder, as a direct tes
   }
 }
 
-TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as brute force does", "[tracking]") {
-  // Voxels of three parts on a 2 cm grid (an offset origin, as carved), queried anywhere around them.
+TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as brute force does",
+          "[tracking]") {
+  // Voxels of three parts on a 2 cm grid (an offset origin, as carved), queried anywhere around
+  // them.
   LabelledCloud::Ptr voxels(new LabelledCloud);
-  for (const auto& p : solidCylinder({0.013, -0.207, 1.0}, {0.013, -0.207, 1.5}, 0.15, 0.02)) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 2));
+  for (const auto& p : solidCylinder({0.013, -0.207, 1.0}, {0.013, -0.207, 1.5}, 0.15, 0.02))
+    voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 2));
   for (const auto& p : solidCylinder({0.21, -0.207, 1.41}, {0.41, -0.207, 1.21}, 0.05, 0.02))
     if (p.x() > 0.17f) voxels->push_back(VoxelPoint(p.x(), p.y(), p.z(), 3));
   for (const auto& p : solidCylinder({-0.21, -0.207, 1.41}, {-0.41, -0.207, 1.61}, 0.05, 0.02))
@@ -154,7 +164,8 @@ TEST_CASE("the voxel lattice finds the nearest voxel of the given labels, as bru
     for (std::size_t n = 0; n < voxels->size(); ++n) {
       if (!(labels >> (*voxels)[n].label & 1u)) continue;
       const float d2 = ((*voxels)[n].getVector3fMap() - p).squaredNorm();
-      if (d2 < best || (d2 == best && want >= 0 && static_cast<int>(n) < want)) best = d2, want = static_cast<int>(n);
+      if (d2 < best || (d2 == best && want >= 0 && static_cast<int>(n) < want))
+        best = d2, want = static_cast<int>(n);
     }
     float squared = -1;
     const int got = lattice.nearest(p, labels, reach, squared);
@@ -172,16 +183,19 @@ TEST_CASE("the voxel lattice refuses two voxels in one cell", "[tracking]") {
   twice->push_back(VoxelPoint(0, 0, 0, 1));
   twice->push_back(VoxelPoint(0.04f, 0, 0, 1));
   twice->push_back(VoxelPoint(0.04f, 0, 0, 2));
-  CHECK_THROWS_WITH(VoxelLattice(twice, test::centredGrid()), Catch::Contains("points 1 and 2 share one"));
+  CHECK_THROWS_WITH(VoxelLattice(twice, test::centredGrid()),
+                    Catch::Contains("points 1 and 2 share one"));
   // A query past the reach it was built for is refused, not cut short.
   LabelledCloud::Ptr one(new LabelledCloud);
   one->push_back(VoxelPoint(0, 0, 0, 1));
   const VoxelLattice lattice(one, test::gridOf(*one), 0.08);
   float squared = 0;
-  CHECK_THROWS_WITH(lattice.nearest(Eigen::Vector3f::Zero(), ~0u, 0.1f, squared), Catch::Contains("past the"));
+  CHECK_THROWS_WITH(lattice.nearest(Eigen::Vector3f::Zero(), ~0u, 0.1f, squared),
+                    Catch::Contains("past the"));
 }
 
-TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constrained ICP", "[tracking]") {
+TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constrained ICP",
+          "[tracking]") {
   const LimbEstimator estimator = GENERATE(LimbEstimator::PivotSvd, LimbEstimator::LM);
   CAPTURE(estimator == LimbEstimator::LM ? "lm" : "svd");
   const Eigen::Vector3d shoulder(0.2, 0.0, 1.4), elbow(0.2, 0.0, 1.12);
@@ -189,23 +203,28 @@ TEST_CASE("a limb rotated 20 degrees is recovered within 3 degrees by the constr
   const Eigen::Matrix3d R = Eigen::AngleAxisd(20.0 * M_PI / 180, axis).toRotationMatrix();
   const Eigen::Vector3d moved = shoulder + R * (elbow - shoulder);
   // Voxels of the true (moved) upper arm; model points of the old pose.
-  LabelledCloud::Ptr target = labelled(solidCylinder(shoulder, moved, 0.05, 0.02), idx(BodyPart::LUpperArm));
+  LabelledCloud::Ptr target =
+      labelled(solidCylinder(shoulder, moved, 0.05, 0.02), idx(BodyPart::LUpperArm));
   Skeleton pose;
   for (int j = 0; j < kNumJoints; ++j) pose.set(static_cast<Joint>(j), Eigen::Vector3d(0, 0, 1));
   pose.set(Joint::LShoulder, shoulder);
   pose.set(Joint::LElbow, elbow);
   BodyModel model = BodyModel::fromSkeleton(pose);
   const VoxelLattice voxels(target, test::gridOf(*target), 0.12);
-  const LimbFit fit = fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), LimbTarget{voxels, ~0u},
-                                     shoulder.cast<float>(), LimbFitOptions{30, 0.12f, estimator});
+  const LimbFit fit =
+      fitLimbSegment(partPoints(model, pose, BodyPart::LUpperArm, 0.02), LimbTarget{voxels, ~0u},
+                     shoulder.cast<float>(), LimbFitOptions{30, 0.12f, estimator});
   REQUIRE(fit.ok);
-  const Eigen::Vector3d got = fit.transform.topLeftCorner<3, 3>().cast<double>() * elbow + fit.transform.block<3, 1>(0, 3).cast<double>();
+  const Eigen::Vector3d got = fit.transform.topLeftCorner<3, 3>().cast<double>() * elbow +
+                              fit.transform.block<3, 1>(0, 3).cast<double>();
   INFO("recovered elbow " << got.transpose() << ", truth " << moved.transpose());
   CHECK(angleBetween(got - shoulder, moved - shoulder) < 3.0);
-  CHECK((got - shoulder).norm() == Approx((elbow - shoulder).norm()).epsilon(1e-4));  // stays attached
+  CHECK((got - shoulder).norm() ==
+        Approx((elbow - shoulder).norm()).epsilon(1e-4));  // stays attached
 }
 
-TEST_CASE("joint limits straighten a hyper-extended knee and leave a lunge and bent limbs alone", "[tracking]") {
+TEST_CASE("joint limits straighten a hyper-extended knee and leave a lunge and bent limbs alone",
+          "[tracking]") {
   // Facing +X, left +Y.
   Skeleton s;
   s.set(Joint::Pelvis, {0, 0, 0.9});
@@ -215,15 +234,18 @@ TEST_CASE("joint limits straighten a hyper-extended knee and leave a lunge and b
     const bool l = side > 0;
     s.set(l ? Joint::LShoulder : Joint::RShoulder, {0, side * 0.18, 1.4});
     s.set(l ? Joint::LElbow : Joint::RElbow, {0, side * 0.2, 1.1});
-    s.set(l ? Joint::LWrist : Joint::RWrist, {0.1, side * 0.2, 0.86});  // forearm forward: a normal bend
+    s.set(l ? Joint::LWrist : Joint::RWrist,
+          {0.1, side * 0.2, 0.86});  // forearm forward: a normal bend
     s.set(l ? Joint::LHip : Joint::RHip, {0, side * 0.1, 0.9});
   }
-  // Left leg: a deep lunge, the thigh forward and a little above the horizontal, the shin straight down.
+  // Left leg: a deep lunge, the thigh forward and a little above the horizontal, the shin straight
+  // down.
   s.set(Joint::LKnee, {0.42, 0.1, 0.93});
   s.set(Joint::LAnkle, {0.42, 0.1, 0.51});
   // Right leg: standing, the shin swung 20 degrees ahead of the thigh's line.
   s.set(Joint::RKnee, {0, -0.1, 0.47});
-  s.set(Joint::RAnkle, {0.43 * std::sin(20 * M_PI / 180), -0.1, 0.47 - 0.43 * std::cos(20 * M_PI / 180)});
+  s.set(Joint::RAnkle,
+        {0.43 * std::sin(20 * M_PI / 180), -0.1, 0.47 - 0.43 * std::cos(20 * M_PI / 180)});
   const Skeleton before = s;
   applyJointLimits(s, Eigen::Vector3d::UnitY());
   CHECK((s[Joint::LAnkle] - before[Joint::LAnkle]).norm() < 1e-9);  // the lunge stays
@@ -240,11 +262,14 @@ TEST_CASE("joint limits straighten a hyper-extended knee and leave a lunge and b
 }
 
 TEST_CASE("the head is found within 1 cm after a 10 cm move", "[tracking]") {
-  const Eigen::Vector3d head(0.05, 0.02, 1.62), moved = head + Eigen::Vector3d(0.06, -0.05, -0.06);  // 9.8 cm
+  const Eigen::Vector3d head(0.05, 0.02, 1.62),
+      moved = head + Eigen::Vector3d(0.06, -0.05, -0.06);  // 9.8 cm
   REQUIRE((moved - head).norm() > 0.095);
   std::vector<Eigen::Vector3f> v = solidSphere(moved, 0.10, 0.02);
-  const auto neck = solidCylinder(moved - Eigen::Vector3d(0, 0, 0.1), moved - Eigen::Vector3d(0, 0, 0.2), 0.05, 0.02);
-  const auto torso = solidCylinder(moved - Eigen::Vector3d(0, 0, 0.2), moved - Eigen::Vector3d(0, 0, 0.7), 0.16, 0.02);
+  const auto neck = solidCylinder(moved - Eigen::Vector3d(0, 0, 0.1),
+                                  moved - Eigen::Vector3d(0, 0, 0.2), 0.05, 0.02);
+  const auto torso = solidCylinder(moved - Eigen::Vector3d(0, 0, 0.2),
+                                   moved - Eigen::Vector3d(0, 0, 0.7), 0.16, 0.02);
   v.insert(v.end(), neck.begin(), neck.end());
   v.insert(v.end(), torso.begin(), torso.end());
   const HeadFit fit = fitHead(v, 0.02, head, head - Eigen::Vector3d(0, 0, 0.17), 0.10, 0.17);
@@ -256,9 +281,11 @@ TEST_CASE("the head is found within 1 cm after a 10 cm move", "[tracking]") {
 
 TEST_CASE("the torso direction is found within 5 degrees", "[tracking]") {
   const Eigen::Vector3d neck(0, 0, 1.45);
-  const Eigen::Vector3d tilted = Eigen::AngleAxisd(12.0 * M_PI / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, 0, -0.5);
+  const Eigen::Vector3d tilted =
+      Eigen::AngleAxisd(12.0 * M_PI / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, 0, -0.5);
   const auto v = solidCylinder(neck, neck + tilted, 0.15, 0.02);
-  const TorsoFit fit = fitTorso(v, neck, neck, neck + Eigen::Vector3d(0, 0, -0.5), Eigen::Vector3d::UnitY(), 0.5, 0.15);
+  const TorsoFit fit = fitTorso(v, neck, neck, neck + Eigen::Vector3d(0, 0, -0.5),
+                                Eigen::Vector3d::UnitY(), 0.5, 0.15);
   REQUIRE(fit.ok);
   CHECK(angleBetween(fit.direction, tilted) < 5.0);
   CHECK((fit.root - (neck + tilted)).norm() < 0.05);
@@ -304,12 +331,12 @@ TEST_CASE("the global SVD fit removes a small rigid offset (Eq. 6)", "[tracking]
   CHECK((g.transform.block<3, 1>(0, 3) + offset).norm() < 0.4f * offset.norm());
 }
 
-
 namespace {
 
 // A subject that is exactly the cylinder model at `pose`, as a cloud (unclassified voxels count as
 // surface); parts in `leave_out` left out.
-LabelledCloud modelCloud(const BodyModel& model, const Skeleton& pose, std::initializer_list<BodyPart> leave_out = {}) {
+LabelledCloud modelCloud(const BodyModel& model, const Skeleton& pose,
+                         std::initializer_list<BodyPart> leave_out = {}) {
   LabelledCloud cloud;
   std::unordered_set<std::int64_t> seen;
   for (const Cylinder& c : model.cylinders()) {
@@ -337,7 +364,9 @@ struct SteadyTracker {
 
 }  // namespace
 
-TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fault, the state kept", "[tracking]") {
+TEST_CASE(
+    "a frame with a fraction of the usual voxels is skipped as an input fault, the state kept",
+    "[tracking]") {
   SteadyTracker steady;
   const Skeleton& pose = steady.pose;
   const BodyModel& model = steady.model;
@@ -345,13 +374,16 @@ TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fa
   HierarchicalTracker& tracker = steady.tracker;
   const Skeleton before = tracker.pose();
   // Only head and torso: the limbs' voxels, over 40% of the subject, lost.
-  const LabelledCloud half = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg,
-                                                      BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm});
+  const LabelledCloud half = modelCloud(
+      model, pose,
+      {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg,
+       BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm});
   REQUIRE(half.size() < 0.6 * whole.size());
   const TrackResult faulty = tracker.track(half, test::gridOf(half));
   CHECK_FALSE(faulty.ok);
   CHECK_THAT(faulty.note, Catch::Contains("input fault"));
-  for (int j = 0; j < kNumJoints; ++j) CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
+  for (int j = 0; j < kNumJoints; ++j)
+    CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
   CHECK(tracker.track(whole, test::gridOf(whole)).ok);
   // A change that lasts (here: 15 frames) is taken as the subject's own.
   TrackerOptions o;
@@ -360,16 +392,18 @@ TEST_CASE("a frame with a fraction of the usual voxels is skipped as an input fa
   HierarchicalTracker& patient = patient_run.tracker;
   for (int f = 0; f < 3; ++f) CHECK_FALSE(patient.track(half, test::gridOf(half)).ok);
   CHECK(patient.track(half, test::gridOf(half)).ok);
-  // ... and so are the frames after it: the recent counts start again from the new level, rather than
-  // one frame in four getting through against the old median.
+  // ... and so are the frames after it: the recent counts start again from the new level, rather
+  // than one frame in four getting through against the old median.
   for (int f = 0; f < 6; ++f) {
     CAPTURE(f);
     CHECK(patient.track(half, test::gridOf(half)).ok);
   }
 }
 
-TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an input fault, whatever its count",
-          "[tracking]") {
+TEST_CASE(
+    "a frame whose voxels leave much of the fitted body uncovered is an input fault, whatever its "
+    "count",
+    "[tracking]") {
   // Half the subject lost from the silhouettes while false blobs make up the voxel count: the count
   // check passes, the cover of the fitted body does not.
   SteadyTracker steady;
@@ -378,9 +412,12 @@ TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an in
   const LabelledCloud& whole = steady.whole;
   HierarchicalTracker& tracker = steady.tracker;
   const Skeleton before = tracker.pose();
-  const LabelledCloud legless = modelCloud(model, pose, {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg});
+  const LabelledCloud legless = modelCloud(
+      model, pose,
+      {BodyPart::LUpperLeg, BodyPart::RUpperLeg, BodyPart::LLowerLeg, BodyPart::RLowerLeg});
   LabelledCloud faulty = legless;
-  const Eigen::Vector3d blob = pose[Joint::Pelvis] + Eigen::Vector3d(1.2, 0.0, 0.0);  // a false blob 1.2 m aside
+  const Eigen::Vector3d blob =
+      pose[Joint::Pelvis] + Eigen::Vector3d(1.2, 0.0, 0.0);  // a false blob 1.2 m aside
   for (const auto& p : test::solidCylinder(blob, blob + Eigen::Vector3d(0, 0, 0.5), 0.12, 0.02))
     faulty.push_back(VoxelPoint(p.x(), p.y(), p.z(), 0));
   CAPTURE(faulty.size(), whole.size());
@@ -388,13 +425,16 @@ TEST_CASE("a frame whose voxels leave much of the fitted body uncovered is an in
   const TrackResult r = tracker.track(faulty, test::gridOf(faulty));
   CHECK_FALSE(r.ok);
   CHECK_THAT(r.note, Catch::Contains("cover"));
-  for (int j = 0; j < kNumJoints; ++j) CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
+  for (int j = 0; j < kNumJoints; ++j)
+    CHECK((tracker.pose().position[j] - before.position[j]).norm() < 1e-12);
   // The next good frame is tracked and says how old its prediction was.
   const TrackResult next = tracker.track(whole, test::gridOf(whole));
   CHECK(next.ok);
   CHECK(next.after_faults == 1);
   // The body's cover itself: complete on its own voxels, short by the legs without them.
-  auto field = [](const LabelledCloud& cloud) { return DistanceField(fitVoxels(cloud).all, test::gridOf(cloud)); };
+  auto field = [](const LabelledCloud& cloud) {
+    return DistanceField(fitVoxels(cloud).all, test::gridOf(cloud));
+  };
   CHECK(bodyCover(field(whole), model, pose, 0.08) > 0.99);
   CHECK(bodyCover(field(legless), model, pose, 0.08) < 0.8);
 }
@@ -409,5 +449,6 @@ TEST_CASE("a limb with no voxels near its predicted place is reported missing", 
   const LabelledCloud no_leg = modelCloud(model, pose, {BodyPart::LLowerLeg, BodyPart::LUpperLeg});
   voxels.clear();
   for (const VoxelPoint& v : no_leg) voxels.emplace_back(v.x, v.y, v.z);
-  CHECK(missingLimbs(DistanceField(voxels, test::gridOf(voxels)), pose, 0.05) == (1u << 2));  // the left leg only
+  CHECK(missingLimbs(DistanceField(voxels, test::gridOf(voxels)), pose, 0.05) ==
+        (1u << 2));  // the left leg only
 }

@@ -12,7 +12,8 @@ LabelledCloud::Ptr cube(int n, double size) {
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
-        c->push_back(VoxelPoint(static_cast<float>(0.3 + i * size), static_cast<float>(-0.2 + j * size),
+        c->push_back(VoxelPoint(static_cast<float>(0.3 + i * size),
+                                static_cast<float>(-0.2 + j * size),
                                 static_cast<float>(1.0 + k * size)));
   return c;
 }
@@ -24,7 +25,8 @@ std::array<int, 4> counts(const LabelledCloud& c) {
 int shell(int n) { return n <= 0 ? 0 : n * n * n - (n > 2 ? (n - 2) * (n - 2) * (n - 2) : 0); }
 }  // namespace
 
-TEST_CASE("class counts of a voxelised cube are exact, with either neighbour search", "[voxel_classes]") {
+TEST_CASE("class counts of a voxelised cube are exact, with either neighbour search",
+          "[voxel_classes]") {
   const int n = 10;
   for (NeighbourSearch search : {NeighbourSearch::Grid, NeighbourSearch::KdTree}) {
     for (int depth : {1, 2}) {
@@ -57,7 +59,8 @@ TEST_CASE("thin shapes are all surface, deep points are interior", "[voxel_class
   for (VoxelClass c : f.classify()) CHECK(c == VoxelClass::Surface);
 }
 
-TEST_CASE("the class mask and VoxelClassSelect keep only the classes asked for", "[voxel_classes]") {
+TEST_CASE("the class mask and VoxelClassSelect keep only the classes asked for",
+          "[voxel_classes]") {
   VoxelClassifier f;
   const LabelledCloud::Ptr cloud = cube(6, 0.02);
   f.setInputCloud(cloud);
@@ -86,6 +89,7 @@ TEST_CASE("the class mask and VoxelClassSelect keep only the classes asked for",
 
 TEST_CASE("class lists parse and bad names are refused", "[voxel_classes]") {
   CHECK(parseClassList("middle") == classBit(VoxelClass::Middle));
-  CHECK(parseClassList("surface, middle") == (classBit(VoxelClass::Surface) | classBit(VoxelClass::Middle)));
+  CHECK(parseClassList("surface, middle") ==
+        (classBit(VoxelClass::Surface) | classBit(VoxelClass::Middle)));
   CHECK_THROWS_WITH(parseClassList("skin"), Catch::Contains("unknown voxel class 'skin'"));
 }

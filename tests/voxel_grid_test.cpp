@@ -19,7 +19,8 @@ std::vector<float> columnCentres(const VoxelGrid& grid) {
 
 }  // namespace
 
-TEST_CASE("cellOf puts every carved centre in its own cell; rounding p / size would not", "[voxel_grid]") {
+TEST_CASE("cellOf puts every carved centre in its own cell; rounding p / size would not",
+          "[voxel_grid]") {
   // The floor at z = 0 and 2 cm voxels: centres at 0.01, 0.03, 0.05, ... lie half way between the
   // multiples of the size, where rounding to the nearest multiple depends on float error.
   const VoxelGrid grid(Box3d{{-1.5, -1.5, 0.0}, {1.5, 1.5, 2.5}}, 0.02);
@@ -27,7 +28,8 @@ TEST_CASE("cellOf puts every carved centre in its own cell; rounding p / size wo
   bool rounding_irregular = false;
   long long previous = 0;
   for (int k = 0; k < static_cast<int>(z.size()); ++k) {
-    const Eigen::Vector3i c = grid.cellOf(Eigen::Vector3d(grid.centre(0, 0, 0).x(), grid.centre(0, 0, 0).y(), z[k]));
+    const Eigen::Vector3i c =
+        grid.cellOf(Eigen::Vector3d(grid.centre(0, 0, 0).x(), grid.centre(0, 0, 0).y(), z[k]));
     CHECK(c.z() == k);
     const long long r = std::llround(static_cast<double>(z[k]) / 0.02);
     rounding_irregular |= k > 0 && r - previous != 1;  // two layers in one key, or a key skipped
@@ -37,7 +39,8 @@ TEST_CASE("cellOf puts every carved centre in its own cell; rounding p / size wo
   CHECK(rounding_irregular);
 }
 
-TEST_CASE("cellOf is floor((p - origin) / size): cells, centres and outside points", "[voxel_grid]") {
+TEST_CASE("cellOf is floor((p - origin) / size): cells, centres and outside points",
+          "[voxel_grid]") {
   const VoxelGrid grid(Box3d{{-0.5, -0.25, 0.0}, {0.5, 0.25, 1.0}}, 0.05);
   CHECK(grid.origin() == Eigen::Vector3d(-0.5, -0.25, 0.0));
   CHECK(grid.nx() % VoxelGrid::kBlock == 0);
@@ -59,7 +62,8 @@ TEST_CASE("cellOf is floor((p - origin) / size): cells, centres and outside poin
 TEST_CASE("VoxelGrid::around finds the lattice of voxels carved elsewhere", "[voxel_grid]") {
   const VoxelGrid carved(Box3d{{-1.5, -1.5, 0.0}, {1.5, 1.5, 2.5}}, 0.02);
   std::vector<Eigen::Vector3f> centres;
-  for (const Eigen::Vector3i& c : {Eigen::Vector3i(70, 80, 40), Eigen::Vector3i(60, 85, 0), Eigen::Vector3i(75, 70, 90)})
+  for (const Eigen::Vector3i& c :
+       {Eigen::Vector3i(70, 80, 40), Eigen::Vector3i(60, 85, 0), Eigen::Vector3i(75, 70, 90)})
     centres.push_back(carved.centre(c).cast<float>());
   const VoxelGrid found = VoxelGrid::around(centres, 0.02);
   // Same cells up to one shift, every centre in the middle of its cell.
@@ -74,15 +78,17 @@ TEST_CASE("VoxelGrid::around finds the lattice of voxels carved elsewhere", "[vo
 TEST_CASE("VoxelIndex finds voxels and neighbours by cell and refuses two in one", "[voxel_grid]") {
   const VoxelGrid grid(Box3d{{0, 0, 0}, {1, 1, 1}}, 0.1);
   LabelledCloud cloud;
-  for (const Eigen::Vector3i& c : {Eigen::Vector3i(2, 2, 2), Eigen::Vector3i(3, 2, 2), Eigen::Vector3i(5, 5, 5)}) {
+  for (const Eigen::Vector3i& c :
+       {Eigen::Vector3i(2, 2, 2), Eigen::Vector3i(3, 2, 2), Eigen::Vector3i(5, 5, 5)}) {
     const Eigen::Vector3d p = grid.centre(c);
-    cloud.push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    cloud.push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                               static_cast<float>(p.z())));
   }
   const VoxelIndex index(cloud, grid);
   CHECK(index.voxelAt(index.slotOf(0) + index.faces()[0]) == 1);  // +x
   CHECK(index.voxelAt(index.slotOf(1) + index.faces()[1]) == 0);  // -x
   CHECK(index.voxelAt(index.slotOf(0) + index.faces()[2]) == -1);
-  CHECK(index.voxelAt(Eigen::Vector3d(0.59, 0.51, 0.5)) == 2);   // any point of the cell
+  CHECK(index.voxelAt(Eigen::Vector3d(0.59, 0.51, 0.5)) == 2);    // any point of the cell
   CHECK(index.voxelAt(Eigen::Vector3d(0.45, 0.45, 0.45)) == -1);  // an empty cell inside the box
   CHECK(index.voxelAt(Eigen::Vector3d(5, 5, 5)) == -1);           // far outside
   cloud.push_back(cloud[1]);

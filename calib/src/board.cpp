@@ -16,8 +16,10 @@ namespace voxcap {
 cv::Size BoardSpec::parsePattern(const std::string& text) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 2 || h < 2)
-    throw Error("board pattern '" + text + "': expected COLSxROWS of inner corners, e.g. 9x6 (a board of 10 x 7 squares)");
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 2 || h < 2)
+    throw Error("board pattern '" + text +
+                "': expected COLSxROWS of inner corners, e.g. 9x6 (a board of 10 x 7 squares)");
   return {w, h};
 }
 
@@ -29,42 +31,56 @@ struct NamedDictionary {
   int size;
 };
 const NamedDictionary kDictionaries[] = {
-    {"DICT_4X4_50", cv::aruco::DICT_4X4_50, 50},       {"DICT_4X4_100", cv::aruco::DICT_4X4_100, 100},
-    {"DICT_4X4_250", cv::aruco::DICT_4X4_250, 250},    {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000, 1000},
-    {"DICT_5X5_50", cv::aruco::DICT_5X5_50, 50},       {"DICT_5X5_100", cv::aruco::DICT_5X5_100, 100},
-    {"DICT_5X5_250", cv::aruco::DICT_5X5_250, 250},    {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000, 1000},
-    {"DICT_6X6_50", cv::aruco::DICT_6X6_50, 50},       {"DICT_6X6_100", cv::aruco::DICT_6X6_100, 100},
-    {"DICT_6X6_250", cv::aruco::DICT_6X6_250, 250},    {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000, 1000},
-    {"DICT_7X7_50", cv::aruco::DICT_7X7_50, 50},       {"DICT_7X7_100", cv::aruco::DICT_7X7_100, 100},
-    {"DICT_7X7_250", cv::aruco::DICT_7X7_250, 250},    {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000, 1000},
+    {"DICT_4X4_50", cv::aruco::DICT_4X4_50, 50},
+    {"DICT_4X4_100", cv::aruco::DICT_4X4_100, 100},
+    {"DICT_4X4_250", cv::aruco::DICT_4X4_250, 250},
+    {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000, 1000},
+    {"DICT_5X5_50", cv::aruco::DICT_5X5_50, 50},
+    {"DICT_5X5_100", cv::aruco::DICT_5X5_100, 100},
+    {"DICT_5X5_250", cv::aruco::DICT_5X5_250, 250},
+    {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000, 1000},
+    {"DICT_6X6_50", cv::aruco::DICT_6X6_50, 50},
+    {"DICT_6X6_100", cv::aruco::DICT_6X6_100, 100},
+    {"DICT_6X6_250", cv::aruco::DICT_6X6_250, 250},
+    {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000, 1000},
+    {"DICT_7X7_50", cv::aruco::DICT_7X7_50, 50},
+    {"DICT_7X7_100", cv::aruco::DICT_7X7_100, 100},
+    {"DICT_7X7_250", cv::aruco::DICT_7X7_250, 250},
+    {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000, 1000},
     {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL, 1024}};
 
 const NamedDictionary& namedDictionary(const std::string& name) {
   for (const NamedDictionary& d : kDictionaries)
     if (name == d.name) return d;
   std::string valid;
-  for (const NamedDictionary& d : kDictionaries) valid += (valid.empty() ? "" : ", ") + std::string(d.name);
+  for (const NamedDictionary& d : kDictionaries)
+    valid += (valid.empty() ? "" : ", ") + std::string(d.name);
   throw Error("unknown ArUco dictionary '" + name + "' (valid: " + valid + ")");
 }
 
 cv::Ptr<cv::aruco::CharucoBoard> charucoBoard(const BoardSpec& spec) {
-  return cv::aruco::CharucoBoard::create(spec.inner_corners.width + 1, spec.inner_corners.height + 1,
-                                         static_cast<float>(spec.square_m), static_cast<float>(spec.marker_m),
-                                         cv::aruco::getPredefinedDictionary(namedDictionary(spec.dictionary).id));
+  return cv::aruco::CharucoBoard::create(
+      spec.inner_corners.width + 1, spec.inner_corners.height + 1,
+      static_cast<float>(spec.square_m), static_cast<float>(spec.marker_m),
+      cv::aruco::getPredefinedDictionary(namedDictionary(spec.dictionary).id));
 }
 
 }  // namespace
 
-BoardSpec BoardSpec::charuco(cv::Size squares, double square_m, double marker_m, const std::string& dictionary) {
-  if (squares.width < 3 || squares.height < 3) throw Error("a ChArUco board needs at least 3 x 3 squares");
+BoardSpec BoardSpec::charuco(cv::Size squares, double square_m, double marker_m,
+                             const std::string& dictionary) {
+  if (squares.width < 3 || squares.height < 3)
+    throw Error("a ChArUco board needs at least 3 x 3 squares");
   if (!(square_m > 0) || !(marker_m > 0) || marker_m >= square_m)
-    throw Error("ChArUco: the marker side (" + std::to_string(marker_m) + " m) must be positive and smaller than the square's (" +
-                std::to_string(square_m) + " m)");
+    throw Error("ChArUco: the marker side (" + std::to_string(marker_m) +
+                " m) must be positive and smaller than the square's (" + std::to_string(square_m) +
+                " m)");
   const NamedDictionary& d = namedDictionary(dictionary);
   const int markers = squares.width * squares.height / 2;
   if (markers > d.size)
-    throw Error("ChArUco: a board of " + std::to_string(squares.width) + "x" + std::to_string(squares.height) + " squares has " +
-                std::to_string(markers) + " markers, more than " + dictionary + " holds");
+    throw Error("ChArUco: a board of " + std::to_string(squares.width) + "x" +
+                std::to_string(squares.height) + " squares has " + std::to_string(markers) +
+                " markers, more than " + dictionary + " holds");
   BoardSpec spec;
   spec.type = BoardType::Charuco;
   spec.inner_corners = {squares.width - 1, squares.height - 1};
@@ -83,9 +99,11 @@ int cornersSeen(const std::vector<cv::Point2f>& corners) {
 int BoardSpec::minCorners() const { return type == BoardType::Charuco ? 6 : inner_corners.area(); }
 
 cv::Rect2d BoardSpec::outline() const {
-  const double w = inner_corners.width * square_m, h = inner_corners.height * square_m, s = square_m;
-  if (type == BoardType::Charuco) return {-s, -s, w + 3 * s, h + 3 * s};  // squares [0, (w+1) s], a margin of one square
-  return {-2 * s, -2 * s, w + 3 * s, h + 3 * s};                           // squares [-s, w s], a margin of one square
+  const double w = inner_corners.width * square_m, h = inner_corners.height * square_m,
+               s = square_m;
+  if (type == BoardType::Charuco)
+    return {-s, -s, w + 3 * s, h + 3 * s};        // squares [0, (w+1) s], a margin of one square
+  return {-2 * s, -2 * s, w + 3 * s, h + 3 * s};  // squares [-s, w s], a margin of one square
 }
 
 std::vector<cv::Point3f> BoardSpec::objectPoints() const {
@@ -100,10 +118,12 @@ std::vector<cv::Point3f> BoardSpec::objectPoints() const {
 std::string BoardSpec::text() const {
   char buf[160];
   if (type == BoardType::Charuco)
-    std::snprintf(buf, sizeof(buf), "ChArUco %dx%d squares, %.3f m squares, %.3f m markers, %s", inner_corners.width + 1,
-                  inner_corners.height + 1, square_m, marker_m, dictionary.c_str());
+    std::snprintf(buf, sizeof(buf), "ChArUco %dx%d squares, %.3f m squares, %.3f m markers, %s",
+                  inner_corners.width + 1, inner_corners.height + 1, square_m, marker_m,
+                  dictionary.c_str());
   else
-    std::snprintf(buf, sizeof(buf), "%dx%d inner corners, %.3f m squares", inner_corners.width, inner_corners.height, square_m);
+    std::snprintf(buf, sizeof(buf), "%dx%d inner corners, %.3f m squares", inner_corners.width,
+                  inner_corners.height, square_m);
   return buf;
 }
 
@@ -128,7 +148,9 @@ double sampleAt(const cv::Mat& grey, const cv::Point2f& p) {
 // count the 180-degree turn then changes that colour, so the order is unique).
 void canonicalOrder(const cv::Mat& grey, cv::Size pattern, std::vector<cv::Point2f>& corners) {
   const int w = pattern.width, h = pattern.height;
-  auto at = [&](const std::vector<cv::Point2f>& c, int col, int row) { return c[static_cast<std::size_t>(row * w + col)]; };
+  auto at = [&](const std::vector<cv::Point2f>& c, int col, int row) {
+    return c[static_cast<std::size_t>(row * w + col)];
+  };
   std::vector<cv::Point2f> best;
   double best_contrast = -1e9;
   for (int flip = 0; flip < 4; ++flip) {
@@ -162,14 +184,16 @@ void refineCorners(const cv::Mat& grey, int w, std::vector<cv::Point2f>& corners
     if (!cornerSeen(corners[i])) continue;
     if ((i + 1) % w != 0 && i + 1 < corners.size() && cornerSeen(corners[i + 1]))
       spacing = std::min(spacing, cv::norm(corners[i + 1] - corners[i]));
-    if (i + w < corners.size() && cornerSeen(corners[i + w])) spacing = std::min(spacing, cv::norm(corners[i + w] - corners[i]));
+    if (i + w < corners.size() && cornerSeen(corners[i + w]))
+      spacing = std::min(spacing, cv::norm(corners[i + w] - corners[i]));
   }
   if (spacing > 1e8) return;
   const int half = std::clamp(static_cast<int>(0.35 * spacing), 2, 5);
   std::vector<cv::Point2f> seen;
   for (const cv::Point2f& p : corners)
     if (cornerSeen(p)) seen.push_back(p);
-  cv::cornerSubPix(grey, seen, {half, half}, {-1, -1}, cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+  cv::cornerSubPix(grey, seen, {half, half}, {-1, -1},
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
   std::size_t k = 0;
   for (cv::Point2f& p : corners)
     if (cornerSeen(p)) p = seen[k++];
@@ -179,30 +203,36 @@ void refineCorners(const cv::Mat& grey, int w, std::vector<cv::Point2f>& corners
 
 std::vector<cv::Point2f> findBoardCorners(const cv::Mat& image, const BoardSpec& spec) {
   cv::Mat grey;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else grey = image;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = image;
   std::vector<cv::Point2f> corners;
   if (spec.type == BoardType::Charuco) {
     const cv::Ptr<cv::aruco::CharucoBoard> board = charucoBoard(spec);
     std::vector<std::vector<cv::Point2f>> marker_corners, rejected;
     std::vector<int> marker_ids, ids;
-    cv::aruco::detectMarkers(grey, board->dictionary, marker_corners, marker_ids, cv::aruco::DetectorParameters::create(), rejected);
+    cv::aruco::detectMarkers(grey, board->dictionary, marker_corners, marker_ids,
+                             cv::aruco::DetectorParameters::create(), rejected);
     if (marker_ids.empty()) return {};
     std::vector<cv::Point2f> found;
     cv::aruco::interpolateCornersCharuco(marker_corners, marker_ids, grey, board, found, ids);
     if (static_cast<int>(found.size()) < spec.minCorners()) return {};
     const float nan = std::numeric_limits<float>::quiet_NaN();
     corners.assign(board->chessboardCorners.size(), cv::Point2f(nan, nan));
-    for (std::size_t i = 0; i < ids.size(); ++i) corners[static_cast<std::size_t>(ids[i])] = found[i];
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      corners[static_cast<std::size_t>(ids[i])] = found[i];
     refineCorners(grey, spec.inner_corners.width, corners);
     return corners;
   }
   // The classic detector first: fast, and the more accurate on tilted boards; the sector-based one
   // finds boards the classic one misses (small, oblique ones such as a board on the floor).
-  if (!cv::findChessboardCorners(grey, spec.inner_corners, corners,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
+  if (!cv::findChessboardCorners(
+          grey, spec.inner_corners, corners,
+          cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK)) {
     corners.clear();
-    if (!cv::findChessboardCornersSB(grey, spec.inner_corners, corners, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY))
+    if (!cv::findChessboardCornersSB(grey, spec.inner_corners, corners,
+                                     cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY))
       return {};
   }
   refineCorners(grey, spec.inner_corners.width, corners);
@@ -233,12 +263,13 @@ std::vector<std::string> patternsFoundInstead(const cv::Mat& image, const BoardS
   const int w = spec.inner_corners.width, h = spec.inner_corners.height;
   std::set<std::pair<int, int>> tried;
   std::vector<std::string> found;
-  for (const auto& [a, b] : std::vector<std::pair<int, int>>{{w - 1, h - 1}, {w - 1, h}, {w, h - 1}, {w + 1, h}, {w, h + 1},
-                                                             {w + 1, h + 1}}) {
+  for (const auto& [a, b] : std::vector<std::pair<int, int>>{
+           {w - 1, h - 1}, {w - 1, h}, {w, h - 1}, {w + 1, h}, {w, h + 1}, {w + 1, h + 1}}) {
     if (a < 2 || b < 2 || (a == w && b == h) || !tried.insert({a, b}).second) continue;
     BoardSpec other = spec;
     other.inner_corners = {a, b};
-    if (!findBoardCorners(image, other).empty()) found.push_back(std::to_string(a) + "x" + std::to_string(b));
+    if (!findBoardCorners(image, other).empty())
+      found.push_back(std::to_string(a) + "x" + std::to_string(b));
   }
   return found;
 }

@@ -5,7 +5,8 @@
 
 namespace voxcap {
 
-cv::Mat renderBoard(const Camera& cam, const BoardSpec& spec, const Rigid3d& world_from_board, int supersample) {
+cv::Mat renderBoard(const Camera& cam, const BoardSpec& spec, const Rigid3d& world_from_board,
+                    int supersample) {
   cv::Mat img(cam.height, cam.width, CV_8UC1);
   // A soft vertical gradient, so the background is not flat.
   for (int y = 0; y < img.rows; ++y) img.row(y).setTo(90 + 40 * y / std::max(1, img.rows - 1));
@@ -16,25 +17,31 @@ cv::Mat renderBoard(const Camera& cam, const BoardSpec& spec, const Rigid3d& wor
   const int pps = 100;
   const cv::Mat texture = boardImage(spec, pps);
   auto shade = [&](double bx, double by) -> double {
-    const int tx = std::clamp(static_cast<int>(std::floor((bx - x0) / s * pps)), 0, texture.cols - 1);
-    const int ty = std::clamp(static_cast<int>(std::floor((by - y0) / s * pps)), 0, texture.rows - 1);
+    const int tx =
+        std::clamp(static_cast<int>(std::floor((bx - x0) / s * pps)), 0, texture.cols - 1);
+    const int ty =
+        std::clamp(static_cast<int>(std::floor((by - y0) / s * pps)), 0, texture.rows - 1);
     return texture.at<uchar>(ty, tx) ? 235 : 20;
   };
-  // Only pixels near the board's image are cast: its outline projected (with a margin for distortion).
+  // Only pixels near the board's image are cast: its outline projected (with a margin for
+  // distortion).
   const Rigid3d board_from_world = world_from_board.inverse();
   double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
   const int steps = 16;
   for (int i = 0; i <= steps; ++i)
     for (int j = 0; j <= steps; ++j) {
-      const Eigen::Vector3d p = world_from_board * Eigen::Vector3d(x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * j / steps, 0);
+      const Eigen::Vector3d p = world_from_board * Eigen::Vector3d(x0 + (x1 - x0) * i / steps,
+                                                                   y0 + (y1 - y0) * j / steps, 0);
       if (const auto px = cam.project(p)) {
         u0 = std::min(u0, px->x()), v0 = std::min(v0, px->y());
         u1 = std::max(u1, px->x()), v1 = std::max(v1, px->y());
       }
     }
   if (u1 < u0) return img;
-  const int xa = std::max(0, static_cast<int>(u0) - 3), xb = std::min(cam.width - 1, static_cast<int>(u1) + 3);
-  const int ya = std::max(0, static_cast<int>(v0) - 3), yb = std::min(cam.height - 1, static_cast<int>(v1) + 3);
+  const int xa = std::max(0, static_cast<int>(u0) - 3),
+            xb = std::min(cam.width - 1, static_cast<int>(u1) + 3);
+  const int ya = std::max(0, static_cast<int>(v0) - 3),
+            yb = std::min(cam.height - 1, static_cast<int>(v1) + 3);
   const Eigen::Vector3d origin = board_from_world * cam.centre();
   for (int y = ya; y <= yb; ++y)
     for (int x = xa; x <= xb; ++x) {

@@ -11,7 +11,8 @@ Rigid3d perturbed(const Rigid3d& pose, const Eigen::Matrix<double, 6, 1>& delta)
   Rigid3d out;
   const Eigen::Vector3d w = delta.head<3>();
   const double angle = w.norm();
-  const Eigen::Matrix3d dR = angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d dR = angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                                       : Eigen::Matrix3d::Identity();
   out.rotation = dR * pose.rotation;
   out.translation = pose.translation + delta.tail<3>();
   return out;
@@ -25,7 +26,8 @@ double sumSquares(const std::vector<double>& r) {
 
 }  // namespace
 
-double refinePoses(std::vector<Rigid3d>& poses, const std::vector<bool>& fixed, const Residuals& residuals, int iterations) {
+double refinePoses(std::vector<Rigid3d>& poses, const std::vector<bool>& fixed,
+                   const Residuals& residuals, int iterations) {
   std::vector<int> free;
   for (std::size_t i = 0; i < poses.size(); ++i)
     if (!fixed[i]) free.push_back(static_cast<int>(i));
@@ -56,7 +58,8 @@ double refinePoses(std::vector<Rigid3d>& poses, const std::vector<bool>& fixed, 
       A.diagonal() += lambda * JtJ.diagonal().cwiseMax(1e-9);
       const Eigen::VectorXd step = A.ldlt().solve(-g);
       std::vector<Rigid3d> p = poses;
-      for (std::size_t f = 0; f < free.size(); ++f) p[free[f]] = perturbed(poses[free[f]], step.segment<6>(6 * f));
+      for (std::size_t f = 0; f < free.size(); ++f)
+        p[free[f]] = perturbed(poses[free[f]], step.segment<6>(6 * f));
       residuals(p, r1);
       const double c = sumSquares(r1);
       if (c < cost) {

@@ -10,10 +10,12 @@
 
 namespace voxcap::calib_detail {
 
-using Residuals = std::function<void(const std::vector<Rigid3d>& poses, std::vector<double>& residuals)>;
+using Residuals =
+    std::function<void(const std::vector<Rigid3d>& poses, std::vector<double>& residuals)>;
 
 // Refines `poses` where !fixed[i]; returns the final RMS of the residuals.
-double refinePoses(std::vector<Rigid3d>& poses, const std::vector<bool>& fixed, const Residuals& residuals, int iterations = 30);
+double refinePoses(std::vector<Rigid3d>& poses, const std::vector<bool>& fixed,
+                   const Residuals& residuals, int iterations = 30);
 
 // Mean of rigid transforms (rotations by the chordal L2 mean, translations by the mean).
 Rigid3d meanPose(const std::vector<Rigid3d>& poses);

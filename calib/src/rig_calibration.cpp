@@ -19,7 +19,8 @@ using calib_detail::compose;
 using calib_detail::meanPose;
 using calib_detail::refinePoses;
 
-Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& corners, const BoardSpec& spec) {
+Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& corners,
+                          const BoardSpec& spec) {
   cv::Mat rvec, tvec;
   const cv::Mat dist(1, 5, CV_64F, const_cast<double*>(cam.dist.data()));
   const std::vector<cv::Point3f> all = spec.objectPoints();
@@ -27,7 +28,8 @@ Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& cor
   std::vector<cv::Point2f> image;
   for (std::size_t i = 0; i < corners.size(); ++i)
     if (cornerSeen(corners[i])) object.push_back(all[i]), image.push_back(corners[i]);
-  if (!cv::solvePnP(object, image, cv::Mat(opencvK(cam)), dist, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE))
+  if (!cv::solvePnP(object, image, cv::Mat(opencvK(cam)), dist, rvec, tvec, false,
+                    cv::SOLVEPNP_ITERATIVE))
     throw Error("camera " + cam.name + ": the board's pose cannot be found from its corners");
   cv::Mat R;
   cv::Rodrigues(rvec, R);
@@ -37,8 +39,8 @@ Rigid3d boardPoseInCamera(const Camera& cam, const std::vector<cv::Point2f>& cor
   return out;
 }
 
-double reprojectionRms(const Camera& cam, const Rigid3d& world_from_board, const std::vector<cv::Point2f>& corners,
-                       const BoardSpec& spec) {
+double reprojectionRms(const Camera& cam, const Rigid3d& world_from_board,
+                       const std::vector<cv::Point2f>& corners, const BoardSpec& spec) {
   std::vector<double> r;
   appendResiduals(cam, world_from_board, corners, spec.objectPoints(), r);
   double s = 0;
@@ -46,8 +48,9 @@ double reprojectionRms(const Camera& cam, const Rigid3d& world_from_board, const
   return r.empty() ? 0.0 : std::sqrt(s / (r.size() / 2));
 }
 
-RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigView& floor, const std::vector<RigView>& views,
-                                  const BoardSpec& spec, bool refine) {
+RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigView& floor,
+                                  const std::vector<RigView>& views, const BoardSpec& spec,
+                                  bool refine) {
   RigCalibrationResult result;
   const int nc = static_cast<int>(cameras.size());
   auto index = [&](const std::string& name) {
@@ -62,10 +65,14 @@ RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigV
   std::vector<std::map<int, Rigid3d>> seen(all.size());
   for (std::size_t v = 0; v < all.size(); ++v)
     for (const auto& [name, corners] : all[v].corners)
-      if (!corners.empty()) seen[v][index(name)] = boardPoseInCamera(cameras[index(name)], corners, spec);
-  if (seen[0].empty()) throw Error("no camera sees the floor board (view '" + floor.name + "'): it defines the world frame");
+      if (!corners.empty())
+        seen[v][index(name)] = boardPoseInCamera(cameras[index(name)], corners, spec);
+  if (seen[0].empty())
+    throw Error("no camera sees the floor board (view '" + floor.name +
+                "'): it defines the world frame");
   if (spec.symmetric())
-    result.warnings.push_back("the board is symmetric (" + spec.text() + "): cameras may be placed 180 degrees off");
+    result.warnings.push_back("the board is symmetric (" + spec.text() +
+                              "): cameras may be placed 180 degrees off");
 
   // The world: the floor board with Z up, i.e. turned over if its z axis points into the floor
   // (towards the side away from the cameras).
@@ -92,29 +99,34 @@ RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigV
       for (std::size_t v = 1; v < all.size(); ++v) {
         if (!seen[v].count(j)) continue;
         for (const auto& [i, cam_i_from_board] : seen[v])
-          if (placed[i]) estimates.push_back(compose(compose(seen[v][j], cam_i_from_board.inverse()), cam_from_world[i]));
+          if (placed[i])
+            estimates.push_back(
+                compose(compose(seen[v][j], cam_i_from_board.inverse()), cam_from_world[i]));
       }
       if (estimates.size() > best_estimates.size()) best = j, best_estimates = estimates;
     }
     if (best < 0) break;
     cam_from_world[best] = meanPose(best_estimates);
     placed[best] = true;
-    result.placement.push_back(cameras[best].name + ": chained through " + std::to_string(best_estimates.size()) +
-                               " shared view(s)");
+    result.placement.push_back(cameras[best].name + ": chained through " +
+                               std::to_string(best_estimates.size()) + " shared view(s)");
   }
   std::string unplaced;
   for (int c = 0; c < nc; ++c)
     if (!placed[c]) unplaced += (unplaced.empty() ? "" : ", ") + cameras[c].name;
   if (!unplaced.empty())
-    throw Error("camera(s) " + unplaced + " see neither the floor board nor a board view shared with a placed camera; "
-                "record a view of the board seen at once by each of them and by a camera that sees the floor board");
+    throw Error("camera(s) " + unplaced +
+                " see neither the floor board nor a board view shared with a placed camera; "
+                "record a view of the board seen at once by each of them and by a camera that sees "
+                "the floor board");
 
   // Board poses in the world (the floor's fixed), from the first placed camera of each view.
   std::vector<Rigid3d> board(all.size());
   board[0] = world_from_floor;
   for (std::size_t v = 1; v < all.size(); ++v) {
     std::vector<Rigid3d> est;
-    for (const auto& [c, cam_from_board] : seen[v]) est.push_back(compose(cam_from_world[c].inverse(), cam_from_board));
+    for (const auto& [c, cam_from_board] : seen[v])
+      est.push_back(compose(cam_from_world[c].inverse(), cam_from_board));
     if (!est.empty()) board[v] = meanPose(est);
   }
   const std::vector<cv::Point3f> object = spec.objectPoints();
@@ -161,11 +173,13 @@ RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigV
     result.rms_px[cameras[c].name] = n ? std::sqrt(sum / n) : 0.0;
     const Eigen::Vector3d centre = result.rig.cameras[c].centre();
     if (centre.z() < 0)
-      result.warnings.push_back("camera " + cameras[c].name + " ends up below the floor (z = " + std::to_string(centre.z()) + " m)");
+      result.warnings.push_back("camera " + cameras[c].name + " ends up below the floor (z = " +
+                                std::to_string(centre.z()) + " m)");
     const double distance = centre.norm();
     if (distance > 30 || distance < 0.3)
       result.warnings.push_back("camera " + cameras[c].name + " is " + std::to_string(distance) +
-                                " m from the floor board's origin: is --square the side of one square in metres (0.1 for 10 cm)?");
+                                " m from the floor board's origin: is --square the side of one "
+                                "square in metres (0.1 for 10 cm)?");
   }
   return result;
 }
@@ -176,8 +190,9 @@ std::string RigCalibrationResult::report() const {
   for (const std::string& p : placement) out << "  " << p << "\n";
   for (const Camera& cam : rig.cameras) {
     const Eigen::Vector3d c = cam.centre();
-    std::snprintf(buf, sizeof(buf), "  camera %s at (%.3f, %.3f, %.3f) m, RMS reprojection error %.3f px\n", cam.name.c_str(), c.x(),
-                  c.y(), c.z(), rms_px.count(cam.name) ? rms_px.at(cam.name) : 0.0);
+    std::snprintf(
+        buf, sizeof(buf), "  camera %s at (%.3f, %.3f, %.3f) m, RMS reprojection error %.3f px\n",
+        cam.name.c_str(), c.x(), c.y(), c.z(), rms_px.count(cam.name) ? rms_px.at(cam.name) : 0.0);
     out << buf;
   }
   for (const std::string& w : warnings) out << "  warning: " << w << "\n";

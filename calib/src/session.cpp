@@ -21,7 +21,8 @@ namespace {
 std::map<std::string, std::string> imagesByCamera(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file() && isImageFile(e.path().string())) out[e.path().stem().string()] = e.path().string();
+    if (e.is_regular_file() && isImageFile(e.path().string()))
+      out[e.path().stem().string()] = e.path().string();
   return out;
 }
 
@@ -32,9 +33,10 @@ void drawAxes(cv::Mat& img, const Camera& cam) {
   for (int a = 0; a < 3; ++a) {
     const auto e = cam.project(0.5 * Eigen::Vector3d::Unit(a));
     if (!e) continue;
-    cv::line(img, {static_cast<int>(o->x()), static_cast<int>(o->y())}, {static_cast<int>(e->x()), static_cast<int>(e->y())},
-             colours[a], 2, cv::LINE_AA);
-    cv::putText(img, std::string(1, "xyz"[a]), {static_cast<int>(e->x()) + 4, static_cast<int>(e->y())}, cv::FONT_HERSHEY_SIMPLEX,
+    cv::line(img, {static_cast<int>(o->x()), static_cast<int>(o->y())},
+             {static_cast<int>(e->x()), static_cast<int>(e->y())}, colours[a], 2, cv::LINE_AA);
+    cv::putText(img, std::string(1, "xyz"[a]),
+                {static_cast<int>(e->x()) + 4, static_cast<int>(e->y())}, cv::FONT_HERSHEY_SIMPLEX,
                 0.6, colours[a], 2);
   }
 }
@@ -53,9 +55,11 @@ CalibrationFolder scanCalibrationFolder(const std::string& dir) {
       if (!images.empty()) f.intrinsics[cam.path().filename().string()] = images;
     }
   if (!fs::is_directory(root / "floor"))
-    throw fileError((root / "floor").string(), "not found: the floor view (the board lying on the floor, one image per camera "
-                                               "named <camera>.png) defines the world frame. Layout: intrinsics/<camera>/*.png, "
-                                               "floor/<camera>.png, optional views/<name>/<camera>.png");
+    throw fileError(
+        (root / "floor").string(),
+        "not found: the floor view (the board lying on the floor, one image per camera "
+        "named <camera>.png) defines the world frame. Layout: intrinsics/<camera>/*.png, "
+        "floor/<camera>.png, optional views/<name>/<camera>.png");
   f.floor = imagesByCamera(root / "floor");
   if (fs::is_directory(root / "views"))
     for (const auto& v : fs::directory_iterator(root / "views"))
@@ -63,27 +67,32 @@ CalibrationFolder scanCalibrationFolder(const std::string& dir) {
   return f;
 }
 
-RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const BoardSpec& spec) {
+RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images,
+                      const BoardSpec& spec) {
   RigView view;
   view.name = name;
   for (const auto& [cam, path] : images) {
     const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (img.empty()) throw fileError(path, "unreadable or corrupt image");
     std::vector<cv::Point2f> corners = findBoardCorners(img, spec);
-    if (corners.empty()) spdlog::info("calibrate: view {}: board not found in {}", name, path);
-    else view.corners[cam] = corners;
+    if (corners.empty())
+      spdlog::info("calibrate: view {}: board not found in {}", name, path);
+    else
+      view.corners[cam] = corners;
   }
   return view;
 }
 
 std::vector<RigView> detectRigViews(const CalibrationFolder& folder, const BoardSpec& spec) {
   std::vector<RigView> views{detectRigView("floor", folder.floor, spec)};
-  for (const auto& [name, images] : folder.views) views.push_back(detectRigView(name, images, spec));
+  for (const auto& [name, images] : folder.views)
+    views.push_back(detectRigView(name, images, spec));
   return views;
 }
 
-SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, const IntrinsicsOptions& options,
-                               const std::vector<Camera>& known, const std::string& overlay_dir) {
+SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec,
+                               const IntrinsicsOptions& options, const std::vector<Camera>& known,
+                               const std::string& overlay_dir) {
   const CalibrationFolder folder = scanCalibrationFolder(dir);
   SessionResult result;
   std::vector<Camera> cameras;
@@ -93,7 +102,8 @@ SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, co
   for (const auto& [view, images] : folder.views)
     for (const auto& [cam, _] : images) names.insert(cam);
   for (const std::string& name : names) {
-    const auto k = std::find_if(known.begin(), known.end(), [&](const Camera& c) { return c.name == name; });
+    const auto k =
+        std::find_if(known.begin(), known.end(), [&](const Camera& c) { return c.name == name; });
     if (k != known.end()) {
       cameras.push_back(*k);
       continue;
@@ -101,8 +111,9 @@ SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, co
     const auto it = folder.intrinsics.find(name);
     if (it == folder.intrinsics.end())
       throw fileError((fs::path(dir) / "intrinsics" / name).string(),
-                      "not found: camera " + name + " appears in the board views but has no intrinsics images (or give "
-                      "its intrinsics with --intrinsics rig.yaml)");
+                      "not found: camera " + name +
+                          " appears in the board views but has no intrinsics images (or give "
+                          "its intrinsics with --intrinsics rig.yaml)");
     spdlog::info("calibrate: camera {}: {} intrinsics images", name, it->second.size());
     result.intrinsics.push_back(calibrateIntrinsics(name, it->second, spec, options));
     cameras.push_back(result.intrinsics.back().camera);

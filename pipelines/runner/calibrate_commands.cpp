@@ -18,13 +18,15 @@ namespace voxcap::cli {
 namespace {
 
 BoardSpec boardOf(const CalibrateArgs& args) {
-  if (!(args.square > 0)) throw Error("--square must be the side of one square in metres, e.g. 0.1");
+  if (!(args.square > 0))
+    throw Error("--square must be the side of one square in metres, e.g. 0.1");
   if (args.board == "charuco") {
     // For ChArUco boards --pattern counts squares, as OpenCV's CharucoBoard::create does.
     return BoardSpec::charuco(BoardSpec::parsePattern(args.pattern), args.square,
                               args.marker > 0 ? args.marker : 0.75 * args.square, args.dictionary);
   }
-  if (args.board != "chessboard") throw Error("--board '" + args.board + "' (valid: chessboard, charuco)");
+  if (args.board != "chessboard")
+    throw Error("--board '" + args.board + "' (valid: chessboard, charuco)");
   BoardSpec spec;
   spec.inner_corners = BoardSpec::parsePattern(args.pattern);
   spec.square_m = args.square;
@@ -34,7 +36,8 @@ BoardSpec boardOf(const CalibrateArgs& args) {
 }  // namespace
 
 int calibrateCommand(const CalibrateArgs& args) {
-  if (args.images.empty() || args.out.empty()) throw Error("voxcap calibrate needs --images DIR and --out rig.yaml (see --help)");
+  if (args.images.empty() || args.out.empty())
+    throw Error("voxcap calibrate needs --images DIR and --out rig.yaml (see --help)");
   const BoardSpec spec = boardOf(args);
   std::vector<Camera> known;
   if (!args.intrinsics.empty()) known = readRig(args.intrinsics).cameras;
@@ -46,13 +49,16 @@ int calibrateCommand(const CalibrateArgs& args) {
   Rig rig = r.rig.rig;
   rig.fps = args.fps;
   writeRig(args.out, rig);
-  std::printf("wrote %s (%zu cameras); the floor images with the world axes drawn: %s/floor_axes_<camera>.png\n",
-              args.out.c_str(), rig.cameras.size(), overlays.c_str());
+  std::printf(
+      "wrote %s (%zu cameras); the floor images with the world axes drawn: "
+      "%s/floor_axes_<camera>.png\n",
+      args.out.c_str(), rig.cameras.size(), overlays.c_str());
   return 0;
 }
 
 int calibrateCheckCommand(const CalibrateArgs& args) {
-  if (args.rig.empty() || args.images.empty()) throw Error("voxcap calibrate check needs --rig rig.yaml and --images DIR");
+  if (args.rig.empty() || args.images.empty())
+    throw Error("voxcap calibrate check needs --rig rig.yaml and --images DIR");
   const RigCheck check = checkRig(readRig(args.rig), args.images, boardOf(args), args.tolerance);
   std::printf("%s", check.report().c_str());
   for (const auto& [cam, rms] : check.camera_rms_px)
@@ -65,8 +71,8 @@ int calibrateBoardCommand(const CalibrateArgs& args) {
   const BoardSpec spec = boardOf(args);
   const int pps = 200;
   writeImageFile(args.out, boardImage(spec, pps));
-  std::printf("wrote %s: %s, %d px per square; print it so that one square is %.1f mm\n", args.out.c_str(), spec.text().c_str(),
-              pps, spec.square_m * 1000);
+  std::printf("wrote %s: %s, %d px per square; print it so that one square is %.1f mm\n",
+              args.out.c_str(), spec.text().c_str(), pps, spec.square_m * 1000);
   return 0;
 }
 
@@ -75,9 +81,11 @@ int calibrateSynthCommand(const CalibrateArgs& args) {
   const Rig rig = rigPreset(args.rig.empty() ? "he4" : args.rig);
   writeSyntheticSession(rig, boardOf(args), args.out, args.views, args.seed);
   writeRig((fs::path(args.out) / "true_rig.yaml").string(), rig);
-  std::printf("wrote a calibration session of %zu cameras to %s (intrinsics/, floor/, views/) and the rig it was rendered "
-              "from, true_rig.yaml\n",
-              rig.cameras.size(), args.out.c_str());
+  std::printf(
+      "wrote a calibration session of %zu cameras to %s (intrinsics/, floor/, views/) and the rig "
+      "it was rendered "
+      "from, true_rig.yaml\n",
+      rig.cameras.size(), args.out.c_str());
   return 0;
 }
 

@@ -22,7 +22,9 @@ namespace {
 std::vector<Override> parseOverrides(const std::vector<std::string>& args) {
   std::vector<Override> out;
   for (const std::string& a : args) {
-    if (a.rfind("--", 0) != 0) throw Error("unexpected argument '" + a + "' (overrides look like --<stage>.<option>=<value>)");
+    if (a.rfind("--", 0) != 0)
+      throw Error("unexpected argument '" + a +
+                  "' (overrides look like --<stage>.<option>=<value>)");
     out.push_back(parseOverride(a));
   }
   return out;
@@ -31,7 +33,8 @@ std::vector<Override> parseOverrides(const std::vector<std::string>& args) {
 }  // namespace
 
 int runCommand(const RunArgs& args) {
-  Pipeline pipeline = Pipeline::load(args.pipeline, builtinStages(), parseOverrides(args.overrides));
+  Pipeline pipeline =
+      Pipeline::load(args.pipeline, builtinStages(), parseOverrides(args.overrides));
   auto dataset = Dataset::open(args.dataset);
   RunOptions opt;
   opt.out_dir = args.out;
@@ -42,11 +45,11 @@ int runCommand(const RunArgs& args) {
   spdlog::info("pipeline {} on {} ({} cameras, {} frames)", args.pipeline, args.dataset,
                dataset->rig().cameras.size(), dataset->frameCount());
   const RunSummary s = runPipeline(pipeline, dataset, opt);
-  std::printf("%d frames (%d ok, %d failed, %d camera frames missing) at %.1f fps end to end\n", s.frames_total,
-              s.frames_ok, s.frames_failed, s.camera_frames_missing, s.fps);
+  std::printf("%d frames (%d ok, %d failed, %d camera frames missing) at %.1f fps end to end\n",
+              s.frames_total, s.frames_ok, s.frames_failed, s.camera_frames_missing, s.fps);
   for (const StageStats& st : s.stages)
-    std::printf("  %-22s %8.2f ms mean  %8.2f ms max  %d failed\n", st.type.c_str(), st.meanMs(), st.max_ms,
-                st.frames_failed);
+    std::printf("  %-22s %8.2f ms mean  %8.2f ms max  %d failed\n", st.type.c_str(), st.meanMs(),
+                st.max_ms, st.frames_failed);
   if (!s.joints_csv.empty()) std::printf("poses:   %s\n", s.joints_csv.c_str());
   for (const std::string& e : s.outputs) std::printf("output:  %s\n", e.c_str());
   std::printf("summary: %s\n", s.run_json.c_str());
@@ -56,9 +59,12 @@ int runCommand(const RunArgs& args) {
   finish.overrides = args.overrides;
   finish.all_overlays = args.overlays;
   const FinishedRun done = finishRun(*dataset, s, args.out, finish);
-  if (done.eval) std::printf("eval:    %s (%s)\n", done.eval_dir.c_str(), evalSummaryText(*done.eval).c_str());
+  if (done.eval)
+    std::printf("eval:    %s (%s)\n", done.eval_dir.c_str(), evalSummaryText(*done.eval).c_str());
   if (!done.overlays.pngs.empty())
-    std::printf("overlay: %s (%zu PNG)\n", (std::filesystem::path(args.out) / "overlays").string().c_str(), done.overlays.pngs.size());
+    std::printf("overlay: %s (%zu PNG)\n",
+                (std::filesystem::path(args.out) / "overlays").string().c_str(),
+                done.overlays.pngs.size());
   for (const std::string& v : done.overlays.videos) std::printf("video:   %s\n", v.c_str());
   if (!done.report.empty()) std::printf("report:  %s\n", done.report.c_str());
   return 0;
@@ -68,12 +74,13 @@ int stagesCommand() {
   for (const StageRegistry::Entry& e : builtinStages().entries()) {
     auto stage = builtinStages().create(e.type);
     std::string reads;
-    for (const PayloadType t : stage->reads()) reads += std::string(reads.empty() ? "; also reads the frame's " : ", ") + payloadTypeName(t);
+    for (const PayloadType t : stage->reads())
+      reads += std::string(reads.empty() ? "; also reads the frame's " : ", ") + payloadTypeName(t);
     std::printf("%s  (%s -> %s%s)\n  %s\n", e.type.c_str(), payloadTypeName(stage->inputType()),
                 payloadTypeName(stage->outputType()), reads.c_str(), e.description.c_str());
     for (const OptionInfo& o : stage->options().list())
-      std::printf("    %-20s %-8s default %-10s %s\n", o.name.c_str(), o.type.c_str(), o.default_value.c_str(),
-                  o.help.c_str());
+      std::printf("    %-20s %-8s default %-10s %s\n", o.name.c_str(), o.type.c_str(),
+                  o.default_value.c_str(), o.help.c_str());
     std::printf("    %-20s %-8s default %-10s %s\n\n", "dump", "bool", "false",
                 "write this stage's output under <out>/dumps/<stage>/");
   }
@@ -97,7 +104,8 @@ int evalCommand(const EvalArgs& args) {
   std::printf("%s\n", evalSummaryText(r).c_str());
   if (!args.out.empty()) {
     writeEvalOutputs(r, args.out);
-    std::printf("wrote %s/eval.json, per_frame.csv, error_over_frames.png, per_joint.png\n", args.out.c_str());
+    std::printf("wrote %s/eval.json, per_frame.csv, error_over_frames.png, per_joint.png\n",
+                args.out.c_str());
   }
   return 0;
 }
@@ -105,7 +113,8 @@ int evalCommand(const EvalArgs& args) {
 std::function<void(int, int)> terminalProgress(const std::string& what, bool quiet) {
   const bool tty = !quiet && isatty(STDERR_FILENO);
   return [tty, what](int done, int total) {
-    if (tty && (done % 10 == 0 || done == total)) std::fprintf(stderr, "\r%s: %d/%d frames", what.c_str(), done, total);
+    if (tty && (done % 10 == 0 || done == total))
+      std::fprintf(stderr, "\r%s: %d/%d frames", what.c_str(), done, total);
     if (tty && done == total) std::fprintf(stderr, "\n");
   };
 }
@@ -128,8 +137,8 @@ int synthCommand(const SynthArgs& args) {
   mallopt(M_TOP_PAD, 64 << 20);
 #endif
   const SynthSummary s = generateDataset(o, terminalProgress("synth", args.quiet));
-  std::printf("wrote %s: %d frames x %d cameras (%d camera frames dropped) in %.1f s\n", args.out.c_str(), s.frames,
-              s.cameras, s.camera_frames_dropped, s.seconds);
+  std::printf("wrote %s: %d frames x %d cameras (%d camera frames dropped) in %.1f s\n",
+              args.out.c_str(), s.frames, s.cameras, s.camera_frames_dropped, s.seconds);
   return 0;
 }
 

@@ -24,7 +24,8 @@ int stagesCommand();
 int validateCommand(const std::string& pipeline, const std::vector<std::string>& overrides);
 
 struct SynthArgs {
-  std::string motion = "builtin:combo", body = "procedural", rig = "he4", noise = "clean", out, body_assets;
+  std::string motion = "builtin:combo", body = "procedural", rig = "he4", noise = "clean", out,
+              body_assets;
   int frames = 300;
   unsigned seed = 1;
   double fps = 0;
@@ -54,7 +55,8 @@ int importVideoCommand(const ImportArgs& args);
 int importHumanEvaCommand(const ImportArgs& args);
 
 struct CalibrateArgs {
-  std::string images, out, rig, intrinsics, pattern = "9x6", board = "chessboard", dictionary = "DICT_5X5_100";
+  std::string images, out, rig, intrinsics, pattern = "9x6", board = "chessboard",
+                                            dictionary = "DICT_5X5_100";
   double square = 0.1, marker = 0, fps = 60.0, tolerance = 1.0;
   bool free_k3 = false;
   int views = 30;

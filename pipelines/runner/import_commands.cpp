@@ -24,8 +24,8 @@ void applyCommon(const ImportArgs& args, RecordingImport& rec) {
 }
 
 void printSummary(const std::string& out, const ImportSummary& s) {
-  std::printf("wrote %s: %d frames x %d cameras (%d camera frames missing) in %.1f s\n", out.c_str(), s.frames, s.cameras,
-              s.camera_frames_missing, s.seconds);
+  std::printf("wrote %s: %d frames x %d cameras (%d camera frames missing) in %.1f s\n",
+              out.c_str(), s.frames, s.cameras, s.camera_frames_missing, s.seconds);
 }
 
 }  // namespace
@@ -43,10 +43,12 @@ int importVideoCommand(const ImportArgs& args) {
       throw Error("--offset '" + o + "': the offset must be a whole number of frames");
     }
   }
-  for (const std::string& b : args.backgrounds) backgrounds.insert(splitAssignment(b, "--background"));
+  for (const std::string& b : args.backgrounds)
+    backgrounds.insert(splitAssignment(b, "--background"));
   for (const std::string& v : args.videos) {
     const auto [cam, path] = splitAssignment(v, "--video");
-    rec.recordings.push_back({cam, path, offsets.count(cam) ? offsets[cam] : 0, backgrounds.count(cam) ? backgrounds[cam] : ""});
+    rec.recordings.push_back({cam, path, offsets.count(cam) ? offsets[cam] : 0,
+                              backgrounds.count(cam) ? backgrounds[cam] : ""});
   }
   for (const auto& [cam, off] : offsets) {
     bool found = false;
@@ -71,8 +73,10 @@ int importHumanEvaCommand(const ImportArgs& args) {
   std::string offsets;
   for (std::size_t c = 0; c < s.cameras.size(); ++c)
     offsets += (c ? ", " : "") + s.cameras[c] + " " + std::to_string(s.sync.offsets[c]);
-  std::printf("frame offsets: %s (largest sync rounding %.2f frames); mocap frame of dataset frame 0: %.2f\n", offsets.c_str(),
-              s.sync.max_residual, s.sync.mocap_first);
+  std::printf(
+      "frame offsets: %s (largest sync rounding %.2f frames); mocap frame of dataset frame 0: "
+      "%.2f\n",
+      offsets.c_str(), s.sync.max_residual, s.sync.mocap_first);
   return 0;
 }
 

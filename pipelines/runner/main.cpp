@@ -19,15 +19,24 @@ int main(int argc, char** argv) {
 
   RunArgs run_args;
   CLI::App* run = app.add_subcommand("run", "run a pipeline over a dataset");
-  run->add_option("pipeline", run_args.pipeline, "pipeline file (YAML)")->required()->check(CLI::ExistingFile);
-  run->add_option("--dataset", run_args.dataset, "dataset folder (../shared/spec/dataset-format.md)")->required();
+  run->add_option("pipeline", run_args.pipeline, "pipeline file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--dataset", run_args.dataset,
+                  "dataset folder (../shared/spec/dataset-format.md)")
+      ->required();
   run->add_option("--out", run_args.out, "output folder")->required();
   run->add_option("--frames", run_args.frames, "frame range A:B (B exclusive)");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
-  run->add_flag("--resume", run_args.resume, "continue an interrupted run in --out from its last complete frame");
-  run->add_flag("--overlays", run_args.overlays, "every frame's overlay as PNG, and a video per camera (default: a few, for the report)");
+  run->add_flag("--resume", run_args.resume,
+                "continue an interrupted run in --out from its last complete frame");
+  run->add_flag(
+      "--overlays", run_args.overlays,
+      "every frame's overlay as PNG, and a video per camera (default: a few, for the report)");
   run->allow_extras();
-  run->footer("Options of any stage can be overridden as --<stage>.<option>=<value>, e.g. --carve.sfs.voxel_size=0.01");
+  run->footer(
+      "Options of any stage can be overridden as --<stage>.<option>=<value>, e.g. "
+      "--carve.sfs.voxel_size=0.01");
 
   CLI::App* stages = app.add_subcommand("stages", "list every stage with its options");
 
@@ -37,76 +46,131 @@ int main(int argc, char** argv) {
   validate->allow_extras();
 
   EvalArgs eval_args;
-  CLI::App* eval = app.add_subcommand("eval", "joint error (paper Eq. 7) of an estimate against the truth");
+  CLI::App* eval =
+      app.add_subcommand("eval", "joint error (paper Eq. 7) of an estimate against the truth");
   eval->add_option("--truth", eval_args.truth, "ground-truth joints.csv")->required();
   eval->add_option("--estimate", eval_args.estimate, "estimated joints.csv")->required();
   eval->add_option("--out", eval_args.out, "folder for eval.json, per_frame.csv and plots");
 
   SynthArgs synth_args;
-  CLI::App* synth = app.add_subcommand("synth", "generate a synthetic multi-view dataset with exact ground truth");
-  synth->add_option("--motion", synth_args.motion, "builtin:<walk|jog|balance|gestures|combo> or a .bvh file")->capture_default_str();
-  synth->add_option("--body", synth_args.body, "procedural[:height=H,build=B] or makehuman[:gender=G,weight=W,muscle=M,height=H]")->capture_default_str();
-  synth->add_option("--rig", synth_args.rig, "he4, ring8, tri3 or a rig.yaml")->capture_default_str();
+  CLI::App* synth = app.add_subcommand(
+      "synth", "generate a synthetic multi-view dataset with exact ground truth");
+  synth
+      ->add_option("--motion", synth_args.motion,
+                   "builtin:<walk|jog|balance|gestures|combo> or a .bvh file")
+      ->capture_default_str();
+  synth
+      ->add_option(
+          "--body", synth_args.body,
+          "procedural[:height=H,build=B] or makehuman[:gender=G,weight=W,muscle=M,height=H]")
+      ->capture_default_str();
+  synth->add_option("--rig", synth_args.rig, "he4, ring8, tri3 or a rig.yaml")
+      ->capture_default_str();
   synth->add_option("--noise", synth_args.noise, "clean, noisy or hard")->capture_default_str();
-  synth->add_option("--frames", synth_args.frames, "frames to write (0: a whole BVH clip)")->capture_default_str();
-  synth->add_option("--seed", synth_args.seed, "random seed for noise and textures")->capture_default_str();
+  synth->add_option("--frames", synth_args.frames, "frames to write (0: a whole BVH clip)")
+      ->capture_default_str();
+  synth->add_option("--seed", synth_args.seed, "random seed for noise and textures")
+      ->capture_default_str();
   synth->add_option("--fps", synth_args.fps, "frame rate (default: the rig's, 60 for presets)");
   synth->add_flag("--images", synth_args.images, "also write colour frames and background.png");
-  synth->add_option("--body-assets", synth_args.body_assets, "MakeHuman asset folder (default ../shared/data/body)");
+  synth->add_option("--body-assets", synth_args.body_assets,
+                    "MakeHuman asset folder (default ../shared/data/body)");
   synth->add_option("--out", synth_args.out, "dataset folder to write")->required();
   synth->add_flag("--quiet", synth_args.quiet, "no progress line");
 
   ImportArgs import_args;
-  CLI::App* import = app.add_subcommand("import", "turn recordings into a dataset (colour frames, silhouettes, rig.yaml)");
+  CLI::App* import = app.add_subcommand(
+      "import", "turn recordings into a dataset (colour frames, silhouettes, rig.yaml)");
   import->require_subcommand(1);
   auto common = [&](CLI::App* c) {
     c->add_option("--out", import_args.out, "dataset folder to write")->required();
-    c->add_option("--frames", import_args.frames, "frame range A:B of the synchronised sequence (B exclusive)");
-    c->add_option("--image-format", import_args.image_format, "png or jpg for the colour frames")->capture_default_str();
-    c->add_option("--silhouettes", import_args.silhouettes, "static, mog2, knn or none")->capture_default_str();
-    c->add_option("--threshold", import_args.threshold, "colour distance for the static model")->capture_default_str();
+    c->add_option("--frames", import_args.frames,
+                  "frame range A:B of the synchronised sequence (B exclusive)");
+    c->add_option("--image-format", import_args.image_format, "png or jpg for the colour frames")
+        ->capture_default_str();
+    c->add_option("--silhouettes", import_args.silhouettes, "static, mog2, knn or none")
+        ->capture_default_str();
+    c->add_option("--threshold", import_args.threshold, "colour distance for the static model")
+        ->capture_default_str();
     c->add_flag("--quiet", import_args.quiet, "no progress line");
   };
-  CLI::App* import_video = import->add_subcommand("video", "a rig.yaml and a video file or image folder per camera");
-  import_video->add_option("--rig", import_args.rig, "rig.yaml of the cameras")->required()->check(CLI::ExistingFile);
-  import_video->add_option("--video", import_args.videos, "CAMERA=FILE_OR_FOLDER, once per camera")->required();
-  import_video->add_option("--offset", import_args.offsets, "CAMERA=N: the camera's frame N is sequence frame 0");
-  import_video->add_option("--background", import_args.backgrounds, "CAMERA=IMAGE_VIDEO_OR_FOLDER of the empty scene");
+  CLI::App* import_video =
+      import->add_subcommand("video", "a rig.yaml and a video file or image folder per camera");
+  import_video->add_option("--rig", import_args.rig, "rig.yaml of the cameras")
+      ->required()
+      ->check(CLI::ExistingFile);
+  import_video->add_option("--video", import_args.videos, "CAMERA=FILE_OR_FOLDER, once per camera")
+      ->required();
+  import_video->add_option("--offset", import_args.offsets,
+                           "CAMERA=N: the camera's frame N is sequence frame 0");
+  import_video->add_option("--background", import_args.backgrounds,
+                           "CAMERA=IMAGE_VIDEO_OR_FOLDER of the empty scene");
   common(import_video);
-  CLI::App* import_he = import->add_subcommand("humaneva", "a HumanEva-I/II subject folder (.cal, .ofs, videos)");
-  import_he->add_option("--subject-dir", import_args.subject_dir, "e.g. .../S2, with Calibration_Data, Sync_Data, Image_Data")->required();
+  CLI::App* import_he =
+      import->add_subcommand("humaneva", "a HumanEva-I/II subject folder (.cal, .ofs, videos)");
+  import_he
+      ->add_option("--subject-dir", import_args.subject_dir,
+                   "e.g. .../S2, with Calibration_Data, Sync_Data, Image_Data")
+      ->required();
   import_he->add_option("--sequence", import_args.sequence, "e.g. Combo_1")->required();
-  import_he->add_option("--cameras", import_args.cameras, "cameras to import (default: all with calibration, sync and video)")->delimiter(',');
-  import_he->add_option("--background-sequence", import_args.background_sequence, "empty-scene sequence (default: Background_1 where present)");
-  import_he->add_option("--first-image-index", import_args.first_image_index, "the .ofs number of a video's first frame")->capture_default_str();
+  import_he
+      ->add_option("--cameras", import_args.cameras,
+                   "cameras to import (default: all with calibration, sync and video)")
+      ->delimiter(',');
+  import_he->add_option("--background-sequence", import_args.background_sequence,
+                        "empty-scene sequence (default: Background_1 where present)");
+  import_he
+      ->add_option("--first-image-index", import_args.first_image_index,
+                   "the .ofs number of a video's first frame")
+      ->capture_default_str();
   common(import_he);
 
   CalibrateArgs cal_args;
   auto board = [&](CLI::App* c) {
     c->add_option("--board", cal_args.board, "chessboard or charuco")->capture_default_str();
-    c->add_option("--pattern", cal_args.pattern, "chessboard: inner corners COLSxROWS (a 10x7-square board is 9x6); charuco: squares")->capture_default_str();
+    c->add_option(
+         "--pattern", cal_args.pattern,
+         "chessboard: inner corners COLSxROWS (a 10x7-square board is 9x6); charuco: squares")
+        ->capture_default_str();
     c->add_option("--square", cal_args.square, "side of one square, metres")->capture_default_str();
-    c->add_option("--marker", cal_args.marker, "charuco: side of one marker, metres (default 0.75 x square)");
-    c->add_option("--dictionary", cal_args.dictionary, "charuco: OpenCV ArUco dictionary")->capture_default_str();
+    c->add_option("--marker", cal_args.marker,
+                  "charuco: side of one marker, metres (default 0.75 x square)");
+    c->add_option("--dictionary", cal_args.dictionary, "charuco: OpenCV ArUco dictionary")
+        ->capture_default_str();
   };
-  CLI::App* calibrate = app.add_subcommand("calibrate", "calibrate a rig from chessboard images (Zhang's method) and write rig.yaml");
-  calibrate->add_option("--images", cal_args.images, "session folder: intrinsics/<camera>/*.png, floor/<camera>.png, views/<name>/<camera>.png");
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "calibrate a rig from chessboard images (Zhang's method) and write rig.yaml");
+  calibrate->add_option(
+      "--images", cal_args.images,
+      "session folder: intrinsics/<camera>/*.png, floor/<camera>.png, views/<name>/<camera>.png");
   calibrate->add_option("--out", cal_args.out, "rig.yaml to write");
-  calibrate->add_option("--intrinsics", cal_args.intrinsics, "rig.yaml whose cameras' K and distortion to keep");
-  calibrate->add_option("--fps", cal_args.fps, "frame rate to write into rig.yaml")->capture_default_str();
+  calibrate->add_option("--intrinsics", cal_args.intrinsics,
+                        "rig.yaml whose cameras' K and distortion to keep");
+  calibrate->add_option("--fps", cal_args.fps, "frame rate to write into rig.yaml")
+      ->capture_default_str();
   calibrate->add_flag("--free-k3", cal_args.free_k3, "estimate the sixth-order radial term k3 too");
   board(calibrate);
-  calibrate->footer("Sub-commands: `check` (reprojection report of a rig against board images), `synth` (a rendered session to try it on), `board` (the board as a PNG to print).");
-  CLI::App* cal_check = calibrate->add_subcommand("check", "reprojection report of a rig against board images; exit 3 when a camera is off");
-  cal_check->add_option("--rig", cal_args.rig, "rig.yaml to check")->required()->check(CLI::ExistingFile);
-  cal_check->add_option("--images", cal_args.images, "session folder with floor/ and views/")->required();
-  cal_check->add_option("--tolerance", cal_args.tolerance, "largest RMS error (px) that passes")->capture_default_str();
+  calibrate->footer(
+      "Sub-commands: `check` (reprojection report of a rig against board images), `synth` (a "
+      "rendered session to try it on), `board` (the board as a PNG to print).");
+  CLI::App* cal_check = calibrate->add_subcommand(
+      "check", "reprojection report of a rig against board images; exit 3 when a camera is off");
+  cal_check->add_option("--rig", cal_args.rig, "rig.yaml to check")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cal_check->add_option("--images", cal_args.images, "session folder with floor/ and views/")
+      ->required();
+  cal_check->add_option("--tolerance", cal_args.tolerance, "largest RMS error (px) that passes")
+      ->capture_default_str();
   board(cal_check);
-  CLI::App* cal_synth = calibrate->add_subcommand("synth", "render a calibration session from a known rig (to try voxcap calibrate)");
+  CLI::App* cal_synth = calibrate->add_subcommand(
+      "synth", "render a calibration session from a known rig (to try voxcap calibrate)");
   cal_synth->add_option("--rig", cal_args.rig, "he4, ring8, tri3 or a rig.yaml (default he4)");
   cal_synth->add_option("--out", cal_args.out, "session folder to write")->required();
-  cal_synth->add_option("--views", cal_args.views, "intrinsics views per camera")->capture_default_str();
-  cal_synth->add_option("--seed", cal_args.seed, "random seed of the board poses")->capture_default_str();
+  cal_synth->add_option("--views", cal_args.views, "intrinsics views per camera")
+      ->capture_default_str();
+  cal_synth->add_option("--seed", cal_args.seed, "random seed of the board poses")
+      ->capture_default_str();
   board(cal_synth);
   CLI::App* cal_board = calibrate->add_subcommand("board", "write the board as a PNG to print");
   cal_board->add_option("--out", cal_args.out, "PNG to write")->required();

@@ -42,14 +42,15 @@ int main() {
   std::vector<cv::Mat> masks;
   for (const Camera& cam : rig.cameras) masks.push_back(test::renderMask(cam, person()));
   std::printf("voxcap carving benchmark: 4 cameras 656x490, volume 3 x 3 x 2.2 m, one core\n\n");
-  std::printf("%-6s %10s %12s %12s %12s %14s %14s %10s\n", "voxel", "voxels", "table [ms]", "carve [ms]",
-              "naive [ms]", "classify [ms]", "kd-tree [ms]", "naive/lut");
+  std::printf("%-6s %10s %12s %12s %12s %14s %14s %10s\n", "voxel", "voxels", "table [ms]",
+              "carve [ms]", "naive [ms]", "classify [ms]", "kd-tree [ms]", "naive/lut");
   for (double size : {0.02, 0.01}) {
     const VoxelGrid grid(*rig.volume, size);
     LookupTable table;
     const double build_ms = msOf([&] { table = LookupTable::build(rig, grid); }, 1);
     LabelledCloud::Ptr cloud(new LabelledCloud);
-    const double carve_ms = msOf([&] { Carver(table).carve(masks, {}, 0, *cloud); }, size > 0.015 ? 200 : 50);
+    const double carve_ms =
+        msOf([&] { Carver(table).carve(masks, {}, 0, *cloud); }, size > 0.015 ? 200 : 50);
     LabelledCloud naive;
     const double naive_ms = msOf([&] { carveNaive(rig, grid, masks, 0, naive); }, 1);
     LabelledCloud classified;
@@ -60,10 +61,12 @@ int main() {
     classifier.setSearch(NeighbourSearch::KdTree);
     const double kd_ms = msOf([&] { classifier.filter(classified); }, 3);
     std::printf("%4.0f cm %10lld %12.1f %12.2f %12.1f %14.2f %14.1f %9.0fx\n", size * 100,
-                static_cast<long long>(grid.voxelCount()), build_ms, carve_ms, naive_ms, classify_ms, kd_ms,
-                naive_ms / carve_ms);
-    std::printf("       %zu voxels kept (naive: %zu); carve + classify %.2f ms per frame (target at 2 cm: < 5 ms)\n",
-                cloud->size(), naive.size(), carve_ms + classify_ms);
+                static_cast<long long>(grid.voxelCount()), build_ms, carve_ms, naive_ms,
+                classify_ms, kd_ms, naive_ms / carve_ms);
+    std::printf(
+        "       %zu voxels kept (naive: %zu); carve + classify %.2f ms per frame (target at 2 cm: "
+        "< 5 ms)\n",
+        cloud->size(), naive.size(), carve_ms + classify_ms);
   }
   return 0;
 }

@@ -48,9 +48,14 @@ class Loader : public Stage {
 const StageRegistry& registry() {
   static const StageRegistry r = [] {
     StageRegistry reg;
-    reg.add("a.frames", "", [] { return std::make_unique<Loader>(PayloadType::FrameSet, PayloadType::SilhouetteSet); });
-    reg.add("b.cloud", "", [] { return std::make_unique<Loader>(PayloadType::SilhouetteSet, PayloadType::Cloud); });
-    reg.add("c.pose", "", [] { return std::make_unique<Loader>(PayloadType::Cloud, PayloadType::Pose); });
+    reg.add("a.frames", "", [] {
+      return std::make_unique<Loader>(PayloadType::FrameSet, PayloadType::SilhouetteSet);
+    });
+    reg.add("b.cloud", "", [] {
+      return std::make_unique<Loader>(PayloadType::SilhouetteSet, PayloadType::Cloud);
+    });
+    reg.add("c.pose", "",
+            [] { return std::make_unique<Loader>(PayloadType::Cloud, PayloadType::Pose); });
     return reg;
   }();
   return r;
@@ -58,11 +63,18 @@ const StageRegistry& registry() {
 
 }  // namespace
 
-bool rigYaml(const std::string& data) { return accepted([&] { parseRig(data, "fuzz/rig.yaml"); }); }
-bool bvh(const std::string& data) { return accepted([&] { parseBvh(data, "fuzz.bvh"); }); }
-bool jointsCsv(const std::string& data) { return accepted([&] { parseJointsCsv(data, "fuzz/joints.csv"); }); }
+bool rigYaml(const std::string& data) {
+  return accepted([&] { parseRig(data, "fuzz/rig.yaml"); });
+}
+bool bvh(const std::string& data) {
+  return accepted([&] { parseBvh(data, "fuzz.bvh"); });
+}
+bool jointsCsv(const std::string& data) {
+  return accepted([&] { parseJointsCsv(data, "fuzz/joints.csv"); });
+}
 bool pipelineYaml(const std::string& data) {
-  return accepted([&] { Pipeline::parse(data, "fuzz.yaml", registry(), {}).initialize(StageContext{}); });
+  return accepted(
+      [&] { Pipeline::parse(data, "fuzz.yaml", registry(), {}).initialize(StageContext{}); });
 }
 
 }  // namespace voxcap::fuzz

@@ -8,7 +8,8 @@
 namespace voxcap::test {
 
 CarvedBody::CarvedBody(const Rig& rig, double voxel_size)
-    : voxel_size_(voxel_size), table_(LookupTable::build(rig, VoxelGrid(captureVolume(rig), voxel_size))) {
+    : voxel_size_(voxel_size),
+      table_(LookupTable::build(rig, VoxelGrid(captureVolume(rig), voxel_size))) {
   for (const Camera& cam : rig.cameras) renderers_.emplace_back(cam);
 }
 

@@ -17,7 +17,9 @@ namespace voxcap::test {
 
 TempDir::TempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  path_ = (fs::temp_directory_path() / (tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++))).string();
+  path_ = (fs::temp_directory_path() /
+           (tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++)))
+              .string();
   fs::remove_all(path_);
   fs::create_directories(path_);
 }
@@ -27,8 +29,8 @@ TempDir::~TempDir() {
   fs::remove_all(path_, ec);
 }
 
-Camera lookAtCamera(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
-                    double focal_px, int width, int height) {
+Camera lookAtCamera(const std::string& name, const Eigen::Vector3d& position,
+                    const Eigen::Vector3d& target, double focal_px, int width, int height) {
   return Camera::lookAt(name, position, target, focal_px, width, height);
 }
 
@@ -37,8 +39,9 @@ Rig ringRig(int n, double radius, double height, int width, int height_px, bool 
   rig.fps = 60;
   for (int i = 0; i < n; ++i) {
     const double a = 2 * M_PI * i / n + 0.3;
-    Camera cam = lookAtCamera("C" + std::to_string(i + 1), {radius * std::cos(a), radius * std::sin(a), height},
-                              {0, 0, 1.0}, 0.9 * width, width, height_px);
+    Camera cam = lookAtCamera("C" + std::to_string(i + 1),
+                              {radius * std::cos(a), radius * std::sin(a), height}, {0, 0, 1.0},
+                              0.9 * width, width, height_px);
     if (distort && i % 2 == 1) cam.dist = {-0.12, 0.05, 0.001, -0.0008, 0.0};
     rig.cameras.push_back(cam);
   }
@@ -111,7 +114,8 @@ template <typename F>
 cv::Mat castRays(const Camera& camera, F&& per_pixel) {
   cv::Mat out(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
   for (int y = 0; y < camera.height; ++y)
-    for (int x = 0; x < camera.width; ++x) out.at<uchar>(y, x) = per_pixel(camera.ray({x + 0.5, y + 0.5}));
+    for (int x = 0; x < camera.width; ++x)
+      out.at<uchar>(y, x) = per_pixel(camera.ray({x + 0.5, y + 0.5}));
   return out;
 }
 
@@ -148,7 +152,9 @@ void writeDataset(const std::string& dir, Rig rig, const std::vector<std::vector
   for (size_t f = 0; f < masks.size(); ++f)
     for (size_t c = 0; c < masks[f].size(); ++c)
       if (!masks[f][c].empty())
-        cv::imwrite((fs::path(dir) / rig.cameras[c].name / "silhouette" / frameFileName(static_cast<int>(f))).string(),
+        cv::imwrite((fs::path(dir) / rig.cameras[c].name / "silhouette" /
+                     frameFileName(static_cast<int>(f)))
+                        .string(),
                     masks[f][c]);
 }
 
@@ -174,9 +180,11 @@ std::string sharedDir() {
   return fs::is_directory(dir) ? dir : "";
 }
 
-std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size) {
+std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                           double r, double size) {
   std::vector<Eigen::Vector3f> out;
-  const Eigen::Vector3d lo = a.cwiseMin(b) - Eigen::Vector3d::Constant(r), hi = a.cwiseMax(b) + Eigen::Vector3d::Constant(r);
+  const Eigen::Vector3d lo = a.cwiseMin(b) - Eigen::Vector3d::Constant(r),
+                        hi = a.cwiseMax(b) + Eigen::Vector3d::Constant(r);
   const Eigen::Vector3d d = b - a;
   for (double z = std::floor(lo.z() / size) * size; z <= hi.z(); z += size)
     for (double y = std::floor(lo.y() / size) * size; y <= hi.y(); y += size)
@@ -190,7 +198,9 @@ std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen
 }
 
 VoxelGrid gridOf(const LabelledCloud& cloud, double size) { return VoxelGrid::around(cloud, size); }
-VoxelGrid gridOf(const std::vector<Eigen::Vector3f>& centres, double size) { return VoxelGrid::around(centres, size); }
+VoxelGrid gridOf(const std::vector<Eigen::Vector3f>& centres, double size) {
+  return VoxelGrid::around(centres, size);
+}
 
 VoxelGrid centredGrid(double size) {
   const double half = 0.5 * size, reach = 200 * size;

@@ -25,8 +25,8 @@ class TempDir {
 };
 
 // Camera at `position` looking at `target`, world Z up.
-Camera lookAtCamera(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
-                    double focal_px, int width, int height);
+Camera lookAtCamera(const std::string& name, const Eigen::Vector3d& position,
+                    const Eigen::Vector3d& target, double focal_px, int width, int height);
 // n cameras on a circle of `radius` at height `height`, looking at (0, 0, 1); the odd ones get lens
 // distortion when `distort` is set.
 Rig ringRig(int n, double radius = 4.0, double height = 2.0, int width = 656, int height_px = 490,
@@ -50,14 +50,18 @@ struct Sphere : Shape {
 // A capped cylinder with a vertical (world Z) axis.
 struct VerticalCylinder : Shape {
   VerticalCylinder(const Eigen::Vector2d& c, double r, double z0, double z1, int l = 1)
-      : centre(c), radius(r), z_min(z0), z_max(z1) { label = l; }
+      : centre(c), radius(r), z_min(z0), z_max(z1) {
+    label = l;
+  }
   double hit(const Ray& ray) const override;
   bool contains(const Eigen::Vector3d& x) const override;
   Eigen::Vector2d centre;
   double radius, z_min, z_max;
 };
 struct Box : Shape {
-  Box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int l = 1) : min(lo), max(hi) { label = l; }
+  Box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int l = 1) : min(lo), max(hi) {
+    label = l;
+  }
   double hit(const Ray& ray) const override;
   bool contains(const Eigen::Vector3d& x) const override {
     return (x.array() >= min.array()).all() && (x.array() <= max.array()).all();
@@ -67,18 +71,20 @@ struct Box : Shape {
 
 using Scene = std::vector<std::shared_ptr<Shape>>;
 
-// Mask (CV_8UC1, 255 where a pixel centre's ray hits the scene) and label image (label of the first hit).
+// Mask (CV_8UC1, 255 where a pixel centre's ray hits the scene) and label image (label of the first
+// hit).
 cv::Mat renderMask(const Camera& camera, const Scene& scene);
 cv::Mat renderLabels(const Camera& camera, const Scene& scene);
 
 // Voxel centres (on a grid of `size` metres) inside the capped cylinder from a to b of radius r.
-std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double size);
+std::vector<Eigen::Vector3f> solidCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                           double r, double size);
 
 // The grid whose cells `cloud`'s voxels (or `centres`) are centred in (VoxelGrid::around), 2 cm.
 VoxelGrid gridOf(const LabelledCloud& cloud, double size = 0.02);
 VoxelGrid gridOf(const std::vector<Eigen::Vector3f>& centres, double size = 0.02);
-// The grid of `size` whose cell centres lie at the multiples of `size` (solidCylinder's voxels), and
-// a point's cell on it as one number, for sets of distinct cells.
+// The grid of `size` whose cell centres lie at the multiples of `size` (solidCylinder's voxels),
+// and a point's cell on it as one number, for sets of distinct cells.
 VoxelGrid centredGrid(double size = 0.02);
 std::int64_t cellKey(const Eigen::Vector3f& p, double size = 0.02);
 

@@ -32,8 +32,10 @@ BoxIntegral boxIntegral(const cv::Mat& mask) {
 // Sum of mask values in [x0, x1) x [y0, y1), the rectangle clipped to the box.
 inline std::int64_t rectSum(const BoxIntegral& b, const LookupTable::BlockRect& r) {
   if (b.box.empty()) return 0;
-  const int x0 = std::clamp(r.x0 - b.box.x, 0, b.box.width), x1 = std::clamp(r.x1 - b.box.x, 0, b.box.width);
-  const int y0 = std::clamp(r.y0 - b.box.y, 0, b.box.height), y1 = std::clamp(r.y1 - b.box.y, 0, b.box.height);
+  const int x0 = std::clamp(r.x0 - b.box.x, 0, b.box.width),
+            x1 = std::clamp(r.x1 - b.box.x, 0, b.box.width);
+  const int y0 = std::clamp(r.y0 - b.box.y, 0, b.box.height),
+            y1 = std::clamp(r.y1 - b.box.y, 0, b.box.height);
   const int* top = b.integral.ptr<int>(y0);
   const int* bottom = b.integral.ptr<int>(y1);
   return static_cast<std::int64_t>(bottom[x1]) - bottom[x0] - top[x1] + top[x0];
@@ -42,24 +44,28 @@ inline std::int64_t rectSum(const BoxIntegral& b, const LookupTable::BlockRect& 
 int voteLabel(const std::array<int, 256>& votes, const std::vector<int>& seen) {
   int best = 0, best_votes = 0;
   for (int l : seen)
-    if (votes[l] > best_votes || (votes[l] == best_votes && l < best)) best = l, best_votes = votes[l];
+    if (votes[l] > best_votes || (votes[l] == best_votes && l < best))
+      best = l, best_votes = votes[l];
   return best;
 }
 
 }  // namespace
 
-void Carver::carve(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels, int min_views,
-                   LabelledCloud& out, CarveStats* stats) const {
+void Carver::carve(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels,
+                   int min_views, LabelledCloud& out, CarveStats* stats) const {
   const VoxelGrid& grid = table_.grid();
   const int nc = table_.cameraCount();
   if (static_cast<int>(masks.size()) != nc)
-    throw Error("carving got " + std::to_string(masks.size()) + " masks for a rig of " + std::to_string(nc) + " cameras");
+    throw Error("carving got " + std::to_string(masks.size()) + " masks for a rig of " +
+                std::to_string(nc) + " cameras");
   std::vector<int> cams;
   std::vector<BoxIntegral> integrals(nc);
   for (int c = 0; c < nc; ++c) {
     if (masks[c].empty()) continue;
-    if (masks[c].type() != CV_8UC1 || masks[c].cols != table_.imageWidth(c) || !masks[c].isContinuous())
-      throw Error("carving: mask of camera " + std::to_string(c) + " is not a continuous 8-bit image of the rig's size");
+    if (masks[c].type() != CV_8UC1 || masks[c].cols != table_.imageWidth(c) ||
+        !masks[c].isContinuous())
+      throw Error("carving: mask of camera " + std::to_string(c) +
+                  " is not a continuous 8-bit image of the rig's size");
     cams.push_back(c);
     integrals[c] = boxIntegral(masks[c]);
   }
@@ -145,8 +151,8 @@ void Carver::carve(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>
   if (stats) *stats = st;
 }
 
-void carveNaive(const Rig& rig, const VoxelGrid& grid, const std::vector<cv::Mat>& masks, int min_views,
-                LabelledCloud& out) {
+void carveNaive(const Rig& rig, const VoxelGrid& grid, const std::vector<cv::Mat>& masks,
+                int min_views, LabelledCloud& out) {
   out.clear();
   int present = 0;
   for (const cv::Mat& m : masks) present += !m.empty();
@@ -161,10 +167,13 @@ void carveNaive(const Rig& rig, const VoxelGrid& grid, const std::vector<cv::Mat
           if (masks[c].empty()) continue;
           const auto px = rig.cameras[c].project(p);
           if (!px || !rig.cameras[c].inImage(*px)) continue;
-          if (masks[c].at<uchar>(static_cast<int>(std::floor(px->y())), static_cast<int>(std::floor(px->x())))) ++agree;
+          if (masks[c].at<uchar>(static_cast<int>(std::floor(px->y())),
+                                 static_cast<int>(std::floor(px->x()))))
+            ++agree;
         }
         if (agree >= required)
-          out.push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+          out.push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                   static_cast<float>(p.z())));
       }
   out.width = static_cast<std::uint32_t>(out.size());
   out.height = 1;

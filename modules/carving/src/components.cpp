@@ -6,7 +6,8 @@
 
 namespace voxcap {
 
-std::vector<int> componentIds(const LabelledCloud& cloud, const VoxelGrid& grid, std::vector<int>* sizes) {
+std::vector<int> componentIds(const LabelledCloud& cloud, const VoxelGrid& grid,
+                              std::vector<int>* sizes) {
   const int n = static_cast<int>(cloud.size());
   std::vector<int> component(n, -1), size;
   if (n > 0) {

@@ -55,7 +55,8 @@ LookupTable LookupTable::build(const Rig& rig, const VoxelGrid& grid) {
   const int nc = static_cast<int>(rig.cameras.size());
   t.widths_.resize(nc);
   t.rects_.assign(nc, std::vector<BlockRect>(nb));
-  t.offsets_.assign(nc, std::vector<std::uint16_t>(static_cast<std::size_t>(nb) * kVoxelsPerBlock, kOutside));
+  t.offsets_.assign(
+      nc, std::vector<std::uint16_t>(static_cast<std::size_t>(nb) * kVoxelsPerBlock, kOutside));
   t.direct_.resize(nc);
   std::vector<std::int32_t> px(kVoxelsPerBlock), py(kVoxelsPerBlock);
   for (int c = 0; c < nc; ++c) {
@@ -120,13 +121,16 @@ bool LookupTable::save(const std::string& path, std::uint64_t key) const {
     out.write(reinterpret_cast<const char*>(&nc), sizeof(nc));
     for (std::uint32_t c = 0; c < nc; ++c) {
       out.write(reinterpret_cast<const char*>(&widths_[c]), sizeof(int));
-      out.write(reinterpret_cast<const char*>(rects_[c].data()), rects_[c].size() * sizeof(BlockRect));
-      out.write(reinterpret_cast<const char*>(offsets_[c].data()), offsets_[c].size() * sizeof(std::uint16_t));
+      out.write(reinterpret_cast<const char*>(rects_[c].data()),
+                rects_[c].size() * sizeof(BlockRect));
+      out.write(reinterpret_cast<const char*>(offsets_[c].data()),
+                offsets_[c].size() * sizeof(std::uint16_t));
       const std::uint32_t nd = static_cast<std::uint32_t>(direct_[c].size());
       out.write(reinterpret_cast<const char*>(&nd), sizeof(nd));
       for (const auto& [b, pixels] : direct_[c]) {
         out.write(reinterpret_cast<const char*>(&b), sizeof(b));
-        out.write(reinterpret_cast<const char*>(pixels.data()), pixels.size() * sizeof(std::int32_t));
+        out.write(reinterpret_cast<const char*>(pixels.data()),
+                  pixels.size() * sizeof(std::int32_t));
       }
     }
     if (!out) return false;
@@ -153,7 +157,8 @@ bool LookupTable::load(const std::string& path, std::uint64_t key) {
   for (std::uint32_t c = 0; c < nc; ++c) {
     in.read(reinterpret_cast<char*>(&widths_[c]), sizeof(int));
     in.read(reinterpret_cast<char*>(rects_[c].data()), rects_[c].size() * sizeof(BlockRect));
-    in.read(reinterpret_cast<char*>(offsets_[c].data()), offsets_[c].size() * sizeof(std::uint16_t));
+    in.read(reinterpret_cast<char*>(offsets_[c].data()),
+            offsets_[c].size() * sizeof(std::uint16_t));
     std::uint32_t nd = 0;
     in.read(reinterpret_cast<char*>(&nd), sizeof(nd));
     if (!in || nd > static_cast<std::uint32_t>(nb)) return false;
@@ -169,11 +174,13 @@ bool LookupTable::load(const std::string& path, std::uint64_t key) {
   return static_cast<bool>(in);
 }
 
-LookupTable LookupTable::loadOrBuild(const Rig& rig, const VoxelGrid& grid, const std::string& cache_dir, bool* loaded) {
+LookupTable LookupTable::loadOrBuild(const Rig& rig, const VoxelGrid& grid,
+                                     const std::string& cache_dir, bool* loaded) {
   const std::uint64_t k = key(rig, grid);
   char name[64];
   std::snprintf(name, sizeof(name), "lut-%016llx.bin", static_cast<unsigned long long>(k));
-  const std::string path = cache_dir.empty() ? "" : (std::filesystem::path(cache_dir) / name).string();
+  const std::string path =
+      cache_dir.empty() ? "" : (std::filesystem::path(cache_dir) / name).string();
   if (!path.empty()) {
     LookupTable t;
     t.grid_ = grid;

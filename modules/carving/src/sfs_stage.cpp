@@ -14,12 +14,14 @@ void SfsStage::declareOptions(Options& options) {
               "cameras whose silhouette must contain a voxel; 0 = every camera that has the frame "
               "(k below the camera count lets k cameras disagree)",
               &min_views_, 0);
-  options.add("cache", "keep the look-up table on disk under <out>/cache, keyed by rig and grid", &cache_, true);
+  options.add("cache", "keep the look-up table on disk under <out>/cache, keyed by rig and grid",
+              &cache_, true);
 }
 
 void SfsStage::checkOptions() const {
   requirePositive("voxel_size", voxel_size_);
-  if (voxel_size_ < 0.002) throw optionError("voxel_size", "is below 2 mm: the grid would not fit in memory");
+  if (voxel_size_ < 0.002)
+    throw optionError("voxel_size", "is below 2 mm: the grid would not fit in memory");
   requireNonNegative("min_views", min_views_);
 }
 
@@ -28,11 +30,13 @@ void SfsStage::prepare(const StageContext& context) {
   const VoxelGrid grid(volume, voxel_size_);
   const auto t0 = std::chrono::steady_clock::now();
   bool loaded = false;
-  table_ = std::make_unique<LookupTable>(
-      LookupTable::loadOrBuild(context.rig, grid, cache_ ? context.cache_dir : std::string(), &loaded));
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  spdlog::info("carve.sfs: {}x{}x{} voxels of {} m, look-up table {} in {:.0f} ms ({:.0f} MB)", grid.nx(), grid.ny(),
-               grid.nz(), voxel_size_, loaded ? "loaded from cache" : "built", ms, table_->memoryBytes() / 1e6);
+  table_ = std::make_unique<LookupTable>(LookupTable::loadOrBuild(
+      context.rig, grid, cache_ ? context.cache_dir : std::string(), &loaded));
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info("carve.sfs: {}x{}x{} voxels of {} m, look-up table {} in {:.0f} ms ({:.0f} MB)",
+               grid.nx(), grid.ny(), grid.nz(), voxel_size_, loaded ? "loaded from cache" : "built",
+               ms, table_->memoryBytes() / 1e6);
 }
 
 Payload SfsStage::run(const Payload& input, FrameContext&) {
@@ -41,7 +45,8 @@ Payload SfsStage::run(const Payload& input, FrameContext&) {
   out.frame = s.frame;
   out.grid = table_->grid();
   out.cloud.reset(new LabelledCloud);
-  Carver(*table_).carve(s.masks, s.labelled() ? s.labels : std::vector<cv::Mat>(), min_views_, *out.cloud);
+  Carver(*table_).carve(s.masks, s.labelled() ? s.labels : std::vector<cv::Mat>(), min_views_,
+                        *out.cloud);
   return out;
 }
 

@@ -8,8 +8,8 @@ namespace voxcap {
 namespace {
 
 const char* const kPartNames[kNumParts + 1] = {
-    "none",          "head",          "torso",         "l_upper_arm",   "r_upper_arm", "l_lower_arm",
-    "r_lower_arm",   "l_upper_leg",   "r_upper_leg",   "l_lower_leg",   "r_lower_leg"};
+    "none",        "head",        "torso",       "l_upper_arm", "r_upper_arm", "l_lower_arm",
+    "r_lower_arm", "l_upper_leg", "r_upper_leg", "l_lower_leg", "r_lower_leg"};
 
 struct PartSpec {
   BodyPart part;

@@ -66,8 +66,8 @@ Ray Camera::ray(const Eigen::Vector2d& pixel) const {
   return r;
 }
 
-Camera Camera::lookAt(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
-                      double focal_px, int width, int height) {
+Camera Camera::lookAt(const std::string& name, const Eigen::Vector3d& position,
+                      const Eigen::Vector3d& target, double focal_px, int width, int height) {
   Camera cam;
   cam.name = name;
   cam.width = width;

@@ -13,7 +13,8 @@ PrincipalAxis2d principalAxis(const std::vector<Eigen::Vector2d>& points) {
     const Eigen::Vector2d d = p - out.mean;
     cov += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(cov / static_cast<double>(points.size()));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(cov /
+                                                             static_cast<double>(points.size()));
   out.axis = eigen.eigenvectors().col(1);
   out.along = eigen.eigenvalues()(1);
   out.across = eigen.eigenvalues()(0);

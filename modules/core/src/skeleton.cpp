@@ -3,14 +3,14 @@
 namespace voxcap {
 namespace {
 
-const char* const kNames[kNumJoints] = {
-    "head",  "neck",    "pelvis",  "l_shoulder", "r_shoulder", "l_elbow", "r_elbow", "l_wrist",
-    "r_wrist", "l_hip", "r_hip",   "l_knee",     "r_knee",     "l_ankle", "r_ankle"};
+const char* const kNames[kNumJoints] = {"head",    "neck",    "pelvis",  "l_shoulder", "r_shoulder",
+                                        "l_elbow", "r_elbow", "l_wrist", "r_wrist",    "l_hip",
+                                        "r_hip",   "l_knee",  "r_knee",  "l_ankle",    "r_ankle"};
 
 const Joint kParents[kNumJoints] = {
-    Joint::Neck,      Joint::Pelvis,    Joint::Pelvis,    Joint::Neck,   Joint::Neck,
-    Joint::LShoulder, Joint::RShoulder, Joint::LElbow,    Joint::RElbow, Joint::Pelvis,
-    Joint::Pelvis,    Joint::LHip,      Joint::RHip,      Joint::LKnee,  Joint::RKnee};
+    Joint::Neck,      Joint::Pelvis,    Joint::Pelvis, Joint::Neck,   Joint::Neck,
+    Joint::LShoulder, Joint::RShoulder, Joint::LElbow, Joint::RElbow, Joint::Pelvis,
+    Joint::Pelvis,    Joint::LHip,      Joint::RHip,   Joint::LKnee,  Joint::RKnee};
 
 }  // namespace
 
@@ -54,7 +54,8 @@ bool Skeleton::empty() const {
 }
 
 Eigen::Vector3d torsoLeft(const Skeleton& pose) {
-  Eigen::Vector3d left = (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
+  Eigen::Vector3d left =
+      (pose[Joint::LShoulder] - pose[Joint::RShoulder]) + (pose[Joint::LHip] - pose[Joint::RHip]);
   const Eigen::Vector3d axis = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   left -= left.dot(axis) * axis;
   return left.normalized();

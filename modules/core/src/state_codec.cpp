@@ -26,8 +26,13 @@ StateWriter& StateWriter::skeleton(const Skeleton& s) {
 
 StateWriter& StateWriter::model(const BodyModel& m) {
   for (const Cylinder& c : m.cylinders())
-    integer(idx(c.part)).integer(idx(c.proximal)).integer(idx(c.distal)).real(c.radius).real(c.length)
-        .real(c.distal_extension).real(c.proximal_inset);
+    integer(idx(c.part))
+        .integer(idx(c.proximal))
+        .integer(idx(c.distal))
+        .real(c.radius)
+        .real(c.length)
+        .real(c.distal_extension)
+        .real(c.proximal_inset);
   return *this;
 }
 
@@ -72,7 +77,8 @@ BodyModel StateReader::model() {
   BodyModel m;
   for (int i = 0; i < kNumParts; ++i) {
     const long long part = integer(), proximal = integer(), distal = integer();
-    if (part < 1 || part > kNumParts || proximal < 0 || proximal >= kNumJoints || distal < 0 || distal >= kNumJoints)
+    if (part < 1 || part > kNumParts || proximal < 0 || proximal >= kNumJoints || distal < 0 ||
+        distal >= kNumJoints)
       throw Error("state: body model part or joint out of range");
     Cylinder& c = m.cylinder(static_cast<BodyPart>(part));
     c.part = static_cast<BodyPart>(part);

@@ -6,7 +6,8 @@
 
 namespace voxcap {
 
-VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size) : origin_(volume.min), voxel_size_(voxel_size) {
+VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size)
+    : origin_(volume.min), voxel_size_(voxel_size) {
   if (!(voxel_size > 0)) throw Error("voxel size must be > 0");
   for (int a = 0; a < 3; ++a) {
     const int n = static_cast<int>(std::ceil((volume.max[a] - volume.min[a]) / voxel_size - 1e-9));
@@ -16,12 +17,15 @@ VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size) : origin_(volume.mi
 
 VoxelGrid VoxelGrid::around(const std::vector<Eigen::Vector3f>& centres, double voxel_size) {
   if (!(voxel_size > 0)) throw Error("voxel size must be > 0");
-  if (centres.empty()) return VoxelGrid(Box3d{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(voxel_size)}, voxel_size);
+  if (centres.empty())
+    return VoxelGrid(Box3d{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(voxel_size)},
+                     voxel_size);
   const Eigen::Vector3d first = centres[0].cast<double>();
   Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = lo;
   for (const Eigen::Vector3f& p : centres) {
     const Eigen::Vector3d q = (p.cast<double>() - first) / voxel_size;
-    const Eigen::Vector3i c(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())),
+    const Eigen::Vector3i c(static_cast<int>(std::lround(q.x())),
+                            static_cast<int>(std::lround(q.y())),
                             static_cast<int>(std::lround(q.z())));
     lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
   }
@@ -83,7 +87,8 @@ Box3d captureVolume(const Rig& rig) {
         box.min = box.min.cwiseMin(p);
         box.max = box.max.cwiseMax(p);
       }
-  if (!any) throw Error("no point of the floor area is seen by every camera; give rig.yaml a 'volume'");
+  if (!any)
+    throw Error("no point of the floor area is seen by every camera; give rig.yaml a 'volume'");
   box.min -= Eigen::Vector3d(step, step, 0);
   box.max += Eigen::Vector3d(step, step, 0);
   box.min.z() = std::max(0.0, box.min.z());

@@ -13,7 +13,8 @@ VoxelIndex::VoxelIndex(const LabelledCloud& cloud, const VoxelGrid& grid, int pa
   build(cells, pad);
 }
 
-VoxelIndex::VoxelIndex(const std::vector<Eigen::Vector3f>& centres, const VoxelGrid& grid, int pad) : grid_(grid) {
+VoxelIndex::VoxelIndex(const std::vector<Eigen::Vector3f>& centres, const VoxelGrid& grid, int pad)
+    : grid_(grid) {
   std::vector<Eigen::Vector3i> cells;
   cells.reserve(centres.size());
   for (const Eigen::Vector3f& p : centres) cells.push_back(grid.cellOf(p));
@@ -38,8 +39,9 @@ void VoxelIndex::build(const std::vector<Eigen::Vector3i>& cells, int pad) {
     slot_of_[i] = static_cast<std::size_t>(q.z() * sz_ + q.y() * sy_ + q.x());
     int& slot = slots_[slot_of_[i]];
     if (slot >= 0)
-      throw Error("voxels " + std::to_string(slot) + " and " + std::to_string(i) + " share one cell of the " +
-                  std::to_string(grid_.voxelSize()) + " m grid: the cloud is not on this grid");
+      throw Error("voxels " + std::to_string(slot) + " and " + std::to_string(i) +
+                  " share one cell of the " + std::to_string(grid_.voxelSize()) +
+                  " m grid: the cloud is not on this grid");
     slot = i;
   }
   int k = 0;
@@ -47,7 +49,8 @@ void VoxelIndex::build(const std::vector<Eigen::Vector3i>& cells, int pad) {
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
         if (dx || dy || dz) neighbours_[k++] = step(dx, dy, dz);
-  faces_ = {step(1, 0, 0), step(-1, 0, 0), step(0, 1, 0), step(0, -1, 0), step(0, 0, 1), step(0, 0, -1)};
+  faces_ = {step(1, 0, 0),  step(-1, 0, 0), step(0, 1, 0),
+            step(0, -1, 0), step(0, 0, 1),  step(0, 0, -1)};
 }
 
 std::ptrdiff_t VoxelIndex::slotAt(const Eigen::Vector3d& p) const {

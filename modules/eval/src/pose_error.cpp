@@ -70,7 +70,8 @@ EvalResult evaluatePoses(const std::vector<PoseRow>& truth, const std::vector<Po
     res.frames.push_back(fe);
   }
   res.frames_evaluated = static_cast<int>(errors.size());
-  for (int j = 0; j < kNumJoints; ++j) res.joint_mean_mm[j] = joint_n[j] ? joint_sum[j] / joint_n[j] : kNaN;
+  for (int j = 0; j < kNumJoints; ++j)
+    res.joint_mean_mm[j] = joint_n[j] ? joint_sum[j] / joint_n[j] : kNaN;
   if (errors.empty()) {
     res.mean_mm = res.median_mm = res.p95_mm = res.max_mm = kNaN;
     return res;
@@ -93,22 +94,28 @@ EvalResult evaluatePoses(const std::vector<PoseRow>& truth, const std::vector<Po
 
 namespace {
 
-nlohmann::json numberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 }  // namespace
 
 std::string evalSummaryText(const EvalResult& r) {
   char buf[512];
   if (r.frames_evaluated == 0) {
-    std::snprintf(buf, sizeof(buf), "Eq. (7): no frame to compare (the estimate has no pose where the truth has one); "
-                  "%d frames missing from the estimate", r.frames_missing);
+    std::snprintf(
+        buf, sizeof(buf),
+        "Eq. (7): no frame to compare (the estimate has no pose where the truth has one); "
+        "%d frames missing from the estimate",
+        r.frames_missing);
     return buf;
   }
-  std::snprintf(buf, sizeof(buf),
-                "Eq. (7) mean error %.1f mm over %d frames (median %.1f, p95 %.1f, max %.1f mm); "
-                "%.0f%% of frames under 50 mm, %.0f%% under 100 mm; %d frames missing from the estimate",
-                r.mean_mm, r.frames_evaluated, r.median_mm, r.p95_mm, r.max_mm, 100 * r.frac_under_50mm,
-                100 * r.frac_under_100mm, r.frames_missing);
+  std::snprintf(
+      buf, sizeof(buf),
+      "Eq. (7) mean error %.1f mm over %d frames (median %.1f, p95 %.1f, max %.1f mm); "
+      "%.0f%% of frames under 50 mm, %.0f%% under 100 mm; %d frames missing from the estimate",
+      r.mean_mm, r.frames_evaluated, r.median_mm, r.p95_mm, r.max_mm, 100 * r.frac_under_50mm,
+      100 * r.frac_under_100mm, r.frames_missing);
   return buf;
 }
 
@@ -126,12 +133,14 @@ void writeEvalOutputs(const EvalResult& r, const std::string& out_dir) {
   j["frac_under_50mm"] = r.frac_under_50mm;
   j["frac_under_100mm"] = r.frac_under_100mm;
   nlohmann::json per_joint = nlohmann::json::object();
-  for (int k = 0; k < kNumJoints; ++k) per_joint[jointName(static_cast<Joint>(k))] = numberOrNull(r.joint_mean_mm[k]);
+  for (int k = 0; k < kNumJoints; ++k)
+    per_joint[jointName(static_cast<Joint>(k))] = numberOrNull(r.joint_mean_mm[k]);
   j["per_joint_mean_mm"] = per_joint;
   writeTextFile((fs::path(out_dir) / "eval.json").string(), j.dump(2) + "\n");
 
   std::string csv = "frame,error_mm,joints_used,missing";
-  for (int k = 0; k < kNumJoints; ++k) csv += std::string(",") + jointName(static_cast<Joint>(k)) + "_mm";
+  for (int k = 0; k < kNumJoints; ++k)
+    csv += std::string(",") + jointName(static_cast<Joint>(k)) + "_mm";
   csv += "\n";
   char buf[64];
   for (const FrameError& f : r.frames) {
@@ -160,7 +169,8 @@ void writeEvalOutputs(const EvalResult& r, const std::string& out_dir) {
   }
   LinePlot plot("Mean joint error per frame (Eq. 7)", "frame", "error [mm]");
   plot.addLine(x, y, cv::Scalar(180, 80, 20), "estimate");
-  if (std::isfinite(r.mean_mm)) plot.addHorizontal(r.mean_mm, cv::Scalar(40, 40, 200), "sequence mean");
+  if (std::isfinite(r.mean_mm))
+    plot.addHorizontal(r.mean_mm, cv::Scalar(40, 40, 200), "sequence mean");
   plot.savePng((fs::path(out_dir) / "error_over_frames.png").string());
 
   std::vector<double> bars(r.joint_mean_mm.begin(), r.joint_mean_mm.end());

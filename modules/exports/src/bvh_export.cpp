@@ -29,7 +29,8 @@ struct BvhBone {
   const char* end_site = nullptr;  // "head", "foot", "hand": an End Site follows
 };
 
-const Eigen::Vector3d kUp(0, 1, 0), kDown(0, -1, 0), kLeft(1, 0, 0), kRight(-1, 0, 0), kNone(0, 0, 0);
+const Eigen::Vector3d kUp(0, 1, 0), kDown(0, -1, 0), kLeft(1, 0, 0), kRight(-1, 0, 0),
+    kNone(0, 0, 0);
 constexpr Joint P = Joint::Pelvis, N = Joint::Neck;
 
 const std::vector<BvhBone>& bones() {
@@ -113,17 +114,20 @@ std::string bvhText(const PoseTrack& track) {
     const int d = static_cast<int>(open.size());
     const Eigen::Vector3d o = bs[b].offset_dir * length[b];
     out += indent(d) + (b == 0 ? "ROOT " : "JOINT ") + bs[b].name + "\n" + indent(d) + "{\n";
-    std::snprintf(buf, sizeof(buf), "%sOFFSET %.6f %.6f %.6f\n", indent(d + 1).c_str(), o.x(), o.y(), o.z());
+    std::snprintf(buf, sizeof(buf), "%sOFFSET %.6f %.6f %.6f\n", indent(d + 1).c_str(), o.x(),
+                  o.y(), o.z());
     out += buf;
-    out += indent(d + 1) + (b == 0 ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                                   : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    out += indent(d + 1) +
+           (b == 0 ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                   : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
     if (bs[b].end_site) {
       const std::string es = bs[b].end_site;
-      const Eigen::Vector3d e = es == "head" ? Eigen::Vector3d(0, 2 * median(head_len), 0)
+      const Eigen::Vector3d e = es == "head"   ? Eigen::Vector3d(0, 2 * median(head_len), 0)
                                 : es == "foot" ? Eigen::Vector3d(0, -0.06, 0.12)
                                                : Eigen::Vector3d(bs[b].rest_dir * 0.08);
       out += indent(d + 1) + "End Site\n" + indent(d + 1) + "{\n";
-      std::snprintf(buf, sizeof(buf), "%sOFFSET %.6f %.6f %.6f\n", indent(d + 2).c_str(), e.x(), e.y(), e.z());
+      std::snprintf(buf, sizeof(buf), "%sOFFSET %.6f %.6f %.6f\n", indent(d + 2).c_str(), e.x(),
+                    e.y(), e.z());
       out += buf + indent(d + 1) + "}\n";
     }
     open.push_back(static_cast<int>(b));
@@ -133,13 +137,15 @@ std::string bvhText(const PoseTrack& track) {
     out += indent(static_cast<int>(open.size())) + "}\n";
   }
 
-  std::snprintf(buf, sizeof(buf), "MOTION\nFrames: %zu\nFrame Time: %.8f\n", poses.size(), 1.0 / track.fps);
+  std::snprintf(buf, sizeof(buf), "MOTION\nFrames: %zu\nFrame Time: %.8f\n", poses.size(),
+                1.0 / track.fps);
   out += buf;
   std::vector<Eigen::Matrix3d> global(bs.size());
   for (const Skeleton& s : poses) {
     std::string line;
     for (std::size_t b = 0; b < bs.size(); ++b) {
-      const Eigen::Matrix3d parent = bs[b].parent < 0 ? Eigen::Matrix3d::Identity() : global[bs[b].parent];
+      const Eigen::Matrix3d parent =
+          bs[b].parent < 0 ? Eigen::Matrix3d::Identity() : global[bs[b].parent];
       if (b == 0) {
         // Pelvis frame: x along the hip line (subject's left), y up the spine, z forwards.
         const Eigen::Vector3d x = toFile(s[Joint::LHip] - s[Joint::RHip]).normalized();
@@ -152,7 +158,8 @@ std::string bvhText(const PoseTrack& track) {
         std::snprintf(buf, sizeof(buf), "%.6f %.6f %.6f", root.x(), root.y(), root.z());
         line += buf;
       } else if (bs[b].from != bs[b].to) {
-        global[b] = rotationBetween(parent * bs[b].rest_dir, toFile(s[bs[b].to] - s[bs[b].from])) * parent;
+        global[b] =
+            rotationBetween(parent * bs[b].rest_dir, toFile(s[bs[b].to] - s[bs[b].from])) * parent;
       } else {
         global[b] = parent;
       }
@@ -166,6 +173,8 @@ std::string bvhText(const PoseTrack& track) {
   return out;
 }
 
-void writeBvh(const std::string& path, const PoseTrack& track) { writeTextFile(path, bvhText(track)); }
+void writeBvh(const std::string& path, const PoseTrack& track) {
+  writeTextFile(path, bvhText(track));
+}
 
 }  // namespace voxcap

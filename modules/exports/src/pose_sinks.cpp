@@ -13,7 +13,9 @@ class PoseFileSink : public RunSink {
   PoseFileSink(std::string file, Writer write) : file_(std::move(file)), write_(write) {}
   std::string file() const override { return file_; }
   bool wants(const RunSummary& summary) const override { return !summary.joints_csv.empty(); }
-  void write(const std::string& path, const RunSummary& summary) const override { write_(path, summary.poses); }
+  void write(const std::string& path, const RunSummary& summary) const override {
+    write_(path, summary.poses);
+  }
 
  private:
   std::string file_;
@@ -23,7 +25,8 @@ class PoseFileSink : public RunSink {
 }  // namespace
 
 RunSinks poseFileSinks() {
-  return {std::make_shared<PoseFileSink>("poses.bvh", writeBvh), std::make_shared<PoseFileSink>("poses.trc", writeTrc),
+  return {std::make_shared<PoseFileSink>("poses.bvh", writeBvh),
+          std::make_shared<PoseFileSink>("poses.trc", writeTrc),
           std::make_shared<PoseFileSink>("poses.json", writePosesJson)};
 }
 

@@ -29,7 +29,8 @@ std::string posesJsonText(const PoseTrack& track) {
     ordered joints = ordered::object();
     for (int k = 0; k < kNumJoints; ++k) {
       const Eigen::Vector3d& p = r.pose.position[k];
-      joints[jointName(static_cast<Joint>(k))] = r.pose.valid[k] ? ordered::array({p.x(), p.y(), p.z()}) : ordered(nullptr);
+      joints[jointName(static_cast<Joint>(k))] =
+          r.pose.valid[k] ? ordered::array({p.x(), p.y(), p.z()}) : ordered(nullptr);
     }
     f["joints"] = joints;
     j["frames"].push_back(f);
@@ -37,7 +38,9 @@ std::string posesJsonText(const PoseTrack& track) {
   return j.dump(1) + "\n";
 }
 
-void writePosesJson(const std::string& path, const PoseTrack& track) { writeTextFile(path, posesJsonText(track)); }
+void writePosesJson(const std::string& path, const PoseTrack& track) {
+  writeTextFile(path, posesJsonText(track));
+}
 
 PoseTrack readPosesJson(const std::string& path) {
   std::ifstream in(path);
@@ -53,7 +56,9 @@ PoseTrack readPosesJson(const std::string& path) {
       r.reinitialised = f.value("reinitialised", false);
       for (auto it = f.at("joints").begin(); it != f.at("joints").end(); ++it) {
         const auto joint = jointFromName(it.key());
-        if (!joint) throw fileError(path, "frame " + std::to_string(r.frame) + ": unknown joint '" + it.key() + "'");
+        if (!joint)
+          throw fileError(
+              path, "frame " + std::to_string(r.frame) + ": unknown joint '" + it.key() + "'");
         if (it.value().is_null()) continue;
         const auto& v = it.value();
         r.pose.set(*joint, {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()});

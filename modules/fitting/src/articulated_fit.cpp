@@ -34,16 +34,26 @@ Rigid about(const Eigen::Vector3d& w, const Eigen::Vector3d& pivot) {
 // carries the neck, pelvis, shoulders and hips.
 BodyPart carrier(Joint j) {
   switch (j) {
-    case Joint::Head: return BodyPart::Head;
-    case Joint::LElbow: return BodyPart::LUpperArm;
-    case Joint::RElbow: return BodyPart::RUpperArm;
-    case Joint::LWrist: return BodyPart::LLowerArm;
-    case Joint::RWrist: return BodyPart::RLowerArm;
-    case Joint::LKnee: return BodyPart::LUpperLeg;
-    case Joint::RKnee: return BodyPart::RUpperLeg;
-    case Joint::LAnkle: return BodyPart::LLowerLeg;
-    case Joint::RAnkle: return BodyPart::RLowerLeg;
-    default: return BodyPart::Torso;
+    case Joint::Head:
+      return BodyPart::Head;
+    case Joint::LElbow:
+      return BodyPart::LUpperArm;
+    case Joint::RElbow:
+      return BodyPart::RUpperArm;
+    case Joint::LWrist:
+      return BodyPart::LLowerArm;
+    case Joint::RWrist:
+      return BodyPart::RLowerArm;
+    case Joint::LKnee:
+      return BodyPart::LUpperLeg;
+    case Joint::RKnee:
+      return BodyPart::RUpperLeg;
+    case Joint::LAnkle:
+      return BodyPart::LLowerLeg;
+    case Joint::RAnkle:
+      return BodyPart::RLowerLeg;
+    default:
+      return BodyPart::Torso;
   }
 }
 
@@ -66,7 +76,8 @@ Motions partMotions(const Params& p, const Skeleton& pose) {
 
 Skeleton movedPose(const Skeleton& pose, const Motions& m) {
   Skeleton out = pose;
-  for (int j = 0; j < kNumJoints; ++j) out.position[j] = m[idx(carrier(static_cast<Joint>(j))) - 1](pose.position[j]);
+  for (int j = 0; j < kNumJoints; ++j)
+    out.position[j] = m[idx(carrier(static_cast<Joint>(j))) - 1](pose.position[j]);
   return out;
 }
 
@@ -92,7 +103,8 @@ constexpr double kJacobianReach = kStep * 2.5;
 
 // How far a ray passes outside a part's capsule (0 when it crosses it).
 double rayGap(const PartSolid& capsule, const Ray& ray) {
-  return std::max(0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
+  return std::max(
+      0.0, segmentRayDistance(capsule.start, capsule.start + capsule.along, ray) - capsule.radius);
 }
 
 // An item's distance to its nearest part, capped at `reach`; `distance(q)`: to part q. `which`:
@@ -137,10 +149,11 @@ class Candidates {
         }
     }
   }
-  // Calls set(i, min(reach, min over i's candidates q of (moved q ? moved_distance(i, q) : dist))) for
-  // every item with a moved candidate (each once).
+  // Calls set(i, min(reach, min over i's candidates q of (moved q ? moved_distance(i, q) : dist)))
+  // for every item with a moved candidate (each once).
   template <typename MovedDistance, typename Set>
-  void visit(unsigned moved, const std::vector<double>& dist, double reach, MovedDistance moved_distance, Set set) const {
+  void visit(unsigned moved, const std::vector<double>& dist, double reach,
+             MovedDistance moved_distance, Set set) const {
     auto one = [&](std::size_t i) {
       double best = reach;
       for (int j = 0; j < count_[i]; ++j) {
@@ -190,11 +203,13 @@ struct SurfaceSample {
 
 class Problem {
  public:
-  Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field, const BodyModel& model,
-          const ArticulatedFitOptions& o, const std::vector<Ray>& rays)
+  Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
+          const BodyModel& model, const ArticulatedFitOptions& o, const std::vector<Ray>& rays)
       : field_(field), model_(model), o_(o), rays_(o.silhouette_weight > 0 ? rays : kNoRays) {
-    const std::size_t stride = std::max<std::size_t>(1, (voxels.size() + o.max_voxels - 1) / std::max(1, o.max_voxels));
-    for (std::size_t i = 0; i < voxels.size(); i += stride) voxels_.push_back(voxels[i].cast<double>());
+    const std::size_t stride =
+        std::max<std::size_t>(1, (voxels.size() + o.max_voxels - 1) / std::max(1, o.max_voxels));
+    for (std::size_t i = 0; i < voxels.size(); i += stride)
+      voxels_.push_back(voxels[i].cast<double>());
   }
 
   // Linearise at `pose`, `twist` radians turned about the torso axis since the fit began.
@@ -216,14 +231,17 @@ class Problem {
       for (int i = 0; i < rings; ++i)
         for (int k = 0; k < around; ++k) {
           const double angle = 2 * M_PI * k / around;
-          samples_.push_back({p, static_cast<double>(i) / (rings - 1), std::cos(angle), std::sin(angle)});
+          samples_.push_back(
+              {p, static_cast<double>(i) / (rings - 1), std::cos(angle), std::sin(angle)});
         }
     }
     // Axis points of the arms, which may not sink deep into the torso.
     axis_.clear();
-    for (BodyPart part : {BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm}) {
+    for (BodyPart part :
+         {BodyPart::LUpperArm, BodyPart::RUpperArm, BodyPart::LLowerArm, BodyPart::RLowerArm}) {
       const bool upper = part == BodyPart::LUpperArm || part == BodyPart::RUpperArm;
-      for (int i = 0; i < 6; ++i) axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
+      for (int i = 0; i < 6; ++i)
+        axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
     }
     ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
     wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
@@ -237,8 +255,10 @@ class Problem {
     ray_dist_.resize(rays_.size() * kNumParts);
     for (int p = 0; p < kNumParts; ++p) {
       const PartSolid capsule = model_.solid(partAt(p), pose);
-      for (std::size_t i = 0; i < voxels_.size(); ++i) dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
-      for (std::size_t k = 0; k < rays_.size(); ++k) ray_dist_[k * kNumParts + p] = rayGap(capsule, rays_[k]);
+      for (std::size_t i = 0; i < voxels_.size(); ++i)
+        dist_[i * kNumParts + p] = capsule.distance(voxels_[i]);
+      for (std::size_t k = 0; k < rays_.size(); ++k)
+        ray_dist_[k * kNumParts + p] = rayGap(capsule, rays_[k]);
     }
     voxel_candidates_.build(dist_, voxels_.size(), o_.voxel_reach);
     ray_candidates_.build(ray_dist_, rays_.size(), o_.silhouette_reach);
@@ -276,7 +296,8 @@ class Problem {
     std::vector<int> nearest;  // voxels, then rays: the nearest part, -1 for none within reach
     std::vector<Eigen::Vector3d> sample_point, sample_gradient;
   };
-  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0, Found* found = nullptr) const {
+  void residuals(const Params& p, Eigen::VectorXd& r, unsigned moved = 0,
+                 Found* found = nullptr) const {
     std::vector<int>* nearest = found ? &found->nearest : nullptr;
     const Motions m = partMotions(p, pose_);
     const Skeleton moved_pose = movedPose(pose_, m);
@@ -293,7 +314,8 @@ class Problem {
       w[q] = turned_w * capsules[q].radius;
     }
     // Each part's bounding sphere (centre of its axis; half its length plus its radius): a point
-    // or a line farther than `bound` from the centre is at least that much less `bound` from the part.
+    // or a line farther than `bound` from the centre is at least that much less `bound` from the
+    // part.
     std::array<Eigen::Vector3d, kNumParts> centre;
     std::array<double, kNumParts> bound;
     for (int q = 0; q < kNumParts; ++q) {
@@ -311,13 +333,17 @@ class Problem {
       found->sample_gradient.resize(samples_.size());
     }
     if (partial) {
-      voxel_candidates_.visit(moved, dist_, o_.voxel_reach, [&](std::size_t i, int q) { return capsules[q].distance(voxels_[i]); },
-                              [&](std::size_t i, double best) { r[i] = wv_ * best; });
+      voxel_candidates_.visit(
+          moved, dist_, o_.voxel_reach,
+          [&](std::size_t i, int q) { return capsules[q].distance(voxels_[i]); },
+          [&](std::size_t i, double best) { r[i] = wv_ * best; });
     } else {
       for (std::size_t i = 0; i < voxels_.size(); ++i)
         r[i] = wv_ * nearestPart(
                          o_.voxel_reach, [&](int q) { return capsules[q].distance(voxels_[i]); },
-                         [&](int q, double best) { return beyondSphere(q, best, (voxels_[i] - centre[q]).squaredNorm()); },
+                         [&](int q, double best) {
+                           return beyondSphere(q, best, (voxels_[i] - centre[q]).squaredNorm());
+                         },
                          nearest ? &(*nearest)[i] : nullptr);
     }
     const std::size_t n = voxels_.size();
@@ -327,47 +353,55 @@ class Problem {
         r[n + k] = r0_[n + k];
         continue;
       }
-      const Eigen::Vector3d x = start[s.part] + s.t * along[s.part] + s.c * v[s.part] + s.s * w[s.part];
+      const Eigen::Vector3d x =
+          start[s.part] + s.t * along[s.part] + s.c * v[s.part] + s.s * w[s.part];
       // Outside the carved volume there are no voxels to be near: no evidence either way.
       if (outside(x)) {
         r[n + k] = 0.0;
         if (found) found->sample_point[k] = x, found->sample_gradient[k].setZero();
         continue;
       }
-      r[n + k] = wm_ * std::min(o_.model_reach, field_.distance(x, found ? &found->sample_gradient[k] : nullptr));
+      r[n + k] = wm_ * std::min(o_.model_reach,
+                                field_.distance(x, found ? &found->sample_gradient[k] : nullptr));
       if (found) found->sample_point[k] = x;
     }
     // Silhouettes: every ray is to cross some part of the model (silhouette_rays.h).
     const std::size_t n2 = n + samples_.size();
     if (partial) {
-      ray_candidates_.visit(moved, ray_dist_, o_.silhouette_reach, [&](std::size_t k, int q) { return rayGap(capsules[q], rays_[k]); },
-                            [&](std::size_t k, double best) { r[n2 + k] = ws_ * best; });
+      ray_candidates_.visit(
+          moved, ray_dist_, o_.silhouette_reach,
+          [&](std::size_t k, int q) { return rayGap(capsules[q], rays_[k]); },
+          [&](std::size_t k, double best) { r[n2 + k] = ws_ * best; });
     } else {
       for (std::size_t k = 0; k < rays_.size(); ++k)
-        r[n2 + k] = ws_ * nearestPart(
-                              o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); },
-                              [&](int q, double best) {
-                                const Eigen::Vector3d w = centre[q] - rays_[k].origin;  // its line's distance from the centre
-                                const double along = w.dot(rays_[k].direction);
-                                return beyondSphere(q, best, w.squaredNorm() - along * along);
-                              },
-                              nearest ? &(*nearest)[n + k] : nullptr);
+        r[n2 + k] =
+            ws_ * nearestPart(
+                      o_.silhouette_reach, [&](int q) { return rayGap(capsules[q], rays_[k]); },
+                      [&](int q, double best) {
+                        const Eigen::Vector3d w =
+                            centre[q] - rays_[k].origin;  // its line's distance from the centre
+                        const double along = w.dot(rays_[k].direction);
+                        return beyondSphere(q, best, w.squaredNorm() - along * along);
+                      },
+                      nearest ? &(*nearest)[n + k] : nullptr);
     }
     tailResiduals(p, moved_pose, capsules, &r[n2 + rays_.size()]);
   }
 
   // The analytic linearisation at theta = 0: returns the cost E and sets A = J^T J, g = J^T r.
   // Voxel, sample and ray rows each depend on one point of one part (RowBlocks); a voxel's
-  // residual moves as its nearest capsule does (gradient: minus the capsule distance's at the voxel),
-  // a sample's by the distance field's gradient, a ray's as the nearest part's closest axis point
-  // does. The rest (tailResiduals: a few dozen rows) by forward differences.
-  // `r` and `found`: the full residuals at this pose (residuals(0, r, 0, &found), or those of the
-  // accepted increment before advance).
-  double linearise(const Eigen::VectorXd& r, const Found& found, Eigen::Matrix<double, kParams, kParams>& A, Params& g) const {
+  // residual moves as its nearest capsule does (gradient: minus the capsule distance's at the
+  // voxel), a sample's by the distance field's gradient, a ray's as the nearest part's closest axis
+  // point does. The rest (tailResiduals: a few dozen rows) by forward differences. `r` and `found`:
+  // the full residuals at this pose (residuals(0, r, 0, &found), or those of the accepted increment
+  // before advance).
+  double linearise(const Eigen::VectorXd& r, const Found& found,
+                   Eigen::Matrix<double, kParams, kParams>& A, Params& g) const {
     const std::vector<int>& nearest = found.nearest;
     A.setZero();
     g.setZero();
-    auto add = [&](int part, const Eigen::Vector3d& x, const Eigen::Vector3d& gradient, double residual) {
+    auto add = [&](int part, const Eigen::Vector3d& x, const Eigen::Vector3d& gradient,
+                   double residual) {
       RowBlocks row;
       row.column[0] = 0;
       row.value[0] = gradient;
@@ -378,7 +412,8 @@ class Problem {
       }
       for (int a = 0; a < row.count; ++a) {
         g.segment<3>(row.column[a]) += residual * row.value[a];
-        for (int b = a; b < row.count; ++b) A.block<3, 3>(row.column[a], row.column[b]) += row.value[a] * row.value[b].transpose();
+        for (int b = a; b < row.count; ++b)
+          A.block<3, 3>(row.column[a], row.column[b]) += row.value[a] * row.value[b].transpose();
       }
     };
     const std::size_t n = voxels_.size(), n2 = n + samples_.size();
@@ -389,14 +424,16 @@ class Problem {
       add(q, voxels_[i], -wv_ * capsules[q].gradient(voxels_[i]), r[i]);
     }
     for (std::size_t k = 0; k < samples_.size(); ++k) {
-      if (!(r[n + k] > 0) || r[n + k] >= wm_ * o_.model_reach) continue;  // on the voxels, capped, or outside the volume
+      if (!(r[n + k] > 0) || r[n + k] >= wm_ * o_.model_reach)
+        continue;  // on the voxels, capped, or outside the volume
       add(samples_[k].part, found.sample_point[k], wm_ * found.sample_gradient[k], r[n + k]);
     }
     for (std::size_t k = 0; k < rays_.size(); ++k) {
       const int q = nearest[n + k];
       if (q < 0 || !(r[n2 + k] > 0)) continue;  // beyond the reach, or crossing a part
       Eigen::Vector3d closest, away;
-      segmentRayDistance(capsules[q].start, capsules[q].start + capsules[q].along, rays_[k], &closest, &away);
+      segmentRayDistance(capsules[q].start, capsules[q].start + capsules[q].along, rays_[k],
+                         &closest, &away);
       add(q, closest, ws_ * away, r[n2 + k]);
     }
     // The tail by forward differences: a few partMotions each.
@@ -425,7 +462,8 @@ class Problem {
   bool outside(const Eigen::Vector3d& x) const {
     if (!o_.volume.valid()) return false;
     const bool below = x.z() < o_.volume.min.z() && !o_.floor;
-    return below || (x.head<2>().array() < o_.volume.min.head<2>().array()).any() || (x.array() > o_.volume.max.array()).any();
+    return below || (x.head<2>().array() < o_.volume.min.head<2>().array()).any() ||
+           (x.array() > o_.volume.max.array()).any();
   }
 
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
@@ -441,34 +479,39 @@ class Problem {
     for (int i = 0; i < 4; ++i) {
       if (o_.held_chains >> i & 1u) continue;
       const LimbChain& c = kLimbChains[i];
-      for (BodyPart part : {c.upper, c.lower}) turns_[idx(part) - 1].push_back({9 + 6 * i, pose_[c.a]});
+      for (BodyPart part : {c.upper, c.lower})
+        turns_[idx(part) - 1].push_back({9 + 6 * i, pose_[c.a]});
       turns_[idx(c.lower) - 1].push_back({12 + 6 * i, pose_[c.b]});
     }
   }
 
   // The rows after the rays, at the increment p (its moved pose and capsules given):
   // penetration, crossed legs and twist.
-  void tailResiduals(const Params& p, const Skeleton& moved_pose, const std::array<PartSolid, kNumParts>& capsules,
-                     double* out) const {
+  void tailResiduals(const Params& p, const Skeleton& moved_pose,
+                     const std::array<PartSolid, kNumParts>& capsules, double* out) const {
     // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
     const PartSolid& torso = capsules[idx(BodyPart::Torso) - 1];
     const double limit = o_.penetration * model_.cylinder(BodyPart::Torso).radius;
     for (std::size_t k = 0; k < axis_.size(); ++k) {
       const PartSolid& arm = capsules[axis_[k].part];
       const Eigen::Vector3d x = arm.start + axis_[k].t * arm.along;
-      const double t = std::clamp((x - torso.start).dot(torso.along) / std::max(1e-12, torso.along.squaredNorm()), 0.0, 1.0);
+      const double t = std::clamp(
+          (x - torso.start).dot(torso.along) / std::max(1e-12, torso.along.squaredNorm()), 0.0,
+          1.0);
       *out++ = wp_ * std::max(0.0, limit - (x - (torso.start + t * torso.along)).norm());
     }
-    // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's) side
-    // of the body, measured along the hips. Two legs side by side fit their voxels as well swapped
-    // as not; feet set down on one line cross a little, which is allowed.
+    // Crossed legs: the left knee (ankle) more than a margin over on the right knee's (ankle's)
+    // side of the body, measured along the hips. Two legs side by side fit their voxels as well
+    // swapped as not; feet set down on one line cross a little, which is allowed.
     const Eigen::Vector3d left = (moved_pose[Joint::LHip] - moved_pose[Joint::RHip]).normalized();
     const double wc = std::sqrt(o_.crossing_weight);
-    auto crossing = [&](Joint l, Joint r) { return std::max(0.0, -(moved_pose[l] - moved_pose[r]).dot(left) - o_.crossing_margin); };
+    auto crossing = [&](Joint l, Joint r) {
+      return std::max(0.0, -(moved_pose[l] - moved_pose[r]).dot(left) - o_.crossing_margin);
+    };
     *out++ = wc * crossing(Joint::LKnee, Joint::RKnee);
     *out++ = wc * crossing(Joint::LAnkle, Joint::RAnkle);
-    // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs follow
-    // any turn of the hips, so left free it drifts.
+    // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs
+    // follow any turn of the hips, so left free it drifts.
     *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
   }
 
@@ -500,14 +543,15 @@ FitVoxels fitVoxels(const LabelledCloud& cloud) {
   out.all.reserve(cloud.size());
   for (const VoxelPoint& v : cloud) {
     out.all.emplace_back(v.x, v.y, v.z);
-    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior) out.boundary.push_back(out.all.back());
+    if (static_cast<VoxelClass>(v.voxel_class) != VoxelClass::Interior)
+      out.boundary.push_back(out.all.back());
   }
   return out;
 }
 
-ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
-                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options,
-                              const std::vector<Ray>& rays) {
+ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
+                              const DistanceField& field, const BodyModel& model, Skeleton& pose,
+                              const ArticulatedFitOptions& options, const std::vector<Ray>& rays) {
   ArticulatedFit out;
   if (voxels.size() < 20 || field.empty() || !pose.complete()) return out;
   Problem problem(voxels, field, model, options, rays);

@@ -10,13 +10,15 @@ namespace {
 
 // out[i] = min(out[i], in[i] + add) for i < n: the one operation of every pass below, over
 // contiguous cells, in vector registers (AVX2 where the processor has it).
-__attribute__((target_clones("avx2", "default"))) void minPlus(float* out, const float* in, float add, int n) {
+__attribute__((target_clones("avx2", "default"))) void minPlus(float* out, const float* in,
+                                                               float add, int n) {
   for (int i = 0; i < n; ++i) out[i] = in[i] + add < out[i] ? in[i] + add : out[i];
 }
 
 }  // namespace
 
-DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, const VoxelGrid& grid, double margin)
+DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, const VoxelGrid& grid,
+                             double margin)
     : size_(grid.voxelSize()), far_(margin) {
   const double voxel_size = size_;
   if (voxels.empty() || !(voxel_size > 0)) return;
@@ -33,15 +35,17 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, const V
   nz_ = hi.z() - lo.z() + pad + 1;
   const float big = 1e10f;
   cells_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, big);
-  auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i; };
+  auto index = [&](int i, int j, int k) {
+    return (static_cast<std::size_t>(k) * ny_ + j) * nx_ + i;
+  };
   for (const Eigen::Vector3i& c : occupied) {
     const Eigen::Vector3i q = c - lo;
     cells_[index(q.x(), q.y(), q.z())] = 0;
   }
   // Squared distances in cells, one axis at a time: after the passes along z, y and x, a cell
   // holds min over voxels of dz^2 + dy^2 + dx^2. Only distances under the far bound matter (the
-  // rest read as far), and those come from voxels fewer than `window` cells away along each axis, so
-  // each pass is a min over a window of 2 * window + 1 cells (a truncated transform: exact where
+  // rest read as far), and those come from voxels fewer than `window` cells away along each axis,
+  // so each pass is a min over a window of 2 * window + 1 cells (a truncated transform: exact where
   // it is under the bound, at least the bound elsewhere; the far bound less half a voxel is
   // (window + 0.5) cells at most). Each pass runs over contiguous rows of cells.
   const int window = static_cast<int>(std::floor((far_ + 0.5 * voxel_size) / voxel_size + 1e-9));
@@ -49,24 +53,28 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, const V
   std::vector<float> other(cells_.size(), big);
   for (int k = 0; k < nz_; ++k)  // along z: whole planes at a time
     for (int o = std::max(-window, -k); o <= std::min(window, nz_ - 1 - k); ++o)
-      minPlus(&other[k * plane], &cells_[(k + o) * plane], static_cast<float>(o * o), static_cast<int>(plane));
+      minPlus(&other[k * plane], &cells_[(k + o) * plane], static_cast<float>(o * o),
+              static_cast<int>(plane));
   std::fill(cells_.begin(), cells_.end(), big);
   for (int k = 0; k < nz_; ++k)  // along y: rows of x at a time
     for (int j = 0; j < ny_; ++j)
       for (int o = std::max(-window, -j); o <= std::min(window, ny_ - 1 - j); ++o)
-        minPlus(&cells_[index(0, j, k)], &other[index(0, j + o, k)], static_cast<float>(o * o), nx_);
+        minPlus(&cells_[index(0, j, k)], &other[index(0, j + o, k)], static_cast<float>(o * o),
+                nx_);
   // Along x, then from the nearest centre to the nearest voxel's boundary: half a voxel less (a
   // cube's inscribed half-width; the carved surface lies between the last occupied and the first
   // empty centre), in metres, capped at the far bound.
   std::vector<float> row(nx_);
-  const float half = 0.5f * static_cast<float>(voxel_size), cell = static_cast<float>(voxel_size), far = static_cast<float>(far_);
+  const float half = 0.5f * static_cast<float>(voxel_size), cell = static_cast<float>(voxel_size),
+              far = static_cast<float>(far_);
   for (std::size_t r = 0; r < cells_.size(); r += nx_) {
     std::fill(row.begin(), row.end(), big);
     for (int o = -std::min(window, nx_ - 1); o <= std::min(window, nx_ - 1); ++o) {
       const int lo = std::max(0, -o), hi = std::min(nx_, nx_ - o);
       minPlus(&row[lo], &cells_[r + lo + o], static_cast<float>(o * o), hi - lo);
     }
-    for (int i = 0; i < nx_; ++i) cells_[r + i] = std::clamp(std::sqrt(row[i]) * cell - half, 0.0f, far);
+    for (int i = 0; i < nx_; ++i)
+      cells_[r + i] = std::clamp(std::sqrt(row[i]) * cell - half, 0.0f, far);
   }
 }
 
@@ -92,10 +100,13 @@ double DistanceField::distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradie
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy)
       for (int dx = 0; dx < 2; ++dx) {
-        const double v = p ? static_cast<double>(p[dz * sz + dy * sy + dx]) : at(i + dx, j + dy, k + dz);
+        const double v =
+            p ? static_cast<double>(p[dz * sz + dy * sy + dx]) : at(i + dx, j + dy, k + dz);
         const double wx = dx ? fx : 1 - fx, wy = dy ? fy : 1 - fy, wz = dz ? fz : 1 - fz;
         r += wx * wy * wz * v;
-        if (gradient) g += v * Eigen::Vector3d((dx ? 1 : -1) * wy * wz, wx * (dy ? 1 : -1) * wz, wx * wy * (dz ? 1 : -1));
+        if (gradient)
+          g += v * Eigen::Vector3d((dx ? 1 : -1) * wy * wz, wx * (dy ? 1 : -1) * wz,
+                                   wx * wy * (dz ? 1 : -1));
       }
   if (gradient) *gradient = g / size_;
   return r;

@@ -6,7 +6,8 @@
 
 namespace voxcap {
 
-std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& masks, int max_rays) {
+std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras,
+                                const std::vector<cv::Mat>& masks, int max_rays) {
   std::vector<Ray> rays;
   double total = 0;
   for (std::size_t c = 0; c < masks.size() && c < cameras.size(); ++c)
@@ -25,13 +26,14 @@ std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras, const std::v
   return rays;
 }
 
-double segmentRayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Ray& ray, Eigen::Vector3d* closest,
-                          Eigen::Vector3d* away) {
+double segmentRayDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Ray& ray,
+                          Eigen::Vector3d* closest, Eigen::Vector3d* away) {
   // The squared distance from a + t (b - a) to the line is a convex quadratic in t: its minimiser,
   // clamped to [0, 1], is the segment's closest point.
   const Eigen::Vector3d d = b - a, w = a - ray.origin;
   const double dd = d.squaredNorm(), du = d.dot(ray.direction), denom = dd - du * du;
-  const double t = denom > 1e-12 ? std::clamp((du * w.dot(ray.direction) - d.dot(w)) / denom, 0.0, 1.0) : 0.0;
+  const double t =
+      denom > 1e-12 ? std::clamp((du * w.dot(ray.direction) - d.dot(w)) / denom, 0.0, 1.0) : 0.0;
   const Eigen::Vector3d p = w + t * d;  // closest segment point, relative to the ray's origin
   const Eigen::Vector3d off = p - p.dot(ray.direction) * ray.direction;
   const double distance = off.norm();

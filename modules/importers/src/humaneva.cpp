@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-std::vector<double> numbers(const std::string& text, const std::string& path, std::size_t expected, const std::string& layout) {
+std::vector<double> numbers(const std::string& text, const std::string& path, std::size_t expected,
+                            const std::string& layout) {
   std::istringstream in(text);
   std::vector<double> v;
   std::string token;
@@ -34,7 +35,8 @@ std::vector<double> numbers(const std::string& text, const std::string& path, st
     v.push_back(x);
   }
   if (v.size() != expected)
-    throw fileError(path, "has " + std::to_string(v.size()) + " numbers, expected " + std::to_string(expected) + ": " + layout);
+    throw fileError(path, "has " + std::to_string(v.size()) + " numbers, expected " +
+                              std::to_string(expected) + ": " + layout);
   return v;
 }
 
@@ -51,7 +53,8 @@ Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& m) {
 }
 
 // "<dir>/<seq>_(<cam>)" + ".avi", or the folder of that name; "" when neither exists.
-std::string findImageData(const fs::path& image_dir, const std::string& seq, const std::string& cam) {
+std::string findImageData(const fs::path& image_dir, const std::string& seq,
+                          const std::string& cam) {
   const fs::path base = image_dir / (seq + "_(" + cam + ")");
   for (const char* ext : {".avi", ".AVI", ".mp4", ".mov"}) {
     fs::path p = base;
@@ -65,8 +68,8 @@ std::string findImageData(const fs::path& image_dir, const std::string& seq, con
 }  // namespace
 
 BouguetCalibration parseBouguetCal(const std::string& text, const std::string& path) {
-  const std::vector<double> v =
-      numbers(text, path, 22, "fc(2) cc(2) alpha_c(1) kc(5) R(9, row-major) T(3), whitespace separated");
+  const std::vector<double> v = numbers(
+      text, path, 22, "fc(2) cc(2) alpha_c(1) kc(5) R(9, row-major) T(3), whitespace separated");
   BouguetCalibration cal;
   cal.fc = {v[0], v[1]};
   cal.cc = {v[2], v[3]};
@@ -74,23 +77,30 @@ BouguetCalibration parseBouguetCal(const std::string& text, const std::string& p
   for (int i = 0; i < 5; ++i) cal.kc[i] = v[5 + i];
   for (int i = 0; i < 9; ++i) cal.R(i / 3, i % 3) = v[10 + i];
   cal.T_mm = {v[19], v[20], v[21]};
-  if (!(cal.fc.x() > 0 && cal.fc.y() > 0)) throw fileError(path, "focal lengths fc must be positive");
+  if (!(cal.fc.x() > 0 && cal.fc.y() > 0))
+    throw fileError(path, "focal lengths fc must be positive");
   const double ortho = (cal.R.transpose() * cal.R - Eigen::Matrix3d::Identity()).norm();
-  if (ortho > 1e-2) throw fileError(path, "R is not a rotation (|R^T R - I| = " + std::to_string(ortho) + ")");
-  if (cal.R.determinant() < 0) throw fileError(path, "R is a reflection (det R < 0), not a rotation");
+  if (ortho > 1e-2)
+    throw fileError(path, "R is not a rotation (|R^T R - I| = " + std::to_string(ortho) + ")");
+  if (cal.R.determinant() < 0)
+    throw fileError(path, "R is a reflection (det R < 0), not a rotation");
   return cal;
 }
 
-BouguetCalibration readBouguetCal(const std::string& path) { return parseBouguetCal(readTextFile(path, "cannot be read"), path); }
+BouguetCalibration readBouguetCal(const std::string& path) {
+  return parseBouguetCal(readTextFile(path, "cannot be read"), path);
+}
 
-Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name, int width, int height) {
+Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name, int width,
+                         int height) {
   Camera cam;
   cam.name = name;
   cam.width = width;
   cam.height = height;
   // Bouguet: u = fc1 (xd + alpha_c yd) + cc1 with pixel centres at integers; voxcap puts them at
   // +0.5 (core/camera.h), so the principal point moves by half a pixel.
-  cam.K << cal.fc.x(), cal.alpha_c * cal.fc.x(), cal.cc.x() + 0.5, 0, cal.fc.y(), cal.cc.y() + 0.5, 0, 0, 1;
+  cam.K << cal.fc.x(), cal.alpha_c * cal.fc.x(), cal.cc.x() + 0.5, 0, cal.fc.y(), cal.cc.y() + 0.5,
+      0, 0, 1;
   cam.dist = cal.kc;  // [k1 k2 k3 k4 k5] of Bouguet is OpenCV's [k1 k2 p1 p2 k3]
   cam.cam_from_world.rotation = nearestRotation(cal.R);
   cam.cam_from_world.translation = cal.T_mm / 1000.0;
@@ -111,11 +121,14 @@ BouguetCalibration bouguetFromCamera(const Camera& cam) {
 SyncOffsets parseOfs(const std::string& text, const std::string& path) {
   const std::vector<double> v = numbers(text, path, 3, "IM_ST MC_ST MC_SC");
   SyncOffsets s{v[0], v[1], v[2]};
-  if (!(s.mocap_scale > 0)) throw fileError(path, "MC_SC (mocap frames per image frame) must be positive");
+  if (!(s.mocap_scale > 0))
+    throw fileError(path, "MC_SC (mocap frames per image frame) must be positive");
   return s;
 }
 
-SyncOffsets readOfs(const std::string& path) { return parseOfs(readTextFile(path, "cannot be read"), path); }
+SyncOffsets readOfs(const std::string& path) {
+  return parseOfs(readTextFile(path, "cannot be read"), path);
+}
 
 CameraSync synchroniseCameras(const std::vector<SyncOffsets>& sync, int first_image_index) {
   if (sync.empty()) throw Error("no cameras to synchronise");
@@ -129,7 +142,8 @@ CameraSync synchroniseCameras(const std::vector<SyncOffsets>& sync, int first_im
     out.offsets.push_back(offset);
     // The rounding error at the start and after 10 minutes of video (different rates drift).
     for (int f : {0, 36000}) {
-      const double exact = s.imageIndex(out.mocap_first + f * out.mocap_per_frame) - first_image_index;
+      const double exact =
+          s.imageIndex(out.mocap_first + f * out.mocap_per_frame) - first_image_index;
       out.max_residual = std::max(out.max_residual, std::abs(exact - (f + offset)));
     }
   }
@@ -138,9 +152,13 @@ CameraSync synchroniseCameras(const std::vector<SyncOffsets>& sync, int first_im
 
 HumanEvaSummary importHumanEva(HumanEvaImport imp, const std::function<void(int, int)>& progress) {
   const fs::path root(imp.subject_dir);
-  const fs::path cal_dir = root / "Calibration_Data", sync_dir = root / "Sync_Data", image_dir = root / "Image_Data";
+  const fs::path cal_dir = root / "Calibration_Data", sync_dir = root / "Sync_Data",
+                 image_dir = root / "Image_Data";
   for (const fs::path& d : {cal_dir, sync_dir, image_dir})
-    if (!fs::is_directory(d)) throw fileError(d.string(), "not found (a HumanEva subject folder has Calibration_Data, Sync_Data and Image_Data)");
+    if (!fs::is_directory(d))
+      throw fileError(
+          d.string(),
+          "not found (a HumanEva subject folder has Calibration_Data, Sync_Data and Image_Data)");
   if (imp.sequence.empty()) throw Error("no sequence given (e.g. --sequence Combo_1)");
 
   std::vector<std::string> cameras = imp.cameras;
@@ -159,9 +177,13 @@ HumanEvaSummary importHumanEva(HumanEvaImport imp, const std::function<void(int,
     const fs::path ofs = sync_dir / (imp.sequence + "_(" + cam + ").ofs");
     const std::string data = findImageData(image_dir, imp.sequence, cam);
     std::string missing;
-    if (!fs::is_regular_file(cal)) missing = cal.string();
-    else if (!fs::is_regular_file(ofs)) missing = ofs.string();
-    else if (data.empty()) missing = (image_dir / (imp.sequence + "_(" + cam + ").avi")).string() + " (or a folder of that name)";
+    if (!fs::is_regular_file(cal))
+      missing = cal.string();
+    else if (!fs::is_regular_file(ofs))
+      missing = ofs.string();
+    else if (data.empty())
+      missing = (image_dir / (imp.sequence + "_(" + cam + ").avi")).string() +
+                " (or a folder of that name)";
     if (!missing.empty()) {
       if (listed) throw fileError(missing, "not found for camera " + cam);
       spdlog::info("import humaneva: camera {} skipped: no {}", cam, missing);
@@ -169,21 +191,26 @@ HumanEvaSummary importHumanEva(HumanEvaImport imp, const std::function<void(int,
     }
     auto source = FrameSource::open(data);
     const cv::Size size = source->frameSize();
-    rig.cameras.push_back(cameraFromBouguet(readBouguetCal(cal.string()), cam, size.width, size.height));
+    rig.cameras.push_back(
+        cameraFromBouguet(readBouguetCal(cal.string()), cam, size.width, size.height));
     sync.push_back(readOfs(ofs.string()));
     sources.push_back(data);
     summary.cameras.push_back(cam);
   }
   if (rig.cameras.empty())
-    throw fileError(image_dir.string(), "no camera has all of Calibration_Data/<cam>.cal, Sync_Data/" + imp.sequence +
-                                            "_(<cam>).ofs and Image_Data/" + imp.sequence + "_(<cam>).avi");
+    throw fileError(image_dir.string(),
+                    "no camera has all of Calibration_Data/<cam>.cal, Sync_Data/" + imp.sequence +
+                        "_(<cam>).ofs and Image_Data/" + imp.sequence + "_(<cam>).avi");
   summary.sync = synchroniseCameras(sync, imp.first_image_index);
   if (summary.sync.max_residual > 0.5)
-    spdlog::warn("import humaneva: the cameras' .ofs rates differ; frames drift up to {:.2f} frames apart over 10 minutes",
-                 summary.sync.max_residual);
+    spdlog::warn(
+        "import humaneva: the cameras' .ofs rates differ; frames drift up to {:.2f} frames apart "
+        "over 10 minutes",
+        summary.sync.max_residual);
   rig.fps = 120.0 / summary.sync.mocap_per_frame;  // the Vicon runs at 120 Hz
 
-  const std::string bg_seq = imp.background_sequence.empty() ? "Background_1" : imp.background_sequence;
+  const std::string bg_seq =
+      imp.background_sequence.empty() ? "Background_1" : imp.background_sequence;
   RecordingImport& rec = imp.recording;
   rec.rig = rig;
   rec.recordings.clear();
@@ -194,7 +221,8 @@ HumanEvaSummary importHumanEva(HumanEvaImport imp, const std::function<void(int,
     r.offset = summary.sync.offsets[c];
     r.background = findImageData(image_dir, bg_seq, r.camera);
     if (r.background.empty() && !imp.background_sequence.empty())
-      throw fileError((image_dir / (bg_seq + "_(" + r.camera + ").avi")).string(), "background sequence not found");
+      throw fileError((image_dir / (bg_seq + "_(" + r.camera + ").avi")).string(),
+                      "background sequence not found");
     rec.recordings.push_back(r);
   }
   summary.import = importRecording(rec, progress);
@@ -206,7 +234,8 @@ HumanEvaSummary importHumanEva(HumanEvaImport imp, const std::function<void(int,
   j["cameras"] = summary.cameras;
   j["frame_offsets"] = summary.sync.offsets;
   j["first_image_index"] = imp.first_image_index;
-  j["mocap_index_of_frame_0"] = summary.sync.mocap_first + rec.first_frame * summary.sync.mocap_per_frame;
+  j["mocap_index_of_frame_0"] =
+      summary.sync.mocap_first + rec.first_frame * summary.sync.mocap_per_frame;
   j["mocap_frames_per_frame"] = summary.sync.mocap_per_frame;
   j["sync_max_residual_frames"] = summary.sync.max_residual;
   writeTextFile((fs::path(rec.out) / "import.json").string(), j.dump(2) + "\n");

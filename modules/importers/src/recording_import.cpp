@@ -34,14 +34,16 @@ cv::Mat medianOf(FrameSource& source, int first, int available, int count, int s
 
 }  // namespace
 
-std::pair<std::string, std::string> splitAssignment(const std::string& text, const std::string& what) {
+std::pair<std::string, std::string> splitAssignment(const std::string& text,
+                                                    const std::string& what) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
     throw Error(what + " '" + text + "': expected CAMERA=VALUE");
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
-ImportSummary importRecording(const RecordingImport& imp, const std::function<void(int, int)>& progress) {
+ImportSummary importRecording(const RecordingImport& imp,
+                              const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (imp.out.empty()) throw Error("no output folder given (--out DIR)");
   if (imp.recordings.empty()) throw Error("no camera recordings to import");
@@ -62,8 +64,9 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
     const cv::Size size = sources.back()->frameSize();
     const Camera& cam = imp.rig.cameras[c];
     if (size.width != cam.width || size.height != cam.height)
-      throw fileError(r.source, "frames are " + std::to_string(size.width) + "x" + std::to_string(size.height) +
-                                    " but the rig says " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+      throw fileError(r.source, "frames are " + std::to_string(size.width) + "x" +
+                                    std::to_string(size.height) + " but the rig says " +
+                                    std::to_string(cam.width) + "x" + std::to_string(cam.height) +
                                     " for camera " + cam.name);
     rig.cameras.push_back(cam);
   }
@@ -73,8 +76,8 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
     for (const auto& s : sources) end = std::min(end, s->frameCount());
   }
   if (end <= imp.first_frame)
-    throw Error("nothing to import: frames " + std::to_string(imp.first_frame) + ":" + std::to_string(end) +
-                " (every camera must have frames there after its offset)");
+    throw Error("nothing to import: frames " + std::to_string(imp.first_frame) + ":" +
+                std::to_string(end) + " (every camera must have frames there after its offset)");
   const int frames = end - imp.first_frame;
   rig.frame_count = frames;
 
@@ -96,17 +99,21 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
     cv::Mat background;
     const std::string& bg = imp.recordings[c].background;
     if (!bg.empty()) {
-      if (fs::is_regular_file(bg)) background = cv::imread(bg, cv::IMREAD_COLOR);  // an image, else a video
+      if (fs::is_regular_file(bg))
+        background = cv::imread(bg, cv::IMREAD_COLOR);  // an image, else a video
       if (background.empty()) {
         auto src = FrameSource::open(bg);
         background = medianOf(*src, 0, src->frameCount(), imp.median_frames, 1);
       }
       if (background.cols != rig.cameras[c].width || background.rows != rig.cameras[c].height)
-        throw fileError(bg, "background is " + std::to_string(background.cols) + "x" + std::to_string(background.rows) +
-                                " but camera " + rig.cameras[c].name + " is " + std::to_string(rig.cameras[c].width) + "x" +
+        throw fileError(bg, "background is " + std::to_string(background.cols) + "x" +
+                                std::to_string(background.rows) + " but camera " +
+                                rig.cameras[c].name + " is " +
+                                std::to_string(rig.cameras[c].width) + "x" +
                                 std::to_string(rig.cameras[c].height));
     } else {
-      background = medianOf(*sources[c], imp.first_frame, frames, imp.median_frames, imp.median_stride);
+      background =
+          medianOf(*sources[c], imp.first_frame, frames, imp.median_frames, imp.median_stride);
     }
     writeImageFile((dir / "background.png").string(), background);
     extractors.emplace_back(imp.extract, background);
@@ -119,12 +126,15 @@ ImportSummary importRecording(const RecordingImport& imp, const std::function<vo
       const cv::Mat img = sources[c]->read(imp.first_frame + i, problem);
       if (img.empty()) {
         ++summary.camera_frames_missing;
-        report("camera " + rig.cameras[c].name + ", frame " + std::to_string(i) + ": " + problem + "; left out");
+        report("camera " + rig.cameras[c].name + ", frame " + std::to_string(i) + ": " + problem +
+               "; left out");
         continue;
       }
       const fs::path dir = fs::path(imp.out) / rig.cameras[c].name;
       writeImageFile((dir / "image" / frameFileName(i, ext)).string(), img);
-      if (imp.silhouettes) writeImageFile((dir / "silhouette" / frameFileName(i)).string(), extractors[c].extract(img));
+      if (imp.silhouettes)
+        writeImageFile((dir / "silhouette" / frameFileName(i)).string(),
+                       extractors[c].extract(img));
     }
     ++summary.frames;
     if (progress) progress(i + 1, frames);

@@ -31,7 +31,8 @@ constexpr double kNeckDropGain = 0.9, kNeckProbeGain = 0.95;
 // `pose` with its neck moved `drop` metres down the torso's axis, nothing else.
 Skeleton withNeckLowered(const Skeleton& pose, double drop) {
   Skeleton out = pose;
-  out.set(Joint::Neck, pose[Joint::Neck] - drop * (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized());
+  out.set(Joint::Neck,
+          pose[Joint::Neck] - drop * (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized());
   return out;
 }
 
@@ -56,8 +57,9 @@ void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
     left = (left - left.dot(up) * up).normalized();
   }
   if (!left.allFinite()) return;
-  for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
-                                     std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {
+  for (const auto& [l, r, centre] :
+       {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
+        std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {
     const double half = 0.5 * (pose[l] - pose[r]).norm();
     const double along = (0.5 * (pose[l] + pose[r]) - pose[centre]).dot(up);
     for (const auto& [joint, side] : {std::make_pair(l, 1.0), std::make_pair(r, -1.0)}) {
@@ -68,9 +70,11 @@ void squareTorso(Skeleton& pose, const std::optional<Eigen::Vector3d>& across) {
   }
 }
 
-// How far the voxels reach past a fitted wrist along its forearm (metres): the hand's tip. None when
-// they end at the wrist (no hand seen) or go on past kMaxHandReach (a hand on the thigh or the torso).
-std::optional<double> handReach(const DistanceField& field, const Skeleton& pose, Joint elbow, Joint wrist, double height) {
+// How far the voxels reach past a fitted wrist along its forearm (metres): the hand's tip. None
+// when they end at the wrist (no hand seen) or go on past kMaxHandReach (a hand on the thigh or the
+// torso).
+std::optional<double> handReach(const DistanceField& field, const Skeleton& pose, Joint elbow,
+                                Joint wrist, double height) {
   const Eigen::Vector3d along = (pose[wrist] - pose[elbow]).normalized();
   if (!along.allFinite()) return std::nullopt;
   constexpr double kStep = 0.005, kOffVoxels = 0.02;
@@ -82,10 +86,10 @@ std::optional<double> handReach(const DistanceField& field, const Skeleton& pose
   return std::nullopt;
 }
 
-// The arms' lengths measured from the hands' tips (ours): shoulder to tip along the fitted arm, less
-// a hand (kHandPastWrist), is the arm, shared between upper arm and forearm in kUpperArmShare and
-// kept within the anthropometric ranges; both arms alike. False (nothing changed) when neither hand's
-// tip is seen.
+// The arms' lengths measured from the hands' tips (ours): shoulder to tip along the fitted arm,
+// less a hand (kHandPastWrist), is the arm, shared between upper arm and forearm in kUpperArmShare
+// and kept within the anthropometric ranges; both arms alike. False (nothing changed) when neither
+// hand's tip is seen.
 bool armsFromHandTips(const DistanceField& field, double height, Skeleton& pose) {
   double sum = 0;
   int n = 0;
@@ -104,7 +108,8 @@ bool armsFromHandTips(const DistanceField& field, double height, Skeleton& pose)
   const double fore = std::clamp(arm - upper, fore_lo * height, fore_hi * height);
   for (int c = 0; c < 2; ++c) {
     const LimbChain& a = kLimbChains[c];
-    const Eigen::Vector3d to_elbow = (pose[a.b] - pose[a.a]).normalized(), to_wrist = (pose[a.c] - pose[a.b]).normalized();
+    const Eigen::Vector3d to_elbow = (pose[a.b] - pose[a.a]).normalized(),
+                          to_wrist = (pose[a.c] - pose[a.b]).normalized();
     pose.set(a.b, pose[a.a] + upper * to_elbow);
     pose.set(a.c, pose[a.b] + fore * to_wrist);
   }
@@ -126,9 +131,10 @@ ArticulatedFitOptions articulatedOptions(const BodyFitOptions& options) {
 
 Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
   Skeleton out = pose;
-  const Joint order[] = {Joint::Neck,   Joint::Head,   Joint::LShoulder, Joint::RShoulder, Joint::LElbow,
-                         Joint::RElbow, Joint::LWrist, Joint::RWrist,    Joint::LHip,      Joint::RHip,
-                         Joint::LKnee,  Joint::RKnee,  Joint::LAnkle,    Joint::RAnkle};
+  const Joint order[] = {Joint::Neck,   Joint::Head,   Joint::LShoulder, Joint::RShoulder,
+                         Joint::LElbow, Joint::RElbow, Joint::LWrist,    Joint::RWrist,
+                         Joint::LHip,   Joint::RHip,   Joint::LKnee,     Joint::RKnee,
+                         Joint::LAnkle, Joint::RAnkle};
   for (Joint j : order) {
     const Joint parent = jointParent(j);
     const Eigen::Vector3d d = pose[j] - pose[parent];
@@ -137,8 +143,9 @@ Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
   return out;
 }
 
-bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton& pose, BodyModel& model,
-                     const BodyFitOptions& options, const std::vector<Ray>& rays) {
+bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton& pose,
+                     BodyModel& model, const BodyFitOptions& options,
+                     const std::vector<Ray>& rays) {
   // On the subject's own component: the visual hull's phantom islands would pull limbs to them.
   const FitVoxels voxels = fitVoxels(largestComponent(cloud, grid));
   if (voxels.boundary.size() < 50 || !pose.complete()) return false;
@@ -157,9 +164,12 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton
       Skeleton lowered = withNeckLowered(start, drop * options.height);
       BodyModel lowered_model = start_model;
       lowered_model.updateLengths(lowered);
-      const ArticulatedFit f = fitArticulated(voxels.boundary, field, lowered_model, lowered, o, rays);
-      if (f.applied && f.cost_after < best) best = f.cost_after, fitted = lowered, model = lowered_model;
-      if (drop == kNeckDrops[0] && !(f.applied && f.cost_after < kNeckProbeGain * fit.cost_after)) break;
+      const ArticulatedFit f =
+          fitArticulated(voxels.boundary, field, lowered_model, lowered, o, rays);
+      if (f.applied && f.cost_after < best)
+        best = f.cost_after, fitted = lowered, model = lowered_model;
+      if (drop == kNeckDrops[0] && !(f.applied && f.cost_after < kNeckProbeGain * fit.cost_after))
+        break;
     }
   }
   // The arms' lengths from the hands' tips, then fitted again at those lengths.
@@ -172,14 +182,16 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton
   return true;
 }
 
-double legsSwappedCostRatio(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose, const BodyModel& model,
-                             const BodyFitOptions& options, const std::vector<Ray>& rays) {
+double legsSwappedCostRatio(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose,
+                            const BodyModel& model, const BodyFitOptions& options,
+                            const std::vector<Ray>& rays) {
   const FitVoxels voxels = fitVoxels(largestComponent(cloud, grid));
   if (voxels.boundary.size() < 50 || !pose.complete()) return 1.0;
   const DistanceField field(voxels.all, grid);
   const ArticulatedFitOptions o = articulatedOptions(options);
   Skeleton own = pose, swapped = pose;
-  for (const auto& [l, r] : {std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)}) {
+  for (const auto& [l, r] :
+       {std::make_pair(Joint::LKnee, Joint::RKnee), std::make_pair(Joint::LAnkle, Joint::RAnkle)}) {
     swapped.set(l, pose[r]);
     swapped.set(r, pose[l]);
   }

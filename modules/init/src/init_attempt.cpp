@@ -21,8 +21,9 @@ const Initializer& InitAttempt::initializer(const VoxelGrid& grid) {
   return *initializer_;
 }
 
-InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& sil, const std::vector<Ray>* rays,
-                               const KnownSubject* subject, const FitStart* start) {
+InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& sil,
+                               const std::vector<Ray>* rays, const KnownSubject* subject,
+                               const FitStart* start) {
   InitOutcome out;
   out.paper = initializer(cloud.grid).run(sil);
   const InitResult& r = out.paper;
@@ -38,8 +39,9 @@ InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& s
   o.across = r.across;
   if (start) {
     if (!start->pose || !start->pose->complete()) {
-      out.refusal = {InitCheck::StartPose,
-                     "fit_from: " + start->source + " has no complete pose for frame " + std::to_string(cloud.frame)};
+      out.refusal = {InitCheck::StartPose, "fit_from: " + start->source +
+                                               " has no complete pose for frame " +
+                                               std::to_string(cloud.frame)};
       return out;
     }
     out.pose = *start->pose;  // the file's bone lengths kept, its shoulders and hips as they are
@@ -54,15 +56,17 @@ InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& s
   std::vector<Ray> own;
   if (!rays) own = silhouetteRays(context_.rig.cameras, sil.masks), rays = &own;
   fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays);
-  // The fit can turn a poorly labelled limb further wrong, and the legs' sides may be wrong; a start
-  // from a file is known to have them right.
+  // The fit can turn a poorly labelled limb further wrong, and the legs' sides may be wrong; a
+  // start from a file is known to have them right.
   out.refusal = fittedPoseRefusal(out.pose, r.height, options_.limits);
   if (!out.refusal && !start)
-    out.refusal = legsSidesRefusal(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays, options_.limits);
+    out.refusal =
+        legsSidesRefusal(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays, options_.limits);
   return out;
 }
 
-InitOutcome InitAttempt::standingTemplate(const CloudPayload& cloud, const SilhouetteSet& sil, const std::vector<Ray>* rays,
+InitOutcome InitAttempt::standingTemplate(const CloudPayload& cloud, const SilhouetteSet& sil,
+                                          const std::vector<Ray>* rays,
                                           const KnownSubject* subject) {
   InitOutcome out;
   out.from_template = true;
@@ -72,8 +76,8 @@ InitOutcome InitAttempt::standingTemplate(const CloudPayload& cloud, const Silho
   }
   std::vector<Ray> own;
   if (!rays) own = silhouetteRays(context_.rig.cameras, sil.masks), rays = &own;
-  const TemplateInit t =
-      initFromTemplate(*cloud.cloud, cloud.grid, context_.rig.subject_height.value_or(0.0), *rays, volume_);
+  const TemplateInit t = initFromTemplate(
+      *cloud.cloud, cloud.grid, context_.rig.subject_height.value_or(0.0), *rays, volume_);
   if (!t.ok) {
     out.refusal = {InitCheck::Template, t.reason};
     return out;

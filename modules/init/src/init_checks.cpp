@@ -10,7 +10,9 @@
 namespace voxcap {
 namespace {
 
-std::string percent(double fraction) { return std::to_string(static_cast<int>(std::lround(100 * fraction))); }
+std::string percent(double fraction) {
+  return std::to_string(static_cast<int>(std::lround(100 * fraction)));
+}
 
 // How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
 // (torsoForward, level), metres. A knee bends forwards; straight, it lies on that line.
@@ -19,8 +21,9 @@ double kneesAhead(const Skeleton& s) {
   forward.z() = 0;
   forward.normalize();
   double ahead = -1e9;
-  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+  for (const auto& [hip, knee, ankle] :
+       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
     const Eigen::Vector3d chord = (s[ankle] - s[hip]).normalized();
     const Eigen::Vector3d off = s[knee] - s[hip] - (s[knee] - s[hip]).dot(chord) * chord;
     ahead = std::max(ahead, off.dot(forward));
@@ -32,17 +35,28 @@ double kneesAhead(const Skeleton& s) {
 
 const char* initCheckName(InitCheck check) {
   switch (check) {
-    case InitCheck::None: return "none";
-    case InitCheck::PaperSteps: return "paper_steps";
-    case InitCheck::StartPose: return "start_pose";
-    case InitCheck::Upright: return "upright";
-    case InitCheck::KneeAbovePelvis: return "knee_above_pelvis";
-    case InitCheck::FootOnFloor: return "foot_on_floor";
-    case InitCheck::KneesApart: return "knees_apart";
-    case InitCheck::ShinsDown: return "shins_down";
-    case InitCheck::KneesForward: return "knees_forward";
-    case InitCheck::LegsSides: return "legs_sides";
-    case InitCheck::Template: return "template";
+    case InitCheck::None:
+      return "none";
+    case InitCheck::PaperSteps:
+      return "paper_steps";
+    case InitCheck::StartPose:
+      return "start_pose";
+    case InitCheck::Upright:
+      return "upright";
+    case InitCheck::KneeAbovePelvis:
+      return "knee_above_pelvis";
+    case InitCheck::FootOnFloor:
+      return "foot_on_floor";
+    case InitCheck::KneesApart:
+      return "knees_apart";
+    case InitCheck::ShinsDown:
+      return "shins_down";
+    case InitCheck::KneesForward:
+      return "knees_forward";
+    case InitCheck::LegsSides:
+      return "legs_sides";
+    case InitCheck::Template:
+      return "template";
   }
   return "?";
 }
@@ -51,45 +65,73 @@ std::string Refusal::text() const { return std::string(initCheckName(check)) + "
 
 void declareInitCheckOptions(Options& o, InitCheckLimits& l) {
   const InitCheckLimits d;
-  o.add("check_neck_above_pelvis", "refuse an initial pose whose neck is under this fraction of the height above the pelvis (or whose head is not above the neck)", &l.min_neck_above_pelvis, d.min_neck_above_pelvis);
-  o.add("check_knee_above_pelvis", "refuse an initial pose with a knee more than this fraction of the height above the pelvis", &l.max_knee_above_pelvis, d.max_knee_above_pelvis);
-  o.add("check_lowest_ankle", "refuse an initial pose whose lower ankle is higher than this fraction of the height (no foot near the floor)", &l.max_lowest_ankle, d.max_lowest_ankle);
-  o.add("check_knee_spacing", "refuse an initial pose whose knees are closer than this fraction of the height (one thigh took in the other knee)", &l.min_knee_spacing, d.min_knee_spacing);
-  o.add("check_shin_down_cos", "refuse an initial pose with a shin whose angle to straight down has a cosine under this", &l.min_shin_down_cos, d.min_shin_down_cos);
-  o.add("check_knees_back", "refuse a fitted initial pose whose more forward knee lies more than this fraction of the height behind its hip-ankle line (it faces the wrong way)", &l.max_knees_back, d.max_knees_back);
-  o.add("check_legs_swapped_cost", "refuse a fitted initial pose whose legs, knees and ankles exchanged and refitted, cost under this fraction of its own (its sides are not known)", &l.min_legs_swapped_cost, d.min_legs_swapped_cost);
+  o.add("check_neck_above_pelvis",
+        "refuse an initial pose whose neck is under this fraction of the height above the pelvis "
+        "(or whose head is not above the neck)",
+        &l.min_neck_above_pelvis, d.min_neck_above_pelvis);
+  o.add("check_knee_above_pelvis",
+        "refuse an initial pose with a knee more than this fraction of the height above the pelvis",
+        &l.max_knee_above_pelvis, d.max_knee_above_pelvis);
+  o.add("check_lowest_ankle",
+        "refuse an initial pose whose lower ankle is higher than this fraction of the height (no "
+        "foot near the floor)",
+        &l.max_lowest_ankle, d.max_lowest_ankle);
+  o.add("check_knee_spacing",
+        "refuse an initial pose whose knees are closer than this fraction of the height (one thigh "
+        "took in the other knee)",
+        &l.min_knee_spacing, d.min_knee_spacing);
+  o.add("check_shin_down_cos",
+        "refuse an initial pose with a shin whose angle to straight down has a cosine under this",
+        &l.min_shin_down_cos, d.min_shin_down_cos);
+  o.add("check_knees_back",
+        "refuse a fitted initial pose whose more forward knee lies more than this fraction of the "
+        "height behind its hip-ankle line (it faces the wrong way)",
+        &l.max_knees_back, d.max_knees_back);
+  o.add("check_legs_swapped_cost",
+        "refuse a fitted initial pose whose legs, knees and ankles exchanged and refitted, cost "
+        "under this fraction of its own (its sides are not known)",
+        &l.min_legs_swapped_cost, d.min_legs_swapped_cost);
 }
 
 void checkInitCheckLimits(const InitCheckLimits& l) {
   auto fraction = [](const char* name, double v) {
-    if (!(v >= 0 && v <= 1)) throw Error(std::string("option '") + name + "' must be in [0, 1], got " + std::to_string(v));
+    if (!(v >= 0 && v <= 1))
+      throw Error(std::string("option '") + name + "' must be in [0, 1], got " + std::to_string(v));
   };
   fraction("check_neck_above_pelvis", l.min_neck_above_pelvis);
   if (!(std::abs(l.max_knee_above_pelvis) <= 1))
-    throw Error("option 'check_knee_above_pelvis' must be in [-1, 1], got " + std::to_string(l.max_knee_above_pelvis));
+    throw Error("option 'check_knee_above_pelvis' must be in [-1, 1], got " +
+                std::to_string(l.max_knee_above_pelvis));
   fraction("check_lowest_ankle", l.max_lowest_ankle);
   fraction("check_knee_spacing", l.min_knee_spacing);
   fraction("check_shin_down_cos", l.min_shin_down_cos);
   if (!(std::abs(l.max_knees_back) <= 1))
-    throw Error("option 'check_knees_back' must be in [-1, 1], got " + std::to_string(l.max_knees_back));
+    throw Error("option 'check_knees_back' must be in [-1, 1], got " +
+                std::to_string(l.max_knees_back));
   if (!(l.min_legs_swapped_cost >= 0))
-    throw Error("option 'check_legs_swapped_cost' must be 0 or more, got " + std::to_string(l.min_legs_swapped_cost));
+    throw Error("option 'check_legs_swapped_cost' must be 0 or more, got " +
+                std::to_string(l.min_legs_swapped_cost));
 }
 
 Refusal standingPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& l) {
-  if (!(s[Joint::Head].z() > s[Joint::Neck].z() && s[Joint::Neck].z() > s[Joint::Pelvis].z() + l.min_neck_above_pelvis * H))
+  if (!(s[Joint::Head].z() > s[Joint::Neck].z() &&
+        s[Joint::Neck].z() > s[Joint::Pelvis].z() + l.min_neck_above_pelvis * H))
     return {InitCheck::Upright, "head, neck and pelvis are not stacked upright"};
-  if (std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z()) > s[Joint::Pelvis].z() + l.max_knee_above_pelvis * H)
+  if (std::max(s[Joint::LKnee].z(), s[Joint::RKnee].z()) >
+      s[Joint::Pelvis].z() + l.max_knee_above_pelvis * H)
     return {InitCheck::KneeAbovePelvis, "a knee above the pelvis"};
   if (std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()) > l.max_lowest_ankle * H)
     return {InitCheck::FootOnFloor, "no foot near the floor"};
-  if ((s[Joint::LKnee] - s[Joint::RKnee]).norm() < l.min_knee_spacing * H) return {InitCheck::KneesApart, "the two knees coincide"};
-  for (const auto& [knee, ankle] : {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
+  if ((s[Joint::LKnee] - s[Joint::RKnee]).norm() < l.min_knee_spacing * H)
+    return {InitCheck::KneesApart, "the two knees coincide"};
+  for (const auto& [knee, ankle] :
+       {std::make_pair(Joint::LKnee, Joint::LAnkle), std::make_pair(Joint::RKnee, Joint::RAnkle)}) {
     // A shin far from straight down: the lower leg's voxels took in the other leg's or the visual
     // hull's phantom volume between the feet.
     const Eigen::Vector3d shin = s[ankle] - s[knee];
     if (shin.z() > -l.min_shin_down_cos * shin.norm())
-      return {InitCheck::ShinsDown, std::string("the ") + jointName(ankle) + " is not below its knee"};
+      return {InitCheck::ShinsDown,
+              std::string("the ") + jointName(ankle) + " is not below its knee"};
   }
   return {};
 }
@@ -97,12 +139,15 @@ Refusal standingPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& 
 Refusal fittedPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& l) {
   if (Refusal r = standingPoseRefusal(s, H, l)) return r;
   if (const double ahead = kneesAhead(s); ahead < -l.max_knees_back * H)
-    return {InitCheck::KneesForward, "the knees bend backwards (" + percent(-ahead) + " cm behind the hip-ankle line): the pose faces the wrong way"};
+    return {InitCheck::KneesForward,
+            "the knees bend backwards (" + percent(-ahead) +
+                " cm behind the hip-ankle line): the pose faces the wrong way"};
   return {};
 }
 
-Refusal legsSidesRefusal(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose, const BodyModel& model,
-                         const BodyFitOptions& options, const std::vector<Ray>& rays, const InitCheckLimits& l) {
+Refusal legsSidesRefusal(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose,
+                         const BodyModel& model, const BodyFitOptions& options,
+                         const std::vector<Ray>& rays, const InitCheckLimits& l) {
   const double ratio = legsSwappedCostRatio(cloud, grid, pose, model, options, rays);
   if (ratio >= l.min_legs_swapped_cost) return {};
   return {InitCheck::LegsSides, "its legs fit the voxels " + percent(1 - ratio) +

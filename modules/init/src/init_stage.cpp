@@ -9,13 +9,22 @@ namespace voxcap {
 
 void InitStage::declareOptions(Options& options) {
   InitAttemptOptions& a = attempt_options_;
-  options.add("torso_threshold", "torso pixels: distance transform above this fraction of its maximum", &a.torso_threshold,
-              InitAttemptOptions{}.torso_threshold);
-  options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_, false);
-  options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)", &a.fit_body, true);
-  options.add("template_after", "after this many unusable frames, initialise from a standing template fitted to the voxels (ours, template_init.h; 0: never)", &template_after_, 30);
+  options.add("torso_threshold",
+              "torso pixels: distance transform above this fraction of its maximum",
+              &a.torso_threshold, InitAttemptOptions{}.torso_threshold);
+  options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_,
+              false);
+  options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)",
+              &a.fit_body, true);
+  options.add("template_after",
+              "after this many unusable frames, initialise from a standing template fitted to the "
+              "voxels (ours, template_init.h; 0: never)",
+              &template_after_, 30);
   options.add("max_tries", "frames to try before giving up on initialisation", &max_tries_, 120);
-  options.add("fit_from", "diagnostic: a joints.csv whose pose of each frame the body fit starts from, instead of the initialiser's (given the truth: the fit's own error floor); empty: off", &fit_from_, "");
+  options.add("fit_from",
+              "diagnostic: a joints.csv whose pose of each frame the body fit starts from, instead "
+              "of the initialiser's (given the truth: the fit's own error floor); empty: off",
+              &fit_from_, "");
   declareInitCheckOptions(options, a.limits);
 }
 
@@ -24,7 +33,8 @@ void InitStage::checkOptions() const {
   if (!(t > 0 && t < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
-  if (!fit_from_.empty() && !attempt_options_.fit_body) throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
+  if (!fit_from_.empty() && !attempt_options_.fit_body)
+    throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
   try {
     checkInitCheckLimits(attempt_options_.limits);
   } catch (const Error& e) {
@@ -58,7 +68,8 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     start.pose = it == fit_from_poses_.end() ? nullptr : &it->second;
     start.source = fit_from_;
   }
-  const InitOutcome r = attempt_->paper(cloud, sil, nullptr, nullptr, fit_from_.empty() ? nullptr : &start);
+  const InitOutcome r =
+      attempt_->paper(cloud, sil, nullptr, nullptr, fit_from_.empty() ? nullptr : &start);
   if (!dumpDir().empty()) Initializer::dump(r.paper, cloud.frame, dumpDir());
   if (!r.ok()) return refused(cloud, sil, r.refusal);
   if (!done_)
@@ -67,7 +78,8 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
   return initialised(cloud.frame, r.pose, r.model);
 }
 
-PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& sil, const Refusal& refusal) {
+PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& sil,
+                               const Refusal& refusal) {
   PosePayload out;
   out.frame = cloud.frame;
   ++tries_;
@@ -76,14 +88,18 @@ PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& s
   if (template_after_ > 0 && tries_ >= template_after_) {
     const InitOutcome t = attempt_->standingTemplate(cloud, sil);
     if (t.ok()) {
-      spdlog::info("init.silhouette: initialised on frame {} from a standing template ({}), after {} frames the "
-                   "paper's initialisation could not use",
-                   cloud.frame, t.note, tries_);
+      spdlog::info(
+          "init.silhouette: initialised on frame {} from a standing template ({}), after {} frames "
+          "the "
+          "paper's initialisation could not use",
+          cloud.frame, t.note, tries_);
       return initialised(cloud.frame, t.pose, t.model);
     }
-    spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame, t.refusal.detail);
+    spdlog::info("init.silhouette: frame {}: the template did not fit either: {}", cloud.frame,
+                 t.refusal.detail);
   }
-  if (tries_ >= max_tries_) throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
+  if (tries_ >= max_tries_)
+    throw Error("no frame usable for initialisation in " + std::to_string(tries_) + " tries");
   return out;
 }
 

@@ -31,24 +31,25 @@ cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which) {
   for (int y = 0; y < out.rows; ++y) {
     uchar* row = out.ptr<uchar>(y);
     for (int x = 0; x < out.cols; ++x)
-      if (row[x] <= kNumParts) row[x] = static_cast<uchar>(idx(mirrorPart(static_cast<BodyPart>(row[x]), which)));
+      if (row[x] <= kNumParts)
+        row[x] = static_cast<uchar>(idx(mirrorPart(static_cast<BodyPart>(row[x]), which)));
   }
   return out;
 }
 
 Initializer::Initializer(const Rig& rig, const InitOptions& options, const std::string& cache_dir)
     : rig_(rig), options_(options) {
-  table_ = std::make_shared<LookupTable>(
-      LookupTable::loadOrBuild(rig, options.grid, cache_dir));
+  table_ = std::make_shared<LookupTable>(LookupTable::loadOrBuild(rig, options.grid, cache_dir));
 }
 
-void Initializer::carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels,
-                               LabelledCloud& voxels) const {
+void Initializer::carveSubject(const std::vector<cv::Mat>& masks,
+                               const std::vector<cv::Mat>& labels, LabelledCloud& voxels) const {
   Carver(*table_).carve(masks, labels, 0, voxels);
   voxels = largestComponent(voxels, options_.grid);
 }
 
-std::vector<cv::Mat> Initializer::sideMatchedLabels(const InitResult& r, const LabelledCloud& voxels) const {
+std::vector<cv::Mat> Initializer::sideMatchedLabels(const InitResult& r,
+                                                    const LabelledCloud& voxels) const {
   const int nc = static_cast<int>(rig_.cameras.size());
   std::vector<cv::Mat> labels(nc);
   labels[r.view] = r.labels;  // as it is, unless matched below
@@ -84,8 +85,10 @@ std::vector<cv::Mat> Initializer::sideMatchedLabels(const InitResult& r, const L
     const auto a = leftOnPlusV2(arms), t = leftOnPlusV2(thighs), h = leftOnPlusV2(shins);
     if (!a || !t || !h) continue;
     const LimbSides swap{!*a, !*t, !*h};
-    const cv::Mat view_labels = c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
-    labels[c] = swap.arms || swap.thighs || swap.shins ? mirrorLabels(view_labels, swap) : view_labels;
+    const cv::Mat view_labels =
+        c == r.view ? r.labels : classifyPixels(s.silhouette, regionModel(s));
+    labels[c] =
+        swap.arms || swap.thighs || swap.shins ? mirrorLabels(view_labels, swap) : view_labels;
   }
   return labels;
 }
@@ -101,8 +104,10 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
       continue;
     }
     r.views[c] = extractSkeleton2d(sil.masks[c], options_.skeleton2d);
-    if (!r.views[c].ok) why += (why.empty() ? "" : "; ") + rig_.cameras[c].name + ": " + r.views[c].reason;
-    else if (r.view < 0 || r.views[c].spread > r.views[r.view].spread) r.view = c;
+    if (!r.views[c].ok)
+      why += (why.empty() ? "" : "; ") + rig_.cameras[c].name + ": " + r.views[c].reason;
+    else if (r.view < 0 || r.views[c].spread > r.views[r.view].spread)
+      r.view = c;
   }
   if (r.view < 0) {
     r.reason = "no view gives a 2D skeleton (" + why + ")";
@@ -123,7 +128,8 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   // Height: the rig's, else the top of the head voxels (the floor is z = 0).
   double top = 0;
   for (const VoxelPoint& v : *r.voxels)
-    if (v.label == static_cast<std::uint32_t>(idx(BodyPart::Head))) top = std::max(top, static_cast<double>(v.z));
+    if (v.label == static_cast<std::uint32_t>(idx(BodyPart::Head)))
+      top = std::max(top, static_cast<double>(v.z));
   r.height = rig_.subject_height ? *rig_.subject_height : top + 0.5 * options_.grid.voxelSize();
   if (r.height < 1.0 || r.height > 2.4) {
     r.reason = "implausible subject height " + std::to_string(r.height) + " m";
@@ -133,7 +139,8 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   for (const VoxelPoint& v : *r.voxels) body += Eigen::Vector3d(v.x, v.y, v.z);
   body /= static_cast<double>(r.voxels->size());
   // Without usable feet, assume the chosen view sees the subject's front.
-  const std::optional<Eigen::Vector3d> facing = facingFromFeet(*r.voxels, r.height, rig_.cameras[r.view].centre() - body);
+  const std::optional<Eigen::Vector3d> facing =
+      facingFromFeet(*r.voxels, r.height, rig_.cameras[r.view].centre() - body);
   if (!facing) {
     r.reason = "the feet point opposite ways: the facing, and so left from right, is not known";
     return r;
@@ -143,14 +150,16 @@ InitResult Initializer::run(const SilhouetteSet& sil) const {
   // Left from right by the shins needs them apart across the facing: in a stride with the feet in
   // line a few degrees of facing decide it.
   if (const double across = sides.shins; across < kMinShinsAcross * r.height) {
-    r.reason = "the shins lie in line (" + std::to_string(static_cast<int>(std::lround(100 * across))) +
+    r.reason = "the shins lie in line (" +
+               std::to_string(static_cast<int>(std::lround(100 * across))) +
                " cm apart across the facing): which is left is not known";
     return r;
   }
 
   // With the sides known in 3D, the other well-spread views vote too.
   labels = sideMatchedLabels(r, *r.voxels);
-  if (std::count_if(labels.begin(), labels.end(), [](const cv::Mat& m) { return !m.empty(); }) > 1) {
+  if (std::count_if(labels.begin(), labels.end(), [](const cv::Mat& m) { return !m.empty(); }) >
+      1) {
     carveSubject(sil.masks, labels, *r.voxels);
     r.labels = labels[r.view];  // resolveSides may have swapped the chosen view's sides too
   }

@@ -14,7 +14,8 @@ struct PartVoxels {
   std::vector<Eigen::Vector3d> points[kNumParts + 1];
   explicit PartVoxels(const LabelledCloud& c) {
     for (const VoxelPoint& v : c)
-      if (v.label <= static_cast<std::uint32_t>(kNumParts)) points[v.label].emplace_back(v.x, v.y, v.z);
+      if (v.label <= static_cast<std::uint32_t>(kNumParts))
+        points[v.label].emplace_back(v.x, v.y, v.z);
   }
   const std::vector<Eigen::Vector3d>& of(BodyPart p) const { return points[idx(p)]; }
 };

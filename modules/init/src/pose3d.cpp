@@ -33,14 +33,18 @@ constexpr double kThighShareOfLeg = 0.245 / 0.491;
 constexpr double kMaxHeadBelowTop = 0.2;
 
 // Placing the ends and measuring the model, fractions of the height H unless said otherwise.
-constexpr double kForearmPrior = 0.146;   // elbow to wrist, before the rigid constraints settle it
-constexpr double kFootLayer = 0.03;       // the foot: shin/foot voxels this far above their lowest
+constexpr double kForearmPrior = 0.146;    // elbow to wrist, before the rigid constraints settle it
+constexpr double kFootLayer = 0.03;        // the foot: shin/foot voxels this far above their lowest
 constexpr double kAnkleAboveFoot = 0.045;  // an ankle's height above the foot's centroid
-constexpr double kSkullPastNeck = 0.07;    // head voxels this far past the neck, along the head, are the skull
-constexpr double kMinLengthOfRange = 0.5, kMaxLengthOfRange = 1.6;  // a raw bone outside these
-                                                                    // multiples of its range is refused
-constexpr double kRadiusSpanLo = 0.15, kRadiusSpanHi = 0.85;  // the part of a segment whose voxels give its radius
-constexpr double kMinRadiusOfPrior = 0.7, kMaxRadiusOfPrior = 1.3;  // a measured radius stays within these of the prior
+constexpr double kSkullPastNeck =
+    0.07;  // head voxels this far past the neck, along the head, are the skull
+constexpr double kMinLengthOfRange = 0.5,
+                 kMaxLengthOfRange = 1.6;  // a raw bone outside these
+                                           // multiples of its range is refused
+constexpr double kRadiusSpanLo = 0.15,
+                 kRadiusSpanHi = 0.85;  // the part of a segment whose voxels give its radius
+constexpr double kMinRadiusOfPrior = 0.7,
+                 kMaxRadiusOfPrior = 1.3;  // a measured radius stays within these of the prior
 
 }  // namespace
 
@@ -50,19 +54,35 @@ std::pair<double, double> boneLengthRange(Joint j) {
   // 0.14 H, as some skeletons' shoulder joints sit further out. Wider ranges let the junctions'
   // lengths through (docs/method.md, Sec. 3.3).
   switch (j) {
-    case Joint::LElbow: case Joint::RElbow: return {0.140, 0.205};
-    case Joint::LWrist: case Joint::RWrist: return {0.131, 0.161};
-    case Joint::LKnee: case Joint::RKnee: return {0.220, 0.270};
-    case Joint::LAnkle: case Joint::RAnkle: return {0.221, 0.271};
-    case Joint::Neck: return {0.256, 0.314};
-    case Joint::Head: return {0.085, 0.105};
-    case Joint::LShoulder: case Joint::RShoulder: return {0.094, 0.116};
-    case Joint::LHip: case Joint::RHip: return {0.045, 0.058};
-    default: return {0.0, 0.0};
+    case Joint::LElbow:
+    case Joint::RElbow:
+      return {0.140, 0.205};
+    case Joint::LWrist:
+    case Joint::RWrist:
+      return {0.131, 0.161};
+    case Joint::LKnee:
+    case Joint::RKnee:
+      return {0.220, 0.270};
+    case Joint::LAnkle:
+    case Joint::RAnkle:
+      return {0.221, 0.271};
+    case Joint::Neck:
+      return {0.256, 0.314};
+    case Joint::Head:
+      return {0.085, 0.105};
+    case Joint::LShoulder:
+    case Joint::RShoulder:
+      return {0.094, 0.116};
+    case Joint::LHip:
+    case Joint::RHip:
+      return {0.045, 0.058};
+    default:
+      return {0.0, 0.0};
   }
 }
 
-Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, double H, const InitCheckLimits& limits) {
+Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, double H,
+                              const InitCheckLimits& limits) {
   Pose3d out;
   const PartVoxels parts(cloud);
   for (int p = 1; p <= kNumParts; ++p)
@@ -91,8 +111,9 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     const int n = static_cast<int>(found.size());
     if (n == 0) return std::make_pair(Eigen::Vector3d(Eigen::Vector3d::Zero()), 0);
     const int keep = std::max(1, static_cast<int>(std::lround(top_fraction * n)));
-    std::nth_element(found.begin(), found.begin() + (keep - 1), found.end(),
-                     [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return x.z() > y.z(); });
+    std::nth_element(
+        found.begin(), found.begin() + (keep - 1), found.end(),
+        [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return x.z() > y.z(); });
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (int i = 0; i < keep; ++i) sum += found[i];
     return std::make_pair(Eigen::Vector3d(sum / keep), n);
@@ -109,14 +130,16 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     return true;
   };
   if (!need(BodyPart::Head, BodyPart::Torso, Joint::Neck)) return out;
-  const BodyPart ua[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm}, la[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
-  const BodyPart ul[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg}, ll[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
+  const BodyPart ua[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm},
+                 la[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
+  const BodyPart ul[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg},
+                 ll[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
   const Joint sh[2] = {Joint::LShoulder, Joint::RShoulder}, el[2] = {Joint::LElbow, Joint::RElbow},
               wr[2] = {Joint::LWrist, Joint::RWrist}, hp[2] = {Joint::LHip, Joint::RHip},
               kn[2] = {Joint::LKnee, Joint::RKnee}, an[2] = {Joint::LAnkle, Joint::RAnkle};
   for (int i = 0; i < 2; ++i) {
-    if (!need(BodyPart::Torso, ua[i], sh[i], kShoulderJunctionTop) || !need(ua[i], la[i], el[i]) || !need(BodyPart::Torso, ul[i], hp[i]) ||
-        !need(ul[i], ll[i], kn[i]))
+    if (!need(BodyPart::Torso, ua[i], sh[i], kShoulderJunctionTop) || !need(ua[i], la[i], el[i]) ||
+        !need(BodyPart::Torso, ul[i], hp[i]) || !need(ul[i], ll[i], kn[i]))
       return out;
     // The torso region reaches kPelvisBelowHips below the hip joints (region_model.h).
     s.set(hp[i], s[hp[i]] + kPelvisBelowHips * H * Eigen::Vector3d::UnitZ());
@@ -136,7 +159,8 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
   }
   s.set(Joint::Pelvis, 0.5 * (s[Joint::LHip] + s[Joint::RHip]));
   // Head centre: the head voxels beyond the neck part.
-  const Eigen::Vector3d head_dir = (centroid(parts.of(BodyPart::Head)) - s[Joint::Neck]).normalized();
+  const Eigen::Vector3d head_dir =
+      (centroid(parts.of(BodyPart::Head)) - s[Joint::Neck]).normalized();
   std::vector<Eigen::Vector3d> skull;
   for (const auto& p : parts.of(BodyPart::Head))
     if ((p - s[Joint::Neck]).dot(head_dir) > kSkullPastNeck * H) skull.push_back(p);
@@ -153,23 +177,27 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
   };
   auto clampedLength = [&](Joint l, Joint r) {
     const auto [lo, hi] = boneLengthRange(l);
-    const double raw = r == l ? measured.boneLength(l) : 0.5 * (measured.boneLength(l) + measured.boneLength(r));
+    const double raw =
+        r == l ? measured.boneLength(l) : 0.5 * (measured.boneLength(l) + measured.boneLength(r));
     return std::make_pair(raw, std::clamp(raw, lo * H, hi * H));
   };
   // Head and neck, then the root below the neck.
   place(Joint::Head, Joint::Neck, clampedLength(Joint::Head, Joint::Head).second);
   {
     Eigen::Vector3d d = measured[Joint::Pelvis] - measured[Joint::Neck];
-    s.set(Joint::Pelvis, s[Joint::Neck] + d.normalized() * clampedLength(Joint::Neck, Joint::Neck).second);
+    s.set(Joint::Pelvis,
+          s[Joint::Neck] + d.normalized() * clampedLength(Joint::Neck, Joint::Neck).second);
   }
   // Shoulders and hips symmetric about the neck and the root.
-  for (const auto& [l, r, centre] : {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
-                                     std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {
+  for (const auto& [l, r, centre] :
+       {std::make_tuple(Joint::LShoulder, Joint::RShoulder, Joint::Neck),
+        std::make_tuple(Joint::LHip, Joint::RHip, Joint::Pelvis)}) {
     const Eigen::Vector3d mid = 0.5 * (measured[l] + measured[r]);
     const Eigen::Vector3d half = 0.5 * (measured[l] - measured[r]);
     const auto [lo, hi] = boneLengthRange(l);
     const double w = std::clamp(half.norm(), lo * H, hi * H);
-    Eigen::Vector3d offset = mid - measured[centre];  // e.g. the shoulders sit a little below the neck
+    Eigen::Vector3d offset =
+        mid - measured[centre];  // e.g. the shoulders sit a little below the neck
     if (l == Joint::LShoulder) {
       const Eigen::Vector3d up = (s[Joint::Neck] - s[Joint::Pelvis]).normalized();
       const double along = offset.dot(up);
@@ -178,15 +206,18 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     s.set(l, s[centre] + offset + half.normalized() * w);
     s.set(r, s[centre] + offset - half.normalized() * w);
   }
-  const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist}, {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
-                              {Joint::LHip, Joint::LKnee, Joint::LAnkle}, {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
+  const Joint chains[4][3] = {{Joint::LShoulder, Joint::LElbow, Joint::LWrist},
+                              {Joint::RShoulder, Joint::RElbow, Joint::RWrist},
+                              {Joint::LHip, Joint::LKnee, Joint::LAnkle},
+                              {Joint::RHip, Joint::RKnee, Joint::RAnkle}};
   for (int c = 0; c < 4; c += 2) {
     double lengths[3] = {0, 0, 0};
     for (int k = 1; k < 3; ++k) {
       const auto [raw, len] = clampedLength(chains[c][k], chains[c + 1][k]);
       const auto [lo, hi] = boneLengthRange(chains[c][k]);
       if (raw < kMinLengthOfRange * lo * H || raw > kMaxLengthOfRange * hi * H) {
-        out.reason = std::string("implausible ") + jointName(chains[c][k]) + " bone length " + std::to_string(raw) + " m";
+        out.reason = std::string("implausible ") + jointName(chains[c][k]) + " bone length " +
+                     std::to_string(raw) + " m";
         return out;
       }
       lengths[k] = len;
@@ -200,7 +231,8 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
       lengths[2] = leg - lengths[1];
     }
     for (int k = 1; k < 3; ++k)
-      for (int side = 0; side < 2; ++side) place(chains[c + side][k - 1], chains[c + side][k], lengths[k]);
+      for (int side = 0; side < 2; ++side)
+        place(chains[c + side][k - 1], chains[c + side][k], lengths[k]);
   }
   // Sanity of the result: an upright body with its head at the top of the voxels and a foot on the
   // floor. A wrong 2D skeleton gives something else; the frame is then refused.
@@ -217,7 +249,8 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
   }
   out.model = BodyModel::fromSkeleton(s);
   // The subject's radii, robustly: for a solid cylinder the median distance of its voxels to the
-  // axis is r / sqrt(2); voxels of other parts or of the visual hull's phantom volume only add a tail.
+  // axis is r / sqrt(2); voxels of other parts or of the visual hull's phantom volume only add a
+  // tail.
   for (int p = 1; p <= kNumParts; ++p) {
     const BodyPart part = static_cast<BodyPart>(p);
     Eigen::Vector3d a, b;
@@ -232,7 +265,8 @@ Pose3d poseFromLabelledVoxels(const LabelledCloud& cloud, const VoxelGrid& grid,
     Cylinder& cyl = out.model.cylinder(part);
     if (dist.size() > 5) {
       std::nth_element(dist.begin(), dist.begin() + dist.size() / 2, dist.end());
-      cyl.radius = std::clamp(std::sqrt(2.0) * dist[dist.size() / 2], kMinRadiusOfPrior * cyl.radius, kMaxRadiusOfPrior * cyl.radius);
+      cyl.radius = std::clamp(std::sqrt(2.0) * dist[dist.size() / 2],
+                              kMinRadiusOfPrior * cyl.radius, kMaxRadiusOfPrior * cyl.radius);
     }
   }
   out.ok = true;

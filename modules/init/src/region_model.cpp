@@ -9,8 +9,10 @@
 namespace voxcap {
 namespace {
 
-// A quadrilateral of half-width `half` around the segment a-b, extended by `extend` beyond both ends.
-Region band(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double half, double extend, BodyPart part) {
+// A quadrilateral of half-width `half` around the segment a-b, extended by `extend` beyond both
+// ends.
+Region band(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double half, double extend,
+            BodyPart part) {
   Eigen::Vector2d u = b - a;
   const double n = u.norm();
   u = n > 1e-9 ? Eigen::Vector2d(u / n) : Eigen::Vector2d(0, 1);
@@ -19,7 +21,8 @@ Region band(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double half, dou
   return {{a2 + half * w, b2 + half * w, b2 - half * w, a2 - half * w}, part};
 }
 
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
   const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-12), 0.0, 1.0);
   return (p - (a + t * d)).norm();
@@ -30,7 +33,8 @@ bool inside(const Eigen::Vector2d& p, const Region& r) {
   bool in = false;
   for (int i = 0, j = 3; i < 4; j = i++) {
     const Eigen::Vector2d &a = r.corners[i], &b = r.corners[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
       in = !in;
   }
   return in;
@@ -55,12 +59,18 @@ std::vector<Region> regionModel(const Skeleton2d& s) {
   // Torso: shoulders to hips, a little wider than the joints, and reaching a little below the hip
   // joints, as the pelvis does.
   const Eigen::Vector2d out = kTorsoOutset * H * s.v2, down = kPelvisBelowHips * H * s.v1;
-  r.push_back({{s.shoulder[0] + out, s.hip[0] + out + down, s.hip[1] - out + down, s.shoulder[1] - out}, BodyPart::Torso});
-  const BodyPart upper_arm[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm}, lower_arm[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
-  const BodyPart upper_leg[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg}, lower_leg[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
+  r.push_back(
+      {{s.shoulder[0] + out, s.hip[0] + out + down, s.hip[1] - out + down, s.shoulder[1] - out},
+       BodyPart::Torso});
+  const BodyPart upper_arm[2] = {BodyPart::LUpperArm, BodyPart::RUpperArm},
+                 lower_arm[2] = {BodyPart::LLowerArm, BodyPart::RLowerArm};
+  const BodyPart upper_leg[2] = {BodyPart::LUpperLeg, BodyPart::RUpperLeg},
+                 lower_leg[2] = {BodyPart::LLowerLeg, BodyPart::RLowerLeg};
   for (int side = 0; side < 2; ++side) {
-    r.push_back(band(s.shoulder[side], s.elbow[side], kUpperArmHalfWidth * H, 0.0, upper_arm[side]));
-    r.push_back(band(s.elbow[side], s.hand_tip[side], kLowerArmHalfWidth * H, 0.0, lower_arm[side]));
+    r.push_back(
+        band(s.shoulder[side], s.elbow[side], kUpperArmHalfWidth * H, 0.0, upper_arm[side]));
+    r.push_back(
+        band(s.elbow[side], s.hand_tip[side], kLowerArmHalfWidth * H, 0.0, lower_arm[side]));
     r.push_back(band(s.hip[side], s.knee[side], kUpperLegHalfWidth * H, 0.0, upper_leg[side]));
     r.push_back(band(s.knee[side], s.sole[side], kLowerLegHalfWidth * H, 0.0, lower_leg[side]));
   }
@@ -69,13 +79,14 @@ std::vector<Region> regionModel(const Skeleton2d& s) {
 
 double signedDistanceToRegion(const Eigen::Vector2d& p, const Region& region) {
   double d = std::numeric_limits<double>::max();
-  for (int k = 0; k < 4; ++k) d = std::min(d, segmentDistance(p, region.corners[k], region.corners[(k + 1) % 4]));
+  for (int k = 0; k < 4; ++k)
+    d = std::min(d, segmentDistance(p, region.corners[k], region.corners[(k + 1) % 4]));
   return inside(p, region) ? -d : d;
 }
 
-// Eq. (3): each silhouette pixel takes the label of the region at the least signed distance. A pixel
-// outside a region's bounding box is outside the region, at least as far from it as from the box,
-// so a region whose box is farther than the best so far is skipped (inside the box nothing is
+// Eq. (3): each silhouette pixel takes the label of the region at the least signed distance. A
+// pixel outside a region's bounding box is outside the region, at least as far from it as from the
+// box, so a region whose box is farther than the best so far is skipped (inside the box nothing is
 // skipped: regions overlap, and the distance there may be negative). The labels are those of the
 // full search.
 cv::Mat classifyPixels(const cv::Mat& silhouette, const std::vector<Region>& regions) {
@@ -108,14 +119,19 @@ cv::Mat classifyPixels(const cv::Mat& silhouette, const std::vector<Region>& reg
 cv::Mat drawRegionOverlay(const Skeleton2d& s, const std::vector<Region>& regions) {
   cv::Mat img;
   cv::cvtColor(s.silhouette / 3, img, cv::COLOR_GRAY2BGR);
-  auto pt = [](const Eigen::Vector2d& p) { return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))); };
+  auto pt = [](const Eigen::Vector2d& p) {
+    return cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+  };
   for (const Region& r : regions)
-    for (int k = 0; k < 4; ++k) cv::line(img, pt(r.corners[k]), pt(r.corners[(k + 1) % 4]), cv::Scalar(0, 200, 255), 1);
+    for (int k = 0; k < 4; ++k)
+      cv::line(img, pt(r.corners[k]), pt(r.corners[(k + 1) % 4]), cv::Scalar(0, 200, 255), 1);
   for (const Eigen::Vector2d& p : {s.head, s.neck, s.root, s.p_dt_max})
     cv::circle(img, pt(p), 3, cv::Scalar(0, 0, 255), cv::FILLED);
   for (int side = 0; side < 2; ++side)
-    for (const Eigen::Vector2d& p : {s.shoulder[side], s.elbow[side], s.wrist[side], s.hip[side], s.knee[side], s.ankle[side]})
-      cv::circle(img, pt(p), 3, side == 0 ? cv::Scalar(0, 255, 0) : cv::Scalar(255, 80, 0), cv::FILLED);
+    for (const Eigen::Vector2d& p :
+         {s.shoulder[side], s.elbow[side], s.wrist[side], s.hip[side], s.knee[side], s.ankle[side]})
+      cv::circle(img, pt(p), 3, side == 0 ? cv::Scalar(0, 255, 0) : cv::Scalar(255, 80, 0),
+                 cv::FILLED);
   cv::circle(img, pt(s.root_prior), 4, cv::Scalar(255, 255, 255), 1);
   return img;
 }

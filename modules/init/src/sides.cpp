@@ -39,7 +39,8 @@ constexpr int kMinFootVoxels = 8;
 constexpr double kMinFootElongation = 1.3;
 constexpr double kShinOverFoot = 0.12;
 
-// bodyFitAcross takes the chest's axis only within 45 degrees of the junctions' shoulder and hip line.
+// bodyFitAcross takes the chest's axis only within 45 degrees of the junctions' shoulder and hip
+// line.
 const double kMaxChestTurnCos = std::cos(M_PI / 4);
 
 }  // namespace
@@ -50,23 +51,28 @@ BodyPart mirrorPart(BodyPart p, LimbSides which) {
   const bool thigh = p == BodyPart::LUpperLeg || p == BodyPart::RUpperLeg;
   const bool shin = p == BodyPart::LLowerLeg || p == BodyPart::RLowerLeg;
   // L/R pairs are adjacent ids, the left one odd: 3/4, 5/6, 7/8, 9/10.
-  if ((arm && which.arms) || (thigh && which.thighs) || (shin && which.shins)) return static_cast<BodyPart>(i % 2 ? i + 1 : i - 1);
+  if ((arm && which.arms) || (thigh && which.thighs) || (shin && which.shins))
+    return static_cast<BodyPart>(i % 2 ? i + 1 : i - 1);
   return p;
 }
 
-std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height, const Eigen::Vector3d& fallback) {
+std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height,
+                                              const Eigen::Vector3d& fallback) {
   Eigen::Vector3d forward = Eigen::Vector3d::Zero();
   double toes_length = 0;
   for (BodyPart leg : {BodyPart::LLowerLeg, BodyPart::RLowerLeg}) {
     std::vector<Eigen::Vector3d> pts;
     double lo = 1e9;
     for (const VoxelPoint& v : cloud)
-      if (v.label == static_cast<std::uint32_t>(idx(leg))) pts.emplace_back(v.x, v.y, v.z), lo = std::min(lo, static_cast<double>(v.z));
+      if (v.label == static_cast<std::uint32_t>(idx(leg)))
+        pts.emplace_back(v.x, v.y, v.z), lo = std::min(lo, static_cast<double>(v.z));
     if (pts.size() < 10) continue;
     std::vector<Eigen::Vector3d> foot, shin;
     for (const auto& p : pts) {
-      if (p.z() < lo + kFootTop * height) foot.push_back(p);
-      else if (p.z() > lo + kShinBottom * height && p.z() < lo + kShinTop * height) shin.push_back(p);
+      if (p.z() < lo + kFootTop * height)
+        foot.push_back(p);
+      else if (p.z() > lo + kShinBottom * height && p.z() < lo + kShinTop * height)
+        shin.push_back(p);
     }
     if (foot.size() < 4 || shin.size() < 4) continue;
     // Towards the toe: the foot voxel farthest from the shin, seen from above. The foot's centroid
@@ -78,20 +84,24 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
     forward += toe - above;
     toes_length += (toe - above).norm();
   }
-  if (forward.norm() < kMinToeAgreement * toes_length) return std::nullopt;  // the feet point opposite ways
+  if (forward.norm() < kMinToeAgreement * toes_length)
+    return std::nullopt;  // the feet point opposite ways
   if (forward.norm() < kMinToeReach) return horizontal(fallback).normalized();
   return forward.normalized();
 }
 
-std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, const VoxelGrid& grid, double height) {
+std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, const VoxelGrid& grid,
+                                            double height) {
   if (cloud.empty()) return std::nullopt;
   double lo = 1e9;
   for (const VoxelPoint& v : cloud) lo = std::min(lo, static_cast<double>(v.z));
   LabelledCloud soles;
   std::vector<Eigen::Vector2d> shins;
   for (const VoxelPoint& v : cloud) {
-    if (v.z < lo + kFootTop * height) soles.push_back(v);
-    else if (v.z > lo + kShinBottom * height && v.z < lo + kShinTop * height) shins.emplace_back(v.x, v.y);
+    if (v.z < lo + kFootTop * height)
+      soles.push_back(v);
+    else if (v.z > lo + kShinBottom * height && v.z < lo + kShinTop * height)
+      shins.emplace_back(v.x, v.y);
   }
   std::vector<int> sizes;
   const std::vector<int> island = componentIds(soles, grid, &sizes);
@@ -100,12 +110,14 @@ std::optional<Eigen::Vector3d> feetPointing(const LabelledCloud& cloud, const Vo
   std::sort(largest.begin(), largest.end(), [&](int a, int b) { return sizes[a] > sizes[b]; });
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   double weights = 0;
-  for (std::size_t k = 0; k < std::min<std::size_t>(2, largest.size()) && sizes[largest[k]] >= kMinFootVoxels; ++k) {
+  for (std::size_t k = 0;
+       k < std::min<std::size_t>(2, largest.size()) && sizes[largest[k]] >= kMinFootVoxels; ++k) {
     std::vector<Eigen::Vector2d> pts;
     for (std::size_t i = 0; i < soles.size(); ++i)
       if (island[i] == largest[k]) pts.emplace_back(soles[i].x, soles[i].y);
     const PrincipalAxis2d a = principalAxis(pts);
-    if (a.along < kMinFootElongation * kMinFootElongation * a.across) continue;  // a heel, toes or a phantom: no axis
+    if (a.along < kMinFootElongation * kMinFootElongation * a.across)
+      continue;  // a heel, toes or a phantom: no axis
     Eigen::Vector2d shin = Eigen::Vector2d::Zero();
     int n = 0;
     for (const auto& p : shins)
@@ -153,7 +165,8 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, Side
   swap.thighs = votes.legs < 0;
   swap.shins = votes.shins < 0;
   if (swap.arms || swap.thighs || swap.shins)
-    for (VoxelPoint& v : cloud) v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), swap)));
+    for (VoxelPoint& v : cloud)
+      v.label = static_cast<std::uint32_t>(idx(mirrorPart(static_cast<BodyPart>(v.label), swap)));
   if (after) {
     // A swapped pair's vote changes sign (the torso's centroid stays); the legs' vote is the
     // thighs' share (legs - shins) plus the shins'.
@@ -168,14 +181,15 @@ LimbSides resolveSides(LabelledCloud& cloud, const Eigen::Vector3d& facing, Side
 std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Skeleton& pose) {
   // The voxels 45% to 70% of the way up from pelvis to neck (below the shoulders, above the hips,
   // where a reaching arm would turn the axis), within 30 cm of the torso's axis, whatever their
-  // labels: the one view's Step 2 gives the chest's sides to the arms' regions, so the torso's label
-  // alone runs along that view's line of sight. Arms by the body only add to the width.
+  // labels: the one view's Step 2 gives the chest's sides to the arms' regions, so the torso's
+  // label alone runs along that view's line of sight. Arms by the body only add to the width.
   const Eigen::Vector3d mid = 0.5 * (pose[Joint::Neck] + pose[Joint::Pelvis]);
   const double z0 = pose[Joint::Pelvis].z(), dz = pose[Joint::Neck].z() - z0;
   std::vector<Eigen::Vector2d> chest;
   for (const VoxelPoint& v : cloud) {
     const Eigen::Vector2d p(v.x, v.y);
-    if (v.z >= z0 + kChestBandLo * dz && v.z <= z0 + kChestBandHi * dz && (p - mid.head<2>()).norm() <= kChestReach)
+    if (v.z >= z0 + kChestBandLo * dz && v.z <= z0 + kChestBandHi * dz &&
+        (p - mid.head<2>()).norm() <= kChestReach)
       chest.push_back(p);
   }
   if (chest.size() < 20) return std::nullopt;
@@ -183,12 +197,14 @@ std::optional<Eigen::Vector3d> chestAcross(const LabelledCloud& cloud, const Ske
   return Eigen::Vector3d(a.x(), a.y(), 0.0);
 }
 
-std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const Skeleton& pose) {
+std::optional<Eigen::Vector3d> bodyFitAcross(const LabelledCloud& cloud, const VoxelGrid& grid,
+                                             double height, const Skeleton& pose) {
   // The feet's axis overrules the junctions' shoulder and hip line however far it lies from it: the
   // junctions can be 30-70 degrees round. A round chest band (arms raised) gives an axis at random,
   // so the chest's is taken only near the junctions' line (docs/method.md, "The body fit's
   // left-right axis").
-  if (const auto feet = feetPointing(cloud, grid, height)) return Eigen::Vector3d::UnitZ().cross(*feet);
+  if (const auto feet = feetPointing(cloud, grid, height))
+    return Eigen::Vector3d::UnitZ().cross(*feet);
   Eigen::Vector3d junctions = torsoLeft(pose);
   junctions.z() = 0;
   const auto chest = chestAcross(cloud, pose);

@@ -12,14 +12,15 @@ namespace voxcap {
 namespace {
 
 // The mask's non-zero pixels' bounding box with a margin of two zero pixels (clipped to the image).
-// Every whole-image step of Step 1 runs on this box alone and gives what it gives on the whole image:
-// outside the box the mask is zero, and no step of cv::distanceTransform's 5x5 mask (at most two
-// pixels in each direction) crosses the two-pixel margin without landing on a zero pixel. A mask of
-// 656x490 pixels holds a subject of ~150x300: four views' Step 1 goes from ~16 ms to a few.
+// Every whole-image step of Step 1 runs on this box alone and gives what it gives on the whole
+// image: outside the box the mask is zero, and no step of cv::distanceTransform's 5x5 mask (at most
+// two pixels in each direction) crosses the two-pixel margin without landing on a zero pixel. A
+// mask of 656x490 pixels holds a subject of ~150x300: four views' Step 1 goes from ~16 ms to a few.
 cv::Rect subjectBox(const cv::Mat& mask) {
   const cv::Rect box = cv::boundingRect(mask);
   const int m = 2;
-  return cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & cv::Rect(0, 0, mask.cols, mask.rows);
+  return cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) &
+         cv::Rect(0, 0, mask.cols, mask.rows);
 }
 
 // cleanSilhouette on the subject's box: the same size as `crop`.
@@ -61,8 +62,8 @@ struct Pixel {
 };
 
 // Mean of the pixels whose distance to `from` lies in [lo, hi]; `fallback` if none.
-Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vector2d& from, double lo, double hi,
-                         const Eigen::Vector2d& fallback) {
+Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vector2d& from,
+                         double lo, double hi, const Eigen::Vector2d& fallback) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   int n = 0;
   for (const Pixel* q : px) {
@@ -76,31 +77,37 @@ Eigen::Vector2d ringMean(const std::vector<const Pixel*>& px, const Eigen::Vecto
 // soles), after Drillis & Contini where they are body proportions; distances across the torso axis
 // are also in H unless they scale with the distance transform's maximum (dt_max, the torso's
 // half-width).
-constexpr double kHeadTopDt = 0.6;          // head top: the highest pixel within this many dt_max of the axis
-constexpr double kMinBodyPixels = 40;       // an image height under this many pixels is too small to read
-constexpr double kTorsoPrior = 0.19;        // L_torso: chest (DT maximum) to root, the paper's prior
-constexpr double kRectHalfWidthDt = 0.5;    // delta of the paper's rectangle constraint, in dt_max
-constexpr double kRectRowsTorso = 1.8;      // rows of the rectangle walked down, in L_torso
-constexpr double kCrotchSearchStart = 0.3;  // the crotch is looked for from this far down, in L_torso
-constexpr double kRootAboveCrotch = 0.06;   // the root sits this far above the crotch
-constexpr double kLegHoleHalfWidth = 0.15;  // holes this far across the axis count as between the legs
-constexpr double kNeckBelowTop = 0.17;      // neck joint below the head top
-constexpr double kHeadBelowTop = 0.07;      // head centre below the head top
+constexpr double kHeadTopDt =
+    0.6;  // head top: the highest pixel within this many dt_max of the axis
+constexpr double kMinBodyPixels =
+    40;                               // an image height under this many pixels is too small to read
+constexpr double kTorsoPrior = 0.19;  // L_torso: chest (DT maximum) to root, the paper's prior
+constexpr double kRectHalfWidthDt = 0.5;  // delta of the paper's rectangle constraint, in dt_max
+constexpr double kRectRowsTorso = 1.8;    // rows of the rectangle walked down, in L_torso
+constexpr double kCrotchSearchStart =
+    0.3;  // the crotch is looked for from this far down, in L_torso
+constexpr double kRootAboveCrotch = 0.06;  // the root sits this far above the crotch
+constexpr double kLegHoleHalfWidth =
+    0.15;                               // holes this far across the axis count as between the legs
+constexpr double kNeckBelowTop = 0.17;  // neck joint below the head top
+constexpr double kHeadBelowTop = 0.07;  // head centre below the head top
 constexpr double kShoulderBelowNeck = 0.02;
 constexpr double kShoulderHalfSpan = 0.105;  // shoulder joints either side of the axis
 constexpr double kHipHalfSpan = 0.05;        // hip joints either side of the axis
-constexpr double kTorsoHalfDt = 1.1;         // the torso's half-width, in dt_max: pixels past it are arms
-constexpr double kRaisedArmOut = 0.13;       // above the neck, pixels this far out are raised arms
-constexpr double kLowArmOut = 0.17;          // below the root, pixels this far out are a hand
-constexpr double kLegBelowRoot = 0.04;       // leg pixels start this far below the root
+constexpr double kTorsoHalfDt = 1.1;  // the torso's half-width, in dt_max: pixels past it are arms
+constexpr double kRaisedArmOut = 0.13;  // above the neck, pixels this far out are raised arms
+constexpr double kLowArmOut = 0.17;     // below the root, pixels this far out are a hand
+constexpr double kLegBelowRoot = 0.04;  // leg pixels start this far below the root
 constexpr int kMinArmPixels = 40, kMinLegPixels = 60;  // pixels an arm and a leg need in a view
-constexpr double kHandClearOfTorso = 0.04;  // the hand's tip must lie this far out past the torso's side
-constexpr double kMinArmReach = 0.22;       // shoulder to hand tip, at least
-constexpr double kWristOfReach = 0.332 / 0.432;  // shoulder-wrist over shoulder-fingertip (Drillis & Contini)
+constexpr double kHandClearOfTorso =
+    0.04;                              // the hand's tip must lie this far out past the torso's side
+constexpr double kMinArmReach = 0.22;  // shoulder to hand tip, at least
+constexpr double kWristOfReach =
+    0.332 / 0.432;  // shoulder-wrist over shoulder-fingertip (Drillis & Contini)
 constexpr double kUpperArmMin = 0.16, kUpperArmMax = 0.21;  // the elbow's ring around the shoulder
-constexpr double kAnkleOfReach = 0.491 / 0.530;  // hip-ankle over hip-sole
-constexpr double kThighMin = 0.22, kThighMax = 0.27;  // the knee's ring around the hip
-constexpr double kMinFeetApart = 0.05;               // the soles across the axis, at least
+constexpr double kAnkleOfReach = 0.491 / 0.530;             // hip-ankle over hip-sole
+constexpr double kThighMin = 0.22, kThighMax = 0.27;        // the knee's ring around the hip
+constexpr double kMinFeetApart = 0.05;                      // the soles across the axis, at least
 
 // How far below the root an arm's pixels may reach, in body heights.
 constexpr double kArmBelowRoot = 0.2;
@@ -158,7 +165,8 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
   const double a_dt = (s.p_dt_max - mean).dot(s.v1), b_dt = (s.p_dt_max - mean).dot(s.v2);
   auto point = [&](double a, double b) -> Eigen::Vector2d { return mean + a * s.v1 + b * s.v2; };
 
-  // Head top (the highest pixel near the axis) and soles (the lowest pixel): the body's image height.
+  // Head top (the highest pixel near the axis) and soles (the lowest pixel): the body's image
+  // height.
   double a_top = 1e9, a_bottom = -1e9;
   for (const Pixel& q : pixels) {
     if (std::fabs(q.b - b_dt) < kHeadTopDt * s.dt_max) a_top = std::min(a_top, q.a);
@@ -204,7 +212,9 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     int below_crotch = 0;
     for (const cv::Point& q : hole_pixels) {
       const Eigen::Vector2d p = corner + Eigen::Vector2d(q.x, q.y);
-      if ((p - mean).dot(s.v1) > a_root && std::fabs((p - mean).dot(s.v2) - b_dt) < kLegHoleHalfWidth * H) ++below_crotch;
+      if ((p - mean).dot(s.v1) > a_root &&
+          std::fabs((p - mean).dot(s.v2) - b_dt) < kLegHoleHalfWidth * H)
+        ++below_crotch;
     }
     if (below_crotch > kMaxLegHole * H * H) {
       s.reason = "the legs cross in this view (a hole between them below the crotch)";
@@ -229,7 +239,8 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
     const double b = q.b - b_dt;
     const int side = b >= 0 ? 0 : 1;
     if (q.a < a_neck) {
-      if (std::fabs(b) > kRaisedArmOut * H) arm[side].push_back(&q);  // raised arms, clear of head and shoulders
+      if (std::fabs(b) > kRaisedArmOut * H)
+        arm[side].push_back(&q);  // raised arms, clear of head and shoulders
     } else if (q.a < a_root) {
       if (std::fabs(b) > torso_half) arm[side].push_back(&q);
     } else if (std::fabs(b) > kLowArmOut * H && q.a < a_root + kArmBelowRoot * H) {
@@ -275,7 +286,8 @@ Skeleton2d extractSkeleton2d(const cv::Mat& mask, const Skeleton2dOptions& opt) 
       if (q->a > low->a) low = q;
     s.sole[side] = low->p;
     s.ankle[side] = s.hip[side] + (low->p - s.hip[side]) * kAnkleOfReach;
-    s.knee[side] = ringMean(leg[side], s.hip[side], kThighMin * H, kThighMax * H, 0.5 * (s.hip[side] + s.ankle[side]));
+    s.knee[side] = ringMean(leg[side], s.hip[side], kThighMin * H, kThighMax * H,
+                            0.5 * (s.hip[side] + s.ankle[side]));
     separation += std::fabs((tip->p - mean).dot(s.v2)) + std::fabs((low->p - mean).dot(s.v2));
   }
   if (std::fabs((s.sole[0] - s.sole[1]).dot(s.v2)) < kMinFeetApart * H) {

@@ -35,8 +35,8 @@ constexpr double kMinToesDifference = 0.03;
 
 }  // namespace
 
-TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid, double height, const std::vector<Ray>& rays,
-                              const Box3d& volume) {
+TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid, double height,
+                              const std::vector<Ray>& rays, const Box3d& volume) {
   TemplateInit out;
   // On the whole cloud, phantom islands included, unlike fitBodyToVoxels: on the largest component
   // alone, tracking from the template did worse (docs/method.md, "Standing template").
@@ -71,8 +71,8 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
   const Eigen::Vector2d across = principalAxis(band_xy).axis;
   const Eigen::Vector2d forward(-across.y(), across.x());
 
-  // Both facings fitted; the feet then tell which is right: the voxels of each foot (the lowest 6% of
-  // the height, within 20 cm of the fitted ankle) lie ahead of its ankle. The fit's cost decides
+  // Both facings fitted; the feet then tell which is right: the voxels of each foot (the lowest 6%
+  // of the height, within 20 cm of the fitted ankle) lie ahead of its ankle. The fit's cost decides
   // only when the feet do not tell.
   const DistanceField field(all, grid);
   const BodyDimensions dims = BodyDimensions::fromHeight(H);
@@ -81,14 +81,17 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
     Skeleton pose;
     BodyModel model;
     double cost = 1e18, toes = 0;
-    Eigen::Vector2d ahead = Eigen::Vector2d::Zero();  // the fitted pose's forward (torsoForward, level)
+    Eigen::Vector2d ahead =
+        Eigen::Vector2d::Zero();  // the fitted pose's forward (torsoForward, level)
   };
   std::vector<Candidate> candidates;
   for (const Eigen::Vector2d& f : {forward, Eigen::Vector2d(-forward)}) {
     KinematicPose kp;
     kp.pelvis = Eigen::Vector3d(centre.x(), centre.y(), dims.pelvis_height);
     kp.heading = std::atan2(f.y(), f.x());
-    for (int i = 0; i < 2; ++i) kp.shoulder_abd[i] = kStartShoulderAbduction, kp.elbow[i] = kStartElbowBend, kp.hip_abd[i] = kStartHipAbduction;
+    for (int i = 0; i < 2; ++i)
+      kp.shoulder_abd[i] = kStartShoulderAbduction, kp.elbow[i] = kStartElbowBend,
+      kp.hip_abd[i] = kStartHipAbduction;
     Candidate c;
     c.pose = forwardKinematics(dims, kp);
     c.model = BodyModel::fromSkeleton(c.pose);
@@ -109,19 +112,23 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
       if (foot.size() > 3) c.toes += (centroidXY(foot) - a).dot(ahead);
     }
     // ... and knees bend backwards: a shank ahead of its thigh's line says the facing is wrong.
-    for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-                                           std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-      const Eigen::Vector3d thigh = (c.pose[knee] - c.pose[hip]).normalized(), shank = c.pose[ankle] - c.pose[knee];
+    for (const auto& [hip, knee, ankle] :
+         {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+          std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+      const Eigen::Vector3d thigh = (c.pose[knee] - c.pose[hip]).normalized(),
+                            shank = c.pose[ankle] - c.pose[knee];
       c.toes -= (shank - shank.dot(thigh) * thigh).head<2>().dot(ahead);
     }
     candidates.push_back(c);
   }
-  // First the way the feet's soles point (feetPointing, sides.h), where it lies within 45 degrees of
-  // the two facings' line: the fitted feet and knees read the toe from the foot's centroid, which a
-  // standing subject's feet leave ambiguous; a soles' axis far from both facings is passed over
-  // (docs/method.md, "Standing template").
+  // First the way the feet's soles point (feetPointing, sides.h), where it lies within 45 degrees
+  // of the two facings' line: the fitted feet and knees read the toe from the foot's centroid,
+  // which a standing subject's feet leave ambiguous; a soles' axis far from both facings is passed
+  // over (docs/method.md, "Standing template").
   const std::optional<Eigen::Vector3d> soles_point = feetPointing(cloud, grid, H);
-  auto soles = [&](const Candidate& c) { return c.ahead.dot(soles_point->head<2>()); };  // along its forward
+  auto soles = [&](const Candidate& c) {
+    return c.ahead.dot(soles_point->head<2>());
+  };  // along its forward
   if (candidates.size() == 2 && soles_point && std::abs(soles(candidates[0])) >= kMinSolesCos) {
     const int pick = soles(candidates[0]) >= soles(candidates[1]) ? 0 : 1;
     out.ok = true;
@@ -130,11 +137,13 @@ TemplateInit initFromTemplate(const LabelledCloud& cloud, const VoxelGrid& grid,
     out.reason = "facing from the soles";
   } else if (candidates.size() == 2) {
     const bool feet_tell = std::abs(candidates[0].toes - candidates[1].toes) > kMinToesDifference;
-    const int pick = feet_tell ? (candidates[0].toes > candidates[1].toes ? 0 : 1) : (candidates[0].cost <= candidates[1].cost ? 0 : 1);
+    const int pick = feet_tell ? (candidates[0].toes > candidates[1].toes ? 0 : 1)
+                               : (candidates[0].cost <= candidates[1].cost ? 0 : 1);
     out.ok = true;
     out.pose = candidates[pick].pose;
     out.model = candidates[pick].model;
-    out.reason = feet_tell ? "facing from the feet and knees" : "facing by the lower fit cost (feet and knees did not tell)";
+    out.reason = feet_tell ? "facing from the feet and knees"
+                           : "facing by the lower fit cost (feet and knees did not tell)";
   } else if (candidates.size() == 1) {
     out.ok = true;
     out.pose = candidates[0].pose;

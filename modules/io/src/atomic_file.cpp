@@ -18,7 +18,8 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
     fs::create_directories(p.parent_path(), ec);
     if (ec) throw fileError(p.parent_path().string(), "cannot create folder: " + ec.message());
   }
-  temp_ = (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string())).string();
+  temp_ =
+      (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string())).string();
 }
 
 AtomicFile::~AtomicFile() {
@@ -55,7 +56,8 @@ std::string readTextFile(const std::string& path, const std::string& problem) {
 void writeImageFile(const std::string& path, const cv::Mat& image) {
   AtomicFile file(path);
   const bool png = fs::path(path).extension() == ".png";
-  const std::vector<int> params = png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
+  const std::vector<int> params =
+      png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
   if (!cv::imwrite(file.tempPath(), image, params)) throw fileError(path, "cannot be written");
   file.commit();
 }

@@ -18,7 +18,8 @@ std::string frameFileName(int frame, const std::string& ext) {
 }
 
 FrameSet::FrameSet(std::shared_ptr<const Dataset> dataset, int frame)
-    : dataset_(std::move(dataset)), frame_(frame),
+    : dataset_(std::move(dataset)),
+      frame_(frame),
       slots_(std::make_shared<std::vector<Slot>>(dataset_->rig().cameras.size())) {}
 
 int FrameSet::cameraCount() const { return static_cast<int>(slots_->size()); }
@@ -60,7 +61,8 @@ std::shared_ptr<Dataset> Dataset::open(const std::string& dir) {
   for (const Camera& cam : ds->rig_.cameras) {
     const fs::path cam_dir = fs::path(dir) / cam.name;
     if (!fs::is_directory(cam_dir))
-      throw fileError(cam_dir.string(), "camera folder of '" + cam.name + "' (listed in rig.yaml) not found");
+      throw fileError(cam_dir.string(),
+                      "camera folder of '" + cam.name + "' (listed in rig.yaml) not found");
   }
   ds->frame_count_ = ds->rig_.frame_count;
   if (ds->frame_count_ <= 0) {
@@ -70,7 +72,8 @@ std::shared_ptr<Dataset> Dataset::open(const std::string& dir) {
     if (fs::is_directory(sil))
       for (const auto& e : fs::directory_iterator(sil)) {
         const std::string stem = e.path().stem().string();
-        if (e.path().extension() == ".png" && stem.size() == 6 && stem.find_first_not_of("0123456789") == std::string::npos)
+        if (e.path().extension() == ".png" && stem.size() == 6 &&
+            stem.find_first_not_of("0123456789") == std::string::npos)
           highest = std::max(highest, std::stoi(stem));
       }
     ds->frame_count_ = highest + 1;
@@ -81,7 +84,8 @@ std::shared_ptr<Dataset> Dataset::open(const std::string& dir) {
 FrameSet Dataset::frame(int index) const { return FrameSet(shared_from_this(), index); }
 
 std::string Dataset::silhouettePath(int camera, int frame) const {
-  return (fs::path(dir_) / rig_.cameras.at(camera).name / "silhouette" / frameFileName(frame)).string();
+  return (fs::path(dir_) / rig_.cameras.at(camera).name / "silhouette" / frameFileName(frame))
+      .string();
 }
 
 std::string Dataset::imagePath(int camera, int frame) const {
@@ -107,12 +111,14 @@ cv::Mat loadChecked(const std::string& path, int flags, const Camera& cam, std::
     m.release();
   }
   if (m.empty()) {
-    problem = path + ": unreadable or corrupt image; camera " + cam.name + " left out of this frame";
+    problem =
+        path + ": unreadable or corrupt image; camera " + cam.name + " left out of this frame";
     return {};
   }
   if (m.cols != cam.width || m.rows != cam.height) {
-    problem = path + ": image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) + " but rig.yaml says " +
-              std::to_string(cam.width) + "x" + std::to_string(cam.height) + " for camera " + cam.name;
+    problem = path + ": image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+              " but rig.yaml says " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+              " for camera " + cam.name;
     return {};
   }
   return m;
@@ -147,6 +153,8 @@ cv::Mat Dataset::background(int camera) const {
 
 bool Dataset::hasTruth() const { return fs::exists(fs::path(dir_) / "joints.csv"); }
 
-std::vector<PoseRow> Dataset::truth() const { return readJointsCsv((fs::path(dir_) / "joints.csv").string()); }
+std::vector<PoseRow> Dataset::truth() const {
+  return readJointsCsv((fs::path(dir_) / "joints.csv").string());
+}
 
 }  // namespace voxcap

@@ -24,15 +24,18 @@ long long trailingNumber(const std::string& stem) {
 
 class FolderSource : public FrameSource {
  public:
-  FolderSource(const std::string& dir, int offset) : FrameSource(dir, offset), files_(framesOfFolder(dir)) {
-    if (files_.empty()) throw fileError(dir, "no image files (png, jpg, bmp, tif, pgm, ppm) in this folder");
+  FolderSource(const std::string& dir, int offset)
+      : FrameSource(dir, offset), files_(framesOfFolder(dir)) {
+    if (files_.empty())
+      throw fileError(dir, "no image files (png, jpg, bmp, tif, pgm, ppm) in this folder");
   }
   int sourceFrameCount() const override { return static_cast<int>(files_.size()); }
 
  protected:
   cv::Mat readSource(int index, std::string& problem) override {
     if (files_[index].empty()) {
-      problem = path() + ": no file for frame " + std::to_string(index) + " (a gap in the numbering)";
+      problem =
+          path() + ": no file for frame " + std::to_string(index) + " (a gap in the numbering)";
       return {};
     }
     cv::Mat m;
@@ -53,7 +56,9 @@ class VideoSource : public FrameSource {
  public:
   VideoSource(const std::string& file, int offset) : FrameSource(file, offset), capture_(file) {
     if (!capture_.isOpened())
-      throw fileError(file, "cannot be opened as a video (is the codec supported by this OpenCV build? an image folder works too)");
+      throw fileError(file,
+                      "cannot be opened as a video (is the codec supported by this OpenCV build? "
+                      "an image folder works too)");
     count_ = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_COUNT));
     if (count_ <= 0) {  // some containers do not say: count by reading
       cv::Mat m;
@@ -91,16 +96,19 @@ class VideoSource : public FrameSource {
 
 bool isImageFile(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff" || ext == ".pgm" ||
-         ext == ".ppm";
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" ||
+         ext == ".tiff" || ext == ".pgm" || ext == ".ppm";
 }
 
 cv::Mat asBgr(const cv::Mat& m) {
   if (m.empty() || m.type() == CV_8UC3) return m;
   cv::Mat out;
-  if (m.type() == CV_8UC1) cv::cvtColor(m, out, cv::COLOR_GRAY2BGR);
-  else if (m.type() == CV_8UC4) cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
+  if (m.type() == CV_8UC1)
+    cv::cvtColor(m, out, cv::COLOR_GRAY2BGR);
+  else if (m.type() == CV_8UC4)
+    cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
   return out;
 }
 
@@ -113,21 +121,25 @@ std::vector<std::string> framesOfFolder(const std::string& dir) {
   for (const fs::path& p : files) numbers.push_back(trailingNumber(p.stem().string()));
   std::vector<long long> sorted = numbers;
   std::sort(sorted.begin(), sorted.end());
-  const bool numbered = !files.empty() && sorted.front() >= 0 && std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end() &&
-                        sorted.back() - sorted.front() < 10 * static_cast<long long>(files.size()) + 1000;
+  const bool numbered =
+      !files.empty() && sorted.front() >= 0 &&
+      std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end() &&
+      sorted.back() - sorted.front() < 10 * static_cast<long long>(files.size()) + 1000;
   std::vector<std::string> out;
   if (!numbered) {
     for (const fs::path& p : files) out.push_back(p.string());
     return out;
   }
   out.resize(static_cast<std::size_t>(sorted.back() - sorted.front() + 1));
-  for (std::size_t i = 0; i < files.size(); ++i) out[static_cast<std::size_t>(numbers[i] - sorted.front())] = files[i].string();
+  for (std::size_t i = 0; i < files.size(); ++i)
+    out[static_cast<std::size_t>(numbers[i] - sorted.front())] = files[i].string();
   return out;
 }
 
 std::unique_ptr<FrameSource> FrameSource::open(const std::string& path, int offset) {
   if (fs::is_directory(path)) return std::make_unique<FolderSource>(path, offset);
-  if (!fs::exists(path)) throw fileError(path, "not found (give a video file or a folder of images)");
+  if (!fs::exists(path))
+    throw fileError(path, "not found (give a video file or a folder of images)");
   return std::make_unique<VideoSource>(path, offset);
 }
 
@@ -136,8 +148,8 @@ int FrameSource::frameCount() const { return std::max(0, sourceFrameCount() - of
 cv::Mat FrameSource::read(int frame, std::string& problem) {
   const int index = frame + offset_;
   if (index < 0 || index >= sourceFrameCount()) {
-    problem = path_ + ": has no frame " + std::to_string(index) + " (sequence frame " + std::to_string(frame) + ", offset " +
-              std::to_string(offset_) + ")";
+    problem = path_ + ": has no frame " + std::to_string(index) + " (sequence frame " +
+              std::to_string(frame) + ", offset " + std::to_string(offset_) + ")";
     return {};
   }
   return readSource(index, problem);

@@ -48,7 +48,8 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
 
   // Header.
   do {
-    if (!std::getline(in, line)) throw fileError(name, "empty file, expected a header line starting with 'frame'");
+    if (!std::getline(in, line))
+      throw fileError(name, "empty file, expected a header line starting with 'frame'");
     ++line_no;
   } while (line.find_first_not_of(" \t\r") == std::string::npos);
   const std::vector<std::string> header = splitCsv(line);
@@ -68,8 +69,12 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
     const auto joint = jointFromName(stem);
     const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
     if (!joint || a < 0)
-      throw fileError(where(line_no), "unknown column '" + h + "' (expected frame or <joint>_x/_y/_z, joints: head, neck, pelvis, l_/r_ shoulder, elbow, wrist, hip, knee, ankle)");
-    if (joint_cols[idx(*joint)][a] >= 0) throw fileError(where(line_no), "column '" + h + "' appears twice");
+      throw fileError(where(line_no),
+                      "unknown column '" + h +
+                          "' (expected frame or <joint>_x/_y/_z, joints: head, neck, pelvis, l_/r_ "
+                          "shoulder, elbow, wrist, hip, knee, ankle)");
+    if (joint_cols[idx(*joint)][a] >= 0)
+      throw fileError(where(line_no), "column '" + h + "' appears twice");
     joint_cols[idx(*joint)][a] = static_cast<int>(c);
     columns[c] = {idx(*joint), a};
   }
@@ -78,7 +83,8 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
     const auto& jc = joint_cols[j];
     const int n = (jc[0] >= 0) + (jc[1] >= 0) + (jc[2] >= 0);
     if (n != 0 && n != 3)
-      throw fileError(where(line_no), std::string("joint '") + jointName(static_cast<Joint>(j)) + "' needs all of _x, _y, _z columns");
+      throw fileError(where(line_no), std::string("joint '") + jointName(static_cast<Joint>(j)) +
+                                          "' needs all of _x, _y, _z columns");
   }
 
   std::vector<PoseRow> rows;
@@ -87,14 +93,19 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> cells = splitCsv(line);
     if (cells.size() != header.size())
-      throw fileError(where(line_no), "has " + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
+      throw fileError(where(line_no), "has " + std::to_string(cells.size()) +
+                                          " cells, the header has " +
+                                          std::to_string(header.size()));
     PoseRow row;
     double f = 0;
     if (!parseDouble(cells[frame_col], f) || !(f >= 0) || f != std::floor(f) || f > 1e9)
-      throw fileError(where(line_no), "frame '" + cells[frame_col] + "' is not a non-negative integer (at most 10^9)");
+      throw fileError(where(line_no), "frame '" + cells[frame_col] +
+                                          "' is not a non-negative integer (at most 10^9)");
     row.frame = static_cast<int>(f);
     if (!rows.empty() && row.frame <= rows.back().frame)
-      throw fileError(where(line_no), "frame " + std::to_string(row.frame) + " does not follow frame " + std::to_string(rows.back().frame) + " (frames must increase)");
+      throw fileError(where(line_no),
+                      "frame " + std::to_string(row.frame) + " does not follow frame " +
+                          std::to_string(rows.back().frame) + " (frames must increase)");
     for (int j = 0; j < kNumJoints; ++j) {
       const auto& jc = joint_cols[j];
       if (jc[0] < 0) continue;
@@ -107,11 +118,13 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
           continue;
         }
         if (!parseDouble(s, p[a]))
-          throw fileError(where(line_no), "column '" + header[jc[a]] + "': '" + s + "' is not a finite number");
+          throw fileError(where(line_no),
+                          "column '" + header[jc[a]] + "': '" + s + "' is not a finite number");
       }
       if (empty == 3) continue;
       if (empty != 0)
-        throw fileError(where(line_no), std::string("joint '") + jointName(static_cast<Joint>(j)) + "' has some coordinates empty and some not");
+        throw fileError(where(line_no), std::string("joint '") + jointName(static_cast<Joint>(j)) +
+                                            "' has some coordinates empty and some not");
       row.pose.set(static_cast<Joint>(j), p);
     }
     rows.push_back(std::move(row));

@@ -52,7 +52,8 @@ class KeyReader {
 
   // A rows x cols matrix: an !!opencv-matrix map (rows, cols, dt, data) or a plain list of numbers;
   // `allow_transpose` accepts a vector either way.
-  std::vector<double> matrix(const char* key, int rows, int cols, bool allow_transpose = false) const {
+  std::vector<double> matrix(const char* key, int rows, int cols,
+                             bool allow_transpose = false) const {
     const YAML::Node n = require(key);
     YAML::Node data = n;
     double nr = rows, nc = cols;
@@ -60,29 +61,34 @@ class KeyReader {
       bool ok_r = false, ok_c = false;
       nr = toNumber(n["rows"], &ok_r);
       nc = toNumber(n["cols"], &ok_c);
-      if (!ok_r || !ok_c) throw error(std::string("key '") + key + "' needs 'rows' and 'cols' (an !!opencv-matrix)");
+      if (!ok_r || !ok_c)
+        throw error(std::string("key '") + key + "' needs 'rows' and 'cols' (an !!opencv-matrix)");
       data = n["data"];
     }
     const bool fits = (nr == rows && nc == cols) || (allow_transpose && nr == cols && nc == rows);
-    auto shape = [](double v) { return v >= 0 && v < 1e6 ? std::to_string(static_cast<long>(v)) : std::string("?"); };
+    auto shape = [](double v) {
+      return v >= 0 && v < 1e6 ? std::to_string(static_cast<long>(v)) : std::string("?");
+    };
     if (!fits)
-      throw error(std::string("key '") + key + "' must be " + std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
-                  shape(nr) + "x" + shape(nc));
-    if (!data || !data.IsSequence()) throw error(std::string("key '") + key + "' is not a matrix (expected !!opencv-matrix)");
+      throw error(std::string("key '") + key + "' must be " + std::to_string(rows) + "x" +
+                  std::to_string(cols) + ", got " + shape(nr) + "x" + shape(nc));
+    if (!data || !data.IsSequence())
+      throw error(std::string("key '") + key + "' is not a matrix (expected !!opencv-matrix)");
     std::vector<double> values;
     for (const YAML::Node& item : data) {
       bool ok = false;
       values.push_back(toNumber(item, &ok));
       if (!ok) throw error(std::string("key '") + key + "' has a non-number entry");
-      if (!std::isfinite(values.back())) throw error(std::string("key '") + key + "' contains NaN or Inf");
+      if (!std::isfinite(values.back()))
+        throw error(std::string("key '") + key + "' contains NaN or Inf");
     }
     if (static_cast<int>(values.size()) != rows * cols)
-      throw error(std::string("key '") + key + "' must have " + std::to_string(rows * cols) + " values, got " +
-                  std::to_string(values.size()));
+      throw error(std::string("key '") + key + "' must have " + std::to_string(rows * cols) +
+                  " values, got " + std::to_string(values.size()));
     return values;  // row-major
   }
 
-  Eigen::Vector3d vector3(const char* key) const { 
+  Eigen::Vector3d vector3(const char* key) const {
     const std::vector<double> v = matrix(key, 3, 1, true);
     return {v[0], v[1], v[2]};
   }
@@ -97,7 +103,8 @@ Camera readCamera(const std::string& path, const YAML::Node& node, int index) {
   std::string where = "cameras[" + std::to_string(index) + "]";
   if (!node.IsMap()) throw fileError(path, where + ": must be a map of camera keys");
   const YAML::Node name_node = node["name"];
-  if (!name_node || !name_node.IsScalar() || name_node.Scalar().empty()) throw fileError(path, where + ": missing key 'name'");
+  if (!name_node || !name_node.IsScalar() || name_node.Scalar().empty())
+    throw fileError(path, where + ": missing key 'name'");
   Camera cam;
   cam.name = name_node.Scalar();
   where += " (" + cam.name + ")";
@@ -127,7 +134,8 @@ Camera readCamera(const std::string& path, const YAML::Node& node, int index) {
   }
   const Eigen::Matrix3d& Rm = cam.cam_from_world.rotation;
   const double ortho = (Rm.transpose() * Rm - Eigen::Matrix3d::Identity()).norm();
-  if (ortho > 1e-6) throw r.error("R is not orthonormal (|R^T R - I| = " + std::to_string(ortho) + ")");
+  if (ortho > 1e-6)
+    throw r.error("R is not orthonormal (|R^T R - I| = " + std::to_string(ortho) + ")");
   if (Rm.determinant() < 0) throw r.error("R is a reflection (det R = -1), not a rotation");
   return cam;
 }
@@ -139,7 +147,8 @@ std::string withoutOpenCvHeader(const std::string& text, int* lines_dropped) {
   if (text.rfind("%YAML", 0) != 0) return text;
   const std::size_t eol = text.find('\n');
   const std::string header = text.substr(0, std::min(eol, text.find('\r')));
-  if (header != "%YAML:1.0" && header != "%YAML:1.2" && header != "%YAML 1.0" && header != "%YAML 1.2")
+  if (header != "%YAML:1.0" && header != "%YAML:1.2" && header != "%YAML 1.0" &&
+      header != "%YAML 1.2")
     throw Error("line 1: '" + header.substr(0, 40) + "' is not a YAML header (%YAML:1.0)");
   *lines_dropped = 1;
   return eol == std::string::npos ? "" : text.substr(eol + 1);
@@ -151,13 +160,17 @@ Rig parseRigYaml(const std::string& text, const std::string& path) {
   try {
     root = YAML::Load(withoutOpenCvHeader(text, &dropped));
   } catch (const YAML::Exception& e) {
-    throw fileError(path, "not valid YAML (line " + std::to_string(e.mark.line + 1 + dropped) + "): " + e.msg);
+    throw fileError(
+        path, "not valid YAML (line " + std::to_string(e.mark.line + 1 + dropped) + "): " + e.msg);
   } catch (const Error& e) {
     throw fileError(path, e.what());
   }
-  if (!root || !root.IsMap()) throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
+  if (!root || !root.IsMap())
+    throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
   const YAML::Node format = root["format"];
-  if (!format || format.IsNull()) throw fileError(path, std::string("missing key 'format' (expected \"") + kDatasetFormat + "\")");
+  if (!format || format.IsNull())
+    throw fileError(path,
+                    std::string("missing key 'format' (expected \"") + kDatasetFormat + "\")");
   if (!format.IsScalar() || format.Scalar() != kDatasetFormat)
     throw fileError(path, std::string("format must be \"") + kDatasetFormat + "\"");
 
@@ -167,34 +180,42 @@ Rig parseRigYaml(const std::string& text, const std::string& path) {
   if (rig.fps <= 0) throw fileError(path, "fps must be positive");
   if (root["frame_count"] && !root["frame_count"].IsNull()) {
     const double n = top.number("frame_count");
-    if (n < 0 || n != std::floor(n) || n > 1e9) throw fileError(path, "frame_count must be a non-negative integer");
+    if (n < 0 || n != std::floor(n) || n > 1e9)
+      throw fileError(path, "frame_count must be a non-negative integer");
     rig.frame_count = static_cast<int>(n);
   }
   const YAML::Node cams = root["cameras"];
   if (!cams || cams.IsNull()) throw fileError(path, "missing key 'cameras'");
-  if (!cams.IsSequence() || cams.size() == 0) throw fileError(path, "'cameras' must be a non-empty list");
+  if (!cams.IsSequence() || cams.size() == 0)
+    throw fileError(path, "'cameras' must be a non-empty list");
   int index = 0;
   for (const YAML::Node& node : cams) {
     Camera cam = readCamera(path, node, index++);
-    if (rig.cameraIndex(cam.name) >= 0) throw fileError(path, "camera name '" + cam.name + "' appears twice");
+    if (rig.cameraIndex(cam.name) >= 0)
+      throw fileError(path, "camera name '" + cam.name + "' appears twice");
     rig.cameras.push_back(std::move(cam));
   }
   const YAML::Node volume = root["volume"];
   if (volume && !volume.IsNull()) {
-    if (!volume.IsMap() || !volume["min"] || !volume["max"]) throw fileError(path, "volume needs keys 'min' and 'max'");
+    if (!volume.IsMap() || !volume["min"] || !volume["max"])
+      throw fileError(path, "volume needs keys 'min' and 'max'");
     const KeyReader v(path, volume, "volume");
     Box3d box;
     box.min = v.vector3("min");
     box.max = v.vector3("max");
-    if (!box.valid()) throw fileError(path, "volume.max must be greater than volume.min on every axis");
+    if (!box.valid())
+      throw fileError(path, "volume.max must be greater than volume.min on every axis");
     rig.volume = box;
     // Every camera must look at the volume: a camera with the volume behind it has R or t wrong
     // (often cam_from_world given as world_from_cam).
     const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
     for (const Camera& cam : rig.cameras)
       if (cam.toCamera(centre).z() <= 0)
-        throw fileError(path, "camera '" + cam.name + "': the capture volume is behind it (its centre has z <= 0 "
-                              "in camera coordinates); R and t must map world to camera, x_cam = R x_world + t");
+        throw fileError(
+            path,
+            "camera '" + cam.name +
+                "': the capture volume is behind it (its centre has z <= 0 "
+                "in camera coordinates); R and t must map world to camera, x_cam = R x_world + t");
   }
   if (root["subject_height"] && !root["subject_height"].IsNull()) {
     const double h = top.number("subject_height");
@@ -231,12 +252,16 @@ void writeRig(const std::string& path, const Rig& rig) {
     fs << "frame_count" << rig.frame_count;
     if (rig.subject_height) fs << "subject_height" << *rig.subject_height;
     if (rig.volume) {
-      fs << "volume" << "{";
-      fs << "min" << "[" << rig.volume->min.x() << rig.volume->min.y() << rig.volume->min.z() << "]";
-      fs << "max" << "[" << rig.volume->max.x() << rig.volume->max.y() << rig.volume->max.z() << "]";
+      fs << "volume"
+         << "{";
+      fs << "min"
+         << "[" << rig.volume->min.x() << rig.volume->min.y() << rig.volume->min.z() << "]";
+      fs << "max"
+         << "[" << rig.volume->max.x() << rig.volume->max.y() << rig.volume->max.z() << "]";
       fs << "}";
     }
-    fs << "cameras" << "[";
+    fs << "cameras"
+       << "[";
     for (const Camera& cam : rig.cameras) {
       cv::Mat K(3, 3, CV_64F), dist(1, 5, CV_64F), R(3, 3, CV_64F), t(3, 1, CV_64F);
       for (int i = 0; i < 3; ++i) {
@@ -247,7 +272,8 @@ void writeRig(const std::string& path, const Rig& rig) {
         t.at<double>(i) = cam.cam_from_world.translation(i);
       }
       for (int i = 0; i < 5; ++i) dist.at<double>(i) = cam.dist[i];
-      fs << "{" << "name" << cam.name << "width" << cam.width << "height" << cam.height << "K" << K
+      fs << "{"
+         << "name" << cam.name << "width" << cam.width << "height" << cam.height << "K" << K
          << "dist" << dist << "R" << R << "t" << t << "}";
     }
     fs << "]";

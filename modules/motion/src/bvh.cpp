@@ -25,8 +25,12 @@ class Tokens {
     }
   }
   bool done() const { return pos_ >= items_.size(); }
-  int line() const { return done() ? (items_.empty() ? 1 : items_.back().second) : items_[pos_].second; }
-  Error error(const std::string& what) const { return fileError(name_ + ":" + std::to_string(line()), what); }
+  int line() const {
+    return done() ? (items_.empty() ? 1 : items_.back().second) : items_[pos_].second;
+  }
+  Error error(const std::string& what) const {
+    return fileError(name_ + ":" + std::to_string(line()), what);
+  }
   const std::string& peek() const {
     if (done()) throw error("unexpected end of file");
     return items_[pos_].first;
@@ -37,7 +41,8 @@ class Tokens {
     return t;
   }
   void expect(const std::string& want) {
-    if (done() || peek() != want) throw error("expected '" + want + "', found '" + (done() ? "end of file" : peek()) + "'");
+    if (done() || peek() != want)
+      throw error("expected '" + want + "', found '" + (done() ? "end of file" : peek()) + "'");
     ++pos_;
   }
   double number() {
@@ -128,12 +133,24 @@ std::vector<Eigen::Isometry3d> BvhClip::globalTransforms(int frame) const {
     for (std::size_t c = 0; c < j.channels.size(); ++c) {
       const double value = v[j.first_channel + c];
       switch (j.channels[c]) {
-        case BvhChannel::Xposition: translation.x() += value; break;
-        case BvhChannel::Yposition: translation.y() += value; break;
-        case BvhChannel::Zposition: translation.z() += value; break;
-        case BvhChannel::Xrotation: rotation = rotation * Eigen::AngleAxisd(value * M_PI / 180, Eigen::Vector3d::UnitX()); break;
-        case BvhChannel::Yrotation: rotation = rotation * Eigen::AngleAxisd(value * M_PI / 180, Eigen::Vector3d::UnitY()); break;
-        case BvhChannel::Zrotation: rotation = rotation * Eigen::AngleAxisd(value * M_PI / 180, Eigen::Vector3d::UnitZ()); break;
+        case BvhChannel::Xposition:
+          translation.x() += value;
+          break;
+        case BvhChannel::Yposition:
+          translation.y() += value;
+          break;
+        case BvhChannel::Zposition:
+          translation.z() += value;
+          break;
+        case BvhChannel::Xrotation:
+          rotation = rotation * Eigen::AngleAxisd(value * M_PI / 180, Eigen::Vector3d::UnitX());
+          break;
+        case BvhChannel::Yrotation:
+          rotation = rotation * Eigen::AngleAxisd(value * M_PI / 180, Eigen::Vector3d::UnitY());
+          break;
+        case BvhChannel::Zrotation:
+          rotation = rotation * Eigen::AngleAxisd(value * M_PI / 180, Eigen::Vector3d::UnitZ());
+          break;
       }
     }
     Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
@@ -144,7 +161,8 @@ std::vector<Eigen::Isometry3d> BvhClip::globalTransforms(int frame) const {
   return global;
 }
 
-void BvhClip::positions(int frame, std::vector<Eigen::Vector3d>& out, std::vector<Eigen::Vector3d>& ends) const {
+void BvhClip::positions(int frame, std::vector<Eigen::Vector3d>& out,
+                        std::vector<Eigen::Vector3d>& ends) const {
   const std::vector<Eigen::Isometry3d> global = globalTransforms(frame);
   out.resize(joints.size());
   ends.resize(joints.size());
@@ -164,20 +182,25 @@ BvhClip parseBvh(const std::string& text, const std::string& name) {
   t.expect("MOTION");
   t.expect("Frames:");
   const double n = t.number();
-  if (!(n >= 0) || n != std::floor(n) || n > 1e8) throw t.error("frame count must be a non-negative integer (at most 10^8)");
+  if (!(n >= 0) || n != std::floor(n) || n > 1e8)
+    throw t.error("frame count must be a non-negative integer (at most 10^8)");
   t.expect("Frame");
   t.expect("Time:");
   clip.frame_time = t.number();
   if (!(clip.frame_time > 0)) throw t.error("Frame Time must be positive");
-  clip.frames.reserve(std::min<std::size_t>(static_cast<std::size_t>(n), 100000));  // not what a corrupt count says
+  clip.frames.reserve(
+      std::min<std::size_t>(static_cast<std::size_t>(n), 100000));  // not what a corrupt count says
   for (int f = 0; f < static_cast<int>(n); ++f) {
     if (t.done())
-      throw t.error("file ends after " + std::to_string(f) + " of " + std::to_string(static_cast<int>(n)) + " frames");
+      throw t.error("file ends after " + std::to_string(f) + " of " +
+                    std::to_string(static_cast<int>(n)) + " frames");
     std::vector<double> values(clip.channel_count);
     for (double& x : values) x = t.number();
     clip.frames.push_back(std::move(values));
   }
-  if (!t.done()) throw t.error("extra values after the last frame (channel count does not match the hierarchy?)");
+  if (!t.done())
+    throw t.error(
+        "extra values after the last frame (channel count does not match the hierarchy?)");
   return clip;
 }
 

@@ -16,17 +16,18 @@ struct Scheme {
 };
 const Scheme kSchemes[] = {
     {"motionbuilder",
-     {"Head", "Neck", "", "LeftArm", "RightArm", "LeftForeArm", "RightForeArm", "LeftHand", "RightHand", "LeftUpLeg",
-      "RightUpLeg", "LeftLeg", "RightLeg", "LeftFoot", "RightFoot"}},
+     {"Head", "Neck", "", "LeftArm", "RightArm", "LeftForeArm", "RightForeArm", "LeftHand",
+      "RightHand", "LeftUpLeg", "RightUpLeg", "LeftLeg", "RightLeg", "LeftFoot", "RightFoot"}},
     {"3dsmax",
-     {"Head", "lowerneck", "", "LeftShoulder", "RightShoulder", "LeftElbow", "RightElbow", "LeftWrist", "RightWrist",
-      "LeftHip", "RightHip", "LeftKnee", "RightKnee", "LeftAnkle", "RightAnkle"}},
+     {"Head", "lowerneck", "", "LeftShoulder", "RightShoulder", "LeftElbow", "RightElbow",
+      "LeftWrist", "RightWrist", "LeftHip", "RightHip", "LeftKnee", "RightKnee", "LeftAnkle",
+      "RightAnkle"}},
     {"daz",
-     {"head", "neck", "", "lShldr", "rShldr", "lForeArm", "rForeArm", "lHand", "rHand", "lThigh", "rThigh", "lShin",
-      "rShin", "lFoot", "rFoot"}},
+     {"head", "neck", "", "lShldr", "rShldr", "lForeArm", "rForeArm", "lHand", "rHand", "lThigh",
+      "rThigh", "lShin", "rShin", "lFoot", "rFoot"}},
     {"asf",
-     {"head", "lowerneck", "", "lhumerus", "rhumerus", "lradius", "rradius", "lwrist", "rwrist", "lfemur", "rfemur",
-      "ltibia", "rtibia", "lfoot", "rfoot"}},
+     {"head", "lowerneck", "", "lhumerus", "rhumerus", "lradius", "rradius", "lwrist", "rwrist",
+      "lfemur", "rfemur", "ltibia", "rtibia", "lfoot", "rfoot"}},
 };
 
 const Scheme& schemeOf(const BvhClip& clip) {
@@ -130,7 +131,8 @@ int leadingRestFrames(const BvhClip& clip) {
   const double arm = s[1].boneLength(Joint::LElbow) + s[1].boneLength(Joint::LWrist);
   // Frame 0 is a rest pose: a T-pose followed by motion, or any pose followed by a jump far larger
   // than the clip's own steps (the Daz files' rest arms hang a little).
-  const bool rest = (isTPose(s[0]) && !isTPose(s[1])) || (steps[0] > 0.1 * arm && steps[0] > 5 * typical);
+  const bool rest =
+      (isTPose(s[0]) && !isTPose(s[1])) || (steps[0] > 0.1 * arm && steps[0] > 5 * typical);
   if (!rest) return 0;
   // Some exports blend out of the rest pose over a few frames: those are not motion either.
   int first = 1;
@@ -142,7 +144,8 @@ Motion motionFromBvh(const BvhClip& clip, const BvhImportOptions& opt) {
   if (clip.frames.empty()) throw Error("BVH has no frames");
   const double unit = opt.metres_per_unit > 0 ? opt.metres_per_unit : guessMetresPerUnit(clip);
   int first = 0;
-  if (opt.skip_tpose == 1) first = 1;
+  if (opt.skip_tpose == 1)
+    first = 1;
   else if (opt.skip_tpose < 0)
     first = leadingRestFrames(clip);
   Motion native;
@@ -176,7 +179,8 @@ Motion resample(const Motion& motion, double fps) {
     Skeleton s;
     for (int j = 0; j < kNumJoints; ++j) {
       if (!motion.frames[a].valid[j] || !motion.frames[b].valid[j]) continue;
-      s.set(static_cast<Joint>(j), (1 - w) * motion.frames[a].position[j] + w * motion.frames[b].position[j]);
+      s.set(static_cast<Joint>(j),
+            (1 - w) * motion.frames[a].position[j] + w * motion.frames[b].position[j]);
     }
     out.frames.push_back(s);
   }

@@ -15,8 +15,8 @@ BodyDimensions BodyDimensions::fromHeight(double h) {
   b.shank = 0.246 * h;
   b.pelvis_height = 0.039 * h + b.shank + b.thigh + 0.01 * h;
   b.hip_half_width = 0.05 * h;
-  b.spine = 0.285 * h;           // pelvis to the base of the neck
-  b.neck_to_head = 0.095 * h;    // base of the neck to the head centre
+  b.spine = 0.285 * h;         // pelvis to the base of the neck
+  b.neck_to_head = 0.095 * h;  // base of the neck to the head centre
   b.shoulder_half_width = 0.105 * h;
   b.shoulder_drop = 0.015 * h;
   b.upper_arm = 0.186 * h;
@@ -46,7 +46,8 @@ Skeleton forwardKinematics(const BodyDimensions& b, const KinematicPose& p) {
   const Eigen::Vector3d f(std::cos(p.heading), std::sin(p.heading), 0);
   const Eigen::Vector3d l = up.cross(f);
   // Torso frame: up tilted forward by `lean` and sideways by `side_lean`.
-  const Eigen::Vector3d ut = (std::cos(p.lean) * up + std::sin(p.lean) * f + std::sin(p.side_lean) * l).normalized();
+  const Eigen::Vector3d ut =
+      (std::cos(p.lean) * up + std::sin(p.lean) * f + std::sin(p.side_lean) * l).normalized();
   const Eigen::Vector3d lt = (l - l.dot(ut) * ut).normalized();
   const Eigen::Vector3d ft = lt.cross(ut);
 
@@ -55,16 +56,19 @@ Skeleton forwardKinematics(const BodyDimensions& b, const KinematicPose& p) {
   const Eigen::Vector3d neck = p.pelvis + b.spine * ut;
   s.set(Joint::Neck, neck);
   s.set(Joint::Head, neck + b.neck_to_head * ut + 0.01 * b.height * ft);
-  const Joint shoulder[2] = {Joint::LShoulder, Joint::RShoulder}, elbow[2] = {Joint::LElbow, Joint::RElbow},
-              wrist[2] = {Joint::LWrist, Joint::RWrist}, hip[2] = {Joint::LHip, Joint::RHip},
-              knee[2] = {Joint::LKnee, Joint::RKnee}, ankle[2] = {Joint::LAnkle, Joint::RAnkle};
+  const Joint shoulder[2] = {Joint::LShoulder, Joint::RShoulder},
+              elbow[2] = {Joint::LElbow, Joint::RElbow}, wrist[2] = {Joint::LWrist, Joint::RWrist},
+              hip[2] = {Joint::LHip, Joint::RHip}, knee[2] = {Joint::LKnee, Joint::RKnee},
+              ankle[2] = {Joint::LAnkle, Joint::RAnkle};
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? 1.0 : -1.0;
-    // Arm: abduction raises it sideways (90 deg: horizontal, up to ~170 overhead), flexion forwards.
+    // Arm: abduction raises it sideways (90 deg: horizontal, up to ~170 overhead), flexion
+    // forwards.
     const Eigen::Vector3d sh = neck + side * b.shoulder_half_width * lt - b.shoulder_drop * ut;
     const double a = p.shoulder_abd[i], fl = p.shoulder_flex[i];
-    const Eigen::Vector3d du =
-        (-std::cos(a) * std::cos(fl) * ut + std::sin(fl) * std::cos(a) * ft + side * std::sin(a) * lt).normalized();
+    const Eigen::Vector3d du = (-std::cos(a) * std::cos(fl) * ut + std::sin(fl) * std::cos(a) * ft +
+                                side * std::sin(a) * lt)
+                                   .normalized();
     const Eigen::Vector3d el = sh + b.upper_arm * du;
     const Eigen::Vector3d df = bend(du, ft + 0.3 * ut, p.elbow[i]);
     s.set(shoulder[i], sh);
@@ -112,11 +116,13 @@ KinematicPose neutral(const BodyDimensions& b) {
 KinematicPose anglesOf(Kind k, double phase, double t, double duration, const BodyDimensions& b) {
   KinematicPose p = neutral(b);
   switch (k) {
-    case Kind::Neutral: break;
+    case Kind::Neutral:
+      break;
     case Kind::Walk:
     case Kind::Jog: {
       const bool jog = k == Kind::Jog;
-      const double hip_amp = deg(jog ? 34 : 22), knee_peak = deg(jog ? 95 : 60), arm_amp = deg(jog ? 30 : 16);
+      const double hip_amp = deg(jog ? 34 : 22), knee_peak = deg(jog ? 95 : 60),
+                   arm_amp = deg(jog ? 30 : 16);
       for (int i = 0; i < 2; ++i) {
         const double ph = phase + (i == 0 ? 0.0 : M_PI);
         p.hip_flex[i] = deg(jog ? 8 : 4) + hip_amp * std::sin(ph);
@@ -128,7 +134,8 @@ KinematicPose anglesOf(Kind k, double phase, double t, double duration, const Bo
         p.elbow[i] = deg(jog ? 85 : 18) + deg(jog ? 10 : 10) * std::sin(ph);
       }
       p.lean = deg(jog ? 9 : 3);
-      p.pelvis.z() = b.pelvis_height * (jog ? 0.96 : 0.985) + (jog ? 0.035 : 0.015) * std::cos(2 * phase);
+      p.pelvis.z() =
+          b.pelvis_height * (jog ? 0.96 : 0.985) + (jog ? 0.035 : 0.015) * std::cos(2 * phase);
       break;
     }
     case Kind::Balance: {
@@ -149,7 +156,8 @@ KinematicPose anglesOf(Kind k, double phase, double t, double duration, const Bo
       const double each = duration / 4;
       const int g = std::min(3, static_cast<int>(t / each));
       const double local = t - g * each;
-      const double w = smoothstep(local / (0.35 * each)) * smoothstep((each - local) / (0.35 * each));
+      const double w =
+          smoothstep(local / (0.35 * each)) * smoothstep((each - local) / (0.35 * each));
       if (g == 0) {
         for (int i = 0; i < 2; ++i) p.shoulder_abd[i] = deg(28) + w * deg(122);
       } else if (g == 1 || g == 2) {
@@ -192,7 +200,11 @@ std::vector<Segment> plan(const std::string& name, double total) {
   if (name == "jog") return {{Kind::Neutral, lead}, {Kind::Jog, rest}};
   if (name == "balance") return {{Kind::Neutral, lead}, {Kind::Balance, rest}};
   if (name == "gestures") return {{Kind::Neutral, lead}, {Kind::Gestures, rest}};
-  if (name == "combo") return {{Kind::Neutral, lead}, {Kind::Walk, 0.4 * rest}, {Kind::Jog, 0.3 * rest}, {Kind::Balance, 0.3 * rest}};
+  if (name == "combo")
+    return {{Kind::Neutral, lead},
+            {Kind::Walk, 0.4 * rest},
+            {Kind::Jog, 0.3 * rest},
+            {Kind::Balance, 0.3 * rest}};
   std::string valid;
   for (const std::string& n : builtinMotionNames()) valid += (valid.empty() ? "" : ", ") + n;
   throw Error("unknown built-in motion '" + name + "' (valid: " + valid + ")");
@@ -211,7 +223,8 @@ Motion builtinMotion(const std::string& name, int frames, double fps, double hei
   const BodyDimensions body = BodyDimensions::fromHeight(height);
   const std::vector<Segment> segments = plan(name, frames / fps);
   const double blend = 0.35;  // seconds of cross-fade between segments
-  const double radius = 1.0;  // walking path: a circle of 1 m radius around the origin, from (0, -1)
+  const double radius =
+      1.0;  // walking path: a circle of 1 m radius around the origin, from (0, -1)
   Motion m;
   m.fps = fps;
   double travelled = 0.0, phase = 0.0;
@@ -220,7 +233,8 @@ Motion builtinMotion(const std::string& name, int frames, double fps, double hei
     // Segment and cross-fade weight towards the next one.
     double start = 0.0;
     std::size_t s = 0;
-    while (s + 1 < segments.size() && t >= start + segments[s].duration) start += segments[s++].duration;
+    while (s + 1 < segments.size() && t >= start + segments[s].duration)
+      start += segments[s++].duration;
     const double local = t - start;
     const Segment& seg = segments[s];
     double w = 0.0;

@@ -18,10 +18,12 @@ void putBlock(std::ostringstream& out, const std::string& name, const std::strin
 std::string getBlock(std::istream& in, const std::string& name, const std::string& path) {
   std::string key;
   std::size_t size = 0;
-  if (!(in >> key >> size) || key != name) throw fileError(path, "malformed checkpoint: expected '" + name + "'");
+  if (!(in >> key >> size) || key != name)
+    throw fileError(path, "malformed checkpoint: expected '" + name + "'");
   in.get();  // the newline after the size
   std::string text(size, '\0');
-  if (!in.read(text.data(), static_cast<std::streamsize>(size))) throw fileError(path, "checkpoint cut short in '" + name + "'");
+  if (!in.read(text.data(), static_cast<std::streamsize>(size)))
+    throw fileError(path, "checkpoint cut short in '" + name + "'");
   return text;
 }
 
@@ -29,7 +31,8 @@ std::string getBlock(std::istream& in, const std::string& name, const std::strin
 
 void writeCheckpoint(const std::string& path, const Checkpoint& c) {
   std::ostringstream out;
-  out << "voxcap-checkpoint 2\nfirst " << c.first << "\nend " << c.end << "\nlast " << c.last_frame << '\n';
+  out << "voxcap-checkpoint 2\nfirst " << c.first << "\nend " << c.end << "\nlast " << c.last_frame
+      << '\n';
   putBlock(out, "dataset", c.dataset);
   putBlock(out, "pipeline", c.pipeline);
   out << "states " << c.states.size() << '\n';
@@ -46,20 +49,26 @@ std::optional<Checkpoint> readCheckpoint(const std::string& path) {
   int version = 0;
   std::size_t states = 0;
   if (!(in >> magic >> version) || magic != "voxcap-checkpoint" || version != 2)
-    throw fileError(path, "is not a voxcap checkpoint of this version (2): run again without --resume");
-  if (!(in >> key >> c.first) || key != "first" || !(in >> key >> c.end) || key != "end" || !(in >> key >> c.last_frame) ||
-      key != "last")
+    throw fileError(path,
+                    "is not a voxcap checkpoint of this version (2): run again without --resume");
+  if (!(in >> key >> c.first) || key != "first" || !(in >> key >> c.end) || key != "end" ||
+      !(in >> key >> c.last_frame) || key != "last")
     throw fileError(path, "malformed checkpoint header");
   c.dataset = getBlock(in, "dataset", path);
   c.pipeline = getBlock(in, "pipeline", path);
-  if (!(in >> key >> states) || key != "states") throw fileError(path, "malformed checkpoint: expected 'states'");
+  if (!(in >> key >> states) || key != "states")
+    throw fileError(path, "malformed checkpoint: expected 'states'");
   for (std::size_t i = 0; i < states; ++i) c.states.push_back(getBlock(in, "state", path));
   return c;
 }
 
 std::string frameRecordLine(const PoseRecord& r) {
   StateWriter w;
-  w.integer(r.frame).real(r.fitness).flag(r.reinitialised).skeleton(r.pose).flag(r.model.has_value());
+  w.integer(r.frame)
+      .real(r.fitness)
+      .flag(r.reinitialised)
+      .skeleton(r.pose)
+      .flag(r.model.has_value());
   if (r.model) w.model(*r.model);
   return w.str();
 }

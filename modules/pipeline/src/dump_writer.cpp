@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
-std::string cameraFile(const std::string& dir, int frame, const std::string& camera, const std::string& suffix) {
+std::string cameraFile(const std::string& dir, int frame, const std::string& camera,
+                       const std::string& suffix) {
   return (fs::path(dir) / (frameFileName(frame, "") + "_" + camera + suffix + ".png")).string();
 }
 
@@ -58,8 +59,8 @@ struct DumpVisitor {
 cv::Vec3b partColour(int part) {
   // BGR, distinct for the 10 parts; 0 (no part) is grey.
   static const cv::Vec3b kColours[11] = {
-      {128, 128, 128}, {0, 215, 255}, {60, 60, 220},  {255, 120, 0}, {0, 180, 0},    {255, 0, 200},
-      {0, 255, 120},   {200, 200, 0}, {0, 120, 255},  {160, 60, 160}, {40, 140, 140}};
+      {128, 128, 128}, {0, 215, 255}, {60, 60, 220}, {255, 120, 0},  {0, 180, 0},   {255, 0, 200},
+      {0, 255, 120},   {200, 200, 0}, {0, 120, 255}, {160, 60, 160}, {40, 140, 140}};
   return part >= 0 && part <= 10 ? kColours[part] : cv::Vec3b(255, 255, 255);
 }
 

@@ -18,7 +18,8 @@ std::string numberText(double v) {
 double parseNumber(const std::string& s) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) throw std::invalid_argument("a number");
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v))
+    throw std::invalid_argument("a number");
   return v;
 }
 
@@ -41,7 +42,8 @@ void Options::add(const std::string& name, const std::string& help, int* target,
                         } catch (const std::invalid_argument&) {
                           throw std::invalid_argument("an integer");
                         }
-                        if (v != std::floor(v) || std::fabs(v) > 2e9) throw std::invalid_argument("an integer");
+                        if (v != std::floor(v) || std::fabs(v) > 2e9)
+                          throw std::invalid_argument("an integer");
                         *target = static_cast<int>(v);
                       },
                       [target] { return std::to_string(*target); }});
@@ -51,14 +53,18 @@ void Options::add(const std::string& name, const std::string& help, bool* target
   *target = def;
   entries_.push_back({{name, help, "bool", def ? "true" : "false", ""},
                       [target](const std::string& s) {
-                        if (s == "true" || s == "1" || s == "yes" || s == "on") *target = true;
-                        else if (s == "false" || s == "0" || s == "no" || s == "off") *target = false;
-                        else throw std::invalid_argument("true or false");
+                        if (s == "true" || s == "1" || s == "yes" || s == "on")
+                          *target = true;
+                        else if (s == "false" || s == "0" || s == "no" || s == "off")
+                          *target = false;
+                        else
+                          throw std::invalid_argument("true or false");
                       },
                       [target] { return std::string(*target ? "true" : "false"); }});
 }
 
-void Options::add(const std::string& name, const std::string& help, std::string* target, std::string def) {
+void Options::add(const std::string& name, const std::string& help, std::string* target,
+                  std::string def) {
   *target = def;
   entries_.push_back({{name, help, "text", def, ""},
                       [target](const std::string& s) { *target = s; },
@@ -81,11 +87,13 @@ std::string Options::names() const {
 
 void Options::set(const std::string& name, const std::string& value) {
   const Entry* e = find(name);
-  if (!e) throw Error("stage '" + owner_ + "': unknown option '" + name + "'; valid options: " + names());
+  if (!e)
+    throw Error("stage '" + owner_ + "': unknown option '" + name + "'; valid options: " + names());
   try {
     e->parse(value);
   } catch (const std::invalid_argument& what) {
-    throw Error("stage '" + owner_ + "': option '" + name + "' must be " + what.what() + ", got '" + value + "'");
+    throw Error("stage '" + owner_ + "': option '" + name + "' must be " + what.what() + ", got '" +
+                value + "'");
   }
 }
 

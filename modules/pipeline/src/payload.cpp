@@ -4,10 +4,14 @@ namespace voxcap {
 
 const char* payloadTypeName(PayloadType t) {
   switch (t) {
-    case PayloadType::FrameSet: return "frame set";
-    case PayloadType::SilhouetteSet: return "silhouette set";
-    case PayloadType::Cloud: return "labelled cloud";
-    case PayloadType::Pose: return "pose";
+    case PayloadType::FrameSet:
+      return "frame set";
+    case PayloadType::SilhouetteSet:
+      return "silhouette set";
+    case PayloadType::Cloud:
+      return "labelled cloud";
+    case PayloadType::Pose:
+      return "pose";
   }
   return "?";
 }
@@ -30,8 +34,10 @@ int payloadFrame(const Payload& p) {
   return std::visit(
       [](const auto& v) -> int {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, FrameSet>) return v.frame();
-        else return v.frame;
+        if constexpr (std::is_same_v<T, FrameSet>)
+          return v.frame();
+        else
+          return v.frame;
       },
       p);
 }

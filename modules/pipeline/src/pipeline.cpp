@@ -15,7 +15,8 @@ Override parseOverride(const std::string& arg) {
   const auto eq = s.find('=');
   const auto dot = s.substr(0, eq).rfind('.');
   if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq)
-    throw Error("override '" + arg + "' must look like --<stage>.<option>=<value>, e.g. --carve.sfs.voxel_size=0.01");
+    throw Error("override '" + arg +
+                "' must look like --<stage>.<option>=<value>, e.g. --carve.sfs.voxel_size=0.01");
   return {s.substr(0, dot), s.substr(dot + 1, eq - dot - 1), s.substr(eq + 1)};
 }
 
@@ -30,21 +31,25 @@ void setDump(PipelineStep& step, const std::string& value) {
 
 }  // namespace
 
-Pipeline Pipeline::load(const std::string& path, const StageRegistry& registry, const std::vector<Override>& overrides) {
-  return parse(readTextFile(path, "pipeline file not found or unreadable"), path, registry, overrides);
+Pipeline Pipeline::load(const std::string& path, const StageRegistry& registry,
+                        const std::vector<Override>& overrides) {
+  return parse(readTextFile(path, "pipeline file not found or unreadable"), path, registry,
+               overrides);
 }
 
-Pipeline Pipeline::parse(const std::string& text, const std::string& name, const StageRegistry& registry,
-                         const std::vector<Override>& overrides) {
+Pipeline Pipeline::parse(const std::string& text, const std::string& name,
+                         const StageRegistry& registry, const std::vector<Override>& overrides) {
   Pipeline p;
   p.name_ = name;
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw fileError(name, "not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
+    throw fileError(name,
+                    "not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
   }
-  if (!root || root.IsNull()) throw fileError(name, "empty pipeline: expected a list of stages like '- type: carve.sfs'");
+  if (!root || root.IsNull())
+    throw fileError(name, "empty pipeline: expected a list of stages like '- type: carve.sfs'");
   if (!root.IsSequence())
     throw fileError(name, "a pipeline is a YAML list of stages ('- type: <stage>'), got a " +
                               std::string(root.IsMap() ? "map" : "single value"));
@@ -53,7 +58,8 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
     const std::string where = name + ":" + std::to_string(line);
     if (!item.IsMap()) throw Error(where + ": each stage must be a map with a 'type' key");
     const YAML::Node type = item["type"];
-    if (!type || !type.IsScalar()) throw Error(where + ": stage has no 'type' (known stages: " + registry.names() + ")");
+    if (!type || !type.IsScalar())
+      throw Error(where + ": stage has no 'type' (known stages: " + registry.names() + ")");
     PipelineStep step;
     step.line = line;
     try {
@@ -62,18 +68,21 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
       throw Error(where + ": " + e.what());
     }
     for (const auto& kv : item) {
-      if (!kv.first.IsScalar()) throw Error(where + ": stage '" + step.stage->type() + "': an option name must be a single word");
+      if (!kv.first.IsScalar())
+        throw Error(where + ": stage '" + step.stage->type() +
+                    "': an option name must be a single word");
       const std::string key = kv.first.as<std::string>();
       if (key == "type") continue;
       if (!kv.second.IsScalar())
-        throw Error(where + ": stage '" + step.stage->type() + "': option '" + key + "' must be a single value");
+        throw Error(where + ": stage '" + step.stage->type() + "': option '" + key +
+                    "' must be a single value");
       const std::string value = kv.second.as<std::string>();
       try {
         if (key == "dump") {
           setDump(step, value);
         } else if (!step.stage->options().has(key)) {
-          throw Error("stage '" + step.stage->type() + "': unknown option '" + key + "'; valid options: " +
-                      step.stage->options().names() + ", dump");
+          throw Error("stage '" + step.stage->type() + "': unknown option '" + key +
+                      "'; valid options: " + step.stage->options().names() + ", dump");
         } else {
           step.stage->options().set(key, value);
         }
@@ -92,7 +101,8 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
       if (o.option == "dump") {
         setDump(step, o.value);
       } else if (!step.stage->options().has(o.option)) {
-        throw Error("override --" + o.stage + "." + o.option + ": stage '" + o.stage + "' has no option '" + o.option +
+        throw Error("override --" + o.stage + "." + o.option + ": stage '" + o.stage +
+                    "' has no option '" + o.option +
                     "'; valid options: " + step.stage->options().names() + ", dump");
       } else {
         step.stage->options().set(o.option, o.value);
@@ -100,9 +110,10 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
     }
     if (!applied) {
       std::string in_pipeline;
-      for (const PipelineStep& s : p.steps_) in_pipeline += (in_pipeline.empty() ? "" : ", ") + s.stage->type();
-      throw Error("override --" + o.stage + "." + o.option + ": no stage '" + o.stage + "' in " + name +
-                  " (its stages: " + in_pipeline + ")");
+      for (const PipelineStep& s : p.steps_)
+        in_pipeline += (in_pipeline.empty() ? "" : ", ") + s.stage->type();
+      throw Error("override --" + o.stage + "." + o.option + ": no stage '" + o.stage + "' in " +
+                  name + " (its stages: " + in_pipeline + ")");
     }
   }
 
@@ -112,14 +123,18 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name, const
   std::string previous_name = "the dataset reader";
   std::set<PayloadType> given = {PayloadType::FrameSet};
   for (const PipelineStep& step : p.steps_) {
-    const std::string where = name + ":" + std::to_string(step.line) + ": stage '" + step.stage->type() + "'";
+    const std::string where =
+        name + ":" + std::to_string(step.line) + ": stage '" + step.stage->type() + "'";
     if (step.stage->inputType() != previous)
-      throw Error(where + " takes a " + payloadTypeName(step.stage->inputType()) + " but " + previous_name +
-                  " gives a " + payloadTypeName(previous));
+      throw Error(where + " takes a " + payloadTypeName(step.stage->inputType()) + " but " +
+                  previous_name + " gives a " + payloadTypeName(previous));
     for (const PayloadType t : step.stage->reads())
       if (!given.count(t))
-        throw Error(where + " reads the frame's " + payloadTypeName(t) + ", which no stage before it gives" +
-                    (t == PayloadType::SilhouetteSet ? " (add silhouette.load or silhouette.extract before it)" : ""));
+        throw Error(where + " reads the frame's " + payloadTypeName(t) +
+                    ", which no stage before it gives" +
+                    (t == PayloadType::SilhouetteSet
+                         ? " (add silhouette.load or silhouette.extract before it)"
+                         : ""));
     previous = step.stage->outputType();
     given.insert(previous);
     previous_name = "stage '" + step.stage->type() + "'";

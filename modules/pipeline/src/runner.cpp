@@ -30,7 +30,8 @@ void parseFrameRange(const std::string& text, int& first, int& end) {
       throw Error("--frames '" + text + "': expected A:B with non-negative frame numbers");
     return std::stoi(s);
   };
-  if (colon == std::string::npos) throw Error("--frames '" + text + "': expected A:B (B exclusive), A: or :B");
+  if (colon == std::string::npos)
+    throw Error("--frames '" + text + "': expected A:B (B exclusive), A: or :B");
   first = parse(text.substr(0, colon), 0);
   end = parse(text.substr(colon + 1), -1);
   if (end >= 0 && end <= first) throw Error("--frames '" + text + "': the range is empty");
@@ -44,16 +45,23 @@ nlohmann::json summaryJson(const Pipeline& pipeline, const Dataset& dataset, con
   j["pipeline"] = pipeline.name();
   j["stages_config"] = pipeline.describe();
   j["dataset"] = dataset.dir();
-  j["frames"] = {{"first", first}, {"end", end}, {"total", s.frames_total}, {"ok", s.frames_ok},
+  j["frames"] = {{"first", first},
+                 {"end", end},
+                 {"total", s.frames_total},
+                 {"ok", s.frames_ok},
                  {"failed", s.frames_failed}};
-  if (s.resumed_from >= 0) j["frames"]["resumed_from"] = s.resumed_from;  // counts and timings cover this call
+  if (s.resumed_from >= 0)
+    j["frames"]["resumed_from"] = s.resumed_from;  // counts and timings cover this call
   j["camera_frames_missing"] = s.camera_frames_missing;
   j["wall_seconds"] = s.wall_seconds;
   j["fps_end_to_end"] = s.fps;
   nlohmann::json stages = nlohmann::json::array();
   for (const StageStats& st : s.stages)
-    stages.push_back({{"type", st.type}, {"frames_processed", st.frames_processed},
-                      {"frames_failed", st.frames_failed}, {"mean_ms", st.meanMs()}, {"max_ms", st.max_ms}});
+    stages.push_back({{"type", st.type},
+                      {"frames_processed", st.frames_processed},
+                      {"frames_failed", st.frames_failed},
+                      {"mean_ms", st.meanMs()},
+                      {"max_ms", st.max_ms}});
   j["stages"] = stages;
   j["failures"] = s.failures;
   if (!s.joints_csv.empty()) j["joints_csv"] = s.joints_csv;
@@ -63,7 +71,9 @@ nlohmann::json summaryJson(const Pipeline& pipeline, const Dataset& dataset, con
 // The frames a resumed run keeps: the records of .voxcap-frames up to `last`.
 std::vector<PoseRecord> finishedFrames(const std::string& records_path, int last) {
   std::ifstream rec(records_path);
-  if (!rec) throw fileError(records_path, "cannot be read to resume (the checkpoint has no frame records beside it)");
+  if (!rec)
+    throw fileError(records_path,
+                    "cannot be read to resume (the checkpoint has no frame records beside it)");
   std::vector<PoseRecord> out;
   for (std::string line; std::getline(rec, line);) {
     if (line.empty()) continue;
@@ -77,7 +87,8 @@ std::vector<PoseRecord> finishedFrames(const std::string& records_path, int last
     out.push_back(std::move(r));
   }
   if (out.empty() || out.back().frame != last)
-    throw fileError(records_path, "ends before frame " + std::to_string(last) + ", which the checkpoint counts as done");
+    throw fileError(records_path, "ends before frame " + std::to_string(last) +
+                                      ", which the checkpoint counts as done");
   return out;
 }
 
@@ -97,21 +108,24 @@ void writeSinks(const RunSinks& sinks, const std::string& out_dir, RunSummary& s
 
 }  // namespace
 
-RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset, const RunOptions& options) {
+RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset,
+                       const RunOptions& options) {
   if (options.out_dir.empty()) throw Error("no output folder given (--out DIR)");
   fs::create_directories(options.out_dir);
   const int first = options.first_frame;
-  const int end = options.end_frame < 0 ? dataset->frameCount() : std::min(options.end_frame, dataset->frameCount());
+  const int end = options.end_frame < 0 ? dataset->frameCount()
+                                        : std::min(options.end_frame, dataset->frameCount());
   if (first >= end)
-    throw Error("no frames to run: range [" + std::to_string(first) + ", " + std::to_string(end) + ") of a dataset with " +
-                std::to_string(dataset->frameCount()) + " frames");
+    throw Error("no frames to run: range [" + std::to_string(first) + ", " + std::to_string(end) +
+                ") of a dataset with " + std::to_string(dataset->frameCount()) + " frames");
 
   StageContext context;
   context.rig = dataset->rig();
   context.dataset_dir = dataset->dir();
   context.cache_dir = (fs::path(options.out_dir) / "cache").string();
   for (PipelineStep& step : pipeline.steps())
-    if (step.dump) step.stage->setDumpDir((fs::path(options.out_dir) / "dumps" / step.stage->type()).string());
+    if (step.dump)
+      step.stage->setDumpDir((fs::path(options.out_dir) / "dumps" / step.stage->type()).string());
   pipeline.initialize(context);
 
   RunSummary summary;
@@ -122,19 +136,25 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
   Checkpoint checkpoint{pipeline.describe(), dataset->dir(), first, end, first - 1, {}};
   PoseTrack track;
   track.fps = dataset->rig().fps > 0 ? dataset->rig().fps : 60.0;
-  summary.joints_csv = pipeline.outputType() == PayloadType::Pose ? (fs::path(options.out_dir) / "joints.csv").string() : "";
+  summary.joints_csv = pipeline.outputType() == PayloadType::Pose
+                           ? (fs::path(options.out_dir) / "joints.csv").string()
+                           : "";
   if (options.resume) {
     if (const auto saved = readCheckpoint(checkpoint_path)) {
-      if (saved->pipeline != checkpoint.pipeline || saved->dataset != checkpoint.dataset || saved->first != first ||
-          saved->end != end || saved->states.size() != pipeline.steps().size())
-        throw fileError(checkpoint_path, "is from another run (pipeline, options, dataset or frame range differ); "
-                                         "run without --resume, or use another --out");
-      for (size_t s = 0; s < pipeline.steps().size(); ++s) pipeline.steps()[s].stage->restoreState(saved->states[s]);
+      if (saved->pipeline != checkpoint.pipeline || saved->dataset != checkpoint.dataset ||
+          saved->first != first || saved->end != end ||
+          saved->states.size() != pipeline.steps().size())
+        throw fileError(checkpoint_path,
+                        "is from another run (pipeline, options, dataset or frame range differ); "
+                        "run without --resume, or use another --out");
+      for (size_t s = 0; s < pipeline.steps().size(); ++s)
+        pipeline.steps()[s].stage->restoreState(saved->states[s]);
       checkpoint.last_frame = saved->last_frame;
-      if (!summary.joints_csv.empty() && saved->last_frame >= first) track.frames = finishedFrames(records_path, saved->last_frame);
+      if (!summary.joints_csv.empty() && saved->last_frame >= first)
+        track.frames = finishedFrames(records_path, saved->last_frame);
       summary.resumed_from = saved->last_frame + 1;
-      spdlog::info("resuming {} after frame {} ({} frames already done)", options.out_dir, saved->last_frame,
-                   saved->last_frame + 1 - first);
+      spdlog::info("resuming {} after frame {} ({} frames already done)", options.out_dir,
+                   saved->last_frame, saved->last_frame + 1 - first);
     } else {
       spdlog::warn("--resume: no checkpoint in {}; starting at frame {}", options.out_dir, first);
     }
@@ -166,7 +186,8 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
         payload = step.stage->process(payload, frame);
       } catch (const std::exception& e) {
         ++stats.frames_failed;
-        summary.failures.push_back("frame " + std::to_string(f) + ": stage " + step.stage->type() + ": " + e.what());
+        summary.failures.push_back("frame " + std::to_string(f) + ": stage " + step.stage->type() +
+                                   ": " + e.what());
         spdlog::warn("{} (frame skipped)", summary.failures.back());
         ok = false;
         break;
@@ -193,19 +214,22 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
     if (joints) {
       const PosePayload* pose = ok ? &std::get<PosePayload>(payload) : nullptr;
       joints->write(f, pose ? pose->pose : Skeleton());
-      track.frames.push_back(pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised, pose->model}
-                                  : PoseRecord{f, {}, 0.0, false, std::nullopt});
+      track.frames.push_back(
+          pose ? PoseRecord{f, pose->pose, pose->fitness, pose->reinitialised, pose->model}
+               : PoseRecord{f, {}, 0.0, false, std::nullopt});
       records << frameRecordLine(track.frames.back()) << '\n';
     }
     // The frame is complete. At most once every kCheckpointSeconds (and after the last frame) it
     // becomes the one a killed run resumes after: writing the stages' state every frame cost 1 ms
     // of a 17 ms frame, and a resume redoes at most a second's frames (the records past the
     // checkpoint are dropped then, finishedFrames).
-    if (f == end - 1 || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= kCheckpointSeconds) {
+    if (f == end - 1 || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                            kCheckpointSeconds) {
       if (joints) records.flush();
       checkpoint.last_frame = f;
       checkpoint.states.clear();
-      for (const PipelineStep& step : pipeline.steps()) checkpoint.states.push_back(step.stage->saveState());
+      for (const PipelineStep& step : pipeline.steps())
+        checkpoint.states.push_back(step.stage->saveState());
       writeCheckpoint(checkpoint_path, checkpoint);
       last_checkpoint = Clock::now();
     }
@@ -213,8 +237,8 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
       const double secs = std::chrono::duration<double>(Clock::now() - run_start).count();
       const double fps = secs > 0 ? summary.frames_total / secs : 0.0;
       const double eta = fps > 0 ? (end - 1 - f) / fps : 0.0;
-      std::fprintf(stderr, "\r%d/%d frames, %.1f fps, ETA %d:%02d   ", f + 1 - first, end - first, fps,
-                   static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
+      std::fprintf(stderr, "\r%d/%d frames, %.1f fps, ETA %d:%02d   ", f + 1 - first, end - first,
+                   fps, static_cast<int>(eta) / 60, static_cast<int>(eta) % 60);
     }
   }
   if (tty) std::fprintf(stderr, "\n");
@@ -225,7 +249,8 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - run_start).count();
   summary.fps = summary.wall_seconds > 0 ? summary.frames_total / summary.wall_seconds : 0.0;
   summary.run_json = (fs::path(options.out_dir) / "run.json").string();
-  writeTextFile(summary.run_json, summaryJson(pipeline, *dataset, options, summary, first, end).dump(2) + "\n");
+  writeTextFile(summary.run_json,
+                summaryJson(pipeline, *dataset, options, summary, first, end).dump(2) + "\n");
   writeSinks(options.sinks, options.out_dir, summary);
   return summary;
 }

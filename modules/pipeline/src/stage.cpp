@@ -7,13 +7,18 @@ namespace voxcap {
 const Payload& FrameContext::get(PayloadType type) const {
   const auto it = latest.find(type);
   if (it == latest.end())
-    throw Error(std::string("no ") + payloadTypeName(type) + " for this frame: no earlier stage gave one");
+    throw Error(std::string("no ") + payloadTypeName(type) +
+                " for this frame: no earlier stage gave one");
   return it->second;
 }
 
-const SilhouetteSet& FrameContext::silhouettes() const { return std::get<SilhouetteSet>(get(PayloadType::SilhouetteSet)); }
+const SilhouetteSet& FrameContext::silhouettes() const {
+  return std::get<SilhouetteSet>(get(PayloadType::SilhouetteSet));
+}
 
-const CloudPayload& FrameContext::cloud() const { return std::get<CloudPayload>(get(PayloadType::Cloud)); }
+const CloudPayload& FrameContext::cloud() const {
+  return std::get<CloudPayload>(get(PayloadType::Cloud));
+}
 
 void Stage::initialize(const StageContext& context) {
   checkOptions();
@@ -26,8 +31,8 @@ Payload Stage::process(const Payload& input, FrameContext& frame) {
                 payloadTypeName(payloadType(input)));
   Payload out = run(input, frame);
   if (payloadType(out) != outputType())
-    throw Error("stage '" + type_ + "' gave a " + payloadTypeName(payloadType(out)) + " but declares " +
-                payloadTypeName(outputType()));
+    throw Error("stage '" + type_ + "' gave a " + payloadTypeName(payloadType(out)) +
+                " but declares " + payloadTypeName(outputType()));
   return out;
 }
 

@@ -24,8 +24,8 @@ double niceTickStep(double range, int target) {
 LinePlot::LinePlot(std::string title, std::string x_label, std::string y_label)
     : title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {}
 
-void LinePlot::addLine(const std::vector<double>& x, const std::vector<double>& y, const cv::Scalar& bgr,
-                       const std::string& label) {
+void LinePlot::addLine(const std::vector<double>& x, const std::vector<double>& y,
+                       const cv::Scalar& bgr, const std::string& label) {
   lines_.push_back({x, y, bgr, label});
 }
 
@@ -43,8 +43,10 @@ void LinePlot::addHorizontal(double y, const cv::Scalar& bgr, const std::string&
 namespace {
 std::string fmt(double v) {
   char buf[32];
-  if (std::fabs(v) >= 100 || v == std::floor(v)) std::snprintf(buf, sizeof(buf), "%.0f", v);
-  else std::snprintf(buf, sizeof(buf), "%.2g", v);
+  if (std::fabs(v) >= 100 || v == std::floor(v))
+    std::snprintf(buf, sizeof(buf), "%.0f", v);
+  else
+    std::snprintf(buf, sizeof(buf), "%.2g", v);
   return buf;
 }
 }  // namespace
@@ -77,8 +79,12 @@ cv::Mat LinePlot::render(int width, int height) const {
   if (!finite(ymax) || ymax <= ymin) ymax = ymin + 1;
   ymax *= 1.08;
 
-  auto px = [&](double x) { return area.x + static_cast<int>((x - xmin) / (xmax - xmin) * area.width); };
-  auto py = [&](double y) { return area.y + area.height - static_cast<int>((y - ymin) / (ymax - ymin) * area.height); };
+  auto px = [&](double x) {
+    return area.x + static_cast<int>((x - xmin) / (xmax - xmin) * area.width);
+  };
+  auto py = [&](double y) {
+    return area.y + area.height - static_cast<int>((y - ymin) / (ymax - ymin) * area.height);
+  };
 
   // Grid and ticks.
   const double ystep = niceTickStep(ymax - ymin);
@@ -89,8 +95,10 @@ cv::Mat LinePlot::render(int width, int height) const {
   if (bars_.empty()) {
     const double xstep = niceTickStep(xmax - xmin);
     for (double x = std::ceil(xmin / xstep) * xstep; x <= xmax; x += xstep) {
-      cv::line(img, {px(x), area.y + area.height}, {px(x), area.y + area.height + 4}, cv::Scalar(0, 0, 0), 1);
-      cv::putText(img, fmt(x), {px(x) - 10, area.y + area.height + 18}, font, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+      cv::line(img, {px(x), area.y + area.height}, {px(x), area.y + area.height + 4},
+               cv::Scalar(0, 0, 0), 1);
+      cv::putText(img, fmt(x), {px(x) - 10, area.y + area.height + 18}, font, 0.4,
+                  cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
     }
   }
   cv::rectangle(img, area, cv::Scalar(0, 0, 0), 1);
@@ -101,7 +109,8 @@ cv::Mat LinePlot::render(int width, int height) const {
     const int x0 = px(i - 0.35), x1 = px(i + 0.35);
     cv::rectangle(img, cv::Point(x0, py(bars_[i])), cv::Point(x1, py(0)), bar_colour_, cv::FILLED);
     if (i < bar_names_.size()) {
-      cv::putText(img, bar_names_[i], {x0 - 4, area.y + area.height + 16 + 14 * static_cast<int>(i % 3)}, font, 0.35,
+      cv::putText(img, bar_names_[i],
+                  {x0 - 4, area.y + area.height + 16 + 14 * static_cast<int>(i % 3)}, font, 0.35,
                   cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     }
   }
@@ -117,11 +126,15 @@ cv::Mat LinePlot::render(int width, int height) const {
       }
       pts.emplace_back(px(s.x[i]), py(s.y[i]));
     }
-    if (pts.size() > 1) cv::polylines(img, pts, false, s.colour, 1, cv::LINE_AA);
-    else if (pts.size() == 1) cv::circle(img, pts[0], 2, s.colour, cv::FILLED);
+    if (pts.size() > 1)
+      cv::polylines(img, pts, false, s.colour, 1, cv::LINE_AA);
+    else if (pts.size() == 1)
+      cv::circle(img, pts[0], 2, s.colour, cv::FILLED);
     if (!s.label.empty()) {
-      cv::line(img, {area.x + area.width - 190, legend_y - 4}, {area.x + area.width - 165, legend_y - 4}, s.colour, 2);
-      cv::putText(img, s.label, {area.x + area.width - 160, legend_y}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::line(img, {area.x + area.width - 190, legend_y - 4},
+               {area.x + area.width - 165, legend_y - 4}, s.colour, 2);
+      cv::putText(img, s.label, {area.x + area.width - 160, legend_y}, font, 0.45,
+                  cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
       legend_y += 18;
     }
   }
@@ -131,14 +144,16 @@ cv::Mat LinePlot::render(int width, int height) const {
   }
   // Titles.
   cv::putText(img, title_, {left + 110, 22}, font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, x_label_, {area.x + area.width / 2 - 40, height - 12}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, x_label_, {area.x + area.width / 2 - 40, height - 12}, font, 0.5,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(img, y_label_, {5, top - 8}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return img;
 }
 
 void LinePlot::savePng(const std::string& path, int width, int height) const {
   AtomicFile file(path);
-  if (!cv::imwrite(file.tempPath(), render(width, height))) throw fileError(path, "cannot be written");
+  if (!cv::imwrite(file.tempPath(), render(width, height)))
+    throw fileError(path, "cannot be written");
   file.commit();
 }
 

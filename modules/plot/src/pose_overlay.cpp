@@ -11,15 +11,21 @@ cv::Scalar sideColour(Joint j) {
   return isLeft(j) ? cv::Scalar(0, 220, 0) : cv::Scalar(255, 90, 0);
 }
 
-cv::Point pixel(const Eigen::Vector2d& p) { return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))}; }
+cv::Point pixel(const Eigen::Vector2d& p) {
+  return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
+}
 
 }  // namespace
 
-cv::Mat drawPoseOverlay(const Camera& camera, const cv::Mat& background, const Skeleton& pose, const BodyModel* model) {
+cv::Mat drawPoseOverlay(const Camera& camera, const cv::Mat& background, const Skeleton& pose,
+                        const BodyModel* model) {
   cv::Mat img;
-  if (background.empty()) img = cv::Mat::zeros(camera.height, camera.width, CV_8UC3);
-  else if (background.channels() == 1) cv::cvtColor(background / 3, img, cv::COLOR_GRAY2BGR);
-  else img = background.clone();
+  if (background.empty())
+    img = cv::Mat::zeros(camera.height, camera.width, CV_8UC3);
+  else if (background.channels() == 1)
+    cv::cvtColor(background / 3, img, cv::COLOR_GRAY2BGR);
+  else
+    img = background.clone();
   if (pose.empty()) return img;
 
   if (model && pose.complete()) {
@@ -50,7 +56,8 @@ cv::Mat drawPoseOverlay(const Camera& camera, const cv::Mat& background, const S
   for (int j = 0; j < kNumJoints; ++j) {
     const Joint joint = static_cast<Joint>(j);
     if (!pose.has(joint) || camera.toCamera(pose[joint]).z() <= 0) continue;
-    if (const auto a = camera.project(pose[joint])) cv::circle(img, pixel(*a), 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
+    if (const auto a = camera.project(pose[joint]))
+      cv::circle(img, pixel(*a), 3, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
   }
   return img;
 }

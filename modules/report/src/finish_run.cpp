@@ -38,15 +38,20 @@ FinishedRun finishRun(const Dataset& dataset, const RunSummary& summary, const s
   ReportInputs in;
   if (has_pose) {
     try {
-      const std::vector<int> frames = options.all_overlays ? std::vector<int>{} : sampleFrames(summary.poses, options.report_frames);
+      const std::vector<int> frames = options.all_overlays
+                                          ? std::vector<int>{}
+                                          : sampleFrames(summary.poses, options.report_frames);
       if (options.all_overlays || !frames.empty())
-        done.overlays = writeOverlays(dataset, summary.poses, (fs::path(out_dir) / "overlays").string(), frames, options.all_overlays);
+        done.overlays =
+            writeOverlays(dataset, summary.poses, (fs::path(out_dir) / "overlays").string(), frames,
+                          options.all_overlays);
       // The report shows the sampled frames, from every camera.
       const std::vector<int> shown = sampleFrames(summary.poses, options.report_frames);
       for (const std::string& png : done.overlays.pngs) {
         const fs::path p(png);
         for (int f : shown)
-          if (p.filename() == frameFileName(f)) in.overlay_images.push_back(fs::relative(p, out_dir).string());
+          if (p.filename() == frameFileName(f))
+            in.overlay_images.push_back(fs::relative(p, out_dir).string());
       }
     } catch (const std::exception& e) {
       spdlog::warn("overlays skipped: {}", e.what());

@@ -31,7 +31,8 @@ OverlayOutputs writeOverlays(const Dataset& dataset, const PoseTrack& track, con
   const Rig& rig = dataset.rig();
   std::vector<const PoseRecord*> chosen;
   for (const PoseRecord& r : track.frames)
-    if (frames.empty() || std::find(frames.begin(), frames.end(), r.frame) != frames.end()) chosen.push_back(&r);
+    if (frames.empty() || std::find(frames.begin(), frames.end(), r.frame) != frames.end())
+      chosen.push_back(&r);
   std::vector<cv::VideoWriter> writers(rig.cameras.size());
   for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
     fs::create_directories(fs::path(dir) / rig.cameras[c].name);
@@ -46,7 +47,9 @@ OverlayOutputs writeOverlays(const Dataset& dataset, const PoseTrack& track, con
       fs::remove(mp4);
       out.videos.push_back(avi);
     } else {
-      spdlog::warn("overlays: OpenCV cannot write a video here (neither MP4 nor MJPEG AVI); PNG frames only");
+      spdlog::warn(
+          "overlays: OpenCV cannot write a video here (neither MP4 nor MJPEG AVI); PNG frames "
+          "only");
     }
   }
   for (const PoseRecord* r : chosen) {
@@ -54,11 +57,17 @@ OverlayOutputs writeOverlays(const Dataset& dataset, const PoseTrack& track, con
     for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
       const int ci = static_cast<int>(c);
       const cv::Mat& bg = !set.image(ci).empty() ? set.image(ci) : set.silhouette(ci);
-      if (bg.empty()) spdlog::warn("overlays: frame {}: camera {} has no image or silhouette; drawn on black", r->frame, rig.cameras[c].name);
-      const cv::Mat img = drawPoseOverlay(rig.cameras[c], bg, r->pose, r->model ? &*r->model : nullptr);
-      const std::string path = (fs::path(dir) / rig.cameras[c].name / frameFileName(r->frame)).string();
-      if (cv::imwrite(path, img)) out.pngs.push_back(path);
-      else spdlog::warn("overlays: {} could not be written", path);
+      if (bg.empty())
+        spdlog::warn("overlays: frame {}: camera {} has no image or silhouette; drawn on black",
+                     r->frame, rig.cameras[c].name);
+      const cv::Mat img =
+          drawPoseOverlay(rig.cameras[c], bg, r->pose, r->model ? &*r->model : nullptr);
+      const std::string path =
+          (fs::path(dir) / rig.cameras[c].name / frameFileName(r->frame)).string();
+      if (cv::imwrite(path, img))
+        out.pngs.push_back(path);
+      else
+        spdlog::warn("overlays: {} could not be written", path);
       if (writers[c].isOpened()) writers[c].write(img);
     }
   }

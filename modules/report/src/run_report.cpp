@@ -15,11 +15,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -33,8 +42,8 @@ std::string number(double v, const char* fmt = "%.1f") {
 }
 
 std::string figure(const std::string& src, const std::string& caption) {
-  return "<figure><img src=\"" + escape(src) + "\" alt=\"" + escape(caption) + "\"><figcaption>" + escape(caption) +
-         "</figcaption></figure>\n";
+  return "<figure><img src=\"" + escape(src) + "\" alt=\"" + escape(caption) + "\"><figcaption>" +
+         escape(caption) + "</figcaption></figure>\n";
 }
 
 std::string row(const std::vector<std::string>& cells, const char* tag = "td") {
@@ -67,16 +76,17 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
   std::string overrides;
   for (const std::string& o : in.overrides) overrides += escape(o) + " ";
   h += row({"overrides", overrides.empty() ? "none" : overrides});
-  h += row({"frames", std::to_string(s.frames_total) + " (" + std::to_string(s.frames_ok) + " ok, " +
-                          std::to_string(s.frames_failed) + " failed, " + std::to_string(s.camera_frames_missing) +
-                          " camera frames missing)"});
-  h += row({"end to end", number(s.fps) + " frames per second (" + number(s.wall_seconds, "%.2f") + " s)"});
+  h += row({"frames", std::to_string(s.frames_total) + " (" + std::to_string(s.frames_ok) +
+                          " ok, " + std::to_string(s.frames_failed) + " failed, " +
+                          std::to_string(s.camera_frames_missing) + " camera frames missing)"});
+  h += row({"end to end",
+            number(s.fps) + " frames per second (" + number(s.wall_seconds, "%.2f") + " s)"});
   h += "</table>\n<pre>" + escape(in.pipeline_text) + "</pre>\n";
 
   h += "<h2>Timing</h2>\n<table>\n" + row({"stage", "mean ms", "max ms", "frames", "failed"}, "th");
   for (const StageStats& st : s.stages)
-    h += row({escape(st.type), number(st.meanMs(), "%.2f"), number(st.max_ms, "%.2f"), std::to_string(st.frames_processed),
-              std::to_string(st.frames_failed)});
+    h += row({escape(st.type), number(st.meanMs(), "%.2f"), number(st.max_ms, "%.2f"),
+              std::to_string(st.frames_processed), std::to_string(st.frames_failed)});
   h += "</table>\n";
   for (const std::string& p : s.outputs)
     if (fs::path(p).extension() == ".png")
@@ -85,13 +95,15 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
   h += "<h2>Accuracy</h2>\n";
   if (in.eval && in.eval->frames_evaluated > 0) {
     const EvalResult& e = *in.eval;
-    h += "<p>Eq. (7), mean Euclidean joint error against the dataset's ground truth.</p>\n<table>\n";
+    h +=
+        "<p>Eq. (7), mean Euclidean joint error against the dataset's ground truth.</p>\n<table>\n";
     h += row({"mean", number(e.mean_mm) + " mm"}) + row({"median", number(e.median_mm) + " mm"}) +
          row({"p95", number(e.p95_mm) + " mm"}) + row({"max", number(e.max_mm) + " mm"}) +
          row({"frames evaluated", std::to_string(e.frames_evaluated)}) +
          row({"frames missing", std::to_string(e.frames_missing)});
     h += "</table>\n<table>\n" + row({"joint", "mean mm"}, "th");
-    for (int j = 0; j < kNumJoints; ++j) h += row({jointName(static_cast<Joint>(j)), number(e.joint_mean_mm[j])});
+    for (int j = 0; j < kNumJoints; ++j)
+      h += row({jointName(static_cast<Joint>(j)), number(e.joint_mean_mm[j])});
     h += "</table>\n";
     h += figure("eval/error_over_frames.png", "error over frames (Eq. 7)");
     h += figure("eval/per_joint.png", "mean error per joint");
@@ -107,9 +119,12 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
 
   h += "<h2>Outputs</h2>\n<ul>\n";
   for (const std::string& p : {s.joints_csv, s.run_json})
-    if (!p.empty()) h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" + escape(fs::path(p).filename().string()) + "</a></li>\n";
+    if (!p.empty())
+      h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" +
+           escape(fs::path(p).filename().string()) + "</a></li>\n";
   for (const std::string& p : s.outputs)
-    h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" + escape(fs::path(p).filename().string()) + "</a></li>\n";
+    h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" +
+         escape(fs::path(p).filename().string()) + "</a></li>\n";
   h += "</ul>\n";
   h += R"(<script>
 window.addEventListener('load', function () {

@@ -36,10 +36,12 @@ std::vector<int> medianFrameIndices(int frame_count, int count, int stride) {
   return out;
 }
 
-cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background, const ForegroundOptions& o,
-                           cv::Mat* shadows) {
+cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
+                           const ForegroundOptions& o, cv::Mat* shadows) {
   if (image.type() != CV_8UC3 || background.type() != CV_8UC3 || image.size() != background.size())
-    throw Error("background subtraction: the frame and its background must be 8-bit colour images of one size");
+    throw Error(
+        "background subtraction: the frame and its background must be 8-bit colour images of one "
+        "size");
   cv::Mat fg(image.size(), CV_8UC1, cv::Scalar(0));
   if (shadows) shadows->create(image.size(), CV_8UC1), shadows->setTo(0);
   const double t2 = o.threshold * o.threshold;
@@ -59,7 +61,8 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background, cons
       }
       if (d2 <= t2) continue;
       if (o.suppress_shadows && bb > 0 && is > 0) {
-        const double brightness = ib / bb;  // the scale that best maps the background onto the pixel
+        const double brightness =
+            ib / bb;  // the scale that best maps the background onto the pixel
         double chroma2 = 0;
         for (int k = 0; k < 3; ++k) {
           const double c = in[x][k] / is - bg[x][k] / bs;

@@ -10,16 +10,20 @@
 namespace voxcap {
 
 void CameraGate::declareOptions(Options& options) {
-  options.add("min_cameras", "fail the frame when fewer cameras than this have a silhouette", &min_cameras_, 1);
+  options.add("min_cameras", "fail the frame when fewer cameras than this have a silhouette",
+              &min_cameras_, 1);
   options.add("dark_fraction",
-              "leave out a camera whose mask has under this fraction of the median foreground of the cameras "
+              "leave out a camera whose mask has under this fraction of the median foreground of "
+              "the cameras "
               "that see the subject (a camera gone dark); 0: never",
               &fraction_, 0.05);
 }
 
 std::optional<std::pair<std::string, std::string>> CameraGate::problem() const {
-  if (min_cameras_ < 1) return std::make_pair(std::string("min_cameras"), std::string("must be at least 1"));
-  if (!(fraction_ >= 0 && fraction_ < 1)) return std::make_pair(std::string("dark_fraction"), std::string("must be in [0, 1)"));
+  if (min_cameras_ < 1)
+    return std::make_pair(std::string("min_cameras"), std::string("must be at least 1"));
+  if (!(fraction_ >= 0 && fraction_ < 1))
+    return std::make_pair(std::string("dark_fraction"), std::string("must be in [0, 1)"));
   return std::nullopt;
 }
 
@@ -47,8 +51,10 @@ void CameraGate::apply(SilhouetteSet& set) {
         if (counts[c] < 0) continue;
         const bool dark = counts[c] < limit;
         if (dark != dark_[c])
-          spdlog::warn("{}: frame {}: camera {} {}", stage_, set.frame, c < names_.size() ? names_[c] : std::to_string(c + 1),
-                       dark ? "has gone dark (next to no foreground while the others see the subject); left out until it recovers"
+          spdlog::warn("{}: frame {}: camera {} {}", stage_, set.frame,
+                       c < names_.size() ? names_[c] : std::to_string(c + 1),
+                       dark ? "has gone dark (next to no foreground while the others see the "
+                              "subject); left out until it recovers"
                             : "sees the subject again");
         dark_[c] = dark;
         if (dark) set.masks[c].release();
@@ -56,7 +62,8 @@ void CameraGate::apply(SilhouetteSet& set) {
     }
   }
   if (set.available() < min_cameras_)
-    throw Error("only " + std::to_string(set.available()) + " of " + std::to_string(set.masks.size()) +
+    throw Error("only " + std::to_string(set.available()) + " of " +
+                std::to_string(set.masks.size()) +
                 " cameras have a silhouette (min_cameras = " + std::to_string(min_cameras_) + ")");
 }
 

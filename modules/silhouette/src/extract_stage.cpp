@@ -13,23 +13,33 @@ namespace fs = std::filesystem;
 namespace voxcap {
 
 void SilhouetteExtractStage::declareOptions(Options& o) {
-  o.add("method", "background model: static (background image), mog2 or knn (OpenCV, adaptive)", &method_, "static");
+  o.add("method", "background model: static (background image), mog2 or knn (OpenCV, adaptive)",
+        &method_, "static");
   o.add("background",
-        "where the background comes from: auto (background.png, else a median of frames), file (background.png "
+        "where the background comes from: auto (background.png, else a median of frames), file "
+        "(background.png "
         "only) or median",
         &background_, "auto");
   o.add("median_frames", "frames in a median background", &median_frames_, 25);
   o.add("median_stride", "frames between two frames of a median background", &median_stride_, 10);
-  o.add("threshold", "colour distance (0..441) above which a pixel is foreground (static)", &threshold_, 30.0);
+  o.add("threshold", "colour distance (0..441) above which a pixel is foreground (static)",
+        &threshold_, 30.0);
   o.add("shadows", "suppress cast shadows (chromaticity test)", &shadows_, true);
-  o.add("shadow_min_brightness", "a shadow keeps at least this fraction of the background's brightness", &shadow_min_, 0.35);
+  o.add("shadow_min_brightness",
+        "a shadow keeps at least this fraction of the background's brightness", &shadow_min_, 0.35);
   o.add("shadow_max_brightness", "...and at most this fraction", &shadow_max_, 0.92);
-  o.add("shadow_max_chroma", "a shadow's normalised rgb differs from the background's by under this", &shadow_chroma_, 0.035);
+  o.add("shadow_max_chroma",
+        "a shadow's normalised rgb differs from the background's by under this", &shadow_chroma_,
+        0.035);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
-  o.add("max_components", "keep at most this many connected components (0: all)", &max_components_, 1);
-  o.add("min_component_fraction", "a kept component has at least this fraction of the largest's area", &min_component_fraction_, 0.1);
-  o.add("max_hole_fraction", "fill holes under this fraction of the silhouette's area (0: none)", &max_hole_fraction_, 0.001);
+  o.add("max_components", "keep at most this many connected components (0: all)", &max_components_,
+        1);
+  o.add("min_component_fraction",
+        "a kept component has at least this fraction of the largest's area",
+        &min_component_fraction_, 0.1);
+  o.add("max_hole_fraction", "fill holes under this fraction of the silhouette's area (0: none)",
+        &max_hole_fraction_, 0.001);
   o.add("history", "frames of history of the mog2 / knn models", &history_, 300);
   cameras_.declareOptions(o);
 }
@@ -46,12 +56,16 @@ void SilhouetteExtractStage::checkOptions() const {
   if (median_stride_ < 1) throw optionError("median_stride", "must be at least 1");
   if (!(threshold_ > 0 && threshold_ < 442)) throw optionError("threshold", "must be in (0, 442)");
   if (!(shadow_min_ >= 0 && shadow_min_ < shadow_max_ && shadow_max_ <= 1))
-    throw optionError("shadow_min_brightness", "needs 0 <= shadow_min_brightness < shadow_max_brightness <= 1");
+    throw optionError("shadow_min_brightness",
+                      "needs 0 <= shadow_min_brightness < shadow_max_brightness <= 1");
   requireNonNegative("shadow_max_chroma", shadow_chroma_);
-  if (open_px_ < 0 || close_px_ < 0) throw optionError(open_px_ < 0 ? "open_px" : "close_px", "must not be negative");
+  if (open_px_ < 0 || close_px_ < 0)
+    throw optionError(open_px_ < 0 ? "open_px" : "close_px", "must not be negative");
   if (max_components_ < 0) throw optionError("max_components", "must not be negative");
-  if (!(min_component_fraction_ >= 0 && min_component_fraction_ <= 1)) throw optionError("min_component_fraction", "must be in [0, 1]");
-  if (!(max_hole_fraction_ >= 0 && max_hole_fraction_ <= 1)) throw optionError("max_hole_fraction", "must be in [0, 1]");
+  if (!(min_component_fraction_ >= 0 && min_component_fraction_ <= 1))
+    throw optionError("min_component_fraction", "must be in [0, 1]");
+  if (!(max_hole_fraction_ >= 0 && max_hole_fraction_ <= 1))
+    throw optionError("max_hole_fraction", "must be in [0, 1]");
   if (history_ < 1) throw optionError("history", "must be at least 1");
   if (const auto p = cameras_.problem()) throw optionError(p->first, p->second);
 }
@@ -84,8 +98,10 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
     cv::Mat background = background_ == "median" ? cv::Mat() : dataset->background(c);
     if (background.empty() && background_ == "file")
       throw fileError((fs::path(context.dataset_dir) / name / "background.png").string(),
-                      "not found (silhouette.extract has background: file; use auto or median to build one from the frames)");
-    if (background.empty() && (options.method == ExtractMethod::Static || background_ == "median")) {
+                      "not found (silhouette.extract has background: file; use auto or median to "
+                      "build one from the frames)");
+    if (background.empty() &&
+        (options.method == ExtractMethod::Static || background_ == "median")) {
       std::vector<cv::Mat> frames;
       for (int f : medianFrameIndices(dataset->frameCount(), median_frames_, median_stride_)) {
         std::string problem;
@@ -93,10 +109,13 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
         if (!img.empty()) frames.push_back(img);
       }
       if (frames.empty())
-        throw Error("silhouette.extract: camera " + name + " has no background.png and no colour frames in " +
-                    (fs::path(context.dataset_dir) / name / "image").string() + " to build one from");
+        throw Error("silhouette.extract: camera " + name +
+                    " has no background.png and no colour frames in " +
+                    (fs::path(context.dataset_dir) / name / "image").string() +
+                    " to build one from");
       background = medianBackground(frames);
-      spdlog::info("silhouette.extract: camera {}: background is the median of {} frames", name, frames.size());
+      spdlog::info("silhouette.extract: camera {}: background is the median of {} frames", name,
+                   frames.size());
     }
     if (!dumpDir().empty() && !background.empty()) {
       fs::create_directories(dumpDir());

@@ -33,10 +33,12 @@ SilhouetteExtractor::SilhouetteExtractor(const ExtractorOptions& options, const 
       if (background_.empty()) throw Error("the static silhouette model needs a background image");
       return;
     case ExtractMethod::Mog2:
-      adaptive_ = cv::createBackgroundSubtractorMOG2(options_.history, 16.0, options_.foreground.suppress_shadows);
+      adaptive_ = cv::createBackgroundSubtractorMOG2(options_.history, 16.0,
+                                                     options_.foreground.suppress_shadows);
       break;
     case ExtractMethod::Knn:
-      adaptive_ = cv::createBackgroundSubtractorKNN(options_.history, 400.0, options_.foreground.suppress_shadows);
+      adaptive_ = cv::createBackgroundSubtractorKNN(options_.history, 400.0,
+                                                    options_.foreground.suppress_shadows);
       break;
   }
   if (!background_.empty()) {
@@ -62,8 +64,9 @@ cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
     cv::threshold(raw, raw, 200, 255, cv::THRESH_BINARY);  // MOG2 / KNN mark shadows 127
   } else {
     if (bgr.size() != background_.size())
-      throw Error("frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " but its background is " +
-                  std::to_string(background_.cols) + "x" + std::to_string(background_.rows));
+      throw Error("frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                  " but its background is " + std::to_string(background_.cols) + "x" +
+                  std::to_string(background_.rows));
     raw = subtractBackground(bgr, background_, options_.foreground);
   }
   return cleanMask(raw, options_.cleanup);

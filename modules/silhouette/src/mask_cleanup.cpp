@@ -8,7 +8,9 @@
 namespace voxcap {
 namespace {
 
-cv::Mat disk(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)); }
+cv::Mat disk(int radius) {
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+}
 
 void keepLargestComponents(cv::Mat& mask, int max_components, double min_fraction) {
   cv::Mat labels, stats, centroids;
@@ -16,8 +18,9 @@ void keepLargestComponents(cv::Mat& mask, int max_components, double min_fractio
   if (n <= 2 && max_components != 0) return;  // background plus at most one component
   std::vector<int> order(n - 1);
   std::iota(order.begin(), order.end(), 1);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA); });
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
+  });
   std::vector<uchar> keep(n, 0);
   const int largest = order.empty() ? 0 : stats.at<int>(order[0], cv::CC_STAT_AREA);
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -60,8 +63,8 @@ cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& o) {
   cv::threshold(raw, mask, 0, 255, cv::THRESH_BINARY);
   if (o.open_radius_px > 0) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, disk(o.open_radius_px));
   if (o.close_radius_px > 0)
-    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, disk(o.close_radius_px), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
-                     cv::Scalar(0));
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, disk(o.close_radius_px), cv::Point(-1, -1), 1,
+                     cv::BORDER_CONSTANT, cv::Scalar(0));
   keepLargestComponents(mask, o.max_components, o.min_component_fraction);
   if (o.max_hole_fraction > 0) fillSmallHoles(mask, o.max_hole_fraction);
   return mask;

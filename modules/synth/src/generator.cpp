@@ -44,13 +44,18 @@ cv::Mat background(int w, int h, unsigned seed) {
 
 cv::Vec3f clothing(int part) {
   switch (static_cast<BodyPart>(part)) {
-    case BodyPart::Head: return {120, 150, 205};  // skin (BGR)
-    case BodyPart::Torso: return {170, 90, 40};
+    case BodyPart::Head:
+      return {120, 150, 205};  // skin (BGR)
+    case BodyPart::Torso:
+      return {170, 90, 40};
     case BodyPart::LUpperArm:
-    case BodyPart::RUpperArm: return {160, 85, 40};
+    case BodyPart::RUpperArm:
+      return {160, 85, 40};
     case BodyPart::LLowerArm:
-    case BodyPart::RLowerArm: return {115, 145, 200};
-    default: return {60, 50, 45};  // trousers
+    case BodyPart::RLowerArm:
+      return {115, 145, 200};
+    default:
+      return {60, 50, 45};  // trousers
   }
 }
 
@@ -62,7 +67,9 @@ Motion loadSynthMotion(const SynthOptions& opt, double fps, double height) {
     return builtinMotion(opt.motion.substr(8), opt.frames, fps, height);
   }
   if (!fs::exists(opt.motion))
-    throw fileError(opt.motion, "motion file not found (use builtin:<walk|jog|balance|gestures|combo> or a .bvh file)");
+    throw fileError(
+        opt.motion,
+        "motion file not found (use builtin:<walk|jog|balance|gestures|combo> or a .bvh file)");
   BvhImportOptions import;
   import.fps = fps;
   Motion m = motionFromBvh(readBvh(opt.motion), import);
@@ -85,10 +92,12 @@ Eigen::Vector3d floorAndCentreShift(const std::vector<Skeleton>& poses, double a
     ankle_z.push_back(std::min(s[Joint::LAnkle].z(), s[Joint::RAnkle].z()));
   }
   std::sort(ankle_z.begin(), ankle_z.end());
-  return {-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, ankle_height - ankle_z[ankle_z.size() / 50]};
+  return {-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2,
+          ankle_height - ankle_z[ankle_z.size() / 50]};
 }
 
-SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(int, int)>& progress) {
+SynthSummary generateDataset(const SynthOptions& opt,
+                             const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.out.empty()) throw Error("no output folder given (--out DIR)");
   const NoisePreset noise = parseNoisePreset(opt.noise);
@@ -107,8 +116,10 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
     fs::create_directories(fs::path(opt.out) / cam.name / "silhouette");
     if (opt.images) {
       fs::create_directories(fs::path(opt.out) / cam.name / "image");
-      backgrounds.push_back(background(cam.width, cam.height, opt.seed * 7919u + static_cast<unsigned>(c)));
-      writeImageFile((fs::path(opt.out) / cam.name / "background.png").string(), backgrounds.back());
+      backgrounds.push_back(
+          background(cam.width, cam.height, opt.seed * 7919u + static_cast<unsigned>(c)));
+      writeImageFile((fs::path(opt.out) / cam.name / "background.png").string(),
+                     backgrounds.back());
     }
   }
 
@@ -116,7 +127,8 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
   summary.cameras = static_cast<int>(rig.cameras.size());
   JointsCsvWriter truth((fs::path(opt.out) / "joints.csv").string());
   std::mt19937 rng(opt.seed);
-  std::mt19937 image_rng(opt.seed * 2654435761u + 17u);  // its own stream: masks do not change with --images
+  std::mt19937 image_rng(opt.seed * 2654435761u +
+                         17u);  // its own stream: masks do not change with --images
   const int chunk_camera = static_cast<int>(opt.seed % rig.cameras.size());
   cv::Mat mask, part_labels, shade;
   for (int f = 0; f < frame_count; ++f) {
@@ -125,10 +137,13 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
       const Camera& cam = rig.cameras[c];
       subject->render(c, mask, opt.images ? &part_labels : nullptr, opt.images ? &shade : nullptr);
       NoiseHints hints;
-      for (Joint j : {Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist, Joint::LKnee, Joint::RKnee})
-        if (auto p = cam.project(pose[j])) hints.limb_points.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
+      for (Joint j :
+           {Joint::LElbow, Joint::RElbow, Joint::LWrist, Joint::RWrist, Joint::LKnee, Joint::RKnee})
+        if (auto p = cam.project(pose[j]))
+          hints.limb_points.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
       for (Joint j : {Joint::LAnkle, Joint::RAnkle})
-        if (auto p = cam.project({pose[j].x(), pose[j].y(), 0.0})) hints.feet.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
+        if (auto p = cam.project({pose[j].x(), pose[j].y(), 0.0}))
+          hints.feet.emplace_back(static_cast<float>(p->x()), static_cast<float>(p->y()));
       const double dist = (cam.toCamera(pose[Joint::Pelvis])).z();
       hints.scale_px = static_cast<float>(cam.K(0, 0) * 0.1 / std::max(dist, 0.5));
       if (opt.images) {
@@ -138,7 +153,8 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
             if (!mask.at<uchar>(y, x)) continue;
             const cv::Vec3f base = clothing(part_labels.at<uchar>(y, x));
             const float s = 0.35f + 0.65f * shade.at<float>(y, x);
-            img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(base[0] * s), cv::saturate_cast<uchar>(base[1] * s),
+            img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(base[0] * s),
+                                                cv::saturate_cast<uchar>(base[1] * s),
                                                 cv::saturate_cast<uchar>(base[2] * s));
           }
         applyImageNoise(noise, img, mask, hints, image_rng);
@@ -148,7 +164,8 @@ SynthSummary generateDataset(const SynthOptions& opt, const std::function<void(i
         ++summary.camera_frames_dropped;
         continue;
       }
-      writeImageFile((fs::path(opt.out) / cam.name / "silhouette" / frameFileName(f)).string(), mask);
+      writeImageFile((fs::path(opt.out) / cam.name / "silhouette" / frameFileName(f)).string(),
+                     mask);
     }
     truth.write(f, pose);
     ++summary.frames;

@@ -31,7 +31,8 @@ void placeHeads(const MakeHumanBody& body, RigPose& pose) {
   for (std::size_t b = 0; b < body.bones.size(); ++b) {
     const int p = body.bones[b].parent;
     if (p < 0) continue;
-    pose.head[b] = pose.head[p] + pose.rotation[p] * (body.bones[b].head_rest - body.bones[p].head_rest);
+    pose.head[b] =
+        pose.head[p] + pose.rotation[p] * (body.bones[b].head_rest - body.bones[p].head_rest);
   }
 }
 
@@ -89,14 +90,17 @@ Skeleton rigJoints(const MakeHumanBody& body, const RigPose& pose) {
   Skeleton s;
   auto head = [&](const char* bone) { return pose.head.at(body.boneIndex(bone)); };
   const int h = body.boneIndex("Head");
-  const Eigen::Vector3d head_tail = pose.head[h] + pose.rotation[h] * (body.bones[h].tail_rest - body.bones[h].head_rest);
+  const Eigen::Vector3d head_tail =
+      pose.head[h] + pose.rotation[h] * (body.bones[h].tail_rest - body.bones[h].head_rest);
   s.set(Joint::Head, pose.head[h] + body.head_centre_along * (head_tail - pose.head[h]));
   // Every other joint is the head of one bone.
   static const std::pair<Joint, const char*> at_bone_head[] = {
-      {Joint::Neck, "Neck"},          {Joint::LShoulder, "LeftArm"},    {Joint::RShoulder, "RightArm"},
-      {Joint::LElbow, "LeftForeArm"}, {Joint::RElbow, "RightForeArm"}, {Joint::LWrist, "LeftHand"},
-      {Joint::RWrist, "RightHand"},   {Joint::LHip, "LeftUpLeg"},      {Joint::RHip, "RightUpLeg"},
-      {Joint::LKnee, "LeftLeg"},      {Joint::RKnee, "RightLeg"},      {Joint::LAnkle, "LeftFoot"},
+      {Joint::Neck, "Neck"},           {Joint::LShoulder, "LeftArm"},
+      {Joint::RShoulder, "RightArm"},  {Joint::LElbow, "LeftForeArm"},
+      {Joint::RElbow, "RightForeArm"}, {Joint::LWrist, "LeftHand"},
+      {Joint::RWrist, "RightHand"},    {Joint::LHip, "LeftUpLeg"},
+      {Joint::RHip, "RightUpLeg"},     {Joint::LKnee, "LeftLeg"},
+      {Joint::RKnee, "RightLeg"},      {Joint::LAnkle, "LeftFoot"},
       {Joint::RAnkle, "RightFoot"}};
   for (const auto& [joint, bone] : at_bone_head) s.set(joint, head(bone));
   s.set(Joint::Pelvis, 0.5 * (s[Joint::LHip] + s[Joint::RHip]));
@@ -105,7 +109,9 @@ Skeleton rigJoints(const MakeHumanBody& body, const RigPose& pose) {
 
 RigPose retargetByDirections(const MakeHumanBody& body, const Skeleton& target, double root_scale) {
   const Skeleton rest = rigJoints(body, restPose(body));
-  auto pelvisFrame = [](const Skeleton& s) { return frameOf(s[Joint::LHip] - s[Joint::RHip], s[Joint::Neck] - s[Joint::Pelvis]); };
+  auto pelvisFrame = [](const Skeleton& s) {
+    return frameOf(s[Joint::LHip] - s[Joint::RHip], s[Joint::Neck] - s[Joint::Pelvis]);
+  };
   auto chestFrame = [](const Skeleton& s) {
     return frameOf(s[Joint::LShoulder] - s[Joint::RShoulder], s[Joint::Neck] - s[Joint::Pelvis]);
   };
@@ -118,10 +124,18 @@ RigPose retargetByDirections(const MakeHumanBody& body, const Skeleton& target, 
     const Eigen::Matrix3d parent = p < 0 ? Eigen::Matrix3d::Identity() : pose.rotation[p];
     const DirectionRule rule = directionRule(body.bones[b].name);
     switch (rule.kind) {
-      case DirectionRule::Pelvis: pose.rotation[b] = pelvis; break;
-      case DirectionRule::Chest: pose.rotation[b] = chest; break;
-      case DirectionRule::Spine: pose.rotation[b] = slerp(pelvis, chest, rule.spine_t); break;
-      case DirectionRule::Inherit: pose.rotation[b] = parent; break;
+      case DirectionRule::Pelvis:
+        pose.rotation[b] = pelvis;
+        break;
+      case DirectionRule::Chest:
+        pose.rotation[b] = chest;
+        break;
+      case DirectionRule::Spine:
+        pose.rotation[b] = slerp(pelvis, chest, rule.spine_t);
+        break;
+      case DirectionRule::Inherit:
+        pose.rotation[b] = parent;
+        break;
       case DirectionRule::Segment: {
         const Eigen::Vector3d rest_dir = parent * (rest[rule.to] - rest[rule.from]);
         pose.rotation[b] = rotationBetween(rest_dir, target[rule.to] - target[rule.from]) * parent;
@@ -130,7 +144,8 @@ RigPose retargetByDirections(const MakeHumanBody& body, const Skeleton& target, 
     }
   }
   const int root = 0;  // the Hips bone: the only one without a parent
-  pose.head[root] = root_scale * target[Joint::Pelvis] - pelvis * (rest[Joint::Pelvis] - body.bones[root].head_rest);
+  pose.head[root] = root_scale * target[Joint::Pelvis] -
+                    pelvis * (rest[Joint::Pelvis] - body.bones[root].head_rest);
   placeHeads(body, pose);
   return pose;
 }
@@ -141,8 +156,8 @@ bool rigNamesMatch(const MakeHumanBody& body, const BvhClip& clip) {
   return true;
 }
 
-RigPose retargetByNames(const MakeHumanBody& body, const BvhClip& clip, int frame, const Eigen::Matrix3d& file_to_world,
-                        double root_scale) {
+RigPose retargetByNames(const MakeHumanBody& body, const BvhClip& clip, int frame,
+                        const Eigen::Matrix3d& file_to_world, double root_scale) {
   const Eigen::Matrix3d axes = file_to_world / file_to_world.col(0).norm();  // the rotation part
   const std::vector<Eigen::Isometry3d> global = clip.globalTransforms(frame);
   RigPose pose = restPose(body);
@@ -169,15 +184,18 @@ RigPose retargetByNames(const MakeHumanBody& body, const BvhClip& clip, int fram
     pose.rotation[b] = axes * global[j].linear() * axes.transpose() * align;
   }
   const int root_joint = clip.jointIndex(clipName(body.bones[0].name));
-  pose.head[0] = root_joint < 0 ? body.bones[0].head_rest
-                                : Eigen::Vector3d(root_scale * (file_to_world * global[root_joint].translation()));
+  pose.head[0] =
+      root_joint < 0
+          ? body.bones[0].head_rest
+          : Eigen::Vector3d(root_scale * (file_to_world * global[root_joint].translation()));
   placeHeads(body, pose);
   return pose;
 }
 
 RigPose blendPoses(const MakeHumanBody& body, const RigPose& a, const RigPose& b, double t) {
   RigPose out = a;
-  for (std::size_t i = 0; i < out.rotation.size(); ++i) out.rotation[i] = slerp(a.rotation[i], b.rotation[i], t);
+  for (std::size_t i = 0; i < out.rotation.size(); ++i)
+    out.rotation[i] = slerp(a.rotation[i], b.rotation[i], t);
   out.head[0] = (1 - t) * a.head[0] + t * b.head[0];
   placeHeads(body, out);
   return out;
@@ -190,7 +208,8 @@ void translate(RigPose& pose, const Eigen::Vector3d& shift) {
 void skin(const MakeHumanBody& body, const RigPose& pose, std::vector<Eigen::Vector3d>& vertices) {
   // Per bone: x' = D x + (h' - D h).
   std::vector<Eigen::Vector3d> offset(body.bones.size());
-  for (std::size_t b = 0; b < body.bones.size(); ++b) offset[b] = pose.head[b] - pose.rotation[b] * body.bones[b].head_rest;
+  for (std::size_t b = 0; b < body.bones.size(); ++b)
+    offset[b] = pose.head[b] - pose.rotation[b] * body.bones[b].head_rest;
   vertices.resize(body.rest_vertices.size());
   for (std::size_t v = 0; v < vertices.size(); ++v) {
     Eigen::Vector3d x = Eigen::Vector3d::Zero();

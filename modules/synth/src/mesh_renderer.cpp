@@ -37,14 +37,17 @@ void MeshRenderer::render(const TriangleMesh& mesh, cv::Mat& mask, cv::Mat* labe
     const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
     if (std::abs(area) < 1e-12) continue;
     const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}) - 0.5)));
-    const int x1 = std::min(w - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}) - 0.5)));
+    const int x1 =
+        std::min(w - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}) - 0.5)));
     const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y(), b.y(), c.y()}) - 0.5)));
-    const int y1 = std::min(h - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}) - 0.5)));
+    const int y1 =
+        std::min(h - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}) - 0.5)));
     if (x0 > x1 || y0 > y1) continue;
     float face_shade = 0;
     if (shade) {
-      const Eigen::Vector3d nrm =
-          (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).normalized();
+      const Eigen::Vector3d nrm = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                                      .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                                      .normalized();
       face_shade = static_cast<float>(std::abs(nrm.dot(l)));
     }
     for (int y = y0; y <= y1; ++y) {

@@ -10,11 +10,12 @@ BodyRenderer::BodyRenderer(const Camera& camera) : camera_(camera), origin_(came
   rays_.resize(static_cast<std::size_t>(camera.width) * camera.height);
   for (int y = 0; y < camera.height; ++y)
     for (int x = 0; x < camera.width; ++x)
-      rays_[static_cast<std::size_t>(y) * camera.width + x] = camera.ray({x + 0.5, y + 0.5}).direction.cast<float>();
+      rays_[static_cast<std::size_t>(y) * camera.width + x] =
+          camera.ray({x + 0.5, y + 0.5}).direction.cast<float>();
 }
 
-void BodyRenderer::render(const std::vector<Ellipsoid>& body, cv::Mat& mask, cv::Mat* labels, cv::Mat* shade,
-                          const Eigen::Vector3d& light) const {
+void BodyRenderer::render(const std::vector<Ellipsoid>& body, cv::Mat& mask, cv::Mat* labels,
+                          cv::Mat* shade, const Eigen::Vector3d& light) const {
   const int w = camera_.width, h = camera_.height;
   mask.create(h, w, CV_8UC1);
   mask.setTo(0);
@@ -29,20 +30,24 @@ void BodyRenderer::render(const std::vector<Ellipsoid>& body, cv::Mat& mask, cv:
     double x0 = w, y0 = h, x1 = -1, y1 = -1;
     bool behind = false;
     for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d corner = e.centre + e.axes * Eigen::Vector3d(c & 1 ? e.radii.x() : -e.radii.x(),
-                                                                          c & 2 ? e.radii.y() : -e.radii.y(),
-                                                                          c & 4 ? e.radii.z() : -e.radii.z());
+      const Eigen::Vector3d corner =
+          e.centre + e.axes * Eigen::Vector3d(c & 1 ? e.radii.x() : -e.radii.x(),
+                                              c & 2 ? e.radii.y() : -e.radii.y(),
+                                              c & 4 ? e.radii.z() : -e.radii.z());
       const auto p = camera_.project(corner);
       if (!p) {
         behind = true;
         break;
       }
-      x0 = std::min(x0, p->x()), y0 = std::min(y0, p->y()), x1 = std::max(x1, p->x()), y1 = std::max(y1, p->y());
+      x0 = std::min(x0, p->x()), y0 = std::min(y0, p->y()), x1 = std::max(x1, p->x()),
+      y1 = std::max(y1, p->y());
     }
     if (behind) x0 = 0, y0 = 0, x1 = w - 1, y1 = h - 1;
     const double mx = 0.1 * (x1 - x0) + 2, my = 0.1 * (y1 - y0) + 2;
-    const int ix0 = std::max(0, static_cast<int>(std::floor(x0 - mx))), iy0 = std::max(0, static_cast<int>(std::floor(y0 - my)));
-    const int ix1 = std::min(w - 1, static_cast<int>(std::ceil(x1 + mx))), iy1 = std::min(h - 1, static_cast<int>(std::ceil(y1 + my)));
+    const int ix0 = std::max(0, static_cast<int>(std::floor(x0 - mx))),
+              iy0 = std::max(0, static_cast<int>(std::floor(y0 - my)));
+    const int ix1 = std::min(w - 1, static_cast<int>(std::ceil(x1 + mx))),
+              iy1 = std::min(h - 1, static_cast<int>(std::ceil(y1 + my)));
     if (ix0 > ix1 || iy0 > iy1) continue;
 
     // In the ellipsoid's unit-sphere coordinates: q + t * M d.

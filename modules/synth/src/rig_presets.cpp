@@ -22,8 +22,9 @@ Rig ring(int n, double radius, double focal, double angle0, bool two_heights) {
   for (int i = 0; i < n; ++i) {
     const double a = angle0 + 2 * M_PI * i / n;
     const double z = two_heights ? (i % 2 ? 2.6 : 1.5) : 2.3;
-    Camera cam = Camera::lookAt("C" + std::to_string(i + 1), {radius * std::cos(a), radius * std::sin(a), z}, {0, 0, 0.95}, focal,
-                        656, 490);
+    Camera cam =
+        Camera::lookAt("C" + std::to_string(i + 1), {radius * std::cos(a), radius * std::sin(a), z},
+                       {0, 0, 0.95}, focal, 656, 490);
     if (i % 2 == 1) cam.dist = {-0.18, 0.08, 0.0006, -0.0004, 0.0};
     // A little decentring of the principal point, as real cameras have.
     cam.K(0, 2) += 3.5 * ((i % 3) - 1);

@@ -14,17 +14,19 @@ namespace voxcap {
 namespace {
 
 double legLength(const Skeleton& s) {
-  return 0.5 * ((s[Joint::LKnee] - s[Joint::LHip]).norm() + (s[Joint::LAnkle] - s[Joint::LKnee]).norm() +
-                (s[Joint::RKnee] - s[Joint::RHip]).norm() + (s[Joint::RAnkle] - s[Joint::RKnee]).norm());
+  return 0.5 *
+         ((s[Joint::LKnee] - s[Joint::LHip]).norm() + (s[Joint::LAnkle] - s[Joint::LKnee]).norm() +
+          (s[Joint::RKnee] - s[Joint::RHip]).norm() + (s[Joint::RAnkle] - s[Joint::RKnee]).norm());
 }
 
 class ProceduralSubject : public SynthSubject {
  public:
-  ProceduralSubject(const SynthOptions& opt, const std::string& params, const Rig& rig) : build_(parseBodyBuild(params)) {
+  ProceduralSubject(const SynthOptions& opt, const std::string& params, const Rig& rig)
+      : build_(parseBodyBuild(params)) {
     motion_ = loadSynthMotion(opt, rig.fps, build_.height);
     if (opt.motion.rfind("builtin:", 0) != 0 && !motion_.frames.empty()) {
-      // A BVH skeleton has its own size: the body's proportions follow it (the head centre stands at
-      // about 0.93 of the height; the ankles at 0.075 m).
+      // A BVH skeleton has its own size: the body's proportions follow it (the head centre stands
+      // at about 0.93 of the height; the ankles at 0.075 m).
       const Skeleton& s0 = motion_.frames.front();
       const double ankle = std::min(s0[Joint::LAnkle].z(), s0[Joint::RAnkle].z());
       build_.height = std::clamp((s0[Joint::Head].z() - ankle + 0.075) / 0.93, 1.2, 2.2);
@@ -62,7 +64,8 @@ class MakeHumanSubject : public SynthSubject {
     } else {
       // Any other motion by bone directions, its pelvis path scaled to this body's legs.
       const Motion motion = loadSynthMotion(opt, rig.fps, body_.height());
-      for (const Skeleton& s : motion.frames) poses_.push_back(retargetByDirections(body_, s, legLength(rest) / legLength(s)));
+      for (const Skeleton& s : motion.frames)
+        poses_.push_back(retargetByDirections(body_, s, legLength(rest) / legLength(s)));
     }
     placeOnFloor(rest);
     for (const Camera& cam : rig.cameras) renderers_.emplace_back(cam);
@@ -84,7 +87,8 @@ class MakeHumanSubject : public SynthSubject {
     const double unit = guessMetresPerUnit(clip);
     const Eigen::Matrix3d file_to_world = bvhAxesToWorld() * unit;
     const int lleg = clip.jointIndex("LeftLeg"), lfoot = clip.jointIndex("LeftFoot");
-    const double clip_leg = (clip.joints[lleg].offset.norm() + clip.joints[lfoot].offset.norm()) * unit;
+    const double clip_leg =
+        (clip.joints[lleg].offset.norm() + clip.joints[lfoot].offset.norm()) * unit;
     const double root_scale = clip_leg > 0 ? rig_leg / clip_leg : 1.0;
     const int first = leadingRestFrames(clip);
     const double duration = (clip.frameCount() - 1 - first) * clip.frame_time;
@@ -105,7 +109,8 @@ class MakeHumanSubject : public SynthSubject {
   void placeOnFloor(const Skeleton& rest) {
     std::vector<Skeleton> joints;
     for (const RigPose& p : poses_) joints.push_back(rigJoints(body_, p));
-    const Eigen::Vector3d shift = floorAndCentreShift(joints, std::min(rest[Joint::LAnkle].z(), rest[Joint::RAnkle].z()));
+    const Eigen::Vector3d shift =
+        floorAndCentreShift(joints, std::min(rest[Joint::LAnkle].z(), rest[Joint::RAnkle].z()));
     for (RigPose& p : poses_) translate(p, shift);
   }
 
@@ -123,7 +128,9 @@ std::unique_ptr<SynthSubject> makeSubject(const SynthOptions& opt, const Rig& ri
   const std::string params = colon == std::string::npos ? "" : opt.body.substr(colon + 1);
   if (kind == "procedural") return std::make_unique<ProceduralSubject>(opt, params, rig);
   if (kind == "makehuman") return std::make_unique<MakeHumanSubject>(opt, params, rig);
-  throw Error("unknown body '" + kind + "' (valid: procedural[:height=H,build=B], makehuman[:gender=G,weight=W,muscle=M,height=H])");
+  throw Error(
+      "unknown body '" + kind +
+      "' (valid: procedural[:height=H,build=B], makehuman[:gender=G,weight=W,muscle=M,height=H])");
 }
 
 }  // namespace voxcap

@@ -16,14 +16,16 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr toCloud(const std::vector<Eigen::Vector3f>& 
 }
 
 // Nearest-voxel pairs within the bound; returns the mean distance.
-double pairUp(const pcl::KdTreeFLANN<pcl::PointXYZ>& tree, const pcl::PointCloud<pcl::PointXYZ>& model,
-              double max_distance, pcl::Correspondences& pairs) {
+double pairUp(const pcl::KdTreeFLANN<pcl::PointXYZ>& tree,
+              const pcl::PointCloud<pcl::PointXYZ>& model, double max_distance,
+              pcl::Correspondences& pairs) {
   pairs.clear();
   pcl::Indices k(1);
   std::vector<float> d2(1);
   double sum = 0;
   for (std::size_t i = 0; i < model.size(); ++i) {
-    if (tree.nearestKSearch(model[i], 1, k, d2) != 1 || d2[0] > max_distance * max_distance) continue;
+    if (tree.nearestKSearch(model[i], 1, k, d2) != 1 || d2[0] > max_distance * max_distance)
+      continue;
     pairs.emplace_back(static_cast<int>(i), k[0], d2[0]);
     sum += std::sqrt(d2[0]);
   }
@@ -32,8 +34,9 @@ double pairUp(const pcl::KdTreeFLANN<pcl::PointXYZ>& tree, const pcl::PointCloud
 
 }  // namespace
 
-GlobalFit globalFit(const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& surface,
-                    double max_distance, int iterations) {
+GlobalFit globalFit(const std::vector<Eigen::Vector3f>& model_points,
+                    const std::vector<Eigen::Vector3f>& surface, double max_distance,
+                    int iterations) {
   GlobalFit fit;
   if (model_points.size() < 10 || surface.size() < 10) return fit;
   const auto target = toCloud(surface);

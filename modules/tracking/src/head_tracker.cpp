@@ -12,7 +12,8 @@ constexpr double kNeckRingVoxels = 1.5, kNeckRing = 0.02;
 }  // namespace
 namespace {
 
-Eigen::Vector3d centroidWithin(const std::vector<Eigen::Vector3f>& v, const Eigen::Vector3d& c, double r, int* n) {
+Eigen::Vector3d centroidWithin(const std::vector<Eigen::Vector3f>& v, const Eigen::Vector3d& c,
+                               double r, int* n) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   *n = 0;
   const float r2 = static_cast<float>(r * r);
@@ -24,8 +25,9 @@ Eigen::Vector3d centroidWithin(const std::vector<Eigen::Vector3f>& v, const Eige
 
 }  // namespace
 
-HeadFit fitHead(const std::vector<Eigen::Vector3f>& all, double voxel_size, const Eigen::Vector3d& prev_head,
-                const Eigen::Vector3d& prev_neck, double r, double head_to_neck, const HeadOptions& opt) {
+HeadFit fitHead(const std::vector<Eigen::Vector3f>& all, double voxel_size,
+                const Eigen::Vector3d& prev_head, const Eigen::Vector3d& prev_neck, double r,
+                double head_to_neck, const HeadOptions& opt) {
   HeadFit fit;
   // Only voxels that the template can reach.
   const double reach = opt.search_radius + r + opt.crust;
@@ -38,7 +40,8 @@ HeadFit fitHead(const std::vector<Eigen::Vector3f>& all, double voxel_size, cons
   // C_0: the best template position on a grid (two voxels apart) around the previous head.
   const double step = 2 * voxel_size;
   const int n = static_cast<int>(std::ceil(opt.search_radius / step));
-  const float r2 = static_cast<float>(r * r), o2 = static_cast<float>((r + opt.crust) * (r + opt.crust));
+  const float r2 = static_cast<float>(r * r),
+              o2 = static_cast<float>((r + opt.crust) * (r + opt.crust));
   double best = -1e9;
   Eigen::Vector3d c0 = prev_head;
   for (int k = -n; k <= n; ++k)
@@ -60,7 +63,8 @@ HeadFit fitHead(const std::vector<Eigen::Vector3f>& all, double voxel_size, cons
 
   // Eq. (4): walk from the previous head towards C_0 until the sphere's centroid is its centre.
   const double dist = (c0 - prev_head).norm();
-  const Eigen::Vector3d u = dist > 1e-9 ? Eigen::Vector3d((c0 - prev_head) / dist) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d u =
+      dist > 1e-9 ? Eigen::Vector3d((c0 - prev_head) / dist) : Eigen::Vector3d::Zero();
   Eigen::Vector3d N = prev_head;
   int count = 0;
   for (double i = 0; i <= dist + voxel_size; i += voxel_size) {

@@ -22,8 +22,9 @@ void applyJointLimits(Skeleton& pose, const Eigen::Vector3d& left) {
   // points (down and back in a stride, forwards and up in a lunge).
   Eigen::Vector3d hip_left = pose[Joint::LHip] - pose[Joint::RHip];
   hip_left = hip_left.norm() > kMinHipSpan ? Eigen::Vector3d(hip_left.normalized()) : left;
-  for (const auto& [hip, knee, ankle] : {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-                                         std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+  for (const auto& [hip, knee, ankle] :
+       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
     const Eigen::Vector3d thigh = (pose[knee] - pose[hip]).normalized();
     const Eigen::Vector3d ahead_dir = thigh.cross(hip_left);
     if (ahead_dir.norm() < 1e-6) continue;  // a thigh along the hips: no bending plane
@@ -38,8 +39,9 @@ void applyJointLimits(Skeleton& pose, const Eigen::Vector3d& left) {
     }
   }
   // Elbows do not bend backwards while the upper arm hangs down.
-  for (const auto& [sh, el, wr] : {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
-                                   std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+  for (const auto& [sh, el, wr] :
+       {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+        std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
     const Eigen::Vector3d upper = (pose[el] - pose[sh]).normalized();
     if (upper.dot(-up) < kHangingArmCos) continue;
     Eigen::Vector3d fore = pose[wr] - pose[el];

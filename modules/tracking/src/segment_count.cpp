@@ -4,9 +4,11 @@ namespace voxcap {
 namespace {
 
 // AVX2 where the processor has it (function multiversioning); the same operations either way.
-__attribute__((target_clones("avx2", "default"))) int countInsideOf(const float* x, const float* y, const float* z,
-                                                                      const float* squared, int n, float dx, float dy,
-                                                                      float dz, float lo, float hi, float r2) {
+__attribute__((target_clones("avx2", "default"))) int countInsideOf(const float* x, const float* y,
+                                                                    const float* z,
+                                                                    const float* squared, int n,
+                                                                    float dx, float dy, float dz,
+                                                                    float lo, float hi, float r2) {
   int count = 0;
   for (int i = 0; i < n; ++i) {
     const float t = x[i] * dx + y[i] * dy + z[i] * dz;
@@ -17,7 +19,8 @@ __attribute__((target_clones("avx2", "default"))) int countInsideOf(const float*
 
 }  // namespace
 
-PivotVoxels::PivotVoxels(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3f& pivot, float reach) {
+PivotVoxels::PivotVoxels(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3f& pivot,
+                         float reach) {
   const float reach2 = reach * reach;
   for (const auto& v : voxels) {
     const Eigen::Vector3f q = v - pivot;
@@ -28,8 +31,9 @@ PivotVoxels::PivotVoxels(const std::vector<Eigen::Vector3f>& voxels, const Eigen
 }
 
 int PivotVoxels::countInside(const Eigen::Vector3f& dir, float lo, float hi, float radius) const {
-  return countInsideOf(x_.data(), y_.data(), z_.data(), squared_.data(), static_cast<int>(x_.size()), dir.x(), dir.y(),
-                       dir.z(), lo, hi, radius * radius);
+  return countInsideOf(x_.data(), y_.data(), z_.data(), squared_.data(),
+                       static_cast<int>(x_.size()), dir.x(), dir.y(), dir.z(), lo, hi,
+                       radius * radius);
 }
 
 }  // namespace voxcap

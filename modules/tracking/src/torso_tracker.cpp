@@ -20,7 +20,8 @@ constexpr double kMinBandElongation = 1.3;
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> discSamples(const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, double radius, int n) {
+std::vector<Eigen::Vector3d> discSamples(const Eigen::Vector3d& centre,
+                                         const Eigen::Vector3d& normal, double radius, int n) {
   const Eigen::Vector3d a = normal.unitOrthogonal(), b = normal.normalized().cross(a);
   std::vector<Eigen::Vector3d> out;
   for (int i = 0; i < n; ++i) {
@@ -31,8 +32,9 @@ std::vector<Eigen::Vector3d> discSamples(const Eigen::Vector3d& centre, const Ei
   return out;
 }
 
-TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3d& neck, const Eigen::Vector3d& prev_neck,
-                  const Eigen::Vector3d& prev_root, const Eigen::Vector3d& prev_left, double L, double radius,
+TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3d& neck,
+                  const Eigen::Vector3d& prev_neck, const Eigen::Vector3d& prev_root,
+                  const Eigen::Vector3d& prev_left, double L, double radius,
                   const TorsoOptions& opt) {
   TorsoFit fit;
   const Eigen::Vector3d prev_dir = (prev_root - prev_neck).normalized();
@@ -41,11 +43,13 @@ TorsoFit fitTorso(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vecto
   int best = -1;
   const PivotVoxels from_neck(voxels, neck.cast<float>());
   for (const double delta : {opt.delta, opt.delta / 3}) {
-    std::vector<Eigen::Vector3d> candidates = discSamples(best < 0 ? predicted : best_root, prev_dir, delta, opt.samples);
+    std::vector<Eigen::Vector3d> candidates =
+        discSamples(best < 0 ? predicted : best_root, prev_dir, delta, opt.samples);
     candidates.push_back(best < 0 ? predicted : best_root);  // the (N+1)-th
     for (const Eigen::Vector3d& c : candidates) {
       const Eigen::Vector3d dir = (c - neck).normalized();
-      const int n = from_neck.countInside(dir.cast<float>(), 0.0f, static_cast<float>(L), static_cast<float>(radius));
+      const int n = from_neck.countInside(dir.cast<float>(), 0.0f, static_cast<float>(L),
+                                          static_cast<float>(radius));
       if (n > best) best = n, best_root = c;
     }
   }

@@ -19,25 +19,59 @@ namespace voxcap {
 void TrackStage::declareOptions(Options& o) {
   TrackerOptions& t = tracker_options_;
   const TrackerOptions d;
-  o.add("labelling", "voxel labelling: mahalanobis (paper Eq. 5) or cylinder (distance to the model)", &labelling_,
-        std::string("mahalanobis"));
-  o.add("constant_velocity", "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}", &t.constant_velocity, d.constant_velocity);
-  o.add("articulated_fit", "refine all segments together so model and voxels agree both ways (ours, docs/method.md)", &t.articulated_fit, d.articulated_fit);
-  o.add("global_fit", "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it lowers the residual but moves joints away on our data (docs/method.md)", &t.global_fit, d.global_fit);
-  o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)", &t.surface_for_limbs, d.surface_for_limbs);
-  o.add("reinit_fitness", "re-initialise when the fraction of voxels explained falls below this (docs/method.md)", &reinit_fitness_, 0.37);
-  o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected", &max_pair_distance_, static_cast<double>(d.limb.max_distance));
-  o.add("icp_iterations", "ICP iterations per limb segment (the articulated fit refines after it)", &t.limb.iterations, d.limb.iterations);
-  o.add("limb_estimator", "the limb ICP's rotation about the joint: svd (closed form) or lm (pcl's TransformationEstimationLM with a pivot warp)",
+  o.add("labelling",
+        "voxel labelling: mahalanobis (paper Eq. 5) or cylinder (distance to the model)",
+        &labelling_, std::string("mahalanobis"));
+  o.add("constant_velocity",
+        "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}",
+        &t.constant_velocity, d.constant_velocity);
+  o.add("articulated_fit",
+        "refine all segments together so model and voxels agree both ways (ours, docs/method.md)",
+        &t.articulated_fit, d.articulated_fit);
+  o.add("global_fit",
+        "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it "
+        "lowers the residual but moves joints away on our data (docs/method.md)",
+        &t.global_fit, d.global_fit);
+  o.add("surface_for_limbs", "track limbs on middle and surface voxels (the paper: middle only)",
+        &t.surface_for_limbs, d.surface_for_limbs);
+  o.add("reinit_fitness",
+        "re-initialise when the fraction of voxels explained falls below this (docs/method.md)",
+        &reinit_fitness_, 0.37);
+  o.add("max_pair_distance", "ICP pairs farther apart than this (metres) are rejected",
+        &max_pair_distance_, static_cast<double>(d.limb.max_distance));
+  o.add("icp_iterations", "ICP iterations per limb segment (the articulated fit refines after it)",
+        &t.limb.iterations, d.limb.iterations);
+  o.add("limb_estimator",
+        "the limb ICP's rotation about the joint: svd (closed form) or lm (pcl's "
+        "TransformationEstimationLM with a pivot warp)",
         &limb_estimator_, std::string("svd"));
-  o.add("head_search", "radius (metres) around the previous head searched for the crust template", &t.head.search_radius, d.head.search_radius);
-  o.add("refine_passes", "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton", &refine_passes_, 3);
-  o.add("fault_ratio", "a frame with under this fraction (or over its inverse) of the recent median voxel count is an input fault, skipped", &t.fault_ratio, d.fault_ratio);
-  o.add("fault_frames", "input-fault frames skipped in a row at most; a change that lasts longer is taken as the subject's", &t.fault_frames, d.fault_frames);
-  o.add("fault_cover", "a frame whose voxels lie within fault_reach of less than this fraction of the fitted body's surface is an input fault, skipped", &t.fault_cover, d.fault_cover);
-  o.add("reinit_after_faults", "re-initialise on the first good frame after this many input-fault frames (the prediction is that old), keeping the re-initialisation if it succeeds", &reinit_after_faults_, 5);
-  o.add("reinit_retry_frames", "after a re-initialisation that is refused or not kept, frames tracked before the next attempt (the initialiser's reasons last several frames)", &reinit_retry_frames_, 5);
-  o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set", &t.torso.delta, d.torso.delta);
+  o.add("head_search", "radius (metres) around the previous head searched for the crust template",
+        &t.head.search_radius, d.head.search_radius);
+  o.add("refine_passes",
+        "tracking passes on the frame of an (re)initialisation, to correct the initial skeleton",
+        &refine_passes_, 3);
+  o.add("fault_ratio",
+        "a frame with under this fraction (or over its inverse) of the recent median voxel count "
+        "is an input fault, skipped",
+        &t.fault_ratio, d.fault_ratio);
+  o.add("fault_frames",
+        "input-fault frames skipped in a row at most; a change that lasts longer is taken as the "
+        "subject's",
+        &t.fault_frames, d.fault_frames);
+  o.add("fault_cover",
+        "a frame whose voxels lie within fault_reach of less than this fraction of the fitted "
+        "body's surface is an input fault, skipped",
+        &t.fault_cover, d.fault_cover);
+  o.add("reinit_after_faults",
+        "re-initialise on the first good frame after this many input-fault frames (the prediction "
+        "is that old), keeping the re-initialisation if it succeeds",
+        &reinit_after_faults_, 5);
+  o.add("reinit_retry_frames",
+        "after a re-initialisation that is refused or not kept, frames tracked before the next "
+        "attempt (the initialiser's reasons last several frames)",
+        &reinit_retry_frames_, 5);
+  o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set",
+        &t.torso.delta, d.torso.delta);
   declareInitCheckOptions(o, attempt_options_.limits);
 }
 
@@ -48,7 +82,8 @@ void TrackStage::checkOptions() const {
     throw optionError("labelling", e.what());
   }
   const TrackerOptions& t = tracker_options_;
-  if (!(reinit_fitness_ >= 0 && reinit_fitness_ < 1)) throw optionError("reinit_fitness", "must be in [0, 1)");
+  if (!(reinit_fitness_ >= 0 && reinit_fitness_ < 1))
+    throw optionError("reinit_fitness", "must be in [0, 1)");
   requirePositive("max_pair_distance", max_pair_distance_);
   requirePositive("head_search", t.head.search_radius);
   requirePositive("torso_delta", t.torso.delta);
@@ -59,9 +94,11 @@ void TrackStage::checkOptions() const {
     throw optionError("limb_estimator", e.what());
   }
   requireNonNegative("refine_passes", refine_passes_);
-  if (!(t.fault_ratio > 0 && t.fault_ratio <= 1)) throw optionError("fault_ratio", "must be in (0, 1]");
+  if (!(t.fault_ratio > 0 && t.fault_ratio <= 1))
+    throw optionError("fault_ratio", "must be in (0, 1]");
   requireNonNegative("fault_frames", t.fault_frames);
-  if (!(t.fault_cover >= 0 && t.fault_cover <= 1)) throw optionError("fault_cover", "must be in [0, 1]");
+  if (!(t.fault_cover >= 0 && t.fault_cover <= 1))
+    throw optionError("fault_cover", "must be in [0, 1]");
   if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
   requireNonNegative("reinit_retry_frames", reinit_retry_frames_);
   try {
@@ -83,7 +120,8 @@ void TrackStage::prepare(const StageContext& context) {
   lost_ = false;
 }
 
-PosePayload TrackStage::refineInitial(const PosePayload& initial, const CloudPayload& cloud, const std::vector<Ray>& rays) {
+PosePayload TrackStage::refineInitial(const PosePayload& initial, const CloudPayload& cloud,
+                                      const std::vector<Ray>& rays) {
   PosePayload out = initial;
   if (!cloud.cloud) return out;
   for (int pass = 0; pass < refine_passes_; ++pass) {
@@ -95,7 +133,8 @@ PosePayload TrackStage::refineInitial(const PosePayload& initial, const CloudPay
   return out;
 }
 
-PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vector<Ray>& rays, bool from_template) {
+PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vector<Ray>& rays,
+                                     bool from_template) {
   const CloudPayload& cloud = frame.cloud();
   const int f = cloud.frame;
   PosePayload out;
@@ -110,16 +149,20 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vecto
     // low-fitness frame: there the template often explains the voxels better than the tracked pose
     // and is further from the truth (docs/method.md).
     std::optional<InitOutcome> t;
-    if (from_template && known) t = attempt_->standingTemplate(cloud, frame.silhouettes(), &rays, known);
+    if (from_template && known)
+      t = attempt_->standingTemplate(cloud, frame.silhouettes(), &rays, known);
     if (!t || !t->ok()) {
-      spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f, r.refusal.text());
+      spdlog::info("track.hierarchical: frame {}: re-initialisation failed: {}", f,
+                   r.refusal.text());
       return out;
     }
-    spdlog::info("track.hierarchical: frame {}: re-initialising from a standing template (the paper's: {})", f,
-                 r.refusal.text());
+    spdlog::info(
+        "track.hierarchical: frame {}: re-initialising from a standing template (the paper's: {})",
+        f, r.refusal.text());
     r = *t;
   } else if (!r.ok()) {
-    spdlog::info("track.hierarchical: frame {}: re-initialisation refused: {}", f, r.refusal.text());
+    spdlog::info("track.hierarchical: frame {}: re-initialisation refused: {}", f,
+                 r.refusal.text());
     return out;
   }
   tracker_->reset(r.pose, r.model);
@@ -137,13 +180,15 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   if (in.reinitialised && !in.pose.empty() && in.model) {
     tracker_->reset(in.pose, *in.model);
     lost_ = false;
-    return refineInitial(in, cloud, silhouetteRays(context_.rig.cameras, frame.silhouettes().masks));
+    return refineInitial(in, cloud,
+                         silhouetteRays(context_.rig.cameras, frame.silhouettes().masks));
   }
   PosePayload out;
   out.frame = in.frame;
   if (!tracker_->initialised() || !cloud.cloud) return out;
   // Once a frame, for every fit below.
-  const std::vector<Ray> frame_rays = silhouetteRays(context_.rig.cameras, frame.silhouettes().masks);
+  const std::vector<Ray> frame_rays =
+      silhouetteRays(context_.rig.cameras, frame.silhouettes().masks);
   if (lost_) {
     out = reinitialise(frame, frame_rays);
     out.frame = in.frame;
@@ -172,31 +217,36 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
     // faults the re-initialisation, if it succeeds: the prediction is that many frames old, and
     // tracking from it may lock on wrongly.
     if (stale)
-      spdlog::info("track.hierarchical: frame {}: {} frames skipped before it, re-initialising", in.frame, r.after_faults);
+      spdlog::info("track.hierarchical: frame {}: {} frames skipped before it, re-initialising",
+                   in.frame, r.after_faults);
     else
-      spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising", in.frame, r.fitness,
-                   reinit_fitness_);
+      spdlog::info("track.hierarchical: frame {}: fitness {:.2f} below {:.2f}, re-initialising",
+                   in.frame, r.fitness, reinit_fitness_);
     const HierarchicalTracker tracked = *tracker_;
     PosePayload re = reinitialise(frame, frame_rays, stale);
     re.frame = in.frame;
-    if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_))) return re;
+    if (!re.pose.empty() && (re.fitness > r.fitness || (stale && re.fitness >= reinit_fitness_)))
+      return re;
     retry_wait_ = reinit_retry_frames_;
-    if (!re.pose.empty()) spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
-                                       in.frame, r.fitness, re.fitness);
+    if (!re.pose.empty())
+      spdlog::info("track.hierarchical: frame {}: kept the tracked pose (fitness {:.2f} vs {:.2f})",
+                   in.frame, r.fitness, re.fitness);
     *tracker_ = tracked;
   }
   return out;
 }
 
-void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, const Skeleton& pose, int f) const {
+void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, const Skeleton& pose,
+                           int f) const {
   fs::create_directories(dumpDir());
   const std::string stem = (fs::path(dumpDir()) / frameFileName(f, "")).string();
   savePcd(stem + "_labelled.pcd", r.labelled);
   if (pose.empty()) return;
   LabelledCloud model;
   for (const ModelPoint& p : tracker_->model().sampleSurface(pose, 0.02))
-    model.push_back(VoxelPoint(static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
-                               static_cast<float>(p.position.z()), static_cast<std::uint32_t>(idx(p.part))));
+    model.push_back(
+        VoxelPoint(static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+                   static_cast<float>(p.position.z()), static_cast<std::uint32_t>(idx(p.part))));
   savePcd(stem + "_model.pcd", model);
   const SilhouetteSet& sil = frame.silhouettes();
   for (std::size_t c = 0; c < sil.masks.size() && c < context_.rig.cameras.size(); ++c) {

@@ -40,8 +40,8 @@ Eigen::Vector3d transformPoint(const Eigen::Matrix4f& T, const Eigen::Vector3d& 
 }
 
 // Rotation taking frame (a1, b1) to frame (a2, b2): both pairs orthonormalised.
-Eigen::Matrix3d frameRotation(const Eigen::Vector3d& a1, const Eigen::Vector3d& b1, const Eigen::Vector3d& a2,
-                              const Eigen::Vector3d& b2) {
+Eigen::Matrix3d frameRotation(const Eigen::Vector3d& a1, const Eigen::Vector3d& b1,
+                              const Eigen::Vector3d& a2, const Eigen::Vector3d& b2) {
   auto frame = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     Eigen::Matrix3d m;
     m.col(0) = a.normalized();
@@ -54,7 +54,8 @@ Eigen::Matrix3d frameRotation(const Eigen::Vector3d& a1, const Eigen::Vector3d& 
 
 }  // namespace
 
-LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part, double spacing) {
+LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part,
+                              double spacing) {
   LabelledCloud::Ptr cloud(new LabelledCloud);
   Eigen::Vector3d a, b;
   model.axis(part, pose, a, b);
@@ -68,7 +69,8 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
   for (int i = 0; i < rings; ++i) {
     const Eigen::Vector3d c = a + d * (static_cast<double>(i) / (rings - 1));
     auto add = [&](const Eigen::Vector3d& p) {
-      cloud->push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
+      cloud->push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                  static_cast<float>(p.z()),
                                   static_cast<std::uint32_t>(idx(part))));
     };
     add(c);
@@ -104,7 +106,8 @@ unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double r
       const double t = 0.5 + 0.05 * k;
       near += field.distance(pose[ch.a] + t * (pose[ch.b] - pose[ch.a])) <= reach;
     }
-    for (int k = 0; k <= 10; ++k, ++n) near += field.distance(pose[ch.b] + 0.1 * k * (pose[ch.c] - pose[ch.b])) <= reach;
+    for (int k = 0; k <= 10; ++k, ++n)
+      near += field.distance(pose[ch.b] + 0.1 * k * (pose[ch.c] - pose[ch.b])) <= reach;
     if (near < kMinLimbSamplesNear * n) missing |= 1u << i;
   }
   return missing;
@@ -116,7 +119,8 @@ double bodyCover(const DistanceField& field, const std::vector<ModelPoint>& surf
   return surface.empty() ? 0.0 : static_cast<double>(covered) / surface.size();
 }
 
-double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach) {
+double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose,
+                 double reach) {
   return bodyCover(field, model.sampleSurface(pose, kSupportSpacing), reach);
 }
 
@@ -130,24 +134,28 @@ std::string HierarchicalTracker::countFault(std::size_t count) const {
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double median = sorted[sorted.size() / 2], ratio = count / median;
   if (ratio >= options_.fault_ratio && ratio <= 1.0 / options_.fault_ratio) return {};
-  return std::to_string(count) + " voxels against a recent median of " + std::to_string(static_cast<int>(median));
+  return std::to_string(count) + " voxels against a recent median of " +
+         std::to_string(static_cast<int>(median));
 }
 
 void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
-                                      std::vector<Eigen::Vector3f>& free_voxels, Skeleton& pose) const {
+                                      std::vector<Eigen::Vector3f>& free_voxels,
+                                      Skeleton& pose) const {
   if (options_.search_samples <= 0) return;
   // Upper segment about its proximal joint; the rest of the chain turns with it. A thigh may not
   // cross far over to the other side (its direction's component towards the other leg is limited).
   const Eigen::Vector3d d1 = pose[b] - pose[a];
   const bool leg = upper == BodyPart::LUpperLeg || upper == BodyPart::RUpperLeg;
   const Eigen::Vector3d outward = (upper == BodyPart::LUpperLeg ? 1.0 : -1.0) * left_;
-  const SegmentSearch s1 = searchSegmentDirection(free_voxels, pose[a], d1, d1.norm(), model_.cylinder(upper).radius,
-                                                  options_.search_angle, options_.search_samples,
-                                                  leg ? outward : Eigen::Vector3d::Zero(), kThighInwardCos);
-  const Eigen::Matrix3d R1 = Eigen::Quaterniond::FromTwoVectors(d1, s1.direction).toRotationMatrix();
+  const SegmentSearch s1 = searchSegmentDirection(
+      free_voxels, pose[a], d1, d1.norm(), model_.cylinder(upper).radius, options_.search_angle,
+      options_.search_samples, leg ? outward : Eigen::Vector3d::Zero(), kThighInwardCos);
+  const Eigen::Matrix3d R1 =
+      Eigen::Quaterniond::FromTwoVectors(d1, s1.direction).toRotationMatrix();
   pose.set(b, pose[a] + R1 * d1);
   pose.set(c, pose[a] + R1 * (pose[c] - pose[a]));
-  // Lower segment: over the voxels the upper segment does not explain, bending at most ~150 degrees.
+  // Lower segment: over the voxels the upper segment does not explain, bending at most ~150
+  // degrees.
   std::vector<Eigen::Vector3f> rest;
   rest.reserve(free_voxels.size());
   const double r_upper = model_.cylinder(upper).radius;
@@ -160,9 +168,9 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
     rest.push_back(p);
   }
   const Eigen::Vector3d d2 = pose[c] - pose[b];
-  const SegmentSearch s2 = searchSegmentDirection(rest, pose[b], d2, d2.norm(), model_.cylinder(lower).radius,
-                                                  options_.search_angle, options_.search_samples,
-                                                  (pose[b] - pose[a]).normalized(), kMaxFoldCos);
+  const SegmentSearch s2 = searchSegmentDirection(
+      rest, pose[b], d2, d2.norm(), model_.cylinder(lower).radius, options_.search_angle,
+      options_.search_samples, (pose[b] - pose[a]).normalized(), kMaxFoldCos);
   pose.set(c, pose[b] + s2.direction * d2.norm());
   // The voxels this chain now explains are not for the chains after it.
   std::vector<Eigen::Vector3f> left_over;
@@ -177,23 +185,26 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   free_voxels.swap(left_over);
 }
 
-void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const VoxelLattice& voxels,
-                                   Skeleton& pose) const {
+void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
+                                   const VoxelLattice& voxels, Skeleton& pose) const {
   const double spacing = kLimbPointSpacing;
   // Pairs with the chain's own voxels and the torso's; those with the wrong part are rejected, not
   // pulled to.
   const LimbTarget target{voxels, 1u << idx(upper) | 1u << idx(lower) | 1u << idx(BodyPart::Torso)};
   // Upper segment about its proximal joint; the child and grandchild follow: x = R x + T.
-  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), target, pose[a].cast<float>(), options_.limb);
+  LimbFit fit = fitLimbSegment(partPoints(model_, pose, upper, spacing), target,
+                               pose[a].cast<float>(), options_.limb);
   if (fit.ok) {
     pose.set(b, transformPoint(fit.transform, pose[b]));
     pose.set(c, transformPoint(fit.transform, pose[c]));
   }
-  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), target, pose[b].cast<float>(), options_.limb);
+  fit = fitLimbSegment(partPoints(model_, pose, lower, spacing), target, pose[b].cast<float>(),
+                       options_.limb);
   if (fit.ok) pose.set(c, transformPoint(fit.transform, pose[c]));
 }
 
-TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGrid& grid, const std::vector<Ray>& rays) {
+TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGrid& grid,
+                                       const std::vector<Ray>& rays) {
   const double voxel_size = grid.voxelSize();
   TrackResult r;
   if (!initialised_) {
@@ -201,7 +212,8 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     return r;
   }
   // Voxel sets: interior dropped; middle (+ surface) for tracking; surface for the global fit.
-  std::vector<Eigen::Vector3f> all_voxels, body, tracking, surface;  // all_voxels: for the distance field
+  std::vector<Eigen::Vector3f> all_voxels, body, tracking,
+      surface;  // all_voxels: for the distance field
   all_voxels.reserve(cloud.size());
   for (const VoxelPoint& v : cloud) {
     const Eigen::Vector3f p(v.x, v.y, v.z);
@@ -242,8 +254,9 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   }
 
   // 4.1 Head and neck.
-  const HeadFit head = fitHead(body, voxel_size, pred[Joint::Head], pred[Joint::Neck],
-                               model_.cylinder(BodyPart::Head).radius, head_to_neck_, options_.head);
+  const HeadFit head =
+      fitHead(body, voxel_size, pred[Joint::Head], pred[Joint::Neck],
+              model_.cylinder(BodyPart::Head).radius, head_to_neck_, options_.head);
   if (!head.ok) {
     r.note = "head not found";
     return r;
@@ -251,8 +264,9 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   Skeleton pose = pred;
   // 4.2 Torso direction, root, and the torso frame that carries shoulders, hips and limbs.
   // The direction count uses a slimmer radius than the torso's, so arms beside it do not pull it.
-  const TorsoFit torso = fitTorso(body, head.neck, pred[Joint::Neck], pred[Joint::Pelvis], left_, torso_length_,
-                                  kTorsoSearchSlim * model_.cylinder(BodyPart::Torso).radius, options_.torso);
+  const TorsoFit torso =
+      fitTorso(body, head.neck, pred[Joint::Neck], pred[Joint::Pelvis], left_, torso_length_,
+               kTorsoSearchSlim * model_.cylinder(BodyPart::Torso).radius, options_.torso);
   if (!torso.ok) {
     r.note = "torso not found";
     return r;
@@ -260,7 +274,8 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   const Eigen::Vector3d old_axis = (pred[Joint::Pelvis] - pred[Joint::Neck]).normalized();
   const Eigen::Matrix3d R = frameRotation(old_axis, left_, torso.direction, torso.left);
   const Eigen::Vector3d old_neck = pred[Joint::Neck];
-  for (int j = 0; j < kNumJoints; ++j) pose.position[j] = head.neck + R * (pred.position[j] - old_neck);
+  for (int j = 0; j < kNumJoints; ++j)
+    pose.position[j] = head.neck + R * (pred.position[j] - old_neck);
   pose.set(Joint::Neck, head.neck);
   pose.set(Joint::Head, head.head);
   pose.set(Joint::Pelvis, torso.root);
@@ -273,37 +288,50 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // not explain, so that fast limbs start the ICP near their voxels.
   {
     std::vector<Eigen::Vector3f> free_voxels;  // shrinks as each chain claims its voxels
-    const double torso_r = kTorsoClaimSlim * model_.cylinder(BodyPart::Torso).radius, head_r = model_.cylinder(BodyPart::Head).radius;
+    const double torso_r = kTorsoClaimSlim * model_.cylinder(BodyPart::Torso).radius,
+                 head_r = model_.cylinder(BodyPart::Head).radius;
     const PartSolid torso_solid = model_.solid(BodyPart::Torso, pose);
     for (const auto& p : tracking) {
       const Eigen::Vector3d x = p.cast<double>();
       if (torso_solid.distance(x) <= 0 &&
-          (x - pose[Joint::Pelvis] - (x - pose[Joint::Pelvis]).dot(torso.direction) * torso.direction).norm() < torso_r)
+          (x - pose[Joint::Pelvis] -
+           (x - pose[Joint::Pelvis]).dot(torso.direction) * torso.direction)
+                  .norm() < torso_r)
         continue;
       if ((x - pose[Joint::Head]).norm() < head_r) continue;
       free_voxels.push_back(p);
     }
-    searchChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, free_voxels, pose);
-    searchChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, free_voxels, pose);
-    searchChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, free_voxels, pose);
-    searchChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, free_voxels, pose);
+    searchChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm,
+                BodyPart::LLowerArm, free_voxels, pose);
+    searchChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm,
+                BodyPart::RLowerArm, free_voxels, pose);
+    searchChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg,
+                free_voxels, pose);
+    searchChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg,
+                free_voxels, pose);
     applyJointLimits(pose, left_);
   }
 
   // 4.3 Step 2: label the tracking voxels by Eq. (5).
-  const std::vector<std::uint8_t> labels = labelVoxels(tracking, model_, pose, options_.labelling, voxel_size);
+  const std::vector<std::uint8_t> labels =
+      labelVoxels(tracking, model_, pose, options_.labelling, voxel_size);
   LabelledCloud::Ptr target(new LabelledCloud);
   target->reserve(tracking.size());
   for (std::size_t i = 0; i < tracking.size(); ++i)
-    if (labels[i]) target->push_back(VoxelPoint(tracking[i].x(), tracking[i].y(), tracking[i].z(), labels[i]));
+    if (labels[i])
+      target->push_back(VoxelPoint(tracking[i].x(), tracking[i].y(), tracking[i].z(), labels[i]));
   r.labelled = *target;
 
   // Step 3: bottom-up constrained ICP, limb by limb.
   const VoxelLattice lattice(target, grid, options_.limb.max_distance);
-  fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm, lattice, pose);
-  fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm, lattice, pose);
-  fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg, lattice, pose);
-  fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg, lattice, pose);
+  fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm,
+           lattice, pose);
+  fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm,
+           lattice, pose);
+  fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg,
+           lattice, pose);
+  fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg,
+           lattice, pose);
   applyJointLimits(pose, left_);
 
   // Ours: every segment adjusted together against the voxels, both ways (articulated_fit.h), from
@@ -322,11 +350,13 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
         const LimbChain& ch = kLimbChains[i];
         pose.set(ch.b, pose[ch.a] + (pred[ch.b] - pred[ch.a]));
         pose.set(ch.c, pose[ch.a] + (pred[ch.c] - pred[ch.a]));
-        r.note += std::string(r.note.empty() ? "" : "; ") + jointName(ch.c) + " limb held (no voxels near it)";
+        r.note += std::string(r.note.empty() ? "" : "; ") + jointName(ch.c) +
+                  " limb held (no voxels near it)";
       }
     Skeleton from_prediction = pred;
     const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options, rays);
-    const ArticulatedFit b = fitArticulated(body, field, model_, from_prediction, fit_options, rays);
+    const ArticulatedFit b =
+        fitArticulated(body, field, model_, from_prediction, fit_options, rays);
     if (b.cost_after < a.cost_after) pose = from_prediction;
     applyJointLimits(pose, left_);
     refitted = true;
@@ -335,10 +365,12 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // Step 4: the global fit on the surface voxels (Eq. 6).
   if (options_.global_fit && surface.size() > 50) {
     std::vector<Eigen::Vector3f> model_points;
-    for (const ModelPoint& p : model_.sampleSurface(pose, kGlobalFitSpacing)) model_points.push_back(p.position.cast<float>());
+    for (const ModelPoint& p : model_.sampleSurface(pose, kGlobalFitSpacing))
+      model_points.push_back(p.position.cast<float>());
     const GlobalFit g = globalFit(model_points, surface);
     if (g.applied)
-      for (int j = 0; j < kNumJoints; ++j) pose.position[j] = transformPoint(g.transform, pose.position[j]);
+      for (int j = 0; j < kNumJoints; ++j)
+        pose.position[j] = transformPoint(g.transform, pose.position[j]);
   }
 
   // Fitness: how much of the subject the model explains (each voxel against the part it was
@@ -347,15 +379,18 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   int explained = 0;
   const std::array<PartSolid, kNumParts> solids = model_.solids(pose);
   for (const VoxelPoint& v : *target) {
-    const double d = solids[idx(static_cast<BodyPart>(v.label)) - 1].distance(Eigen::Vector3d(v.x, v.y, v.z));
+    const double d =
+        solids[idx(static_cast<BodyPart>(v.label)) - 1].distance(Eigen::Vector3d(v.x, v.y, v.z));
     sum += d;
     explained += d <= options_.explained_distance;
   }
-  const double voxels_explained = tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
+  const double voxels_explained =
+      tracking.empty() ? 0.0 : static_cast<double>(explained) / tracking.size();
   // ... and how much of the model the voxels support: a model drifted into empty space is lost
   // however well the few voxels near it fit.
   const VoxelIndex occupied(body, grid);
-  const std::vector<ModelPoint> surface_samples = model_.sampleSurface(pose, kSupportSpacing);  // also for the cover below
+  const std::vector<ModelPoint> surface_samples =
+      model_.sampleSurface(pose, kSupportSpacing);  // also for the cover below
   int supported = 0;
   const double reach = options_.explained_distance;
   for (const ModelPoint& m : surface_samples) {
@@ -368,7 +403,8 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     }
     supported += near;
   }
-  const double model_supported = surface_samples.empty() ? 0.0 : static_cast<double>(supported) / surface_samples.size();
+  const double model_supported =
+      surface_samples.empty() ? 0.0 : static_cast<double>(supported) / surface_samples.size();
   r.fitness = std::min(voxels_explained, model_supported);
   r.residual = target->empty() ? 0.0 : sum / target->size();
 
@@ -379,16 +415,18 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   if (faultChecksApply() && cover < options_.fault_cover) {
     ++consecutive_faults_;
     char text[128];
-    std::snprintf(text, sizeof text, "input fault: voxels cover %.0f%% of the fitted body (under %.0f%%); frame skipped",
-                  100 * cover, 100 * options_.fault_cover);
+    std::snprintf(
+        text, sizeof text,
+        "input fault: voxels cover %.0f%% of the fitted body (under %.0f%%); frame skipped",
+        100 * cover, 100 * options_.fault_cover);
     r.note = text;
     r.ok = false;
     return r;
   }
   r.after_faults = consecutive_faults_;
-  // A change that outlasted `fault_frames` is the subject's own (coming into the volume, crouching):
-  // the recent counts start again from it. Kept, the old median would turn back every frame after
-  // this one for another `fault_frames`.
+  // A change that outlasted `fault_frames` is the subject's own (coming into the volume,
+  // crouching): the recent counts start again from it. Kept, the old median would turn back every
+  // frame after this one for another `fault_frames`.
   if (consecutive_faults_ >= options_.fault_frames) recent_counts_.clear();
   consecutive_faults_ = 0;
   recent_counts_.push_back(static_cast<int>(body.size()));
@@ -403,7 +441,13 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
 }
 
 void HierarchicalTracker::save(StateWriter& out) const {
-  out.flag(initialised_).skeleton(pose_).skeleton(previous_).model(model_).vector3(left_).real(head_to_neck_).real(torso_length_);
+  out.flag(initialised_)
+      .skeleton(pose_)
+      .skeleton(previous_)
+      .model(model_)
+      .vector3(left_)
+      .real(head_to_neck_)
+      .real(torso_length_);
   out.integer(consecutive_faults_).integer(static_cast<long long>(recent_counts_.size()));
   for (int n : recent_counts_) out.integer(n);
 }
@@ -418,7 +462,8 @@ void HierarchicalTracker::restore(StateReader& in) {
   torso_length_ = in.real();
   consecutive_faults_ = static_cast<int>(in.integer());
   recent_counts_.clear();
-  for (long long k = in.integer(); k > 0; --k) recent_counts_.push_back(static_cast<int>(in.integer()));
+  for (long long k = in.integer(); k > 0; --k)
+    recent_counts_.push_back(static_cast<int>(in.integer()));
 }
 
 }  // namespace voxcap

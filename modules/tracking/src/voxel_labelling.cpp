@@ -39,13 +39,15 @@ std::vector<PartGaussian> partGaussians(const std::vector<ModelPoint>& pts, doub
       continue;
     }
     const Eigen::Vector3d mean = sum[i] / n[i];
-    const Eigen::Matrix3d cov = outer[i] / n[i] - mean * mean.transpose() + reg * reg * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d cov =
+        outer[i] / n[i] - mean * mean.transpose() + reg * reg * Eigen::Matrix3d::Identity();
     g[i] = {mean, cov.inverse()};
   }
   return g;
 }
 
-std::vector<std::uint8_t> labelVoxels(const std::vector<Eigen::Vector3f>& voxels, const BodyModel& model, const Skeleton& pose,
+std::vector<std::uint8_t> labelVoxels(const std::vector<Eigen::Vector3f>& voxels,
+                                      const BodyModel& model, const Skeleton& pose,
                                       LabelMethod method, double voxel_size, double max_distance) {
   std::vector<std::uint8_t> labels(voxels.size(), 0);
   if (method == LabelMethod::Mahalanobis) {

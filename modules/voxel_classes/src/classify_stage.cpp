@@ -11,24 +11,32 @@ unsigned parseClassList(const std::string& text) {
   while (std::getline(ss, item, ',')) {
     item.erase(0, item.find_first_not_of(' '));
     item.erase(item.find_last_not_of(' ') + 1);
-    if (item == "surface") mask |= classBit(VoxelClass::Surface);
-    else if (item == "middle") mask |= classBit(VoxelClass::Middle);
-    else if (item == "interior") mask |= classBit(VoxelClass::Interior);
-    else throw Error("unknown voxel class '" + item + "' (valid: surface, middle, interior)");
+    if (item == "surface")
+      mask |= classBit(VoxelClass::Surface);
+    else if (item == "middle")
+      mask |= classBit(VoxelClass::Middle);
+    else if (item == "interior")
+      mask |= classBit(VoxelClass::Interior);
+    else
+      throw Error("unknown voxel class '" + item + "' (valid: surface, middle, interior)");
   }
   if (mask == 0) throw Error("no voxel class given (valid: surface, middle, interior)");
   return mask;
 }
 
 void ClassifyStage::declareOptions(Options& options) {
-  options.add("interior_depth", "voxels deeper than this many 6-steps from the surface are interior", &interior_depth_, 2);
-  options.add("search", "neighbour search: grid (the voxel grid's own index) or kdtree (pcl::KdTreeFLANN)", &search_,
-              std::string("grid"));
+  options.add("interior_depth",
+              "voxels deeper than this many 6-steps from the surface are interior",
+              &interior_depth_, 2);
+  options.add("search",
+              "neighbour search: grid (the voxel grid's own index) or kdtree (pcl::KdTreeFLANN)",
+              &search_, std::string("grid"));
 }
 
 void ClassifyStage::checkOptions() const {
   requireNonNegative("interior_depth", interior_depth_);
-  if (search_ != "grid" && search_ != "kdtree") throw optionError("search", "must be grid or kdtree, got '" + search_ + "'");
+  if (search_ != "grid" && search_ != "kdtree")
+    throw optionError("search", "must be grid or kdtree, got '" + search_ + "'");
 }
 
 Payload ClassifyStage::run(const Payload& input, FrameContext&) {
@@ -46,8 +54,8 @@ Payload ClassifyStage::run(const Payload& input, FrameContext&) {
 }
 
 void SelectStage::declareOptions(Options& options) {
-  options.add("classes", "comma-separated voxel classes to keep: surface, middle, interior", &classes_,
-              std::string("middle"));
+  options.add("classes", "comma-separated voxel classes to keep: surface, middle, interior",
+              &classes_, std::string("middle"));
 }
 
 void SelectStage::checkOptions() const {

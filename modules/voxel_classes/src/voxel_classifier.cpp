@@ -18,10 +18,13 @@ std::vector<VoxelClass> VoxelClassifier::classify() {
   if (interior_depth_ < 0) throw Error("VoxelClassifier: interior depth must be >= 0");
   const std::size_t n = indices_->size();
   std::vector<std::array<int, 6>> nb(n);
-  if (search_ == NeighbourSearch::Grid) neighboursGrid(nb);
-  else neighboursKdTree(nb);
+  if (search_ == NeighbourSearch::Grid)
+    neighboursGrid(nb);
+  else
+    neighboursKdTree(nb);
 
-  // Multi-source breadth-first search from the surface: depth = 6-steps to the nearest surface voxel.
+  // Multi-source breadth-first search from the surface: depth = 6-steps to the nearest surface
+  // voxel.
   std::vector<int> depth(n, -1);
   std::deque<int> queue;
   for (std::size_t i = 0; i < n; ++i)
@@ -45,7 +48,7 @@ std::vector<VoxelClass> VoxelClassifier::classify() {
   }
   std::vector<VoxelClass> classes(n);
   for (std::size_t i = 0; i < n; ++i)
-    classes[i] = depth[i] == 0 ? VoxelClass::Surface
+    classes[i] = depth[i] == 0                                   ? VoxelClass::Surface
                  : (depth[i] > 0 && depth[i] <= interior_depth_) ? VoxelClass::Middle
                                                                  : VoxelClass::Interior;
   deinitCompute();
@@ -60,7 +63,8 @@ void VoxelClassifier::neighboursGrid(std::vector<std::array<int, 6>>& nb) const 
   for (const int i : *indices_) centres.push_back((*input_)[i].getVector3fMap());
   const VoxelIndex index(centres, grid_);
   for (std::size_t s = 0; s < n; ++s)
-    for (int f = 0; f < 6; ++f) nb[s][f] = index.voxelAt(index.slotOf(static_cast<int>(s)) + index.faces()[f]);
+    for (int f = 0; f < 6; ++f)
+      nb[s][f] = index.voxelAt(index.slotOf(static_cast<int>(s)) + index.faces()[f]);
 }
 
 void VoxelClassifier::neighboursKdTree(std::vector<std::array<int, 6>>& nb) const {
@@ -103,8 +107,10 @@ void VoxelClassifier::applyFilter(pcl::Indices& indices) {
   removed_indices_->clear();
   for (std::size_t s = 0; s < classes.size(); ++s) {
     const bool in = (class_mask_ & classBit(classes[s])) != 0;
-    if (in != negative_) indices.push_back((*indices_)[s]);
-    else if (extract_removed_indices_) removed_indices_->push_back((*indices_)[s]);
+    if (in != negative_)
+      indices.push_back((*indices_)[s]);
+    else if (extract_removed_indices_)
+      removed_indices_->push_back((*indices_)[s]);
   }
 }
 
@@ -113,8 +119,10 @@ void VoxelClassSelect::applyFilter(pcl::Indices& indices) {
   removed_indices_->clear();
   for (const int i : *indices_) {
     const bool in = (class_mask_ & (1u << (*input_)[i].voxel_class)) != 0;
-    if (in != negative_) indices.push_back(i);
-    else if (extract_removed_indices_) removed_indices_->push_back(i);
+    if (in != negative_)
+      indices.push_back(i);
+    else if (extract_removed_indices_)
+      removed_indices_->push_back(i);
   }
 }
 

@@ -1,14 +1,15 @@
 #pragma once
 // The calibration target: a chessboard, or a ChArUco board (a chessboard with ArUco markers in its
-// white squares, OpenCV's aruco module: every corner is identified, so a board partly out of view or
-// turned any way still counts).
+// white squares, OpenCV's aruco module: every corner is identified, so a board partly out of view
+// or turned any way still counts).
 //
 // Chessboard: `inner_corners` (columns x rows of inner corners as OpenCV counts them: a board of
 // 10 x 7 squares has 9 x 6) and squares `square_m` metres wide. Board frame: origin at the first
 // inner corner, x along a row, y down the columns, z = x cross y (into the board's back as it faces
 // the camera).
-// ChArUco: the same `inner_corners` (squares - 1), `marker_m` and the marker dictionary; board frame
-// OpenCV's (origin at the board's outer corner, corner i at ((i % w) + 1, (i / w) + 1) squares).
+// ChArUco: the same `inner_corners` (squares - 1), `marker_m` and the marker dictionary; board
+// frame OpenCV's (origin at the board's outer corner, corner i at ((i % w) + 1, (i / w) + 1)
+// squares).
 //
 // Corners are returned in OpenCV's pixel convention (the centre of pixel (i, j) at (i, j); voxcap
 // adds 0.5, core/camera.h), one entry per board corner in objectPoints() order; a corner not seen
@@ -26,14 +27,15 @@ struct BoardSpec {
   BoardType type = BoardType::Chessboard;
   cv::Size inner_corners{9, 6};
   double square_m = 0.1;
-  double marker_m = 0.075;                 // ChArUco
+  double marker_m = 0.075;                  // ChArUco
   std::string dictionary = "DICT_5X5_100";  // ChArUco: an OpenCV predefined dictionary
 
   // "9x6" -> 9 x 6; throws voxcap::Error naming the text.
   static cv::Size parsePattern(const std::string& text);
   // A ChArUco board of `squares` (columns x rows of squares). Throws for an unknown dictionary or
   // one too small for the board's markers.
-  static BoardSpec charuco(cv::Size squares, double square_m, double marker_m, const std::string& dictionary);
+  static BoardSpec charuco(cv::Size squares, double square_m, double marker_m,
+                           const std::string& dictionary);
 
   std::vector<cv::Point3f> objectPoints() const;  // board frame, metres
   // A chessboard whose inner-corner counts are both even or both odd looks the same turned by 180

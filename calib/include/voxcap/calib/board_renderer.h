@@ -12,6 +12,7 @@
 namespace voxcap {
 
 // `world_from_board`: where the board is (board frame of board.h). CV_8UC1.
-cv::Mat renderBoard(const Camera& camera, const BoardSpec& spec, const Rigid3d& world_from_board, int supersample = 3);
+cv::Mat renderBoard(const Camera& camera, const BoardSpec& spec, const Rigid3d& world_from_board,
+                    int supersample = 3);
 
 }  // namespace voxcap

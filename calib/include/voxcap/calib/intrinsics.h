@@ -12,8 +12,8 @@
 namespace voxcap {
 
 struct BoardView {
-  std::string name;                 // image file, for messages
-  std::vector<cv::Point2f> corners; // OpenCV pixel convention; empty: the board was not found
+  std::string name;                  // image file, for messages
+  std::vector<cv::Point2f> corners;  // OpenCV pixel convention; empty: the board was not found
 };
 
 struct IntrinsicsOptions {
@@ -32,20 +32,22 @@ struct ViewError {
 struct IntrinsicsResult {
   Camera camera;  // K (voxcap's pixel convention) and dist; extrinsics left at identity
   double rms_px = 0;
-  std::vector<ViewError> views;      // the views used, with their errors
-  std::vector<ViewError> rejected;   // dropped as outliers
+  std::vector<ViewError> views;     // the views used, with their errors
+  std::vector<ViewError> rejected;  // dropped as outliers
   std::vector<std::string> not_found;
   std::vector<std::string> warnings;
-  std::string report() const;        // lines for the terminal
+  std::string report() const;  // lines for the terminal
 };
 
 // Detects the board in each image (paths) of one camera and calibrates it. Throws voxcap::Error
 // naming the images when too few show the board, with the patterns that are found instead.
-IntrinsicsResult calibrateIntrinsics(const std::string& camera_name, const std::vector<std::string>& images,
-                                     const BoardSpec& spec, const IntrinsicsOptions& options = {});
+IntrinsicsResult calibrateIntrinsics(const std::string& camera_name,
+                                     const std::vector<std::string>& images, const BoardSpec& spec,
+                                     const IntrinsicsOptions& options = {});
 // The same from corners already found (`size`: the image size).
-IntrinsicsResult calibrateFromViews(const std::string& camera_name, cv::Size size, const std::vector<BoardView>& views,
-                                    const BoardSpec& spec, const IntrinsicsOptions& options = {});
+IntrinsicsResult calibrateFromViews(const std::string& camera_name, cv::Size size,
+                                    const std::vector<BoardView>& views, const BoardSpec& spec,
+                                    const IntrinsicsOptions& options = {});
 
 // OpenCV's camera matrix of a voxcap camera (principal point 0.5 px less) and back.
 cv::Matx33d opencvK(const Camera& camera);

@@ -23,8 +23,8 @@ struct RigView {
 
 struct RigCalibrationResult {
   Rig rig;
-  std::vector<std::string> placement;        // how each camera was placed, one line each
-  std::map<std::string, double> rms_px;      // per camera, over all its views, after refinement
+  std::vector<std::string> placement;          // how each camera was placed, one line each
+  std::map<std::string, double> rms_px;        // per camera, over all its views, after refinement
   std::map<std::string, Rigid3d> board_poses;  // world_from_board of every view
   std::vector<std::string> warnings;
   std::string report() const;
@@ -32,14 +32,16 @@ struct RigCalibrationResult {
 
 // `cameras`: calibrated intrinsics (extrinsics ignored). Throws voxcap::Error when the floor view
 // has no camera, or a camera shares no view with the placed ones (naming it and what to do).
-RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigView& floor, const std::vector<RigView>& views,
-                                  const BoardSpec& spec, bool refine = true);
+RigCalibrationResult calibrateRig(const std::vector<Camera>& cameras, const RigView& floor,
+                                  const std::vector<RigView>& views, const BoardSpec& spec,
+                                  bool refine = true);
 
 // The board's pose in one camera (OpenCV's solvePnP on voxcap's camera), cam_from_board.
-Rigid3d boardPoseInCamera(const Camera& camera, const std::vector<cv::Point2f>& corners, const BoardSpec& spec);
+Rigid3d boardPoseInCamera(const Camera& camera, const std::vector<cv::Point2f>& corners,
+                          const BoardSpec& spec);
 
 // RMS distance (px) between corners and the board's corners projected through the camera.
-double reprojectionRms(const Camera& camera, const Rigid3d& world_from_board, const std::vector<cv::Point2f>& corners,
-                       const BoardSpec& spec);
+double reprojectionRms(const Camera& camera, const Rigid3d& world_from_board,
+                       const std::vector<cv::Point2f>& corners, const BoardSpec& spec);
 
 }  // namespace voxcap

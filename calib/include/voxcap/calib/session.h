@@ -7,8 +7,8 @@
 //   <dir>/views/<name>/<camera>.png       optional: the board held up and seen at once by several
 //                                         cameras, to chain cameras that do not see the floor board
 //
-// `voxcap calibrate` runs calibrateSession; `voxcap calibrate check` runs checkRig (rig_check.h) on a
-// session's floor and views; `voxcap calibrate synth` writes one rendered from a known rig
+// `voxcap calibrate` runs calibrateSession; `voxcap calibrate check` runs checkRig (rig_check.h) on
+// a session's floor and views; `voxcap calibrate synth` writes one rendered from a known rig
 // (synthetic_session.h).
 
 #include <map>
@@ -22,15 +22,16 @@
 namespace voxcap {
 
 struct CalibrationFolder {
-  std::map<std::string, std::vector<std::string>> intrinsics;        // camera -> image paths
-  std::map<std::string, std::string> floor;                          // camera -> image path
+  std::map<std::string, std::vector<std::string>> intrinsics;       // camera -> image paths
+  std::map<std::string, std::string> floor;                         // camera -> image path
   std::map<std::string, std::map<std::string, std::string>> views;  // view -> camera -> image path
 };
 // Throws voxcap::Error naming the folder and the layout above when it is not there.
 CalibrationFolder scanCalibrationFolder(const std::string& dir);
 
 // The board's corners in each image of a simultaneous view (unfound boards leave a camera out).
-RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images, const BoardSpec& spec);
+RigView detectRigView(const std::string& name, const std::map<std::string, std::string>& images,
+                      const BoardSpec& spec);
 // The floor view (named "floor", first) and then every shared view of a session, detected.
 std::vector<RigView> detectRigViews(const CalibrationFolder& folder, const BoardSpec& spec);
 
@@ -43,7 +44,9 @@ struct SessionResult {
 // `known_intrinsics`: cameras whose K and dist to keep (from a rig.yaml); the others are
 // calibrated from intrinsics/<camera>/. `overlay_dir` (optional): the floor images with the
 // world axes drawn, to see where the origin and the axes ended up.
-SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec, const IntrinsicsOptions& options = {},
-                               const std::vector<Camera>& known_intrinsics = {}, const std::string& overlay_dir = "");
+SessionResult calibrateSession(const std::string& dir, const BoardSpec& spec,
+                               const IntrinsicsOptions& options = {},
+                               const std::vector<Camera>& known_intrinsics = {},
+                               const std::string& overlay_dir = "");
 
 }  // namespace voxcap

@@ -2,7 +2,8 @@
 // Shape-from-silhouette (paper Sec. 3.2) over the look-up table, coarse to fine:
 //  1. per camera, an integral image of the mask;
 //  2. per block, the mask pixels inside the block's rectangle decide at once whether the block is
-//     empty (too few cameras see any foreground there) or full (enough cameras see only foreground);
+//     empty (too few cameras see any foreground there) or full (enough cameras see only
+//     foreground);
 //  3. only the remaining blocks test their voxels, with an early exit once the vote is decided.
 // A camera without a mask for the frame is left out: the vote is over the cameras present.
 
@@ -27,8 +28,8 @@ struct CarveStats {
 int viewsRequired(int min_views, int cameras_present);
 
 // Labelled carving: a kept voxel takes the label its projections agree on, by majority over the
-// cameras whose label image has a part (> 0) at its pixel; a tie goes to the lowest part id (so head
-// before torso before limbs); no vote at all leaves label 0.
+// cameras whose label image has a part (> 0) at its pixel; a tie goes to the lowest part id (so
+// head before torso before limbs); no vote at all leaves label 0.
 class Carver {
  public:
   explicit Carver(const LookupTable& table) : table_(table) {}
@@ -43,7 +44,7 @@ class Carver {
 };
 
 // Reference carver for benchmarks and tests: projects every voxel through the full camera model.
-void carveNaive(const Rig& rig, const VoxelGrid& grid, const std::vector<cv::Mat>& masks, int min_views,
-                LabelledCloud& out);
+void carveNaive(const Rig& rig, const VoxelGrid& grid, const std::vector<cv::Mat>& masks,
+                int min_views, LabelledCloud& out);
 
 }  // namespace voxcap

@@ -1,11 +1,11 @@
 #pragma once
-// The paper's look-up table (Sec. 3.2): for every voxel and camera, the pixel its centre projects to
-// (through the full camera model, distortion included). Built once per rig and grid, reused for every
-// frame, and cached on disk keyed by a hash of both.
+// The paper's look-up table (Sec. 3.2): for every voxel and camera, the pixel its centre projects
+// to (through the full camera model, distortion included). Built once per rig and grid, reused for
+// every frame, and cached on disk keyed by a hash of both.
 //
-// Layout: per camera and block, the pixel rectangle the block's voxel centres fall in, and per voxel
-// its offset inside that rectangle packed in 16 bits (dx | dy << 8). A block whose rectangle is wider
-// than 254 pixels (a camera very close to the volume) keeps full pixel indices instead.
+// Layout: per camera and block, the pixel rectangle the block's voxel centres fall in, and per
+// voxel its offset inside that rectangle packed in 16 bits (dx | dy << 8). A block whose rectangle
+// is wider than 254 pixels (a camera very close to the volume) keeps full pixel indices instead.
 
 #include <cstdint>
 #include <string>
@@ -31,8 +31,8 @@ class LookupTable {
 
   static LookupTable build(const Rig& rig, const VoxelGrid& grid);
   // Loads <cache_dir>/lut-<key>.bin if it matches, else builds and writes it. `loaded` tells which.
-  static LookupTable loadOrBuild(const Rig& rig, const VoxelGrid& grid, const std::string& cache_dir,
-                                 bool* loaded = nullptr);
+  static LookupTable loadOrBuild(const Rig& rig, const VoxelGrid& grid,
+                                 const std::string& cache_dir, bool* loaded = nullptr);
   // A hash of every camera parameter and of the grid: the cache key.
   static std::uint64_t key(const Rig& rig, const VoxelGrid& grid);
 
@@ -58,8 +58,8 @@ class LookupTable {
 
   VoxelGrid grid_;
   std::vector<int> widths_;
-  std::vector<std::vector<BlockRect>> rects_;                         // [cam][block]
-  std::vector<std::vector<std::uint16_t>> offsets_;                   // [cam][block * 512 + v]
+  std::vector<std::vector<BlockRect>> rects_;        // [cam][block]
+  std::vector<std::vector<std::uint16_t>> offsets_;  // [cam][block * 512 + v]
   std::vector<std::unordered_map<int, std::vector<std::int32_t>>> direct_;  // [cam] block -> pixels
 };
 

@@ -13,9 +13,16 @@ namespace voxcap {
 // Body-part ids, used as the `label` of pixels and voxels. 0 means "no part".
 enum class BodyPart : int {
   None = 0,
-  Head = 1, Torso,
-  LUpperArm, RUpperArm, LLowerArm, RLowerArm,
-  LUpperLeg, RUpperLeg, LLowerLeg, RLowerLeg,
+  Head = 1,
+  Torso,
+  LUpperArm,
+  RUpperArm,
+  LLowerArm,
+  RLowerArm,
+  LUpperLeg,
+  RUpperLeg,
+  LLowerLeg,
+  RLowerLeg,
 };
 constexpr int kNumParts = 10;
 
@@ -31,8 +38,8 @@ struct Cylinder {
   BodyPart part = BodyPart::None;
   Joint proximal = Joint::Pelvis;
   Joint distal = Joint::Pelvis;
-  double radius = 0.05;       // metres
-  double length = 0.0;        // proximal-to-distal joint distance, metres
+  double radius = 0.05;  // metres
+  double length = 0.0;   // proximal-to-distal joint distance, metres
   double distal_extension = 0.0;
   double proximal_inset = 0.0;
 };
@@ -104,7 +111,9 @@ class BodyModel {
   // Every part's, indexed by part id - 1.
   std::array<PartSolid, kNumParts> solids(const Skeleton& pose) const;
   // Distance from x to the cylinder's solid (0 inside).
-  double distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const { return solid(p, pose).distance(x); }
+  double distanceToPart(BodyPart p, const Skeleton& pose, const Eigen::Vector3d& x) const {
+    return solid(p, pose).distance(x);
+  }
   // Points on the side surfaces of every cylinder, about `spacing` metres apart.
   std::vector<ModelPoint> sampleSurface(const Skeleton& pose, double spacing) const;
 

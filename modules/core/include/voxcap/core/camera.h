@@ -44,7 +44,9 @@ struct Camera {
   // Camera centre in world coordinates.
   Eigen::Vector3d centre() const;
   // Point in camera coordinates.
-  Eigen::Vector3d toCamera(const Eigen::Vector3d& x_world) const { return cam_from_world * x_world; }
+  Eigen::Vector3d toCamera(const Eigen::Vector3d& x_world) const {
+    return cam_from_world * x_world;
+  }
   // Pixel (with distortion) of a world point; std::nullopt when it lies behind the camera (z <= 0).
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const;
   // Apply lens distortion to normalised image coordinates (x/z, y/z).
@@ -60,8 +62,8 @@ struct Camera {
 
   // A distortion-free camera at `position` looking at `target` with world Z up in the image
   // (x right, y down, z forward), principal point at the image centre.
-  static Camera lookAt(const std::string& name, const Eigen::Vector3d& position, const Eigen::Vector3d& target,
-                       double focal_px, int width, int height);
+  static Camera lookAt(const std::string& name, const Eigen::Vector3d& position,
+                       const Eigen::Vector3d& target, double focal_px, int width, int height);
 };
 
 // An axis-aligned box in world coordinates (metres).
@@ -76,7 +78,7 @@ struct Rig {
   std::vector<Camera> cameras;
   double fps = 60.0;
   int frame_count = 0;
-  std::optional<Box3d> volume;          // capture volume to carve, if the rig file gives one
+  std::optional<Box3d> volume;           // capture volume to carve, if the rig file gives one
   std::optional<double> subject_height;  // metres
 
   int cameraIndex(const std::string& name) const;  // -1 if absent

@@ -11,9 +11,21 @@
 namespace voxcap {
 
 enum class Joint : int {
-  Head = 0, Neck, Pelvis,
-  LShoulder, RShoulder, LElbow, RElbow, LWrist, RWrist,
-  LHip, RHip, LKnee, RKnee, LAnkle, RAnkle,
+  Head = 0,
+  Neck,
+  Pelvis,
+  LShoulder,
+  RShoulder,
+  LElbow,
+  RElbow,
+  LWrist,
+  RWrist,
+  LHip,
+  RHip,
+  LKnee,
+  RKnee,
+  LAnkle,
+  RAnkle,
 };
 constexpr int kNumJoints = 15;
 
@@ -35,7 +47,10 @@ struct Skeleton {
 
   Skeleton();
   const Eigen::Vector3d& operator[](Joint j) const { return position[idx(j)]; }
-  void set(Joint j, const Eigen::Vector3d& p) { position[idx(j)] = p; valid[idx(j)] = true; }
+  void set(Joint j, const Eigen::Vector3d& p) {
+    position[idx(j)] = p;
+    valid[idx(j)] = true;
+  }
   bool has(Joint j) const { return valid[idx(j)]; }
   bool complete() const;
   bool empty() const;
@@ -44,7 +59,8 @@ struct Skeleton {
 };
 
 // The body's left, from its shoulders and hips (left minus right of each, summed), made
-// perpendicular to the torso's axis (pelvis to neck); unit length, not finite when the pose has none.
+// perpendicular to the torso's axis (pelvis to neck); unit length, not finite when the pose has
+// none.
 Eigen::Vector3d torsoLeft(const Skeleton& pose);
 // The way the body faces: its left crossed with the torso's axis (pelvis to neck), unit length.
 Eigen::Vector3d torsoForward(const Skeleton& pose);

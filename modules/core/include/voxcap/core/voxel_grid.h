@@ -18,9 +18,9 @@ class VoxelGrid {
   static constexpr int kBlock = 8;  // voxels per block edge
 
   VoxelGrid() = default;
-  // Covers `volume` (metres) with voxels of edge `voxel_size`; the voxel count per axis is rounded up
-  // to whole blocks, so the grid may reach slightly past volume.max. Throws voxcap::Error for a size
-  // that is not positive.
+  // Covers `volume` (metres) with voxels of edge `voxel_size`; the voxel count per axis is rounded
+  // up to whole blocks, so the grid may reach slightly past volume.max. Throws voxcap::Error for a
+  // size that is not positive.
   VoxelGrid(const Box3d& volume, double voxel_size);
 
   // The grid whose cell centres are `centres` (voxels that were not carved here: tests, PCD files),
@@ -41,13 +41,15 @@ class VoxelGrid {
   int blockCount() const { return blocksX() * blocksY() * blocksZ(); }
 
   // The cell holding point `p`: floor((p - origin) / size) on each axis. A voxel centre lies half a
-  // cell from every face of its own cell, so float rounding of the centres never moves it to another.
-  // Points outside the grid get cells outside [0, dims).
+  // cell from every face of its own cell, so float rounding of the centres never moves it to
+  // another. Points outside the grid get cells outside [0, dims).
   template <typename Derived>
   Eigen::Vector3i cellOf(const Eigen::MatrixBase<Derived>& p) const {
     return cellOfPoint(Eigen::Vector3d(p.template cast<double>()));
   }
-  Eigen::Vector3i cellOf(const VoxelPoint& p) const { return cellOfPoint(Eigen::Vector3d(p.x, p.y, p.z)); }
+  Eigen::Vector3i cellOf(const VoxelPoint& p) const {
+    return cellOfPoint(Eigen::Vector3d(p.x, p.y, p.z));
+  }
   bool contains(const Eigen::Vector3i& cell) const {
     return (cell.array() >= 0).all() && cell.x() < n_[0] && cell.y() < n_[1] && cell.z() < n_[2];
   }
@@ -61,8 +63,8 @@ class VoxelGrid {
   void voxelOfBlock(int b, int v, int& i, int& j, int& k) const;
 
   bool operator==(const VoxelGrid& o) const {
-    return origin_ == o.origin_ && voxel_size_ == o.voxel_size_ && n_[0] == o.n_[0] && n_[1] == o.n_[1] &&
-           n_[2] == o.n_[2];
+    return origin_ == o.origin_ && voxel_size_ == o.voxel_size_ && n_[0] == o.n_[0] &&
+           n_[1] == o.n_[1] && n_[2] == o.n_[2];
   }
   bool operator!=(const VoxelGrid& o) const { return !(*this == o); }
 

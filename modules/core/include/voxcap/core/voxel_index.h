@@ -31,7 +31,8 @@ class VoxelIndex {
   // The slot offset of a step of (dx, dy, dz) cells; from a voxel's slot, steps up to `pad` cells
   // stay inside the array.
   std::ptrdiff_t step(int dx, int dy, int dz) const { return dz * sz_ + dy * sy_ + dx; }
-  // Slot offsets of the 26 neighbours of a cell, and of its 6 face neighbours (+x, -x, +y, -y, +z, -z).
+  // Slot offsets of the 26 neighbours of a cell, and of its 6 face neighbours (+x, -x, +y, -y, +z,
+  // -z).
   const std::array<std::ptrdiff_t, 26>& neighbours() const { return neighbours_; }
   const std::array<std::ptrdiff_t, 6>& faces() const { return faces_; }
 

@@ -12,9 +12,9 @@ namespace voxcap {
 
 struct FrameError {
   int frame = 0;
-  bool missing = false;      // the truth has joints here but the estimate has none of them
-  int joints_used = 0;       // joints present in both truth and estimate
-  double mean_mm = 0.0;      // Eq. (7) over joints_used (NaN when missing)
+  bool missing = false;  // the truth has joints here but the estimate has none of them
+  int joints_used = 0;   // joints present in both truth and estimate
+  double mean_mm = 0.0;  // Eq. (7) over joints_used (NaN when missing)
   std::array<double, kNumJoints> joint_mm;  // NaN where not available
 };
 
@@ -26,13 +26,13 @@ struct EvalResult {
   double median_mm = 0.0;
   double p95_mm = 0.0;
   double max_mm = 0.0;
-  double frac_under_50mm = 0.0;    // of evaluated frames
+  double frac_under_50mm = 0.0;  // of evaluated frames
   double frac_under_100mm = 0.0;
   std::array<double, kNumJoints> joint_mean_mm;  // NaN for a joint never evaluated
 };
 
-// Eq. (7): error of `estimate` against `truth`. Empty truth cells are skipped; estimate frames with no
-// usable joint count as missing, not as zero or as a huge error.
+// Eq. (7): error of `estimate` against `truth`. Empty truth cells are skipped; estimate frames with
+// no usable joint count as missing, not as zero or as a huge error.
 EvalResult evaluatePoses(const std::vector<PoseRow>& truth, const std::vector<PoseRow>& estimate);
 
 // Eq. (7) for one frame: mean distance in mm over the joints valid in both; NaN if none.

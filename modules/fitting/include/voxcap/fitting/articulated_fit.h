@@ -5,14 +5,15 @@
 //   E(theta) = 1/N_v sum_v min(d_model(v), a)^2 + w / N_m sum_m min(d_voxels(m), b)^2
 // d_model(v): distance from voxel v to the nearest cylinder of the model (0 inside one);
 // d_voxels(m): distance from a point m on a cylinder's surface to the nearest voxel (0 on the
-// subject), from a DistanceField. The first term pulls the model over unexplained voxels, the second
-// pushes it out of empty space (a limb cannot hide inside the torso or drift off the body). Voxels
-// farther than `a` from every part (the visual hull's phantom volume) and model points farther than
-// `b` from the subject weigh no more. A third term keeps the arms out of the torso: both terms above
-// are content with a forearm hidden inside it (inside the voxels, every voxel still explained). A
-// fourth holds back the turn about the torso axis, which a round torso does not tell. A fifth keeps
-// the legs from crossing (left knee and ankle on the right one's side): side by side, two legs fit
-// their voxels swapped as well as not. A sixth asks the model to cover every camera's silhouette:
+// subject), from a DistanceField. The first term pulls the model over unexplained voxels, the
+// second pushes it out of empty space (a limb cannot hide inside the torso or drift off the body).
+// Voxels farther than `a` from every part (the visual hull's phantom volume) and model points
+// farther than `b` from the subject weigh no more. A third term keeps the arms out of the torso:
+// both terms above are content with a forearm hidden inside it (inside the voxels, every voxel
+// still explained). A fourth holds back the turn about the torso axis, which a round torso does not
+// tell. A fifth keeps the legs from crossing (left knee and ankle on the right one's side): side by
+// side, two legs fit their voxels swapped as well as not. A sixth asks the model to cover every
+// camera's silhouette:
 //   + s / N_r sum_r min(d_model(r), c)^2
 // d_model(r): how far the viewing ray r of a silhouette pixel passes outside the model's nearest
 // capsule (0 when it crosses one); silhouette_rays.h says why voxels alone are not enough.
@@ -38,18 +39,23 @@ namespace voxcap {
 
 struct ArticulatedFitOptions {
   int iterations = 4;
-  int max_voxels = 800;       // voxels in the first term (an even subsample beyond that)
-  double voxel_reach = 0.10;  // a, metres (shorter: a forearm lost from its voxels costs too little)
+  int max_voxels = 800;  // voxels in the first term (an even subsample beyond that)
+  double voxel_reach =
+      0.10;  // a, metres (shorter: a forearm lost from its voxels costs too little)
   double model_reach = 0.10;  // b, metres
   double model_weight = 2.0;  // w
   double spacing = 0.03;      // model surface samples, metres apart
-  double penetration = 0.8;   // an arm's axis may come no closer to the torso's than this many torso radii
+  double penetration =
+      0.8;  // an arm's axis may come no closer to the torso's than this many torso radii
   double penetration_weight = 4.0;
   double twist_weight = 0.01;  // cost per radian^2 of turning the whole body about the torso axis
-  double crossing_weight = 4.0;   // cost per metre^2 that a knee or ankle lies across on the other leg's side,
+  double crossing_weight =
+      4.0;  // cost per metre^2 that a knee or ankle lies across on the other leg's side,
   double crossing_margin = 0.02;  // ... beyond this many metres
-  double silhouette_weight = 3.0;   // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
-  double silhouette_reach = 0.10;   // c, metres: a ray farther than this from the model weighs no more
+  double silhouette_weight =
+      3.0;  // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
+  double silhouette_reach =
+      0.10;  // c, metres: a ray farther than this from the model weighs no more
   // The carved volume, if known: model points outside it are not asked to lie near voxels (a hand
   // reaching past the volume's edge has none).
   Box3d volume;
@@ -79,10 +85,11 @@ struct FitVoxels {
 };
 FitVoxels fitVoxels(const LabelledCloud& cloud);
 
-// Refines `pose` in place; `voxels` are the subject's (non-interior) voxels, `field` the distance to
-// all of them.
-ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
-                              const BodyModel& model, Skeleton& pose, const ArticulatedFitOptions& options = {},
+// Refines `pose` in place; `voxels` are the subject's (non-interior) voxels, `field` the distance
+// to all of them.
+ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
+                              const DistanceField& field, const BodyModel& model, Skeleton& pose,
+                              const ArticulatedFitOptions& options = {},
                               const std::vector<Ray>& rays = {});
 
 }  // namespace voxcap

@@ -21,7 +21,8 @@ namespace voxcap {
 // One ray per grid cell whose centre pixel is in the mask (CV_8UC1, non-zero: subject; an empty
 // Mat: camera left out), through that pixel's centre. The square cells are sized so that about
 // `max_rays` of them fall inside the masks of all cameras together.
-std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras, const std::vector<cv::Mat>& masks, int max_rays = 800);
+std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras,
+                                const std::vector<cv::Mat>& masks, int max_rays = 800);
 
 // Distance between the segment [a, b] and the whole line through ray.origin along ray.direction
 // (unit). With `closest`, also the segment's point nearest the line, and with `away` the unit

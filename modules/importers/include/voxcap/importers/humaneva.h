@@ -2,8 +2,8 @@
 // HumanEva-I / II import (`voxcap import humaneva`), written from the format notes in
 // ../shared/data/humaneva-formats.md (no HumanEva code or data is used):
 //   <S>/Calibration_Data/<Cam>.cal             Bouguet camera model, millimetres
-//   <S>/Sync_Data/<Seq>_(<Cam>).ofs            IM_ST MC_ST MC_SC: mocap = MC_ST + (image - IM_ST) * MC_SC
-//   <S>/Image_Data/<Seq>_(<Cam>).avi or a folder of frames of that name
+//   <S>/Sync_Data/<Seq>_(<Cam>).ofs            IM_ST MC_ST MC_SC: mocap = MC_ST + (image - IM_ST) *
+//   MC_SC <S>/Image_Data/<Seq>_(<Cam>).avi or a folder of frames of that name
 // Ground truth is not needed (HumanEva-II's test set has none).
 
 #include <Eigen/Core>
@@ -16,7 +16,8 @@
 
 namespace voxcap {
 
-// A .cal file: fc(2) cc(2) alpha_c(1) kc(5) R(9, row-major) T(3), world -> camera Xc = R X + T (mm).
+// A .cal file: fc(2) cc(2) alpha_c(1) kc(5) R(9, row-major) T(3), world -> camera Xc = R X + T
+// (mm).
 struct BouguetCalibration {
   Eigen::Vector2d fc = Eigen::Vector2d::Zero();
   Eigen::Vector2d cc = Eigen::Vector2d::Zero();  // 0-based pixels, pixel centres at integers
@@ -30,7 +31,8 @@ BouguetCalibration parseBouguetCal(const std::string& text, const std::string& p
 BouguetCalibration readBouguetCal(const std::string& path);
 
 // The voxcap camera (metres; voxcap's pixel centres at +0.5, see core/camera.h) of a .cal.
-Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name, int width, int height);
+Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name, int width,
+                         int height);
 // And back (for writing .cal files of synthetic rigs and for tests).
 BouguetCalibration bouguetFromCamera(const Camera& camera);
 
@@ -39,8 +41,12 @@ struct SyncOffsets {
   double image_start = 0;  // IM_ST
   double mocap_start = 0;  // MC_ST
   double mocap_scale = 0;  // MC_SC (about 2: mocap at 120 Hz, video at 60 Hz)
-  double mocapIndex(double image_index) const { return mocap_start + (image_index - image_start) * mocap_scale; }
-  double imageIndex(double mocap_index) const { return image_start + (mocap_index - mocap_start) / mocap_scale; }
+  double mocapIndex(double image_index) const {
+    return mocap_start + (image_index - image_start) * mocap_scale;
+  }
+  double imageIndex(double mocap_index) const {
+    return image_start + (mocap_index - mocap_start) / mocap_scale;
+  }
 };
 SyncOffsets parseOfs(const std::string& text, const std::string& path);
 SyncOffsets readOfs(const std::string& path);
@@ -50,9 +56,9 @@ SyncOffsets readOfs(const std::string& path);
 // `first_image_index`: the number of a video's first frame in the .ofs numbering (1 in the
 // MATLAB toolkit). `max_residual` gets the largest |fractional frame| of the rounding.
 struct CameraSync {
-  std::vector<int> offsets;   // source frame = dataset frame + offset
-  double mocap_first = 0;     // mocap index of dataset frame 0
-  double mocap_per_frame = 0; // mocap frames per dataset frame
+  std::vector<int> offsets;    // source frame = dataset frame + offset
+  double mocap_first = 0;      // mocap index of dataset frame 0
+  double mocap_per_frame = 0;  // mocap frames per dataset frame
   double max_residual = 0;
 };
 CameraSync synchroniseCameras(const std::vector<SyncOffsets>& sync, int first_image_index = 1);
@@ -61,9 +67,10 @@ struct HumanEvaImport {
   std::string subject_dir;           // <S>, holding Calibration_Data, Sync_Data, Image_Data
   std::string sequence;              // e.g. "Combo_1"
   std::vector<std::string> cameras;  // empty: every camera with a .cal, a .ofs and image data
-  std::string background_sequence;   // e.g. "Background_1": median of its frames; empty: of the sequence's
+  std::string
+      background_sequence;  // e.g. "Background_1": median of its frames; empty: of the sequence's
   int first_image_index = 1;
-  RecordingImport recording;         // out, frames, silhouette options (rig and recordings filled in)
+  RecordingImport recording;  // out, frames, silhouette options (rig and recordings filled in)
 };
 
 struct HumanEvaSummary {
@@ -72,6 +79,7 @@ struct HumanEvaSummary {
   std::vector<std::string> cameras;
 };
 
-HumanEvaSummary importHumanEva(HumanEvaImport import, const std::function<void(int, int)>& progress = {});
+HumanEvaSummary importHumanEva(HumanEvaImport import,
+                               const std::function<void(int, int)>& progress = {});
 
 }  // namespace voxcap

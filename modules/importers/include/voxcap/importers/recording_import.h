@@ -22,13 +22,13 @@ struct CameraRecording {
 };
 
 struct RecordingImport {
-  Rig rig;                                // cameras not in `recordings` are dropped from the dataset
+  Rig rig;  // cameras not in `recordings` are dropped from the dataset
   std::vector<CameraRecording> recordings;
-  int first_frame = 0;                    // of the sequence, after offsets
-  int end_frame = -1;                     // exclusive; -1: as far as every camera has frames
-  std::string out;                        // dataset folder to write
-  std::string image_format = "png";       // png or jpg
-  bool silhouettes = true;                // extract silhouettes (else only images)
+  int first_frame = 0;               // of the sequence, after offsets
+  int end_frame = -1;                // exclusive; -1: as far as every camera has frames
+  std::string out;                   // dataset folder to write
+  std::string image_format = "png";  // png or jpg
+  bool silhouettes = true;           // extract silhouettes (else only images)
   ExtractorOptions extract;
   int median_frames = 25, median_stride = 10;  // median background when none is given
 };
@@ -42,9 +42,11 @@ struct ImportSummary {
 };
 
 // Throws voxcap::Error naming the file or camera for what cannot be imported at all.
-ImportSummary importRecording(const RecordingImport& import, const std::function<void(int, int)>& progress = {});
+ImportSummary importRecording(const RecordingImport& import,
+                              const std::function<void(int, int)>& progress = {});
 
 // "NAME=VALUE" -> {NAME, VALUE}; throws naming `what` (e.g. "--video") when malformed.
-std::pair<std::string, std::string> splitAssignment(const std::string& text, const std::string& what);
+std::pair<std::string, std::string> splitAssignment(const std::string& text,
+                                                    const std::string& what);
 
 }  // namespace voxcap

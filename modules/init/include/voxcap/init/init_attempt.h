@@ -1,9 +1,9 @@
 #pragma once
-// One attempt at (re)initialising on a frame, the flow init.silhouette and track.hierarchical share:
-// the paper's initialisation (Sec. 3, Initializer), the pose fitted to the frame's voxels (ours,
-// body_fit.h), then the refusal checks (init_checks.h); or, where a stage's policy asks for it, the
-// standing template (template_init.h). Which frames to try, and when to fall back on the template,
-// stays with each stage.
+// One attempt at (re)initialising on a frame, the flow init.silhouette and track.hierarchical
+// share: the paper's initialisation (Sec. 3, Initializer), the pose fitted to the frame's voxels
+// (ours, body_fit.h), then the refusal checks (init_checks.h); or, where a stage's policy asks for
+// it, the standing template (template_init.h). Which frames to try, and when to fall back on the
+// template, stays with each stage.
 
 #include <memory>
 #include <optional>
@@ -17,8 +17,9 @@
 namespace voxcap {
 
 struct InitAttemptOptions {
-  double torso_threshold = Skeleton2dOptions{}.torso_threshold;  // the paper's Step 1 (skeleton2d.h)
-  bool fit_body = true;  // fit the paper's pose to the voxels, then check it
+  double torso_threshold =
+      Skeleton2dOptions{}.torso_threshold;  // the paper's Step 1 (skeleton2d.h)
+  bool fit_body = true;                     // fit the paper's pose to the voxels, then check it
   InitCheckLimits limits;
 };
 
@@ -29,8 +30,8 @@ struct KnownSubject {
   BodyModel model;
 };
 
-// Where the body fit starts instead of the paper's pose (init.silhouette's fit_from): `pose` null or
-// incomplete refuses the frame (InitCheck::StartPose).
+// Where the body fit starts instead of the paper's pose (init.silhouette's fit_from): `pose` null
+// or incomplete refuses the frame (InitCheck::StartPose).
 struct FitStart {
   const Skeleton* pose = nullptr;
   std::string source;  // the file, for the refusal's text
@@ -43,22 +44,25 @@ struct InitOutcome {
   BodyModel model;
   bool from_template = false;
   std::string note;  // the template's facing, when from_template
-  InitResult paper;  // the paper's steps as run (for dumps and the chosen view); empty for a template
+  InitResult
+      paper;  // the paper's steps as run (for dumps and the chosen view); empty for a template
 };
 
 class InitAttempt {
  public:
   InitAttempt(const StageContext& context, const InitAttemptOptions& options);
 
-  // The paper's initialisation on the frame, fitted and checked. `rays`: the frame's silhouette rays
-  // (silhouette_rays.h), computed here when null. `subject`: kept lengths (no lengths measured);
-  // null for a first initialisation, which measures the arms and torso from the voxels.
-  InitOutcome paper(const CloudPayload& cloud, const SilhouetteSet& silhouettes, const std::vector<Ray>* rays = nullptr,
-                    const KnownSubject* subject = nullptr, const FitStart* start = nullptr);
-  // The standing template on the frame's voxels; with a known subject, its lengths kept and the pose
-  // fitted again at them.
+  // The paper's initialisation on the frame, fitted and checked. `rays`: the frame's silhouette
+  // rays (silhouette_rays.h), computed here when null. `subject`: kept lengths (no lengths
+  // measured); null for a first initialisation, which measures the arms and torso from the voxels.
+  InitOutcome paper(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
+                    const std::vector<Ray>* rays = nullptr, const KnownSubject* subject = nullptr,
+                    const FitStart* start = nullptr);
+  // The standing template on the frame's voxels; with a known subject, its lengths kept and the
+  // pose fitted again at them.
   InitOutcome standingTemplate(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
-                               const std::vector<Ray>* rays = nullptr, const KnownSubject* subject = nullptr);
+                               const std::vector<Ray>* rays = nullptr,
+                               const KnownSubject* subject = nullptr);
 
   const InitAttemptOptions& options() const { return options_; }
   const Box3d& volume() const { return volume_; }

@@ -1,7 +1,7 @@
 #pragma once
 // The checks an initial pose must pass before tracking starts from it (ours, after paper Sec. 3,
-// Step 6: a frame the initialisation cannot use is refused and the next one tried). Each check has a
-// name, a typed result and its threshold in InitCheckLimits, which init.silhouette and
+// Step 6: a frame the initialisation cannot use is refused and the next one tried). Each check has
+// a name, a typed result and its threshold in InitCheckLimits, which init.silhouette and
 // track.hierarchical both expose as options (declareInitCheckOptions). The measurements behind each
 // default are in docs/method.md ("Refusal checks").
 
@@ -19,10 +19,10 @@ struct BodyFitOptions;
 
 // Why an attempt at (re)initialisation was refused.
 enum class InitCheck {
-  None,             // not refused
-  PaperSteps,       // one of the paper's steps failed (Initializer: no usable view, no junction, ...)
-  StartPose,        // fit_from gives no complete pose for the frame
-  Upright,          // head, neck and pelvis not stacked upright
+  None,        // not refused
+  PaperSteps,  // one of the paper's steps failed (Initializer: no usable view, no junction, ...)
+  StartPose,   // fit_from gives no complete pose for the frame
+  Upright,     // head, neck and pelvis not stacked upright
   KneeAbovePelvis,  // a knee above the pelvis
   FootOnFloor,      // no foot near the floor
   KneesApart,       // the two knees coincide
@@ -48,7 +48,7 @@ struct InitCheckLimits {
   double max_lowest_ankle = 0.2;        // FootOnFloor: the lower ankle's height
   double min_knee_spacing = 0.05;       // KneesApart: about a knee's breadth
   double min_shin_down_cos = 0.5;       // ShinsDown: cosine of the shin's angle to straight down
-  double max_knees_back = 0.05;         // KneesForward: the more forward knee behind its hip-ankle line
+  double max_knees_back = 0.05;  // KneesForward: the more forward knee behind its hip-ankle line
   double min_legs_swapped_cost = 0.95;  // LegsSides: the swapped legs' fit cost over the pose's own
 };
 
@@ -59,12 +59,14 @@ void checkInitCheckLimits(const InitCheckLimits& limits);
 
 // The standing checks (Upright ... ShinsDown), in that order, on `pose` of a subject `height` tall:
 // what the paper's initialisation needs of a frame.
-Refusal standingPoseRefusal(const Skeleton& pose, double height, const InitCheckLimits& limits = {});
+Refusal standingPoseRefusal(const Skeleton& pose, double height,
+                            const InitCheckLimits& limits = {});
 // For a pose fitted to the voxels (body_fit.h): the standing checks, then KneesForward.
 Refusal fittedPoseRefusal(const Skeleton& pose, double height, const InitCheckLimits& limits = {});
-// LegsSides: `pose` refitted with its knees and ankles exchanged (legsSwappedCostRatio, body_fit.h).
+// LegsSides: `pose` refitted with its knees and ankles exchanged (legsSwappedCostRatio,
+// body_fit.h).
 Refusal legsSidesRefusal(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose,
-                         const BodyModel& model, const BodyFitOptions& options, const std::vector<Ray>& rays,
-                         const InitCheckLimits& limits = {});
+                         const BodyModel& model, const BodyFitOptions& options,
+                         const std::vector<Ray>& rays, const InitCheckLimits& limits = {});
 
 }  // namespace voxcap

@@ -39,7 +39,8 @@ class InitStage : public Stage {
   PosePayload initialised(int frame, const Skeleton& pose, const BodyModel& model);
   // The payload of a frame the initialisation could not use, for `refusal`: logged and counted;
   // after template_after such frames the standing template is tried; after max_tries, an error.
-  PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes, const Refusal& refusal);
+  PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
+                      const Refusal& refusal);
 
   InitAttemptOptions attempt_options_;
   std::string fit_from_;

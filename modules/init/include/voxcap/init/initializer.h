@@ -28,7 +28,7 @@ namespace voxcap {
 
 struct InitOptions {
   Skeleton2dOptions skeleton2d;
-  VoxelGrid grid;  // the carving grid (CloudPayload::grid)
+  VoxelGrid grid;          // the carving grid (CloudPayload::grid)
   InitCheckLimits limits;  // the standing checks asked of the 3D pose
   bool multi_view = true;  // after the sides are known, every well-spread view votes on labels
 };
@@ -39,8 +39,9 @@ cv::Mat mirrorLabels(const cv::Mat& labels, LimbSides which);
 struct InitResult {
   bool ok = false;
   std::string reason;
-  InitCheck check = InitCheck::PaperSteps;  // a standing check (init_checks.h) when that refused the 3D pose
-  int view = -1;  // the camera whose silhouette labelled the voxels
+  InitCheck check =
+      InitCheck::PaperSteps;  // a standing check (init_checks.h) when that refused the 3D pose
+  int view = -1;              // the camera whose silhouette labelled the voxels
   Skeleton pose;
   BodyModel model;
   double height = 0;
@@ -60,9 +61,10 @@ class Initializer {
   static void dump(const InitResult& result, int frame, const std::string& dir);
 
  private:
-  // Labelled carving (`labels`: per camera, empty where a view does not vote), keeping the subject's
-  // own connected component (components.h: the visual hull's phantom islands go).
-  void carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels, LabelledCloud& voxels) const;
+  // Labelled carving (`labels`: per camera, empty where a view does not vote), keeping the
+  // subject's own connected component (components.h: the visual hull's phantom islands go).
+  void carveSubject(const std::vector<cv::Mat>& masks, const std::vector<cv::Mat>& labels,
+                    LabelledCloud& voxels) const;
   // Step 5's vote: per camera, the labelled silhouette of every view nearly as spread out as the
   // chosen one, its image sides matched to the subject's by projecting the left and right arms,
   // thighs and shins of `voxels` (sides resolved); empty for the others. The chosen view's as it

@@ -1,6 +1,6 @@
 #pragma once
-// Paper Sec. 3.1, Step 2: the adaptive 10-region model (a quadrilateral per body part, built from the
-// 2D joints) and the classification of every silhouette pixel to the nearest region:
+// Paper Sec. 3.1, Step 2: the adaptive 10-region model (a quadrilateral per body part, built from
+// the 2D joints) and the classification of every silhouette pixel to the nearest region:
 //   SL(p) = n  if  D(p, I_n) = min { D(p, I_1), ..., D(p, I_10) }        (Eq. 2)
 //   D(p, I_n) = min_k d(p, L_k)  over the four edges L_k of region I_n   (Eq. 3)
 // Where regions overlap, D is taken as negative inside a region (minus the distance to its nearest

@@ -1,15 +1,17 @@
 #pragma once
 // Paper Sec. 3.1, Step 1: a 2D skeleton from one silhouette.
 //  - distance transform of the silhouette (Eq. (1), cv::distanceTransform);
-//  - the torso: pixels whose DT value exceeds a fraction of the maximum (a constant threshold, as the
+//  - the torso: pixels whose DT value exceeds a fraction of the maximum (a constant threshold, as
+//  the
 //    paper notes the torso's DT value varies little between people);
 //  - PCA of the torso pixels: v1 (main axis, oriented towards the feet) and v2;
 //  - P_dt_max, the root prior P_root2d = P_dt_max + L_torso * v1, refined by the rectangle
 //    constraint: the rectangle Rect(P_dt_max, P, delta) grows down the torso axis while its rows
-//    stay filled by the silhouette; the first row that is not (the gap between the legs) is the crotch;
+//    stay filled by the silhouette; the first row that is not (the gap between the legs) is the
+//    crotch;
 //  - the 2D joints from the remaining pixels projected on v1 and v2 with body-proportion priors.
-// Sides: side 0 is the +v2 side, with v2 pointing to the image's right; which of the subject's sides
-// that is is decided later, in 3D.
+// Sides: side 0 is the +v2 side, with v2 pointing to the image's right; which of the subject's
+// sides that is is decided later, in 3D.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>

@@ -16,7 +16,8 @@ namespace voxcap {
 
 class FrameSource {
  public:
-  // A folder (see framesOfFolder) or a video file. Throws voxcap::Error naming the path when it is neither or cannot be read.
+  // A folder (see framesOfFolder) or a video file. Throws voxcap::Error naming the path when it is
+  // neither or cannot be read.
   static std::unique_ptr<FrameSource> open(const std::string& path, int offset = 0);
   virtual ~FrameSource() = default;
 

@@ -1,6 +1,6 @@
 #pragma once
-// joints.csv of the dataset spec: `frame` then `<joint>_x,_y,_z` columns (metres, world frame) in any
-// order; an empty cell means "not available" for that frame and joint.
+// joints.csv of the dataset spec: `frame` then `<joint>_x,_y,_z` columns (metres, world frame) in
+// any order; an empty cell means "not available" for that frame and joint.
 
 #include <fstream>
 #include <string>

@@ -12,9 +12,9 @@ namespace voxcap {
 
 struct PoseRecord {
   int frame = 0;
-  Skeleton pose;               // empty when the frame has no pose
-  double fitness = 0.0;        // the tracker's fraction of voxels explained (0 when unknown)
-  bool reinitialised = false;  // the frame was (re)initialised rather than tracked
+  Skeleton pose;                   // empty when the frame has no pose
+  double fitness = 0.0;            // the tracker's fraction of voxels explained (0 when unknown)
+  bool reinitialised = false;      // the frame was (re)initialised rather than tracked
   std::optional<BodyModel> model;  // the subject's fitted model, when the pipeline gives one
 };
 

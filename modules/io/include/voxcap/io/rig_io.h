@@ -1,7 +1,7 @@
 #pragma once
 // rig.yaml of the dataset spec (../shared/spec/dataset-format.md), read and written with
-// cv::FileStorage. Reading validates everything and throws voxcap::Error naming the file, the camera
-// and the key: missing keys, wrong matrix shapes, NaNs, non-rotation R, non-positive sizes.
+// cv::FileStorage. Reading validates everything and throws voxcap::Error naming the file, the
+// camera and the key: missing keys, wrong matrix shapes, NaNs, non-rotation R, non-positive sizes.
 
 #include <string>
 

@@ -18,7 +18,7 @@ struct BvhJoint {
   int parent = -1;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   std::vector<BvhChannel> channels;
-  int first_channel = 0;                 // index of its first value in a frame line
+  int first_channel = 0;                    // index of its first value in a frame line
   std::optional<Eigen::Vector3d> end_site;  // offset of its End Site, if any
 };
 
@@ -34,7 +34,8 @@ struct BvhClip {
   // World positions (file units and axes) of every joint for one frame; end_sites[j] is the End
   // Site of joint j (or its own position when it has none). Rotations compose in the order the
   // joint's CHANNELS line lists them (R = Rz * Ry * Rx for "Zrotation Yrotation Xrotation").
-  void positions(int frame, std::vector<Eigen::Vector3d>& joints, std::vector<Eigen::Vector3d>& end_sites) const;
+  void positions(int frame, std::vector<Eigen::Vector3d>& joints,
+                 std::vector<Eigen::Vector3d>& end_sites) const;
   // Each joint's world transform (file units and axes) for one frame: its rotation turns the
   // joint's outgoing bones from their rest OFFSET directions.
   std::vector<Eigen::Isometry3d> globalTransforms(int frame) const;

@@ -28,7 +28,7 @@ std::string bvhNamingScheme(const BvhClip& clip);
 struct BvhImportOptions {
   double fps = 60.0;           // output frame rate
   double metres_per_unit = 0;  // 0: guess from the skeleton's size
-  int skip_tpose = -1;         // -1: drop the leadingRestFrames, 0: keep frame 0, 1: drop frame 0 only
+  int skip_tpose = -1;  // -1: drop the leadingRestFrames, 0: keep frame 0, 1: drop frame 0 only
 };
 
 // The 15 joints of one BVH frame in the file's own units and axes.

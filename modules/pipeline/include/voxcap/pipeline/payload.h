@@ -20,9 +20,10 @@ const char* payloadTypeName(PayloadType t);
 // Masks of every rig camera for one frame.
 struct SilhouetteSet {
   int frame = 0;
-  std::vector<cv::Mat> masks;   // CV_8UC1, 255 person / 0 background; empty Mat: camera left out
-  std::vector<cv::Mat> labels;  // optional, CV_8UC1 BodyPart ids (0 none) per camera; empty if unlabelled
-  int available() const;        // cameras with a mask
+  std::vector<cv::Mat> masks;  // CV_8UC1, 255 person / 0 background; empty Mat: camera left out
+  std::vector<cv::Mat>
+      labels;             // optional, CV_8UC1 BodyPart ids (0 none) per camera; empty if unlabelled
+  int available() const;  // cameras with a mask
   bool labelled() const;
 };
 
@@ -35,7 +36,8 @@ struct CloudPayload {
   double voxelSize() const { return grid.voxelSize(); }
 };
 
-// A pose estimate. `pose` may be empty (nobody found); `model` is the subject's body model once known.
+// A pose estimate. `pose` may be empty (nobody found); `model` is the subject's body model once
+// known.
 struct PosePayload {
   int frame = 0;
   Skeleton pose;

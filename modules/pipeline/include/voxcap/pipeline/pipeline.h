@@ -24,7 +24,8 @@ struct Override {
   std::string value;
 };
 
-// "--carve.sfs.voxel_size=0.01" -> {carve.sfs, voxel_size, 0.01}; throws voxcap::Error if malformed.
+// "--carve.sfs.voxel_size=0.01" -> {carve.sfs, voxel_size, 0.01}; throws voxcap::Error if
+// malformed.
 Override parseOverride(const std::string& arg);
 
 struct PipelineStep {
@@ -38,8 +39,8 @@ class Pipeline {
   // The first stage takes a frame set (what the dataset reader gives).
   static Pipeline load(const std::string& path, const StageRegistry& registry,
                        const std::vector<Override>& overrides = {});
-  static Pipeline parse(const std::string& text, const std::string& name, const StageRegistry& registry,
-                        const std::vector<Override>& overrides = {});
+  static Pipeline parse(const std::string& text, const std::string& name,
+                        const StageRegistry& registry, const std::vector<Override>& overrides = {});
 
   const std::string& name() const { return name_; }
   std::vector<PipelineStep>& steps() { return steps_; }

@@ -18,7 +18,8 @@ class RunSink {
   virtual std::string file() const = 0;
   // Whether the run gives it something to write (the pose files: a pipeline that ends in a pose).
   virtual bool wants(const RunSummary& summary) const { return true; }
-  // Writes `path` from the finished run; throws on failure (the runner reports it, the run is kept).
+  // Writes `path` from the finished run; throws on failure (the runner reports it, the run is
+  // kept).
   virtual void write(const std::string& path, const RunSummary& summary) const = 0;
 };
 

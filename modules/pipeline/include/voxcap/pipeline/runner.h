@@ -1,8 +1,8 @@
 #pragma once
-// Drives the frames of a dataset through a pipeline: times every stage, writes the dumps, streams the
-// pose output to <out>/joints.csv (one row per frame, empty cells where no pose) and finishes with
-// <out>/run.json and the outputs of the run's sinks (run_sink.h). A frame that fails in a stage is
-// logged, counted and skipped; the run goes on.
+// Drives the frames of a dataset through a pipeline: times every stage, writes the dumps, streams
+// the pose output to <out>/joints.csv (one row per frame, empty cells where no pose) and finishes
+// with <out>/run.json and the outputs of the run's sinks (run_sink.h). A frame that fails in a
+// stage is logged, counted and skipped; the run goes on.
 
 #include <functional>
 #include <memory>
@@ -31,6 +31,7 @@ struct RunOptions {
 // "A:B" -> [A, B) ; "A:" -> [A, end); throws voxcap::Error if malformed.
 void parseFrameRange(const std::string& text, int& first, int& end);
 
-RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset, const RunOptions& options);
+RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset,
+                       const RunOptions& options);
 
 }  // namespace voxcap

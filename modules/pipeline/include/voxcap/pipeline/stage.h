@@ -22,8 +22,9 @@ struct StageContext {
 };
 
 // What a stage may read of the frame beyond its input: the frame's files, and the last payload of
-// each type produced earlier in this frame (so init can use the silhouettes behind a cloud). A stage
-// names the types it reads in Stage::reads(); the pipeline checks an earlier stage gives each.
+// each type produced earlier in this frame (so init can use the silhouettes behind a cloud). A
+// stage names the types it reads in Stage::reads(); the pipeline checks an earlier stage gives
+// each.
 struct FrameContext {
   explicit FrameContext(FrameSet frame_set) : frames(std::move(frame_set)) {}
   FrameSet frames;
@@ -42,8 +43,8 @@ class Stage {
   const std::string& type() const { return type_; }
   virtual PayloadType inputType() const = 0;
   virtual PayloadType outputType() const = 0;
-  // The payloads beyond its input that the stage reads from the FrameContext; Pipeline::parse refuses
-  // a pipeline where no earlier stage gives one of them.
+  // The payloads beyond its input that the stage reads from the FrameContext; Pipeline::parse
+  // refuses a pipeline where no earlier stage gives one of them.
   virtual std::vector<PayloadType> reads() const { return {}; }
 
   Options& options() { return options_; }

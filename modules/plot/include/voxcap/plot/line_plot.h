@@ -1,6 +1,7 @@
 #pragma once
-// A small line/bar plot rendered with OpenCV into a PNG: axes with ticks, labelled series, reference
-// lines. Enough for the paper-style figures (error over frames, per-joint errors, ms per stage).
+// A small line/bar plot rendered with OpenCV into a PNG: axes with ticks, labelled series,
+// reference lines. Enough for the paper-style figures (error over frames, per-joint errors, ms per
+// stage).
 
 #include <opencv2/core.hpp>
 #include <string>
@@ -15,7 +16,8 @@ class LinePlot {
   void addLine(const std::vector<double>& x, const std::vector<double>& y, const cv::Scalar& bgr,
                const std::string& label);
   // Bars at x = 0..n-1 with a text label under each.
-  void addBars(const std::vector<double>& values, const std::vector<std::string>& names, const cv::Scalar& bgr);
+  void addBars(const std::vector<double>& values, const std::vector<std::string>& names,
+               const cv::Scalar& bgr);
   void addHorizontal(double y, const cv::Scalar& bgr, const std::string& label);
 
   cv::Mat render(int width = 900, int height = 480) const;

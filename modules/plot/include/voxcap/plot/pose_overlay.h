@@ -14,6 +14,7 @@ namespace voxcap {
 
 // `background`: CV_8UC3 colour or CV_8UC1 mask (drawn dimmed). Returns a new BGR image. Joints or
 // parts behind the camera are left out; `model` may be null (skeleton only).
-cv::Mat drawPoseOverlay(const Camera& camera, const cv::Mat& background, const Skeleton& pose, const BodyModel* model);
+cv::Mat drawPoseOverlay(const Camera& camera, const cv::Mat& background, const Skeleton& pose,
+                        const BodyModel* model);
 
 }  // namespace voxcap

@@ -10,11 +10,13 @@
 namespace voxcap {
 
 struct ForegroundOptions {
-  double threshold = 30.0;           // BGR distance (0..441) above which a pixel differs from the background
+  double threshold = 30.0;  // BGR distance (0..441) above which a pixel differs from the background
   bool suppress_shadows = true;
-  double shadow_min_brightness = 0.35;  // a shadow keeps this much of the background's brightness, at least...
+  double shadow_min_brightness =
+      0.35;  // a shadow keeps this much of the background's brightness, at least...
   double shadow_max_brightness = 0.92;  // ...and at most this much
-  double shadow_max_chroma = 0.035;     // and its normalised rgb differs from the background's by under this
+  double shadow_max_chroma =
+      0.035;  // and its normalised rgb differs from the background's by under this
 };
 
 // Per-pixel, per-channel median of same-size CV_8UC3 frames (throws voxcap::Error if they differ or
@@ -27,7 +29,7 @@ std::vector<int> medianFrameIndices(int frame_count, int count, int stride);
 
 // The raw foreground (CV_8UC1, 255 person) of a CV_8UC3 frame against its background; pixels that
 // pass the distance test but look like a shadow go to `shadows` (if given) instead.
-cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background, const ForegroundOptions& options,
-                           cv::Mat* shadows = nullptr);
+cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
+                           const ForegroundOptions& options, cv::Mat* shadows = nullptr);
 
 }  // namespace voxcap

@@ -1,6 +1,7 @@
 #pragma once
 // What every stage that makes silhouette sets does with its cameras, and its two options:
-//   dark_fraction - leave out a camera gone dark: an all-empty mask, or next to empty, while at least
+//   dark_fraction - leave out a camera gone dark: an all-empty mask, or next to empty, while at
+//   least
 //                   two other cameras see the subject (carving with it would remove the whole
 //                   subject); logged when a camera goes dark and when it comes back
 //   min_cameras   - fail the frame when fewer cameras than this are left
@@ -23,7 +24,8 @@ class CameraGate {
   std::optional<std::pair<std::string, std::string>> problem() const;
   // Before the first frame; `stage` names who logs.
   void prepare(const Rig& rig, std::string stage);
-  // Releases the masks of dark cameras in `set`; throws voxcap::Error when under min_cameras remain.
+  // Releases the masks of dark cameras in `set`; throws voxcap::Error when under min_cameras
+  // remain.
   void apply(SilhouetteSet& set);
 
  private:

@@ -23,7 +23,7 @@ struct ExtractorOptions {
   ExtractMethod method = ExtractMethod::Static;
   ForegroundOptions foreground;  // static model
   CleanupOptions cleanup;
-  int history = 300;             // MOG2 / KNN: frames of history
+  int history = 300;  // MOG2 / KNN: frames of history
 };
 
 class SilhouetteExtractor {

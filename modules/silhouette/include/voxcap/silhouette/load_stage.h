@@ -1,7 +1,7 @@
 #pragma once
-// Stage `silhouette.load`: the dataset's silhouette masks as a silhouette set (frame set -> silhouette
-// set). A camera without a readable mask for the frame is left out; too few cameras fail the frame.
-// A camera gone dark is left out too (camera_gate.h).
+// Stage `silhouette.load`: the dataset's silhouette masks as a silhouette set (frame set ->
+// silhouette set). A camera without a readable mask for the frame is left out; too few cameras fail
+// the frame. A camera gone dark is left out too (camera_gate.h).
 
 #include "voxcap/pipeline/stage.h"
 #include "voxcap/silhouette/camera_gate.h"

@@ -10,11 +10,12 @@
 namespace voxcap {
 
 struct CleanupOptions {
-  int open_radius_px = 1;              // 0: no opening
-  int close_radius_px = 1;             // 0: no closing
-  int max_components = 1;              // keep at most this many connected components (0: all)
-  double min_component_fraction = 0.1; // ...each at least this fraction of the largest
-  double max_hole_fraction = 0.001;    // fill holes smaller than this fraction of the foreground (0: none)
+  int open_radius_px = 1;               // 0: no opening
+  int close_radius_px = 1;              // 0: no closing
+  int max_components = 1;               // keep at most this many connected components (0: all)
+  double min_component_fraction = 0.1;  // ...each at least this fraction of the largest
+  double max_hole_fraction =
+      0.001;  // fill holes smaller than this fraction of the foreground (0: none)
 };
 
 // CV_8UC1 in (>0 foreground), CV_8UC1 0/255 out.

@@ -17,9 +17,9 @@ struct SynthOptions {
   std::string noise = "clean";           // clean | noisy | hard
   int frames = 300;                      // 0: the whole BVH clip
   unsigned seed = 1;
-  double fps = 0;                        // 0: the rig's rate (60 for the presets)
-  bool images = false;                   // also colour frames and background.png
-  std::string body_assets;               // MakeHuman folder (for the makehuman body)
+  double fps = 0;           // 0: the rig's rate (60 for the presets)
+  bool images = false;      // also colour frames and background.png
+  std::string body_assets;  // MakeHuman folder (for the makehuman body)
   std::string out;
 };
 
@@ -35,7 +35,8 @@ struct SynthSummary {
 Motion loadSynthMotion(const SynthOptions& options, double fps, double height);
 
 // The shift that centres a path of poses on the origin (pelvis, horizontally) and stands the lower
-// ankle at `ankle_height` above the floor in all but the 2% highest-footed frames (jumps stay jumps).
+// ankle at `ankle_height` above the floor in all but the 2% highest-footed frames (jumps stay
+// jumps).
 Eigen::Vector3d floorAndCentreShift(const std::vector<Skeleton>& poses, double ankle_height);
 
 SynthSummary generateDataset(const SynthOptions& options,

@@ -1,8 +1,8 @@
 #pragma once
 // The CC0 MakeHuman body (../shared/data/body) as a synthetic subject: its skin mesh, shaped by the
-// macro targets (gender, weight, muscle), with the 31-bone CMU Motionbuilder rig and its skin weights,
-// in voxcap's world (Z up, metres; the asset files are Y up in decimetres, facing +Z, which becomes
-// facing -Y as for BVH clips).
+// macro targets (gender, weight, muscle), with the 31-bone CMU Motionbuilder rig and its skin
+// weights, in voxcap's world (Z up, metres; the asset files are Y up in decimetres, facing +Z,
+// which becomes facing -Y as for BVH clips).
 //
 // A pose is a world rotation per bone (the change from the rest A-pose) and the posed bone heads;
 // the mesh follows by linear-blend skinning, v' = sum_b w_b (D_b (v - h_b) + h'_b), and the
@@ -20,9 +20,9 @@ namespace voxcap {
 
 struct BvhClip;
 
-// Body shape, MakeHuman's macro sliders: gender 0 = female .. 1 = male, weight 0 .. 1 (0.5 average),
-// muscle 0 .. 0.5 (0.5 average; the shared assets have no max-muscle targets), and an optional
-// height in metres (0: the asset's own ~1.67 m) reached by uniform scaling.
+// Body shape, MakeHuman's macro sliders: gender 0 = female .. 1 = male, weight 0 .. 1 (0.5
+// average), muscle 0 .. 0.5 (0.5 average; the shared assets have no max-muscle targets), and an
+// optional height in metres (0: the asset's own ~1.67 m) reached by uniform scaling.
 struct MakeHumanShape {
   double gender = 0.5;
   double weight = 0.5;
@@ -46,10 +46,10 @@ struct SkinInfluence {
 };
 
 struct MakeHumanBody {
-  std::vector<Eigen::Vector3d> rest_vertices;  // the skin ("body" group) only
-  std::vector<std::array<int, 3>> triangles;   // quads split in two
+  std::vector<Eigen::Vector3d> rest_vertices;          // the skin ("body" group) only
+  std::vector<std::array<int, 3>> triangles;           // quads split in two
   std::vector<std::vector<SkinInfluence>> influences;  // per vertex
-  std::vector<BodyPart> vertex_part;           // the part of the bone that weighs most
+  std::vector<BodyPart> vertex_part;                   // the part of the bone that weighs most
   std::vector<RigBone> bones;
   // Where along the Head bone (0 at its head, 1 at its tail) the head joint lies: at the eyes'
   // height, the spec's "centre of the head, midway between the ears" (dataset-format.md).
@@ -78,9 +78,10 @@ RigPose retargetByDirections(const MakeHumanBody& body, const Skeleton& target, 
 // Retargets one frame of a Motionbuilder-named BVH clip by bone names: each rig bone takes the
 // world rotation of the BVH joint of the same name, after a fixed rest alignment (the smallest
 // rotation from the rig's rest bone to the clip's rest bone). `file_to_world` maps the clip's Y-up
-// axes and unit to voxcap's world (see motion.h); the root goes to file_to_world(root) * root_scale.
-RigPose retargetByNames(const MakeHumanBody& body, const BvhClip& clip, int frame, const Eigen::Matrix3d& file_to_world,
-                        double root_scale);
+// axes and unit to voxcap's world (see motion.h); the root goes to file_to_world(root) *
+// root_scale.
+RigPose retargetByNames(const MakeHumanBody& body, const BvhClip& clip, int frame,
+                        const Eigen::Matrix3d& file_to_world, double root_scale);
 // Whether every rig bone (except fingers and thumbs) has a namesake in the clip.
 bool rigNamesMatch(const MakeHumanBody& body, const BvhClip& clip);
 
@@ -90,8 +91,8 @@ RigPose blendPoses(const MakeHumanBody& body, const RigPose& a, const RigPose& b
 // Moves the whole pose by `shift` (world).
 void translate(RigPose& pose, const Eigen::Vector3d& shift);
 
-// The 15 joints of the dataset spec from a posed rig: head = middle of the Head bone, neck = head of
-// Neck, pelvis = midpoint of the two hip joint centres, shoulders/elbows/wrists = heads of
+// The 15 joints of the dataset spec from a posed rig: head = middle of the Head bone, neck = head
+// of Neck, pelvis = midpoint of the two hip joint centres, shoulders/elbows/wrists = heads of
 // *Arm/*ForeArm/*Hand, hips/knees/ankles = heads of *UpLeg/*Leg/*Foot.
 Skeleton rigJoints(const MakeHumanBody& body, const RigPose& pose);
 

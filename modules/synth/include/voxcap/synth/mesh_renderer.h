@@ -28,7 +28,8 @@ class MeshRenderer {
 
   // mask: CV_8UC1 0/255; labels (optional): CV_8UC1 BodyPart ids; shade (optional): CV_32FC1 |cos|
   // between the face normal and `light` (0 where no body).
-  void render(const TriangleMesh& mesh, cv::Mat& mask, cv::Mat* labels = nullptr, cv::Mat* shade = nullptr,
+  void render(const TriangleMesh& mesh, cv::Mat& mask, cv::Mat* labels = nullptr,
+              cv::Mat* shade = nullptr,
               const Eigen::Vector3d& light = Eigen::Vector3d(0.3, -0.4, 0.86)) const;
 
  private:

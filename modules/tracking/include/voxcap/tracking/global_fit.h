@@ -17,7 +17,8 @@ struct GlobalFit {
   double residual_before = 0.0, residual_after = 0.0;  // mean pair distance, metres
 };
 
-GlobalFit globalFit(const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& surface_voxels,
-                    double max_distance = 0.05, int iterations = 3);
+GlobalFit globalFit(const std::vector<Eigen::Vector3f>& model_points,
+                    const std::vector<Eigen::Vector3f>& surface_voxels, double max_distance = 0.05,
+                    int iterations = 3);
 
 }  // namespace voxcap

@@ -1,10 +1,12 @@
 #pragma once
 // Paper Sec. 4.1, head detection by spherical-crust fitting.
-//  - A template of a ball of radius r_head (the head) inside a crust (the shell up to r_head + crust)
+//  - A template of a ball of radius r_head (the head) inside a crust (the shell up to r_head +
+//  crust)
 //    is centred at P_head^{t-1}; C_0^t is the template centre near it that best separates voxels
 //    inside the ball from voxels in the crust (a head is a ball with empty space around it, except
 //    below).
-//  - Eq. (4): N_i^t = P_head^{t-1} + i (C_0^t - P_head^{t-1}) / |C_0^t - P_head^{t-1}|, stepping i by
+//  - Eq. (4): N_i^t = P_head^{t-1} + i (C_0^t - P_head^{t-1}) / |C_0^t - P_head^{t-1}|, stepping i
+//  by
 //    one voxel; C_i^t is the centroid of the voxels inside the sphere at N_i^t; stop when
 //    ||C_n^t - N_n^t|| < Thresh and take P_head^t = N_n^t. A few mean-shift steps (N <- C) then
 //    settle the centre (our addition; the paper stops at N_n).
@@ -29,7 +31,8 @@ struct HeadFit {
   int iterations = 0;
 };
 
-HeadFit fitHead(const std::vector<Eigen::Vector3f>& voxels, double voxel_size, const Eigen::Vector3d& prev_head,
-                const Eigen::Vector3d& prev_neck, double head_radius, double head_to_neck, const HeadOptions& options = {});
+HeadFit fitHead(const std::vector<Eigen::Vector3f>& voxels, double voxel_size,
+                const Eigen::Vector3d& prev_head, const Eigen::Vector3d& prev_neck,
+                double head_radius, double head_to_neck, const HeadOptions& options = {});
 
 }  // namespace voxcap

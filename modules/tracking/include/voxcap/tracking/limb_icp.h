@@ -12,7 +12,8 @@
 //    each model point with its nearest voxel of the chain's labels by walking the voxel grid
 //    (voxel_lattice.h): the same pairs as PCL's k-d tree search over those voxels, without a tree
 //    to build per chain, in a fraction of the search time;
-//  - LabelDistanceRejector: a pcl::registration::CorrespondenceRejector that drops pairs whose labels
+//  - LabelDistanceRejector: a pcl::registration::CorrespondenceRejector that drops pairs whose
+//  labels
 //    differ or that lie farther apart than a bound.
 // The distal joint then follows the paper: x_child^t = R x_child^{t-1} + T.
 
@@ -32,7 +33,9 @@ namespace voxcap {
 class WarpPointPivot : public pcl::registration::WarpPointRigid<VoxelPoint, VoxelPoint, float> {
  public:
   using Base = pcl::registration::WarpPointRigid<VoxelPoint, VoxelPoint, float>;
-  explicit WarpPointPivot(const Eigen::Vector3f& pivot) : Base(3), pivot_(pivot) { setParam(VectorX::Zero(3)); }
+  explicit WarpPointPivot(const Eigen::Vector3f& pivot) : Base(3), pivot_(pivot) {
+    setParam(VectorX::Zero(3));
+  }
   // p: rotation vector (axis * angle, radians) about the pivot.
   void setParam(const VectorX& p) override;
 
@@ -40,16 +43,18 @@ class WarpPointPivot : public pcl::registration::WarpPointRigid<VoxelPoint, Voxe
   Eigen::Vector3f pivot_;
 };
 
-class PivotRotationEstimation : public pcl::registration::TransformationEstimation<VoxelPoint, VoxelPoint, float> {
+class PivotRotationEstimation
+    : public pcl::registration::TransformationEstimation<VoxelPoint, VoxelPoint, float> {
  public:
   using Cloud = pcl::PointCloud<VoxelPoint>;
   explicit PivotRotationEstimation(const Eigen::Vector3f& pivot) : pivot_(pivot) {}
   void estimateRigidTransformation(const Cloud& src, const Cloud& tgt, Matrix4& T) const override;
-  void estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt, Matrix4& T) const override;
+  void estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt,
+                                   Matrix4& T) const override;
   void estimateRigidTransformation(const Cloud& src, const pcl::Indices& src_idx, const Cloud& tgt,
                                    const pcl::Indices& tgt_idx, Matrix4& T) const override;
-  void estimateRigidTransformation(const Cloud& src, const Cloud& tgt, const pcl::Correspondences& pairs,
-                                   Matrix4& T) const override;
+  void estimateRigidTransformation(const Cloud& src, const Cloud& tgt,
+                                   const pcl::Correspondences& pairs, Matrix4& T) const override;
 
  private:
   Eigen::Vector3f pivot_;
@@ -61,15 +66,20 @@ class LatticeCorrespondenceEstimation
   using Base = pcl::registration::CorrespondenceEstimationBase<VoxelPoint, VoxelPoint, float>;
   // Pairs with the voxels of `lattice` whose label has its bit set in `labels`; the lattice must
   // outlive the estimation.
-  LatticeCorrespondenceEstimation(const VoxelLattice& lattice, unsigned labels) : lattice_(&lattice), labels_(labels) {
+  LatticeCorrespondenceEstimation(const VoxelLattice& lattice, unsigned labels)
+      : lattice_(&lattice), labels_(labels) {
     corr_name_ = "LatticeCorrespondenceEstimation";
   }
   // For every source point (input_), its nearest such voxel within max_distance metres;
   // Correspondence::distance is squared, as PCL's.
-  void determineCorrespondences(pcl::Correspondences& correspondences, double max_distance) override;
+  void determineCorrespondences(pcl::Correspondences& correspondences,
+                                double max_distance) override;
   // Not offered (the limb ICP does not ask for it): throws std::logic_error.
-  void determineReciprocalCorrespondences(pcl::Correspondences& correspondences, double max_distance) override;
-  Base::Ptr clone() const override { return std::make_shared<LatticeCorrespondenceEstimation>(*this); }
+  void determineReciprocalCorrespondences(pcl::Correspondences& correspondences,
+                                          double max_distance) override;
+  Base::Ptr clone() const override {
+    return std::make_shared<LatticeCorrespondenceEstimation>(*this);
+  }
 
  private:
   const VoxelLattice* lattice_;
@@ -84,7 +94,8 @@ class LabelDistanceRejector : public pcl::registration::CorrespondenceRejector {
     target_ = std::move(target);
   }
   void setMaxDistance(float metres) { max_distance_ = metres; }
-  void getRemainingCorrespondences(const pcl::Correspondences& original, pcl::Correspondences& remaining) override;
+  void getRemainingCorrespondences(const pcl::Correspondences& original,
+                                   pcl::Correspondences& remaining) override;
 
  protected:
   void applyRejection(pcl::Correspondences& correspondences) override;
@@ -116,9 +127,9 @@ struct LimbFit {
   Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();  // rotation about the pivot (R, T)
 };
 
-// Fits `source` (model points of one part, label = part id) to `target` (voxels with labels), rotating
-// about `pivot` only.
-LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& target, const Eigen::Vector3f& pivot,
-                       const LimbFitOptions& options = {});
+// Fits `source` (model points of one part, label = part id) to `target` (voxels with labels),
+// rotating about `pivot` only.
+LimbFit fitLimbSegment(const LabelledCloud::ConstPtr& source, const LimbTarget& target,
+                       const Eigen::Vector3f& pivot, const LimbFitOptions& options = {});
 
 }  // namespace voxcap

@@ -3,7 +3,8 @@
 // search of Sec. 4.2 applied to a limb segment. Candidate directions spread over a cone around the
 // predicted one; each is scored by the voxels inside the segment's cylinder (beyond its first
 // sixth, which all candidates share); the best wins, ties going to the one nearest the prediction.
-// Fast limbs (a jog's arm swing) move farther in a frame than ICP's pairing distance; this does not.
+// Fast limbs (a jog's arm swing) move farther in a frame than ICP's pairing distance; this does
+// not.
 
 #include <Eigen/Core>
 #include <vector>
@@ -17,13 +18,15 @@ struct SegmentSearch {
 
 // `parent` (unit, may be zero) limits the bend: candidates d with d . parent < min_dot are skipped
 // (an elbow or knee flexes at most ~150 degrees).
-SegmentSearch searchSegmentDirection(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3d& pivot,
-                                     const Eigen::Vector3d& predicted, double length, double radius,
-                                     double max_angle, int samples, const Eigen::Vector3d& parent = Eigen::Vector3d::Zero(),
+SegmentSearch searchSegmentDirection(const std::vector<Eigen::Vector3f>& voxels,
+                                     const Eigen::Vector3d& pivot, const Eigen::Vector3d& predicted,
+                                     double length, double radius, double max_angle, int samples,
+                                     const Eigen::Vector3d& parent = Eigen::Vector3d::Zero(),
                                      double min_dot = -1.0);
 
 // Directions spread over the cap of half-angle `max_angle` around `axis` (Fibonacci lattice), the
 // axis itself first.
-std::vector<Eigen::Vector3d> capDirections(const Eigen::Vector3d& axis, double max_angle, int samples);
+std::vector<Eigen::Vector3d> capDirections(const Eigen::Vector3d& axis, double max_angle,
+                                           int samples);
 
 }  // namespace voxcap

@@ -12,7 +12,8 @@ namespace voxcap {
 class PivotVoxels {
  public:
   // The voxels within `reach` metres of `pivot` (all of them for a reach of 0 or less).
-  PivotVoxels(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3f& pivot, float reach = 0);
+  PivotVoxels(const std::vector<Eigen::Vector3f>& voxels, const Eigen::Vector3f& pivot,
+              float reach = 0);
 
   // How many lie from `lo` to `hi` metres along the unit direction `dir` and within `radius` of
   // its axis (|q|^2 - t^2 <= radius^2, t = q . dir).

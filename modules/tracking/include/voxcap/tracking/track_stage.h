@@ -1,8 +1,9 @@
 #pragma once
 // Stage `track.hierarchical` (pose -> pose): takes the initial pose from `init.silhouette` and
-// tracks every later frame on the labelled cloud of the frame (paper Sec. 4). When the fitness falls
-// below `reinit_fitness`, it re-initialises with the same initialiser as the init stage and logs it.
-// A frame with (almost) no voxels gives an empty pose; tracking resumes when the subject returns.
+// tracks every later frame on the labelled cloud of the frame (paper Sec. 4). When the fitness
+// falls below `reinit_fitness`, it re-initialises with the same initialiser as the init stage and
+// logs it. A frame with (almost) no voxels gives an empty pose; tracking resumes when the subject
+// returns.
 
 #include <memory>
 
@@ -16,7 +17,9 @@ class TrackStage : public Stage {
  public:
   PayloadType inputType() const override { return PayloadType::Pose; }
   PayloadType outputType() const override { return PayloadType::Pose; }
-  std::vector<PayloadType> reads() const override { return {PayloadType::Cloud, PayloadType::SilhouetteSet}; }
+  std::vector<PayloadType> reads() const override {
+    return {PayloadType::Cloud, PayloadType::SilhouetteSet};
+  }
 
  protected:
   void declareOptions(Options& options) override;
@@ -29,10 +32,14 @@ class TrackStage : public Stage {
 
  private:
   // The initial skeleton corrected against the same frame's voxels: a few tracking passes.
-  PosePayload refineInitial(const PosePayload& initial, const CloudPayload& cloud, const std::vector<Ray>& rays);
-  // `from_template`: when the paper's initialisation fails, try the standing template (template_init.h).
-  PosePayload reinitialise(const FrameContext& frame, const std::vector<Ray>& rays, bool from_template = false);
-  void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose, int frame_index) const;
+  PosePayload refineInitial(const PosePayload& initial, const CloudPayload& cloud,
+                            const std::vector<Ray>& rays);
+  // `from_template`: when the paper's initialisation fails, try the standing template
+  // (template_init.h).
+  PosePayload reinitialise(const FrameContext& frame, const std::vector<Ray>& rays,
+                           bool from_template = false);
+  void dumpFrame(const TrackResult& result, const FrameContext& frame, const Skeleton& pose,
+                 int frame_index) const;
 
   TrackerOptions tracker_options_;
   InitAttemptOptions attempt_options_;

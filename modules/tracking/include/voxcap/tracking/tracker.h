@@ -1,6 +1,7 @@
 #pragma once
 // The hierarchical tracker of paper Sec. 4, one frame at a time:
-//   voxel sets  - interior voxels dropped, middle voxels (and, by option, surface voxels) for tracking,
+//   voxel sets  - interior voxels dropped, middle voxels (and, by option, surface voxels) for
+//   tracking,
 //                 surface voxels for the global fit;
 //   4.1 head    - spherical-crust fitting, then the neck;
 //   4.2 torso   - direction from the sampled direction set, then the root; shoulders and hips move
@@ -35,25 +36,29 @@ struct TrackerOptions {
   LabelMethod labelling = LabelMethod::Mahalanobis;
   bool constant_velocity = false;
   bool articulated_fit = true;  // whole-body refinement after the limbs (articulated_fit.h)
-  bool global_fit = false;  // Eq. (6); see track_stage.cpp for why it is off by default
-  bool surface_for_limbs = true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
+  bool global_fit = false;      // Eq. (6); see track_stage.cpp for why it is off by default
+  bool surface_for_limbs =
+      true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
-  int search_samples = 120;          // directions per limb segment in the direction-set search (0: off)
-  double fault_ratio = 0.6;          // a frame with under 0.6x or over 1/0.6x the recent median voxel count is an input fault,
-  int fault_frames = 15;             // ... skipped, for at most this many frames in a row
-  double fault_cover = 0.8;          // ... and so is one whose fitted body is under 80% covered (bodyCover)
-  double fault_reach = 0.08;         // metres: a model surface point this close to a voxel is covered
-  double search_angle = 0.8;         // radians around the predicted direction
+  int search_samples = 120;  // directions per limb segment in the direction-set search (0: off)
+  double fault_ratio = 0.6;  // a frame with under 0.6x or over 1/0.6x the recent median voxel count
+                             // is an input fault,
+  int fault_frames = 15;     // ... skipped, for at most this many frames in a row
+  double fault_cover = 0.8;  // ... and so is one whose fitted body is under 80% covered (bodyCover)
+  double fault_reach = 0.08;  // metres: a model surface point this close to a voxel is covered
+  double search_angle = 0.8;  // radians around the predicted direction
 };
 
 struct TrackResult {
   bool ok = false;
   std::string note;
   Skeleton pose;
-  double fitness = 0.0;   // min(fraction of voxels the model explains, fraction of the model voxels support)
+  double fitness =
+      0.0;  // min(fraction of voxels the model explains, fraction of the model voxels support)
   double residual = 0.0;  // mean voxel-to-model distance, metres
-  int after_faults = 0;   // input-fault frames skipped just before this one (its prediction is that old)
-  LabelledCloud labelled; // tracking voxels with their Eq. (5) part labels
+  int after_faults =
+      0;  // input-fault frames skipped just before this one (its prediction is that old)
+  LabelledCloud labelled;  // tracking voxels with their Eq. (5) part labels
 };
 
 class HierarchicalTracker {
@@ -64,9 +69,10 @@ class HierarchicalTracker {
   const Skeleton& pose() const { return pose_; }
   const BodyModel& model() const { return model_; }
   const TrackerOptions& options() const { return options_; }
-  // `rays`: the frame's silhouette rays, for the articulated fit's silhouette term (silhouette_rays.h;
-  // none: the term is off).
-  TrackResult track(const LabelledCloud& cloud, const VoxelGrid& grid, const std::vector<Ray>& rays = {});
+  // `rays`: the frame's silhouette rays, for the articulated fit's silhouette term
+  // (silhouette_rays.h; none: the term is off).
+  TrackResult track(const LabelledCloud& cloud, const VoxelGrid& grid,
+                    const std::vector<Ray>& rays = {});
 
   // Everything track() carries to the next frame, exactly (for --resume).
   void save(StateWriter& out) const;
@@ -75,8 +81,8 @@ class HierarchicalTracker {
  private:
   void searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
                    std::vector<Eigen::Vector3f>& free_voxels, Skeleton& pose) const;
-  void fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower, const VoxelLattice& voxels,
-                Skeleton& pose) const;
+  void fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
+                const VoxelLattice& voxels, Skeleton& pose) const;
   // Whether a frame may be called an input fault: at least 10 accepted frames of history and fewer
   // than `fault_frames` faults in a row.
   bool faultChecksApply() const;
@@ -99,11 +105,13 @@ unsigned missingLimbs(const DistanceField& field, const Skeleton& pose, double r
 
 // The fraction of the model's surface (sampled every 5 cm) within `reach` of a voxel; or of the
 // given surface samples.
-double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose, double reach);
+double bodyCover(const DistanceField& field, const BodyModel& model, const Skeleton& pose,
+                 double reach);
 double bodyCover(const DistanceField& field, const std::vector<ModelPoint>& surface, double reach);
 
 // Model points of one part as a cloud labelled with the part: the axis and rings at half and full
 // radius, so that they match middle and surface voxels alike.
-LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part, double spacing);
+LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, BodyPart part,
+                              double spacing);
 
 }  // namespace voxcap

@@ -1,13 +1,13 @@
 #pragma once
-// Surface / middle / interior voxel classes by connectivity (paper Sec. 4, first paragraph), as a PCL
-// neighbourhood filter in the manner of pcl::RadiusOutlierRemoval:
+// Surface / middle / interior voxel classes by connectivity (paper Sec. 4, first paragraph), as a
+// PCL neighbourhood filter in the manner of pcl::RadiusOutlierRemoval:
 //   surface  - a voxel with at least one empty 6-neighbour;
 //   interior - a voxel more than `interior_depth` 6-steps from the nearest surface voxel;
 //   middle   - the rest.
 // filter(cloud) gives every input point with its voxel_class set; filter(indices) gives the indices
 // of the points whose class is in the class mask (all classes by default).
-// Neighbours come from the carving grid (core/voxel_index.h: fast) or from a pcl::KdTreeFLANN radius
-// search; both give the same classes.
+// Neighbours come from the carving grid (core/voxel_index.h: fast) or from a pcl::KdTreeFLANN
+// radius search; both give the same classes.
 
 #include <pcl/filters/filter_indices.h>
 
