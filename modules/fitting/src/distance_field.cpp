@@ -28,8 +28,13 @@ DistanceField::DistanceField(const std::vector<Eigen::Vector3f>& voxels, const V
   Eigen::Vector3i lo = occupied[0], hi = lo;
   for (const Eigen::Vector3i& c : occupied) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
   const int pad = static_cast<int>(std::ceil(margin / voxel_size));
+  // Cell centres on the voxel centres as the cloud stores them (float, the lowest on each axis):
+  // a query at a voxel reads exactly its cell. Tracking is sensitive to this at the 1e-7 m level
+  // (docs/method.md, "The carving grid").
+  Eigen::Vector3d lowest = voxels[0].cast<double>();
+  for (const auto& p : voxels) lowest = lowest.cwiseMin(p.cast<double>());
+  origin_ = lowest - Eigen::Vector3d::Constant((pad + 0.5) * voxel_size);
   lo -= Eigen::Vector3i::Constant(pad);
-  origin_ = grid.origin() + lo.cast<double>() * voxel_size;
   nx_ = hi.x() - lo.x() + pad + 1;
   ny_ = hi.y() - lo.y() + pad + 1;
   nz_ = hi.z() - lo.z() + pad + 1;
