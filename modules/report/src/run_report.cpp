@@ -89,8 +89,10 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
               std::to_string(st.frames_processed), std::to_string(st.frames_failed)});
   h += "</table>\n";
   for (const std::string& p : s.outputs)
-    if (fs::path(p).extension() == ".png")
-      h += figure(fs::path(p).filename().string(), "mean milliseconds per frame per stage");
+    if (fs::path(p).extension() == ".png")  // a sink's picture (stage_ms.png: the stage times)
+      h += figure(fs::path(p).filename().string(), fs::path(p).filename() == "stage_ms.png"
+                                                       ? "mean milliseconds per frame per stage"
+                                                       : fs::path(p).stem().string());
 
   h += "<h2>Accuracy</h2>\n";
   if (in.eval && in.eval->frames_evaluated > 0) {
