@@ -3,7 +3,6 @@
 #include <cmath>
 #include <tuple>
 
-#include "voxcap/core/error.h"
 #include "voxcap/init/body_fit.h"
 #include "voxcap/pipeline/options.h"
 
@@ -93,24 +92,26 @@ void declareInitCheckOptions(Options& o, InitCheckLimits& l) {
         &l.min_legs_swapped_cost, d.min_legs_swapped_cost);
 }
 
-void checkInitCheckLimits(const InitCheckLimits& l) {
-  auto fraction = [](const char* name, double v) {
-    if (!(v >= 0 && v <= 1))
-      throw Error(std::string("option '") + name + "' must be in [0, 1], got " + std::to_string(v));
+std::optional<OptionProblem> initCheckLimitsProblem(const InitCheckLimits& l) {
+  struct Range {
+    const char* option;
+    double value, lo, hi;
+    const char* text;
   };
-  fraction("check_neck_above_pelvis", l.min_neck_above_pelvis);
-  if (!(std::abs(l.max_knee_above_pelvis) <= 1))
-    throw Error("option 'check_knee_above_pelvis' must be in [-1, 1], got " +
-                std::to_string(l.max_knee_above_pelvis));
-  fraction("check_lowest_ankle", l.max_lowest_ankle);
-  fraction("check_knee_spacing", l.min_knee_spacing);
-  fraction("check_shin_down_cos", l.min_shin_down_cos);
-  if (!(std::abs(l.max_knees_back) <= 1))
-    throw Error("option 'check_knees_back' must be in [-1, 1], got " +
-                std::to_string(l.max_knees_back));
-  if (!(l.min_legs_swapped_cost >= 0))
-    throw Error("option 'check_legs_swapped_cost' must be 0 or more, got " +
-                std::to_string(l.min_legs_swapped_cost));
+  const Range ranges[] = {
+      {"check_neck_above_pelvis", l.min_neck_above_pelvis, 0, 1, "in [0, 1]"},
+      {"check_knee_above_pelvis", l.max_knee_above_pelvis, -1, 1, "in [-1, 1]"},
+      {"check_lowest_ankle", l.max_lowest_ankle, 0, 1, "in [0, 1]"},
+      {"check_knee_spacing", l.min_knee_spacing, 0, 1, "in [0, 1]"},
+      {"check_shin_down_cos", l.min_shin_down_cos, 0, 1, "in [0, 1]"},
+      {"check_knees_back", l.max_knees_back, -1, 1, "in [-1, 1]"},
+      {"check_legs_swapped_cost", l.min_legs_swapped_cost, 0, 1e300, "0 or more"},
+  };
+  for (const Range& r : ranges)
+    if (!(r.value >= r.lo && r.value <= r.hi))
+      return OptionProblem{r.option,
+                           std::string("must be ") + r.text + ", got " + std::to_string(r.value)};
+  return std::nullopt;
 }
 
 Refusal standingPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& l) {

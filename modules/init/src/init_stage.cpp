@@ -35,11 +35,8 @@ void InitStage::checkOptions() const {
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
   if (!fit_from_.empty() && !attempt_options_.fit_body)
     throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
-  try {
-    checkInitCheckLimits(attempt_options_.limits);
-  } catch (const Error& e) {
-    throw optionError("check_*", e.what());
-  }
+  if (const auto p = initCheckLimitsProblem(attempt_options_.limits))
+    throw optionError(p->option, p->problem);
 }
 
 void InitStage::prepare(const StageContext& context) {

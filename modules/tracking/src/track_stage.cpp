@@ -101,11 +101,8 @@ void TrackStage::checkOptions() const {
     throw optionError("fault_cover", "must be in [0, 1]");
   if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
   requireNonNegative("reinit_retry_frames", reinit_retry_frames_);
-  try {
-    checkInitCheckLimits(attempt_options_.limits);
-  } catch (const Error& e) {
-    throw optionError("check_*", e.what());
-  }
+  if (const auto p = initCheckLimitsProblem(attempt_options_.limits))
+    throw optionError(p->option, p->problem);
 }
 
 void TrackStage::prepare(const StageContext& context) {

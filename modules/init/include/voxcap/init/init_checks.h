@@ -5,6 +5,7 @@
 // track.hierarchical both expose as options (declareInitCheckOptions). The measurements behind each
 // default are in docs/method.md ("Refusal checks").
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,8 +55,11 @@ struct InitCheckLimits {
 
 // Declares the limits as options of a stage, with help text: one declaration for both stages.
 void declareInitCheckOptions(Options& options, InitCheckLimits& limits);
-// Throws voxcap::Error naming the option whose value is out of range.
-void checkInitCheckLimits(const InitCheckLimits& limits);
+// The first option whose value is out of range, and what is wrong with it; none when all are fine.
+struct OptionProblem {
+  std::string option, problem;
+};
+std::optional<OptionProblem> initCheckLimitsProblem(const InitCheckLimits& limits);
 
 // The standing checks (Upright ... ShinsDown), in that order, on `pose` of a subject `height` tall:
 // what the paper's initialisation needs of a frame.
