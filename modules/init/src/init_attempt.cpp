@@ -21,6 +21,13 @@ const Initializer& InitAttempt::initializer(const VoxelGrid& grid) {
   return *initializer_;
 }
 
+const std::vector<Ray>* InitAttempt::raysOf(const SilhouetteSet& sil, const std::vector<Ray>* given,
+                                            std::vector<Ray>& own) const {
+  if (given) return given;
+  own = silhouetteRays(context_.rig.cameras, sil.masks);
+  return &own;
+}
+
 InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& sil,
                                const std::vector<Ray>* rays, const KnownSubject* subject,
                                const FitStart* start) {
@@ -54,7 +61,7 @@ InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& s
     o.height = r.height;  // a first initialisation measures the arms and the torso
   }
   std::vector<Ray> own;
-  if (!rays) own = silhouetteRays(context_.rig.cameras, sil.masks), rays = &own;
+  rays = raysOf(sil, rays, own);
   fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays);
   // The fit can turn a poorly labelled limb further wrong, and the legs' sides may be wrong; a
   // start from a file is known to have them right.
@@ -75,7 +82,7 @@ InitOutcome InitAttempt::standingTemplate(const CloudPayload& cloud, const Silho
     return out;
   }
   std::vector<Ray> own;
-  if (!rays) own = silhouetteRays(context_.rig.cameras, sil.masks), rays = &own;
+  rays = raysOf(sil, rays, own);
   const TemplateInit t = initFromTemplate(
       *cloud.cloud, cloud.grid, context_.rig.subject_height.value_or(0.0), *rays, volume_);
   if (!t.ok) {

@@ -9,9 +9,8 @@
 namespace voxcap {
 namespace {
 
-std::string percent(double fraction) {
-  return std::to_string(static_cast<int>(std::lround(100 * fraction)));
-}
+// `x` times 100, rounded: metres as centimetres, a fraction as a percentage.
+std::string hundredths(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
 
 // How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
 // (torsoForward, level), metres. A knee bends forwards; straight, it lies on that line.
@@ -141,7 +140,7 @@ Refusal fittedPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& l)
   if (Refusal r = standingPoseRefusal(s, H, l)) return r;
   if (const double ahead = kneesAhead(s); ahead < -l.max_knees_back * H)
     return {InitCheck::KneesForward,
-            "the knees bend backwards (" + percent(-ahead) +
+            "the knees bend backwards (" + hundredths(-ahead) +
                 " cm behind the hip-ankle line): the pose faces the wrong way"};
   return {};
 }
@@ -151,7 +150,7 @@ Refusal legsSidesRefusal(const LabelledCloud& cloud, const VoxelGrid& grid, cons
                          const std::vector<Ray>& rays, const InitCheckLimits& l) {
   const double ratio = legsSwappedCostRatio(cloud, grid, pose, model, options, rays);
   if (ratio >= l.min_legs_swapped_cost) return {};
-  return {InitCheck::LegsSides, "its legs fit the voxels " + percent(1 - ratio) +
+  return {InitCheck::LegsSides, "its legs fit the voxels " + hundredths(1 - ratio) +
                                     "% better the other way round: which leg is left is not known"};
 }
 

@@ -117,6 +117,10 @@ void TrackStage::prepare(const StageContext& context) {
   lost_ = false;
 }
 
+std::vector<Ray> TrackStage::frameRays(const FrameContext& frame) const {
+  return silhouetteRays(context_.rig.cameras, frame.silhouettes().masks);
+}
+
 PosePayload TrackStage::refineInitial(const PosePayload& initial, const CloudPayload& cloud,
                                       const std::vector<Ray>& rays) {
   PosePayload out = initial;
@@ -177,15 +181,13 @@ Payload TrackStage::run(const Payload& input, FrameContext& frame) {
   if (in.reinitialised && !in.pose.empty() && in.model) {
     tracker_->reset(in.pose, *in.model);
     lost_ = false;
-    return refineInitial(in, cloud,
-                         silhouetteRays(context_.rig.cameras, frame.silhouettes().masks));
+    return refineInitial(in, cloud, frameRays(frame));
   }
   PosePayload out;
   out.frame = in.frame;
   if (!tracker_->initialised() || !cloud.cloud) return out;
   // Once a frame, for every fit below.
-  const std::vector<Ray> frame_rays =
-      silhouetteRays(context_.rig.cameras, frame.silhouettes().masks);
+  const std::vector<Ray> frame_rays = frameRays(frame);
   if (lost_) {
     out = reinitialise(frame, frame_rays);
     out.frame = in.frame;

@@ -70,6 +70,9 @@ class InitAttempt {
 
  private:
   const Initializer& initializer(const VoxelGrid& grid);
+  // `given` when there is one, else the frame's rays computed into `own`.
+  const std::vector<Ray>* raysOf(const SilhouetteSet& silhouettes, const std::vector<Ray>* given,
+                                 std::vector<Ray>& own) const;
 
   StageContext context_;
   InitAttemptOptions options_;

@@ -31,6 +31,8 @@ class TrackStage : public Stage {
   void restoreState(const std::string& state) override;
 
  private:
+  // The frame's silhouette rays for the articulated fit (silhouette_rays.h).
+  std::vector<Ray> frameRays(const FrameContext& frame) const;
   // The initial skeleton corrected against the same frame's voxels: a few tracking passes.
   PosePayload refineInitial(const PosePayload& initial, const CloudPayload& cloud,
                             const std::vector<Ray>& rays);
