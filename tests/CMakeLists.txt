@@ -30,7 +30,7 @@ voxcap_add_test(runner DEPS voxcap_builtin_stages)
 voxcap_add_test(cli)
 add_dependencies(test_cli voxcap)
 target_compile_definitions(test_cli PRIVATE VOXCAP_BIN="$<TARGET_FILE:voxcap>")
-voxcap_add_test(carving DEPS voxcap::carving voxcap_builtin_stages)
+voxcap_add_test(carving DEPS voxcap::carving voxcap_builtin_stages opencv_calib3d)
 
 # The readers the fuzz targets exercise, and the corpus regression test that runs them in CI.
 add_library(voxcap_fuzz_parsers STATIC fuzz/parsers.cpp)

@@ -42,7 +42,7 @@ double angleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 // the session's layout changes.
 const std::string& he4Session() {
   static const std::string path = [] {
-    const fs::path done = fs::absolute("calib-session-he4-seed7-v5");
+    const fs::path done = fs::absolute("calib-session-he4-seed7-v6");
     if (fs::exists(done / "complete")) return done.string();
     const fs::path tmp = done.string() + ".tmp" + std::to_string(::getpid());
     fs::remove_all(tmp);
@@ -91,16 +91,21 @@ TEST_CASE("corners of a rendered board are found where the camera projects them,
     REQUIRE(corners.size() == 54);
     const auto object = spec.objectPoints();
     double worst = 0, sum = 0;
+    Eigen::Vector2d mean_d = Eigen::Vector2d::Zero();
     for (std::size_t i = 0; i < corners.size(); ++i) {
       const Eigen::Vector2d p =
           *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
-      // OpenCV's pixel centres are 0.5 px before voxcap's (core/camera.h).
-      const double e =
-          (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm();
+      // OpenCV's pixel centres are voxcap's (core/camera.h).
+      const double e = (p - Eigen::Vector2d(corners[i].x, corners[i].y)).norm();
+      mean_d += p - Eigen::Vector2d(corners[i].x, corners[i].y);
       worst = std::max(worst, e);
       sum += e;
     }
-    CHECK(sum / corners.size() < 0.15);
+    // No offset on average (the pixel convention: half a pixel if the renderer and OpenCV
+    // disagreed), and each corner within the detector's own scatter, which depends on where the
+    // corners fall within their pixels.
+    CHECK((mean_d / corners.size()).norm() < 0.05);
+    CHECK(sum / corners.size() < 0.25);
     CHECK(worst < 0.35);
   }
 }
@@ -277,9 +282,7 @@ TEST_CASE("a ChArUco board calibrates intrinsics too, and counts when only partl
     if (!cornerSeen(corners[i])) continue;
     const Eigen::Vector2d p =
         *cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, 0));
-    worst = std::max(
-        worst,
-        (p - Eigen::Vector2d(0.5, 0.5) - Eigen::Vector2d(corners[i].x, corners[i].y)).norm());
+    worst = std::max(worst, (p - Eigen::Vector2d(corners[i].x, corners[i].y)).norm());
   }
   CHECK(worst < 0.5);
 

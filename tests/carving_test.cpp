@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <opencv2/calib3d.hpp>
 #include <tuple>
 
 #include "builtin_stages.h"
@@ -296,4 +297,79 @@ TEST_CASE(
   for (std::size_t i = 0; i < cloud.size(); ++i)
     misplaced += (island[i] == island.back()) != (cloud[i].label == 9);
   CHECK(misplaced == 0);
+}
+
+TEST_CASE(
+    "the look-up table rasterises as cv::projectPoints rounded to the nearest pixel (the dataset "
+    "spec's K)",
+    "[carving]") {
+  // A distorted camera whose principal point is not on a pixel centre nor half way between two.
+  Rig rig = test::ringRig(2, 3.0, 1.6, 640, 480, true);
+  for (Camera& cam : rig.cameras) {
+    cam.K(0, 2) = 319.37;
+    cam.K(1, 2) = 241.81;
+  }
+  const VoxelGrid grid(Box3d{{-0.4, -0.4, 0.6}, {0.4, 0.4, 1.4}}, 0.03);
+  const LookupTable table = LookupTable::build(rig, grid);
+  int compared = 0;
+  for (int c = 0; c < static_cast<int>(rig.cameras.size()); ++c) {
+    const Camera& cam = rig.cameras[c];
+    cv::Matx33d K;
+    cv::Mat R(3, 3, CV_64F), rvec, tvec(3, 1, CV_64F), dist(1, 5, CV_64F);
+    for (int i = 0; i < 3; ++i) {
+      tvec.at<double>(i) = cam.cam_from_world.translation[i];
+      for (int j = 0; j < 3; ++j)
+        K(i, j) = cam.K(i, j), R.at<double>(i, j) = cam.cam_from_world.rotation(i, j);
+    }
+    for (int i = 0; i < 5; ++i) dist.at<double>(i) = cam.dist[i];
+    cv::Rodrigues(R, rvec);
+    for (int b = 0; b < grid.blockCount(); b += 7)
+      for (int v = 0; v < LookupTable::kVoxelsPerBlock; v += 13) {
+        int i, j, k;
+        grid.voxelOfBlock(b, v, i, j, k);
+        const Eigen::Vector3d p = grid.centre(i, j, k);
+        std::vector<cv::Point2d> px;
+        cv::projectPoints(std::vector<cv::Point3d>{{p.x(), p.y(), p.z()}}, rvec, tvec, K, dist, px);
+        const int x = static_cast<int>(std::lround(px[0].x)),
+                  y = static_cast<int>(std::lround(px[0].y));
+        // Points within 1e-6 px of a pixel edge may go either way.
+        if (std::abs(std::abs(px[0].x - std::floor(px[0].x)) - 0.5) < 1e-6 ||
+            std::abs(std::abs(px[0].y - std::floor(px[0].y)) - 0.5) < 1e-6)
+          continue;
+        const bool inside = x >= 0 && y >= 0 && x < cam.width && y < cam.height;
+        CAPTURE(c, px[0].x, px[0].y);
+        CHECK(table.pixel(c, b, v) == (inside ? y * cam.width + x : -1));
+        ++compared;
+      }
+  }
+  CHECK(compared > 100);
+}
+
+TEST_CASE("a one-pixel silhouette carves the voxels that project nearest that pixel's centre",
+          "[carving]") {
+  // The mask rasterised by the same rule: a voxel projecting 0.4 px from a lit pixel's centre is
+  // kept, one 0.6 px from it is not (it lies in the neighbouring pixel).
+  Rig rig = test::ringRig(1, 3.0, 1.6, 640, 480, false);
+  rig.cameras[0].K(0, 2) = 320.25;
+  const VoxelGrid grid(Box3d{{-0.3, -0.3, 0.7}, {0.3, 0.3, 1.3}}, 0.02);
+  const LookupTable table = LookupTable::build(rig, grid);
+  const Camera& cam = rig.cameras[0];
+  int kept_near = 0, kept_far = 0, near = 0, far = 0;
+  for (int b = 0; b < grid.blockCount(); ++b)
+    for (int v = 0; v < LookupTable::kVoxelsPerBlock; ++v) {
+      int i, j, k;
+      grid.voxelOfBlock(b, v, i, j, k);
+      const auto p = cam.project(grid.centre(i, j, k));
+      if (!p) continue;
+      const double dx = p->x() - 320, dy = p->y() - 240;
+      const int pixel = table.pixel(0, b, v);
+      if (std::abs(dx) < 0.4 && std::abs(dy) < 0.4)
+        ++near, kept_near += pixel == 240 * cam.width + 320;
+      if (std::abs(dx) > 0.6 && std::abs(dx) < 1.4 && std::abs(dy) < 0.4)
+        ++far, kept_far += pixel == 240 * cam.width + 320;
+    }
+  REQUIRE(near > 0);
+  REQUIRE(far > 0);
+  CHECK(kept_near == near);
+  CHECK(kept_far == 0);
 }

@@ -241,7 +241,8 @@ TEST_CASE(
     ++per_camera[owner];
     const auto px = rig.cameras[owner].project(ray.origin + 4.0 * ray.direction);
     REQUIRE(px);
-    CHECK(masks[owner].at<std::uint8_t>(static_cast<int>(px->y()), static_cast<int>(px->x())) > 0);
+    const Eigen::Vector2i pixel = Camera::pixelOf(*px);
+    CHECK(masks[owner].at<std::uint8_t>(pixel.y(), pixel.x()) > 0);
     CHECK(scene[0]->hit(ray) > 0);  // so the ray meets the cylinder itself
   }
   CHECK(per_camera[2] == 0);

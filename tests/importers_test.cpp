@@ -69,8 +69,8 @@ TEST_CASE("a HumanEva .cal camera projects world points where the toolkit's form
         REQUIRE(ours);
         if (expected.x() < 0 || expected.y() < 0 || expected.x() > 640 || expected.y() > 480)
           continue;
-        // voxcap puts pixel centres at +0.5 (core/camera.h): the same point of the image.
-        CHECK((*ours - Eigen::Vector2d(0.5, 0.5) - expected).norm() < 1e-3);
+        // The toolkit's pixel centres are voxcap's (core/camera.h): the same numbers.
+        CHECK((*ours - expected).norm() < 1e-3);
         ++checked;
       }
   CHECK(checked > 30);

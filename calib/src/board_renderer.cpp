@@ -49,7 +49,8 @@ cv::Mat renderBoard(const Camera& cam, const BoardSpec& spec, const Rigid3d& wor
       int board_hits = 0;
       for (int sy = 0; sy < supersample; ++sy)
         for (int sx = 0; sx < supersample; ++sx) {
-          const Ray r = cam.ray({x + (sx + 0.5) / supersample, y + (sy + 0.5) / supersample});
+          const Ray r =
+              cam.ray({x - 0.5 + (sx + 0.5) / supersample, y - 0.5 + (sy + 0.5) / supersample});
           const Eigen::Vector3d d = board_from_world.rotation * r.direction;
           if (std::abs(d.z()) < 1e-12) continue;
           const double t = -origin.z() / d.z();

@@ -17,7 +17,7 @@ inline Rigid3d compose(const Rigid3d& a_from_b, const Rigid3d& b_from_c) {
 
 // Appends the reprojection residuals (x, y; pixels) of a board's seen corners in a camera: the
 // object points through world_from_board and the camera, against the corners (OpenCV's pixel
-// convention, so voxcap's projection less 0.5; core/camera.h). A point behind the camera adds 1e3.
+// convention, voxcap's too: core/camera.h). A point behind the camera adds 1e3.
 inline void appendResiduals(const Camera& cam, const Rigid3d& world_from_board,
                             const std::vector<cv::Point2f>& corners,
                             const std::vector<cv::Point3f>& object, std::vector<double>& out) {
@@ -25,8 +25,8 @@ inline void appendResiduals(const Camera& cam, const Rigid3d& world_from_board,
     if (!cornerSeen(corners[i])) continue;
     const auto p =
         cam.project(world_from_board * Eigen::Vector3d(object[i].x, object[i].y, object[i].z));
-    out.push_back(p ? p->x() - 0.5 - corners[i].x : 1e3);
-    out.push_back(p ? p->y() - 0.5 - corners[i].y : 1e3);
+    out.push_back(p ? p->x() - corners[i].x : 1e3);
+    out.push_back(p ? p->y() - corners[i].y : 1e3);
   }
 }
 

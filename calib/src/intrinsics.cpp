@@ -11,12 +11,12 @@
 namespace voxcap {
 
 cv::Matx33d opencvK(const Camera& cam) {
-  return {cam.K(0, 0), cam.K(0, 1), cam.K(0, 2) - 0.5, 0, cam.K(1, 1), cam.K(1, 2) - 0.5, 0, 0, 1};
+  return {cam.K(0, 0), cam.K(0, 1), cam.K(0, 2), 0, cam.K(1, 1), cam.K(1, 2), 0, 0, 1};
 }
 
 Eigen::Matrix3d voxcapK(const cv::Matx33d& K) {
   Eigen::Matrix3d out;
-  out << K(0, 0), K(0, 1), K(0, 2) + 0.5, 0, K(1, 1), K(1, 2) + 0.5, 0, 0, 1;
+  out << K(0, 0), K(0, 1), K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1;
   return out;
 }
 

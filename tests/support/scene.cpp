@@ -115,14 +115,14 @@ cv::Mat castRays(const Camera& camera, F&& per_pixel) {
   cv::Mat out(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
   for (int y = 0; y < camera.height; ++y)
     for (int x = 0; x < camera.width; ++x)
-      out.at<uchar>(y, x) = per_pixel(camera.ray({x + 0.5, y + 0.5}));
+      out.at<uchar>(y, x) = per_pixel(camera.ray({static_cast<double>(x), static_cast<double>(y)}));
   return out;
 }
 
 }  // namespace
 
-// Pixel (x, y) covers [x, x+1) x [y, y+1); a voxel projecting to u lands in pixel floor(u). The
-// sample point of a pixel is its centre (x + 0.5, y + 0.5).
+// Pixel (x, y) is centred at (x, y) (core/camera.h); a voxel projecting to u lands in the nearest
+// pixel. The sample point of a pixel is its centre.
 cv::Mat renderMask(const Camera& camera, const Scene& scene) {
   return castRays(camera, [&](const Ray& ray) -> uchar {
     for (const auto& s : scene)

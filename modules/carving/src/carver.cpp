@@ -167,9 +167,8 @@ void carveNaive(const Rig& rig, const VoxelGrid& grid, const std::vector<cv::Mat
           if (masks[c].empty()) continue;
           const auto px = rig.cameras[c].project(p);
           if (!px || !rig.cameras[c].inImage(*px)) continue;
-          if (masks[c].at<uchar>(static_cast<int>(std::floor(px->y())),
-                                 static_cast<int>(std::floor(px->x()))))
-            ++agree;
+          const Eigen::Vector2i pix = Camera::pixelOf(*px);
+          if (masks[c].at<uchar>(pix.y(), pix.x())) ++agree;
         }
         if (agree >= required)
           out.push_back(VoxelPoint(static_cast<float>(p.x()), static_cast<float>(p.y()),

@@ -13,6 +13,10 @@
 namespace voxcap {
 namespace {
 
+// The rule that turns a projection into a pixel (Camera::pixelOf), in the cache key so that a table
+// cached under another rule is built again. 2: the nearest pixel centre, centres at integers.
+constexpr int kRasterRule = 2;
+
 struct Fnv {
   std::uint64_t h = 1469598103934665603ull;
   void bytes(const void* p, std::size_t n) {
@@ -31,6 +35,7 @@ constexpr char kMagic[8] = {'V', 'X', 'L', 'U', 'T', '0', '0', '1'};
 
 std::uint64_t LookupTable::key(const Rig& rig, const VoxelGrid& grid) {
   Fnv f;
+  f.value(kRasterRule);
   for (const Camera& c : rig.cameras) {
     f.value(c.width);
     f.value(c.height);
@@ -70,8 +75,9 @@ LookupTable LookupTable::build(const Rig& rig, const VoxelGrid& grid) {
         const auto p = cam.project(grid.centre(i, j, k));
         px[v] = -1;
         if (!p || !cam.inImage(*p)) continue;
-        px[v] = static_cast<int>(std::floor(p->x()));
-        py[v] = static_cast<int>(std::floor(p->y()));
+        const Eigen::Vector2i pix = Camera::pixelOf(*p);
+        px[v] = pix.x();
+        py[v] = pix.y();
         x0 = std::min(x0, px[v]);
         y0 = std::min(y0, py[v]);
         x1 = std::max(x1, px[v]);

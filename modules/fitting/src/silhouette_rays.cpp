@@ -20,7 +20,7 @@ std::vector<Ray> silhouetteRays(const std::vector<Camera>& cameras,
     for (int y = cell / 2; y < m.rows; y += cell) {
       const std::uint8_t* row = m.ptr<std::uint8_t>(y);
       for (int x = cell / 2; x < m.cols; x += cell)
-        if (row[x]) rays.push_back(cameras[c].ray(Eigen::Vector2d(x + 0.5, y + 0.5)));
+        if (row[x]) rays.push_back(cameras[c].ray(Eigen::Vector2d(x, y)));
     }
   }
   return rays;

@@ -97,10 +97,9 @@ Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name,
   cam.name = name;
   cam.width = width;
   cam.height = height;
-  // Bouguet: u = fc1 (xd + alpha_c yd) + cc1 with pixel centres at integers; voxcap puts them at
-  // +0.5 (core/camera.h), so the principal point moves by half a pixel.
-  cam.K << cal.fc.x(), cal.alpha_c * cal.fc.x(), cal.cc.x() + 0.5, 0, cal.fc.y(), cal.cc.y() + 0.5,
-      0, 0, 1;
+  // Bouguet: u = fc1 (xd + alpha_c yd) + cc1 with pixel centres at integers, as voxcap has them
+  // (core/camera.h).
+  cam.K << cal.fc.x(), cal.alpha_c * cal.fc.x(), cal.cc.x(), 0, cal.fc.y(), cal.cc.y(), 0, 0, 1;
   cam.dist = cal.kc;  // [k1 k2 k3 k4 k5] of Bouguet is OpenCV's [k1 k2 p1 p2 k3]
   cam.cam_from_world.rotation = nearestRotation(cal.R);
   cam.cam_from_world.translation = cal.T_mm / 1000.0;
@@ -110,7 +109,7 @@ Camera cameraFromBouguet(const BouguetCalibration& cal, const std::string& name,
 BouguetCalibration bouguetFromCamera(const Camera& cam) {
   BouguetCalibration cal;
   cal.fc = {cam.K(0, 0), cam.K(1, 1)};
-  cal.cc = {cam.K(0, 2) - 0.5, cam.K(1, 2) - 0.5};
+  cal.cc = {cam.K(0, 2), cam.K(1, 2)};
   cal.alpha_c = cam.K(0, 1) / cam.K(0, 0);
   cal.kc = cam.dist;
   cal.R = cam.cam_from_world.rotation;

@@ -15,10 +15,11 @@ namespace {
 using init_detail::centroid;
 using init_detail::PartVoxels;
 
-// The two feet's toe vectors (facingFromFeet) contradict each other when their sum is shorter than
-// this fraction of their lengths' sum (measured values: docs/method.md).
+// The feet's toe directions (facingFromFeet) contradict each other when their sum of unit vectors
+// is shorter than this fraction of their number, and feetPointing's weighted axes likewise.
 constexpr double kMinToeAgreement = 0.15;
-// Toe vectors summing to under this many metres point nowhere: the fallback facing is taken.
+// Toe vectors (shin to toe, seen from above) whose lengths sum to under this many metres point
+// nowhere: the fallback facing is taken.
 constexpr double kMinToeReach = 0.02;
 // The chest band: from kChestBandLo to kChestBandHi of the way from pelvis to neck, within
 // kChestReach metres of the torso's axis.
@@ -58,8 +59,9 @@ BodyPart mirrorPart(BodyPart p, LimbSides which) {
 
 std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double height,
                                               const Eigen::Vector3d& fallback) {
-  Eigen::Vector3d forward = Eigen::Vector3d::Zero();
+  Eigen::Vector3d forward = Eigen::Vector3d::Zero();  // the feet's unit toe directions, summed
   double toes_length = 0;
+  int feet = 0;
   for (BodyPart leg : {BodyPart::LLowerLeg, BodyPart::RLowerLeg}) {
     std::vector<Eigen::Vector3d> pts;
     double lo = 1e9;
@@ -81,12 +83,24 @@ std::optional<Eigen::Vector3d> facingFromFeet(const LabelledCloud& cloud, double
     Eigen::Vector3d toe = above;
     for (const auto& p : foot)
       if ((horizontal(p) - above).squaredNorm() > (toe - above).squaredNorm()) toe = horizontal(p);
-    forward += toe - above;
-    toes_length += (toe - above).norm();
+    const double reach = (toe - above).norm();
+    if (reach == 0) continue;
+    // That one voxel tells the toe's side, but its direction moves by a voxel's width over the
+    // foot's length: an elongated foot's principal axis, over all its voxels, gives the direction.
+    Eigen::Vector3d toward = (toe - above) / reach;
+    std::vector<Eigen::Vector2d> sole;
+    for (const auto& p : foot) sole.push_back(p.head<2>());
+    const PrincipalAxis2d a = principalAxis(sole);
+    if (a.along >= kMinFootElongation * kMinFootElongation * a.across) {
+      const Eigen::Vector3d axis(a.axis.x(), a.axis.y(), 0.0);
+      toward = axis.dot(toward) >= 0 ? axis : Eigen::Vector3d(-axis);
+    }
+    forward += toward;  // each foot weighs the same, however far its shin leans
+    toes_length += reach;
+    ++feet;
   }
-  if (forward.norm() < kMinToeAgreement * toes_length)
-    return std::nullopt;  // the feet point opposite ways
-  if (forward.norm() < kMinToeReach) return horizontal(fallback).normalized();
+  if (feet == 0 || toes_length < kMinToeReach) return horizontal(fallback).normalized();
+  if (forward.norm() < kMinToeAgreement * feet) return std::nullopt;  // opposite ways
   return forward.normalized();
 }
 

@@ -36,12 +36,11 @@ void MeshRenderer::render(const TriangleMesh& mesh, cv::Mat& mask, cv::Mat* labe
     const Eigen::Vector2d &a = pixel[t[0]], &b = pixel[t[1]], &c = pixel[t[2]];
     const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
     if (std::abs(area) < 1e-12) continue;
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}) - 0.5)));
-    const int x1 =
-        std::min(w - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}) - 0.5)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y(), b.y(), c.y()}) - 0.5)));
-    const int y1 =
-        std::min(h - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}) - 0.5)));
+    // Pixel centres (x, y) inside the triangle's box.
+    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
+    const int x1 = std::min(w - 1, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()}))));
+    const int y1 = std::min(h - 1, static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()}))));
     if (x0 > x1 || y0 > y1) continue;
     float face_shade = 0;
     if (shade) {
@@ -52,7 +51,7 @@ void MeshRenderer::render(const TriangleMesh& mesh, cv::Mat& mask, cv::Mat* labe
     }
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
-        const Eigen::Vector2d p(x + 0.5, y + 0.5);
+        const Eigen::Vector2d p(x, y);
         // Barycentric coordinates by signed areas, for either winding.
         const double wa = ((b - p).x() * (c - p).y() - (b - p).y() * (c - p).x()) / area;
         const double wb = ((c - p).x() * (a - p).y() - (c - p).y() * (a - p).x()) / area;

@@ -11,7 +11,7 @@ BodyRenderer::BodyRenderer(const Camera& camera) : camera_(camera), origin_(came
   for (int y = 0; y < camera.height; ++y)
     for (int x = 0; x < camera.width; ++x)
       rays_[static_cast<std::size_t>(y) * camera.width + x] =
-          camera.ray({x + 0.5, y + 0.5}).direction.cast<float>();
+          camera.ray({static_cast<double>(x), static_cast<double>(y)}).direction.cast<float>();
 }
 
 void BodyRenderer::render(const std::vector<Ellipsoid>& body, cv::Mat& mask, cv::Mat* labels,

@@ -11,8 +11,8 @@
 // frame OpenCV's (origin at the board's outer corner, corner i at ((i % w) + 1, (i / w) + 1)
 // squares).
 //
-// Corners are returned in OpenCV's pixel convention (the centre of pixel (i, j) at (i, j); voxcap
-// adds 0.5, core/camera.h), one entry per board corner in objectPoints() order; a corner not seen
+// Corners are returned in OpenCV's pixel convention (the centre of pixel (i, j) at (i, j), voxcap's
+// too: core/camera.h), one entry per board corner in objectPoints() order; a corner not seen
 // (ChArUco only) is NaN.
 
 #include <opencv2/core.hpp>

@@ -49,7 +49,7 @@ IntrinsicsResult calibrateFromViews(const std::string& camera_name, cv::Size siz
                                     const std::vector<BoardView>& views, const BoardSpec& spec,
                                     const IntrinsicsOptions& options = {});
 
-// OpenCV's camera matrix of a voxcap camera (principal point 0.5 px less) and back.
+// OpenCV's camera matrix of a voxcap camera and back (the same numbers: one pixel convention).
 cv::Matx33d opencvK(const Camera& camera);
 Eigen::Matrix3d voxcapK(const cv::Matx33d& K);
 

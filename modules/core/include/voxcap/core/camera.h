@@ -4,13 +4,14 @@
 // Convention (COLMAP style, written once here): the extrinsics map world to camera,
 //     x_cam = R * x_world + t          (cam_from_world)
 // World frame: right-handed, Z up, floor at z = 0, metres.
-// Pixels: pixel (i, j) covers [i, i+1) x [j, j+1), so its centre is (i + 0.5, j + 0.5), as in
-// COLMAP; the synthetic rigs and the carver's look-up table (floor of the projection) use this.
-// OpenCV and the Bouguet toolbox put the centre at (i, j): the calibrator and the HumanEva importer
-// add 0.5 to the principal point they get from those tools, and subtract it going back.
+// Pixels, as the dataset spec (OpenCV's pinhole model) has them: pixel (i, j) is centred at (i, j)
+// and covers [i - 0.5, i + 0.5) x [j - 0.5, j + 0.5); a projection falls in the pixel nearest it
+// (Camera::pixelOf). The carver's look-up table, the renderers, the silhouette rays, the overlays
+// and the calibrator all follow this.
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,8 +56,14 @@ struct Camera {
   Eigen::Vector2d undistortPixel(const Eigen::Vector2d& pixel) const;
   // The world ray through a pixel centre.
   Ray ray(const Eigen::Vector2d& pixel) const;
-  bool inImage(const Eigen::Vector2d& pixel) const {
-    return pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < width && pixel.y() < height;
+  // The pixel a projection `p` falls in: the nearest pixel centre, floor(p + 0.5).
+  static Eigen::Vector2i pixelOf(const Eigen::Vector2d& p) {
+    return Eigen::Vector2i(static_cast<int>(std::floor(p.x() + 0.5)),
+                           static_cast<int>(std::floor(p.y() + 0.5)));
+  }
+  // Whether projection `p` falls in a pixel of the image.
+  bool inImage(const Eigen::Vector2d& p) const {
+    return p.x() >= -0.5 && p.y() >= -0.5 && p.x() < width - 0.5 && p.y() < height - 0.5;
   }
   bool hasDistortion() const;
 
