@@ -45,6 +45,8 @@ if(VOXCAP_FUZZ)
   endforeach()
 endif()
 voxcap_add_test(voxel_classes DEPS voxcap::voxel_classes)
+voxcap_add_test(voxel_graph DEPS voxcap::detection)
+voxcap_add_test(extremities DEPS voxcap::detection voxcap::init voxcap_testing_carved voxcap::motion)
 
 # Benchmarks (scripts/bench_*.sh run them); they reuse the synthetic scenes above.
 add_executable(bench_carve ${PROJECT_SOURCE_DIR}/scripts/bench/bench_carve.cpp)
