@@ -1,10 +1,14 @@
 # The default pipeline: silhouettes -> labelled shape-from-silhouette -> voxel classes ->
-# initialisation on the first usable frame (paper Sec. 3) -> hierarchical tracking (Sec. 4).
-# Writes <out>/joints.csv (dataset-spec format) and <out>/run.json.
+# initialisation from the extremities detected in the voxels, in any pose, on the first frame that
+# shows the whole body -> hierarchical tracking (paper Sec. 4), re-initialised from the detection.
+# pipelines/paper.yaml starts from the paper's Sec. 3 instead; docs/benchmarks-wide.md measures
+# both. Writes <out>/joints.csv (dataset-spec format) and <out>/run.json.
 - type: silhouette.load
 - type: carve.sfs
   voxel_size: 0.02
 - type: voxels.classify
   interior_depth: 2
 - type: init.silhouette
+  start: detection
 - type: track.hierarchical
+  reinit_start: detection

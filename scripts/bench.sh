@@ -101,7 +101,8 @@ out.write(f"Written by `scripts/bench.sh` on {datetime.date.today()} ({platform.
           "(`missing` counts the others). Track fps and the stage times are those of the fastest of "
           f"{sys.argv[4]} runs of each case, the repeats made after all the cases' first runs, so minutes apart "
           "(the machine's speed drifts by up to a third for minutes at a time; "
-          "the runs' poses are checked identical); baseline fps from one run.\n\n")
+          "the runs' poses are checked identical); baseline fps from one run. These 16 cases are all on tuned clips; "
+          "`docs/benchmarks-wide.md` (`scripts/bench_wide.sh`) measures clips split into a tune and a check half.\n\n")
 out.write("| case | track mean | track p95 | frames > 150 mm | re-inits | track fps | baseline mean | baseline p95 | baseline missing | baseline fps | mean ratio track/baseline |\n")
 out.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
 for r in rows:

@@ -3,7 +3,7 @@ add_library(voxcap_test_main STATIC support/catch_main.cpp)
 target_link_libraries(voxcap_test_main PUBLIC Catch2::Catch2)
 
 # Shared test support: synthetic cameras and scenes with exact ground truth, temporary folders.
-add_library(voxcap_testing STATIC support/scene.cpp)
+add_library(voxcap_testing STATIC support/scene.cpp support/poses.cpp)
 target_include_directories(voxcap_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(voxcap_testing PUBLIC voxcap::io opencv_imgproc)
 target_compile_definitions(voxcap_testing PRIVATE
@@ -47,6 +47,7 @@ endif()
 voxcap_add_test(voxel_classes DEPS voxcap::voxel_classes)
 voxcap_add_test(voxel_graph DEPS voxcap::detection)
 voxcap_add_test(extremities DEPS voxcap::detection voxcap::init voxcap_testing_carved voxcap::motion)
+voxcap_add_test(detection_init DEPS voxcap::init voxcap::eval voxcap_testing_carved voxcap_builtin_stages)
 
 # Benchmarks (scripts/bench_*.sh run them); they reuse the synthetic scenes above.
 add_executable(bench_carve ${PROJECT_SOURCE_DIR}/scripts/bench/bench_carve.cpp)

@@ -4,6 +4,7 @@
 #include <tuple>
 
 #include "carved_body.h"
+#include "poses.h"
 #include "scene.h"
 #include "voxcap/detection/extremities.h"
 #include "voxcap/init/initializer.h"
@@ -13,87 +14,6 @@
 using namespace voxcap;
 
 namespace {
-
-// The subject's left (shoulder to shoulder, level) and forward.
-Eigen::Vector3d levelLeft(const Skeleton& s) {
-  Eigen::Vector3d left = s[Joint::LShoulder] - s[Joint::RShoulder];
-  left.z() = 0;
-  return left.normalized();
-}
-Eigen::Vector3d forwardOf(const Skeleton& s) {
-  return levelLeft(s).cross(Eigen::Vector3d::UnitZ());
-}
-
-// Both arms hanging straight down from the shoulders, `degrees` out to the side.
-Skeleton armsAtSides(Skeleton s, double degrees) {
-  const Eigen::Vector3d left = levelLeft(s);
-  const double a = degrees * M_PI / 180;
-  for (int side = 0; side < 2; ++side) {
-    const Joint sh = side ? Joint::RShoulder : Joint::LShoulder;
-    const Joint el = side ? Joint::RElbow : Joint::LElbow;
-    const Joint wr = side ? Joint::RWrist : Joint::LWrist;
-    const Eigen::Vector3d out = side ? Eigen::Vector3d(-left) : left;
-    const Eigen::Vector3d dir = -std::cos(a) * Eigen::Vector3d::UnitZ() + std::sin(a) * out;
-    const double upper = s.boneLength(el), fore = s.boneLength(wr);
-    s.set(el, s[sh] + upper * dir);
-    s.set(wr, s[el] + fore * dir);
-  }
-  return s;
-}
-
-// The knee of a leg from hip to ankle, bent forwards, the bones' lengths kept.
-Eigen::Vector3d kneeBetween(const Eigen::Vector3d& hip, const Eigen::Vector3d& ankle, double thigh,
-                            double shin, const Eigen::Vector3d& forward) {
-  const Eigen::Vector3d along = ankle - hip;
-  const double c = along.norm();
-  const double x = (thigh * thigh - shin * shin + c * c) / (2 * c);
-  const Eigen::Vector3d axis = along / c;
-  Eigen::Vector3d out = forward - forward.dot(axis) * axis;
-  return hip + x * axis + std::sqrt(std::max(0.0, thigh * thigh - x * x)) * out.normalized();
-}
-
-// Feet `apart` metres (ankle to ankle) under the hips, the knees straightened to reach them.
-Skeleton feetTogether(Skeleton s, double apart) {
-  const Eigen::Vector3d left = levelLeft(s), mid = 0.5 * (s[Joint::LAnkle] + s[Joint::RAnkle]);
-  for (int side = 0; side < 2; ++side) {
-    const Joint hip = side ? Joint::RHip : Joint::LHip, knee = side ? Joint::RKnee : Joint::LKnee,
-                ankle = side ? Joint::RAnkle : Joint::LAnkle;
-    const double thigh = s.boneLength(knee), shin = s.boneLength(ankle);
-    const Eigen::Vector3d a = mid + (side ? -0.5 : 0.5) * apart * left;
-    s.set(ankle, Eigen::Vector3d(a.x(), a.y(), s[ankle].z()));
-    s.set(knee, kneeBetween(s[hip], s[ankle], thigh, shin, forwardOf(s)));
-  }
-  return s;
-}
-
-// A squat: the body lowered by `drop` metres over feet that stay, the knees bending forwards, the
-// arms held out in front. (Hands hanging against the knees join them in the hull: no detection
-// from the volume alone can tell them apart there.)
-Skeleton crouch(Skeleton s, double drop) {
-  const Eigen::Vector3d forward = forwardOf(s);
-  const double thigh[2] = {s.boneLength(Joint::LKnee), s.boneLength(Joint::RKnee)};
-  const double shin[2] = {s.boneLength(Joint::LAnkle), s.boneLength(Joint::RAnkle)};
-  for (Joint j :
-       {Joint::Head, Joint::Neck, Joint::Pelvis, Joint::LShoulder, Joint::RShoulder, Joint::LElbow,
-        Joint::RElbow, Joint::LWrist, Joint::RWrist, Joint::LHip, Joint::RHip})
-    s.set(j, s[j] - drop * Eigen::Vector3d::UnitZ() + 0.3 * drop * forward);
-  for (int side = 0; side < 2; ++side) {
-    const Joint hip = side ? Joint::RHip : Joint::LHip, knee = side ? Joint::RKnee : Joint::LKnee,
-                ankle = side ? Joint::RAnkle : Joint::LAnkle;
-    s.set(knee, kneeBetween(s[hip], s[ankle], thigh[side], shin[side], forward));
-  }
-  // The arms reach forwards for balance, 20 degrees below level.
-  const Eigen::Vector3d reach =
-      std::cos(0.35) * forward - std::sin(0.35) * Eigen::Vector3d::UnitZ();
-  for (const auto& [sh, el, wr] :
-       {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
-        std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
-    const double upper = s.boneLength(el), fore = s.boneLength(wr);
-    s.set(el, s[sh] + upper * reach);
-    s.set(wr, s[el] + fore * reach);
-  }
-  return s;
-}
 
 // The largest distance from a truth joint to the detected joint matched to it: the head to the
 // head, each wrist and each ankle to the nearer of the two detected (left from right is not
@@ -133,10 +53,11 @@ TEST_CASE("the extremities of a carved body are found in poses the paper's start
     Skeleton pose;
   };
   const std::vector<Case> cases = {
-      {"arms at the sides", armsAtSides(standing, 12)},
-      {"feet together", feetTogether(standing, 0.14)},
-      {"arms at the sides, feet together", feetTogether(armsAtSides(standing, 12), 0.14)},
-      {"a crouch", crouch(standing, 0.25)},
+      {"arms at the sides", test::armsAtSides(standing, 12)},
+      {"feet together", test::feetTogether(standing, 0.14)},
+      {"arms at the sides, feet together",
+       test::feetTogether(test::armsAtSides(standing, 12), 0.14)},
+      {"a crouch", test::squat(standing, 0.25)},
       {"a run, mid-stride", jog.frames[20]},
       {"a run, legs crossing", jog.frames[35]},
   };

@@ -165,7 +165,8 @@ TEST_CASE(
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {
   const std::string src = test::sourceDir();
-  for (const char* name : {"silhouettes.yaml", "carve.yaml", "track.yaml", "init_only.yaml"}) {
+  for (const char* name :
+       {"silhouettes.yaml", "carve.yaml", "track.yaml", "paper.yaml", "init_only.yaml"}) {
     const std::string path = src + "/pipelines/" + name;
     INFO(path);
     CHECK_NOTHROW(Pipeline::load(path, builtinStages()));

@@ -123,6 +123,16 @@ BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& gri
                  " voxels, under " + std::to_string(options.min_voxels);
     return out;
   }
+  if (options.volume.valid()) {
+    const double edge = grid.voxelSize();
+    const Box3d& box = options.volume;
+    for (const VoxelPoint& v : body)
+      if (v.x < box.min.x() + edge || v.y < box.min.y() + edge || v.x > box.max.x() - edge ||
+          v.y > box.max.y() - edge || v.z > box.max.z() - edge) {
+        out.reason = "the body reaches the edge of the carved volume: not all of it is in view";
+        return out;
+      }
+  }
   const VoxelGraph graph(body, grid);
   const int n = static_cast<int>(graph.size());
 
@@ -161,9 +171,9 @@ BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& gri
   }
   std::vector<int> lower, upper;
   for (const Candidate& c : candidates) (c.upper ? upper : lower).push_back(c.tip);
-  if (lower.empty() || upper.size() < 3) {
+  if (lower.empty() || upper.empty()) {
     out.reason = "found " + std::to_string(upper.size()) + " extremities above the core and " +
-                 std::to_string(lower.size()) + " below, not a head, two hands and feet";
+                 std::to_string(lower.size()) + " below, not a head and feet";
     return out;
   }
   auto farther = [&](int a, int b) { return from_core[a] > from_core[b]; };
@@ -176,7 +186,7 @@ BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& gri
     return slice(graph, a, head_depth).size() < slice(graph, b, head_depth).size();
   });
   const int head = *head_it;
-  upper.erase(head_it);  // the hands: the two farthest left
+  upper.erase(head_it);  // the hands: the two farthest left (fewer where a hand touches the body)
 
   // The feet: the farthest tip below, and the next farthest if it lies farther along the body than
   // the head (a leg is longer than head and neck: shorter tips below are phantoms or bumps).
@@ -211,8 +221,8 @@ BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& gri
     out.extremities.push_back(e);
   };
   add(head, ExtremityKind::Head, kHeadCentreDepth);
-  add(upper[0], ExtremityKind::Hand, kWristDepth);
-  add(upper[1], ExtremityKind::Hand, kWristDepth);
+  for (std::size_t k = 0; k < std::min<std::size_t>(2, upper.size()); ++k)
+    add(upper[k], ExtremityKind::Hand, kWristDepth);
   for (int k = 0; k < 2; ++k) {
     add(lower[k], ExtremityKind::Foot, kAnkleDepth);
     if (legs) {

@@ -2,6 +2,7 @@
 
 #include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/init/body_fit.h"
+#include "voxcap/init/detection_init.h"
 #include "voxcap/init/template_init.h"
 
 namespace voxcap {
@@ -69,6 +70,38 @@ InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& s
   if (!out.refusal && !start)
     out.refusal =
         legsSidesRefusal(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays, options_.limits);
+  return out;
+}
+
+InitOutcome InitAttempt::fromDetection(const CloudPayload& cloud, const SilhouetteSet& sil,
+                                       const std::vector<Ray>* rays, const KnownSubject* subject) {
+  InitOutcome out;
+  out.from_detection = true;
+  if (!cloud.cloud) {
+    out.refusal = {InitCheck::Detection, "no voxels"};
+    return out;
+  }
+  std::vector<Ray> own;
+  rays = raysOf(sil, rays, own);
+  DetectionInitOptions o;
+  o.height = context_.rig.subject_height.value_or(0.0);
+  o.volume = volume_;
+  const DetectionInit d = initFromDetection(*cloud.cloud, cloud.grid, o, *rays);
+  if (!d.ok) {
+    out.refusal = {InitCheck::Detection, d.reason};
+    return out;
+  }
+  out.pose = d.pose;
+  out.model = d.model;
+  if (subject) {
+    out.pose = withBoneLengths(out.pose, subject->lengths);
+    out.model = subject->model;
+    BodyFitOptions fit;
+    fit.volume = volume_;
+    fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, fit, *rays);
+  }
+  // The standing checks (fittedPoseRefusal) are not asked: the hypotheses' cost chose this pose,
+  // and a run or a squat fails them.
   return out;
 }
 

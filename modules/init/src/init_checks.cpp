@@ -12,23 +12,6 @@ namespace {
 // `x` times 100, rounded: metres as centimetres, a fraction as a percentage.
 std::string hundredths(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
 
-// How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
-// (torsoForward, level), metres. A knee bends forwards; straight, it lies on that line.
-double kneesAhead(const Skeleton& s) {
-  Eigen::Vector3d forward = torsoForward(s);
-  forward.z() = 0;
-  forward.normalize();
-  double ahead = -1e9;
-  for (const auto& [hip, knee, ankle] :
-       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-    const Eigen::Vector3d chord = (s[ankle] - s[hip]).normalized();
-    const Eigen::Vector3d off = s[knee] - s[hip] - (s[knee] - s[hip]).dot(chord) * chord;
-    ahead = std::max(ahead, off.dot(forward));
-  }
-  return ahead;
-}
-
 }  // namespace
 
 const char* initCheckName(InitCheck check) {
@@ -55,6 +38,8 @@ const char* initCheckName(InitCheck check) {
       return "legs_sides";
     case InitCheck::Template:
       return "template";
+    case InitCheck::Detection:
+      return "detection";
   }
   return "?";
 }
@@ -134,6 +119,21 @@ Refusal standingPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& 
               std::string("the ") + jointName(ankle) + " is not below its knee"};
   }
   return {};
+}
+
+double kneesAhead(const Skeleton& s) {
+  Eigen::Vector3d forward = torsoForward(s);
+  forward.z() = 0;
+  forward.normalize();
+  double ahead = -1e9;
+  for (const auto& [hip, knee, ankle] :
+       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d chord = (s[ankle] - s[hip]).normalized();
+    const Eigen::Vector3d off = s[knee] - s[hip] - (s[knee] - s[hip]).dot(chord) * chord;
+    ahead = std::max(ahead, off.dot(forward));
+  }
+  return ahead;
 }
 
 Refusal fittedPoseRefusal(const Skeleton& s, double H, const InitCheckLimits& l) {

@@ -14,6 +14,11 @@ void InitStage::declareOptions(Options& options) {
               &a.torso_threshold, InitAttemptOptions{}.torso_threshold);
   options.add("every_frame", "initialise on every frame (the no-tracking baseline)", &every_frame_,
               false);
+  options.add("start",
+              "how a frame is initialised: paper (Sec. 3, from one view's 2D skeleton, in a pose "
+              "with the limbs apart) or detection (the head, hands and feet found in the voxels, "
+              "in any pose; detection_init.h)",
+              &start_, std::string("paper"));
   options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)",
               &a.fit_body, true);
   options.add("template_after",
@@ -33,6 +38,10 @@ void InitStage::checkOptions() const {
   if (!(t > 0 && t < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
+  if (start_ != "paper" && start_ != "detection")
+    throw optionError("start", "must be paper or detection, got '" + start_ + "'");
+  if (start_ == "detection" && !fit_from_.empty())
+    throw optionError("fit_from", "sets where the paper's body fit starts: needs start: paper");
   if (!fit_from_.empty() && !attempt_options_.fit_body)
     throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
   if (const auto p = initCheckLimitsProblem(attempt_options_.limits))
@@ -66,12 +75,19 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     start.source = fit_from_;
   }
   const InitOutcome r =
-      attempt_->paper(cloud, sil, nullptr, nullptr, fit_from_.empty() ? nullptr : &start);
-  if (!dumpDir().empty()) Initializer::dump(r.paper, cloud.frame, dumpDir());
+      start_ == "detection"
+          ? attempt_->fromDetection(cloud, sil)
+          : attempt_->paper(cloud, sil, nullptr, nullptr, fit_from_.empty() ? nullptr : &start);
+  if (!dumpDir().empty() && !r.from_detection) Initializer::dump(r.paper, cloud.frame, dumpDir());
   if (!r.ok()) return refused(cloud, sil, r.refusal);
-  if (!done_)
-    spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame,
-                 attempt_->context().rig.cameras[r.paper.view].name);
+  if (!done_) {
+    if (r.from_detection)
+      spdlog::info("init.silhouette: initialised on frame {} from the detected extremities",
+                   cloud.frame);
+    else
+      spdlog::info("init.silhouette: initialised on frame {} from camera {}", cloud.frame,
+                   attempt_->context().rig.cameras[r.paper.view].name);
+  }
   return initialised(cloud.frame, r.pose, r.model);
 }
 

@@ -70,6 +70,11 @@ void TrackStage::declareOptions(Options& o) {
         "after a re-initialisation that is refused or not kept, frames tracked before the next "
         "attempt (the initialiser's reasons last several frames)",
         &reinit_retry_frames_, 5);
+  o.add("reinit_start",
+        "how a re-initialisation finds the pose: paper (Sec. 3, then the standing template after "
+        "input faults) or detection (the head, hands and feet found in the voxels, any pose; "
+        "init/detection_init.h)",
+        &reinit_start_, std::string("paper"));
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set",
         &t.torso.delta, d.torso.delta);
   declareInitCheckOptions(o, attempt_options_.limits);
@@ -101,6 +106,8 @@ void TrackStage::checkOptions() const {
     throw optionError("fault_cover", "must be in [0, 1]");
   if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
   requireNonNegative("reinit_retry_frames", reinit_retry_frames_);
+  if (reinit_start_ != "paper" && reinit_start_ != "detection")
+    throw optionError("reinit_start", "must be paper or detection, got '" + reinit_start_ + "'");
   if (const auto p = initCheckLimitsProblem(attempt_options_.limits))
     throw optionError(p->option, p->problem);
 }
@@ -143,8 +150,10 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vecto
   // The subject stays who the first initialisation found: its bone lengths and radii are kept.
   const KnownSubject subject{tracker_->pose(), tracker_->model()};
   const KnownSubject* known = tracker_->initialised() ? &subject : nullptr;
-  InitOutcome r = attempt_->paper(cloud, frame.silhouettes(), &rays, known);
-  if (!r.ok() && !r.paper.ok) {  // the paper's steps refused the frame, before any fit
+  InitOutcome r = reinit_start_ == "detection"
+                      ? attempt_->fromDetection(cloud, frame.silhouettes(), &rays, known)
+                      : attempt_->paper(cloud, frame.silhouettes(), &rays, known);
+  if (!r.ok() && !r.paper.ok) {  // refused before any fit (the paper's steps, or no detection)
     // After a run of input faults (the prediction that many frames old), as at the start
     // (init.silhouette's template_after): a standing template fitted to the voxels. Not on every
     // low-fitness frame: there the template often explains the voxels better than the tracked pose

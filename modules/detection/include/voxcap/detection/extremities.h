@@ -4,13 +4,14 @@
 // from the torso's core, the head, hands and feet are the far ends: peaks of the geodesic
 // distance. Each peak's path back to the core meets the trunk above the core (head, hands) or
 // below it (feet, and the phantom limbs a visual hull from few cameras hangs between the legs).
-// Below, the two lowest are the feet; above, the thickest is the head and the two farthest the
+// Below, the farthest are the feet; above, the thickest is the head and the two farthest the
 // hands. Left from right is not decided here.
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "voxcap/core/camera.h"
 #include "voxcap/core/voxel_grid.h"
 
 namespace voxcap {
@@ -31,13 +32,18 @@ struct BodyDetection {
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();   // the torso's axis: from the core to the head
   // Head to foot along the body: the head's geodesic plus the feet's mean, a pose-free height.
   double length = 0.0;
-  std::vector<Extremity> extremities;  // head first, then the hands, then the feet
+  // Head first, then the hands (none, one or two: a hand against the body is part of it), then
+  // the two feet.
+  std::vector<Extremity> extremities;
   const Extremity* first(ExtremityKind kind) const;
 };
 
 struct ExtremityOptions {
   // Fewer voxels than this in the largest component is no body (at 2 cm a person is thousands).
   int min_voxels = 500;
+  // The carved volume, if known: a body with a voxel in its outermost layer (sides or top) is cut
+  // by it, not whole (a subject walking in), and is refused.
+  Box3d volume;
 };
 
 // The extremities of the largest 26-connected component of `cloud` on `grid`.

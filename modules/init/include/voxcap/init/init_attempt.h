@@ -1,8 +1,9 @@
 #pragma once
 // One attempt at (re)initialising on a frame, the flow init.silhouette and track.hierarchical
 // share: the paper's initialisation (Sec. 3, Initializer), the pose fitted to the frame's voxels
-// (ours, body_fit.h), then the refusal checks (init_checks.h); or, where a stage's policy asks for
-// it, the standing template (template_init.h). Which frames to try, and when to fall back on the
+// (ours, body_fit.h), then the refusal checks (init_checks.h); or the pose from the detected
+// extremities (detection_init.h); or, where a stage's policy asks for it, the standing template
+// (template_init.h). Which frames to try, and when to fall back on the
 // template, stays with each stage.
 
 #include <memory>
@@ -43,6 +44,7 @@ struct InitOutcome {
   Skeleton pose;
   BodyModel model;
   bool from_template = false;
+  bool from_detection = false;
   std::string note;  // the template's facing, when from_template
   InitResult
       paper;  // the paper's steps as run (for dumps and the chosen view); empty for a template
@@ -58,6 +60,12 @@ class InitAttempt {
   InitOutcome paper(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
                     const std::vector<Ray>* rays = nullptr, const KnownSubject* subject = nullptr,
                     const FitStart* start = nullptr);
+  // The pose from the extremities detected in the frame's voxels, in any pose (detection_init.h),
+  // then the fitted-pose checks; with a known subject, its lengths kept and the pose fitted again
+  // at them.
+  InitOutcome fromDetection(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
+                            const std::vector<Ray>* rays = nullptr,
+                            const KnownSubject* subject = nullptr);
   // The standing template on the frame's voxels; with a known subject, its lengths kept and the
   // pose fitted again at them.
   InitOutcome standingTemplate(const CloudPayload& cloud, const SilhouetteSet& silhouettes,

@@ -31,6 +31,7 @@ enum class InitCheck {
   KneesForward,     // the knees bend backwards: the pose faces the wrong way
   LegsSides,        // the legs fit the voxels clearly better the other way round
   Template,         // the standing template did not fit either
+  Detection,        // no whole body detected in the volume, or no hypothesis fitted it
 };
 // The check's name as options and logs spell it ("knees_forward").
 const char* initCheckName(InitCheck check);
@@ -65,6 +66,9 @@ std::optional<OptionProblem> initCheckLimitsProblem(const InitCheckLimits& limit
 // what the paper's initialisation needs of a frame.
 Refusal standingPoseRefusal(const Skeleton& pose, double height,
                             const InitCheckLimits& limits = {});
+// How far the more forward knee lies ahead of its hip-ankle line, along the pose's own forward
+// (torsoForward, level), metres. A knee bends forwards; straight, it lies on that line.
+double kneesAhead(const Skeleton& pose);
 // For a pose fitted to the voxels (body_fit.h): the standing checks, then KneesForward.
 Refusal fittedPoseRefusal(const Skeleton& pose, double height, const InitCheckLimits& limits = {});
 // LegsSides: `pose` refitted with its knees and ankles exchanged (legsSwappedCostRatio,

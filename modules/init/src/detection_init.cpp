@@ -1,0 +1,174 @@
+#include "voxcap/init/detection_init.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "voxcap/detection/extremities.h"
+#include "voxcap/fitting/articulated_fit.h"
+#include "voxcap/fitting/distance_field.h"
+#include "voxcap/init/init_checks.h"
+#include "voxcap/motion/procedural_motion.h"
+
+namespace voxcap {
+namespace {
+
+// The detection's head-to-foot length along the body over the standing height (the procedural
+// and MakeHuman bodies of the synthetic captures: 1.07-1.10).
+constexpr double kLengthPerHeight = 1.09;
+// A plausible subject's height, metres.
+constexpr double kMinHeight = 1.0, kMaxHeight = 2.4;
+// The two feet's unit toe directions (ankle to tip, level) agree when their sum is at least this
+// long: within 120 degrees of each other.
+constexpr double kMinToesAgreement = 1.0;
+// A fitted hypothesis whose more forward knee lies this far (a fraction of the height) behind its
+// hip-ankle line bends its knees backwards: it faces the wrong way. Half the KneesForward check's
+// (init_checks.h): here a body turned round is told from the right one, not a pose from none.
+constexpr double kMaxKneesBack = 0.025;
+// The hypotheses' screening: the fit's first step's cost, on this many voxels.
+constexpr int kScreenVoxels = 1500;
+
+// The middle joint of a two-bone chain from `root` (lengths `upper`, `lower`) towards `target`,
+// bent towards `bend`; the chain straight along the way to it when the target lies out of reach.
+Eigen::Vector3d middleJoint(const Eigen::Vector3d& root, const Eigen::Vector3d& target,
+                            double upper, double lower, const Eigen::Vector3d& bend) {
+  const Eigen::Vector3d along = target - root;
+  const double c = std::min(along.norm(), upper + lower - 1e-6);
+  if (c < 1e-6) return root + upper * bend.normalized();
+  const Eigen::Vector3d axis = along.normalized();
+  const double x = (upper * upper - lower * lower + c * c) / (2 * c);
+  Eigen::Vector3d out = bend - bend.dot(axis) * axis;
+  if (out.norm() < 1e-9) out = axis.unitOrthogonal();
+  return root + x * axis + std::sqrt(std::max(0.0, upper * upper - x * x)) * out.normalized();
+}
+
+// `pose`'s limb chain moved to reach `target` with its bone lengths kept, bent towards `bend`.
+void reach(Skeleton& pose, const LimbChain& chain, const Eigen::Vector3d& target,
+           const Eigen::Vector3d& bend) {
+  const double upper = pose.boneLength(chain.b), lower = pose.boneLength(chain.c);
+  const Eigen::Vector3d root = pose[chain.a];
+  const Eigen::Vector3d middle = middleJoint(root, target, upper, lower, bend);
+  const Eigen::Vector3d end = middle + lower * (target - middle).normalized();
+  pose.set(chain.b, middle);
+  pose.set(chain.c, end);
+}
+
+struct Hypothesis {
+  Skeleton pose;
+  double cost = 0.0;
+};
+
+}  // namespace
+
+DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& grid,
+                                const DetectionInitOptions& options, const std::vector<Ray>& rays) {
+  DetectionInit out;
+  ExtremityOptions detect;
+  detect.volume = options.volume;
+  const BodyDetection d = detectExtremities(cloud, grid, detect);
+  if (!d.ok) {
+    out.reason = "no whole body detected: " + d.reason;
+    return out;
+  }
+  out.height = options.height > 0 ? options.height : d.length / kLengthPerHeight;
+  if (out.height < kMinHeight || out.height > kMaxHeight) {
+    out.reason = "implausible subject height " + std::to_string(out.height) + " m";
+    return out;
+  }
+  std::vector<Eigen::Vector3d> hands, feet;
+  // The feet point from the ankle to the toes (a foot's tip, farther along the body than its heel):
+  // the way the subject faces, within a right angle, which the fit cost alone does not tell.
+  Eigen::Vector3d toes = Eigen::Vector3d::Zero();
+  for (const Extremity& e : d.extremities)
+    if (e.kind == ExtremityKind::Hand) {
+      hands.push_back(e.joint);
+    } else if (e.kind == ExtremityKind::Foot) {
+      feet.push_back(e.joint);
+      Eigen::Vector3d toe = e.tip - e.joint;
+      toe.z() = 0;
+      if (toe.norm() > 0) toes += toe.normalized();
+    }
+
+  // The detected feet's tips where the two agree (a tip can be the heel: a hint, not a rule).
+  const bool toes_agree = toes.norm() >= kMinToesAgreement;
+
+  const FitVoxels voxels = fitVoxels(cloud);
+  const DistanceField field(voxels.all, grid);
+  const BodyDimensions dims = BodyDimensions::fromHeight(out.height);
+  const Eigen::Vector3d up = d.up;
+
+  // Every heading, hand and foot assignment: the template leaning along the torso's axis, its
+  // pelvis at the core, each limb reaching for its detected joint (elbows bending back and down,
+  // knees forwards). Each is screened by its cost after one step.
+  std::vector<Hypothesis> screened;
+  for (int h = 0; h < options.headings; ++h)
+    for (int hand = 0; hand < (hands.empty() ? 1 : 2); ++hand)
+      for (int foot = 0; foot < 2; ++foot) {
+        KinematicPose kp;
+        kp.heading = 2 * M_PI * h / options.headings;
+        const Eigen::Vector3d forward(std::cos(kp.heading), std::sin(kp.heading), 0.0);
+        const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(forward);
+        kp.lean = std::atan2(up.dot(forward), up.z());
+        kp.side_lean = std::atan2(up.dot(left), up.z());
+        kp.pelvis = d.core;
+        Skeleton pose = forwardKinematics(dims, kp);
+        const Eigen::Vector3d elbow_bend = -forward - up, knee_bend = forward;
+        // A hand the detection did not find keeps the template's arm.
+        for (std::size_t k = 0; k < hands.size(); ++k)
+          reach(pose, kLimbChains[(k + hand) % 2], hands[k], elbow_bend);
+        reach(pose, kLimbChains[2], feet[foot], knee_bend);
+        reach(pose, kLimbChains[3], feet[1 - foot], knee_bend);
+        ArticulatedFitOptions o;
+        o.iterations = 1;
+        o.max_voxels = kScreenVoxels;
+        o.volume = options.volume;
+        o.floor = true;
+        Hypothesis hyp{pose, 0.0};
+        const ArticulatedFit fit = fitArticulated(voxels.boundary, field,
+                                                  BodyModel::fromSkeleton(pose), hyp.pose, o, rays);
+        hyp.cost = fit.applied ? fit.cost_after : fit.cost_before;
+        screened.push_back(hyp);
+      }
+  std::sort(screened.begin(), screened.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.cost < b.cost; });
+  out.hypotheses = static_cast<int>(screened.size());
+
+  // The best few fitted to the end. A front-to-back turned body fits the voxels about as well, so
+  // the kept pose is, in this order: one whose knees do not bend backwards (KneesForward,
+  // init_checks.h), one facing the way the toes point, the lowest cost.
+  const double max_knees_back = kMaxKneesBack * out.height;
+  auto rank = [&](const Skeleton& pose, double cost) {
+    const bool knees_back = kneesAhead(pose) < -max_knees_back;
+    const bool against_toes = toes_agree && torsoForward(pose).dot(toes) < 0;
+    return std::make_tuple(knees_back, against_toes, cost);
+  };
+  bool any = false;
+  std::tuple<bool, bool, double> best;
+  for (int k = 0; k < std::min<int>(options.refined, static_cast<int>(screened.size())); ++k) {
+    Skeleton pose = screened[k].pose;
+    const BodyModel model = BodyModel::fromSkeleton(pose);
+    ArticulatedFitOptions o;
+    o.iterations = options.iterations;
+    o.max_voxels = 3000;
+    o.volume = options.volume;
+    o.floor = true;
+    const ArticulatedFit fit = fitArticulated(voxels.boundary, field, model, pose, o, rays);
+    const double cost = fit.applied ? fit.cost_after : fit.cost_before;
+    const auto r = rank(pose, cost);
+    if (!any || r < best) {
+      any = true;
+      best = r;
+      out.cost = cost;
+      out.pose = pose;
+      out.model = model;
+    }
+  }
+  if (!any) {
+    out.reason = "no hypothesis fitted the voxels";
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace voxcap

@@ -1,0 +1,80 @@
+#include <catch2/catch.hpp>
+
+#include "builtin_stages.h"
+#include "carved_body.h"
+#include "poses.h"
+#include "scene.h"
+#include "voxcap/eval/pose_error.h"
+#include "voxcap/fitting/silhouette_rays.h"
+#include "voxcap/init/detection_init.h"
+#include "voxcap/motion/procedural_motion.h"
+#include "voxcap/synth/rig_presets.h"
+
+using namespace voxcap;
+
+TEST_CASE("the detection start poses a body the paper's start refuses, facing the right way",
+          "[init][detection]") {
+  // The procedural body carved in he4, in poses with the limbs by the body; the start is scored
+  // against the generator's joints, and its facing against the truth's.
+  const Rig rig = rigPreset("he4");
+  const test::CarvedBody carver(rig);
+  const Skeleton standing = builtinMotion("combo", 120, 60).frames[0];
+  const Motion walk = builtinMotion("walk", 60, 60);
+  struct Case {
+    const char* name;
+    Skeleton pose;
+    bool upright;  // the length along the body gives the height (a squat's is 10% short)
+  };
+  const std::vector<Case> cases = {
+      {"arms at the sides", test::armsAtSides(standing, 12), true},
+      {"feet together", test::feetTogether(standing, 0.14), true},
+      {"a squat", test::squat(standing, 0.25), false},
+      {"a walk, mid-stride", walk.frames[21], true},
+  };
+  DetectionInitOptions options;
+  options.volume = captureVolume(rig);
+  for (const Case& c : cases) {
+    const std::vector<cv::Mat> masks = carver.silhouettes(c.pose);
+    const DetectionInit start = initFromDetection(carver.carve(c.pose), carver.grid(), options,
+                                                  silhouetteRays(rig.cameras, masks));
+    CAPTURE(c.name, start.reason);
+    REQUIRE(start.ok);
+    const double error = poseErrorMm(c.pose, start.pose);
+    CAPTURE(error, start.height, start.hypotheses);
+    CHECK(error < 60.0);
+    CHECK(torsoForward(start.pose).dot(torsoForward(c.pose)) > 0.7);
+    if (c.upright) CHECK(start.height == Approx(1.75).margin(0.1));
+  }
+}
+
+TEST_CASE("a body cut by the carved volume's edge is not taken for a whole one", "[detection]") {
+  // The same standing body, the volume's side moved in to cross its middle.
+  const Rig rig = rigPreset("he4");
+  const test::CarvedBody carver(rig);
+  const Skeleton standing = builtinMotion("combo", 120, 60).frames[0];
+  const LabelledCloud cloud = carver.carve(standing);
+  DetectionInitOptions options;
+  options.volume = captureVolume(rig);
+  REQUIRE(initFromDetection(cloud, carver.grid(), options).ok);
+  options.volume.max.x() = standing[Joint::Pelvis].x();
+  LabelledCloud cut;
+  for (const VoxelPoint& v : cloud)
+    if (v.x <= options.volume.max.x()) cut.push_back(v);
+  const DetectionInit start = initFromDetection(cut, carver.grid(), options);
+  CHECK_FALSE(start.ok);
+  CHECK_THAT(start.reason, Catch::Contains("edge of the carved volume"));
+}
+
+TEST_CASE("init.silhouette and track.hierarchical name the start options' valid values",
+          "[init][detection]") {
+  for (const auto& [type, option] : {std::make_pair("init.silhouette", "start"),
+                                     std::make_pair("track.hierarchical", "reinit_start")}) {
+    auto stage = builtinStages().create(type);
+    stage->options().set(option, "detection");
+    CHECK_NOTHROW(stage->validate());
+    stage->options().set(option, "ap");
+    CAPTURE(type);
+    CHECK_THROWS_WITH(stage->validate(),
+                      Catch::Contains(option) && Catch::Contains("must be paper or detection"));
+  }
+}
