@@ -60,19 +60,18 @@ mkdir -p "$work/cases"
   if [ "$half" != check ]; then for c in "${TUNE[@]}"; do echo "tune $c"; done; fi
   if [ "$half" != tune ]; then for c in "${CHECK[@]}"; do echo "check $c"; done; fi
 } | python3 -c '
-import os, random, sys, zlib
+import sys
+sys.path.insert(0, sys.argv[2])
+from bench_bodies import bodies
 conditions = [c.split(":") for c in sys.argv[1].split()]
 n = 0
 for line in sys.stdin:
     h, clip = line.split()
-    rng = random.Random(zlib.crc32(clip.encode()))
-    mh = "makehuman:gender=%.2f,weight=%.2f,muscle=%.2f,height=%.2f" % (
-        rng.random(), rng.uniform(0.1, 0.9), rng.uniform(0.0, 0.5), rng.uniform(1.55, 1.95))
-    proc = "procedural:height=%.2f" % rng.uniform(1.55, 1.95)
+    mh, proc = bodies(clip)
     for rig, noise, body in conditions:
         n += 1
         print(n, h, clip, rig, noise, mh if body == "mh" else proc, n)
-' "$conditions" >"$work/cases.txt"
+' "$conditions" "$root/scripts" >"$work/cases.txt"
 total=$(wc -l <"$work/cases.txt")
 echo "[bench_wide] $total cases ($half), $frames frames each, $jobs at a time"
 

@@ -47,6 +47,7 @@ endif()
 voxcap_add_test(voxel_classes DEPS voxcap::voxel_classes)
 voxcap_add_test(voxel_graph DEPS voxcap::detection)
 voxcap_add_test(extremities DEPS voxcap::detection voxcap::init voxcap_testing_carved voxcap::motion)
+voxcap_add_test(pose_smoother DEPS voxcap::smoothing voxcap::motion)
 voxcap_add_test(detection_init DEPS voxcap::init voxcap::eval voxcap_testing_carved voxcap_builtin_stages)
 
 # Benchmarks (scripts/bench_*.sh run them); they reuse the synthetic scenes above.

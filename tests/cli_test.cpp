@@ -53,6 +53,35 @@ TEST_CASE("voxcap validate names the problem and exits non-zero", "[cli]") {
   CHECK(run("validate " + dir.file("good.yaml")).code == 0);
 }
 
+TEST_CASE("voxcap smooth low-passes a joints.csv and names a bad cut-off", "[cli]") {
+  // A still subject with 1 cm of alternating jitter on every joint (the Nyquist frequency): a
+  // 6 Hz low-pass at 60 fps takes nearly all of it out and keeps the mean.
+  test::TempDir dir;
+  {
+    JointsCsvWriter raw(dir.file("raw.csv"));
+    for (int f = 0; f < 60; ++f) {
+      Skeleton s;
+      for (int j = 0; j < kNumJoints; ++j)
+        s.set(static_cast<Joint>(j), {0.1 * j, f % 2 ? 0.01 : -0.01, 1});
+      raw.write(f, s);
+    }
+  }
+  for (const char* mode : {"", " --online"}) {
+    CAPTURE(mode);
+    const Result r = run("smooth --in " + dir.file("raw.csv") + " --out " + dir.file("s.csv") +
+                         " --cutoff 6" + mode);
+    CHECK(r.code == 0);
+    const std::vector<PoseRow> rows = readJointsCsv(dir.file("s.csv"));
+    REQUIRE(rows.size() == 60);
+    CHECK(std::abs(rows[40].pose[Joint::Head].y()) < 0.001);
+    CHECK(rows[40].pose[Joint::Head].x() == Approx(0.0).margin(1e-9));
+  }
+  const Result bad =
+      run("smooth --in " + dir.file("raw.csv") + " --out " + dir.file("s.csv") + " --cutoff 45");
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("cut-off") && Catch::Contains("half the frame rate"));
+}
+
 TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
   test::TempDir dir;
   {

@@ -8,6 +8,8 @@
 #include "builtin_stages.h"
 #include "voxcap/core/error.h"
 #include "voxcap/eval/pose_error.h"
+#include "voxcap/io/atomic_file.h"
+#include "voxcap/smoothing/pose_smoother.h"
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/report/finish_run.h"
 #include "voxcap/synth/generator.h"
@@ -94,6 +96,19 @@ int validateCommand(const std::string& path, const std::vector<std::string>& ove
   Pipeline pipeline = Pipeline::load(path, builtinStages(), parseOverrides(overrides));
   std::printf("%s: valid, %zu stages, gives a %s\n%s", path.c_str(), pipeline.steps().size(),
               payloadTypeName(pipeline.outputType()), pipeline.describe().c_str());
+  return 0;
+}
+
+int smoothCommand(const SmoothArgs& args) {
+  SmoothOptions o;
+  o.cutoff_hz = args.cutoff;
+  o.online = args.online;
+  const std::vector<PoseRow> rows = smoothPoses(readJointsCsv(args.in), args.fps, o);
+  std::string text = jointsCsvHeader() + "\n";
+  for (const PoseRow& r : rows) text += jointsCsvRow(r.frame, r.pose) + "\n";
+  writeTextFile(args.out, text);
+  std::printf("wrote %s: %zu frames, %s low-pass at %.1f Hz\n", args.out.c_str(), rows.size(),
+              args.online ? "online (causal)" : "zero-phase", args.cutoff);
   return 0;
 }
 

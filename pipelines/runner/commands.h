@@ -37,6 +37,13 @@ struct EvalArgs {
 };
 int evalCommand(const EvalArgs& args);
 
+struct SmoothArgs {
+  std::string in, out;
+  double cutoff = 6.0, fps = 60.0;
+  bool online = false;
+};
+int smoothCommand(const SmoothArgs& args);
+
 int synthCommand(const struct SynthArgs& args);
 
 struct ImportArgs {

@@ -52,6 +52,17 @@ int main(int argc, char** argv) {
   eval->add_option("--estimate", eval_args.estimate, "estimated joints.csv")->required();
   eval->add_option("--out", eval_args.out, "folder for eval.json, per_frame.csv and plots");
 
+  SmoothArgs smooth_args;
+  CLI::App* smooth = app.add_subcommand(
+      "smooth", "low-pass a joints.csv (Butterworth, zero-phase offline or causal online)");
+  smooth->add_option("--in", smooth_args.in, "joints.csv to smooth")->required();
+  smooth->add_option("--out", smooth_args.out, "joints.csv to write")->required();
+  smooth->add_option("--cutoff", smooth_args.cutoff, "cut-off frequency, Hz")
+      ->capture_default_str();
+  smooth->add_option("--fps", smooth_args.fps, "the motion's frame rate")->capture_default_str();
+  smooth->add_flag("--online", smooth_args.online,
+                   "causal: each frame from the frames before it only (live use; it lags)");
+
   SynthArgs synth_args;
   CLI::App* synth = app.add_subcommand(
       "synth", "generate a synthetic multi-view dataset with exact ground truth");
@@ -189,6 +200,7 @@ int main(int argc, char** argv) {
     if (*stages) return stagesCommand();
     if (*validate) return validateCommand(validate_path, validate->remaining());
     if (*eval) return evalCommand(eval_args);
+    if (*smooth) return smoothCommand(smooth_args);
     if (*synth) return synthCommand(synth_args);
     if (*import_video) return importVideoCommand(import_args);
     if (*cal_check) return calibrateCheckCommand(cal_args);

@@ -1,0 +1,138 @@
+#include "voxcap/smoothing/pose_smoother.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "voxcap/core/error.h"
+
+namespace voxcap {
+namespace {
+
+// Two passes of a second-order Butterworth filter attenuate more than one: each pass's cut-off
+// (its pre-warped angular frequency) is divided by this so that the two together are -3 dB at the
+// asked one (Winter: (2^(1/passes) - 1)^(1/4)).
+const double kTwoPassCorrection = std::pow(std::sqrt(2.0) - 1.0, 0.25);
+
+struct Coefficients {
+  double a0, a1, a2, b1, b2;
+};
+
+// y[n] = a0 x[n] + a1 x[n-1] + a2 x[n-2] + b1 y[n-1] + b2 y[n-2] (bilinear transform, pre-warped).
+Coefficients butterworth(double fps, double cutoff_hz, double correction = 1.0) {
+  if (!(cutoff_hz > 0) || !(cutoff_hz < 0.5 * fps))
+    throw Error("smoothing cut-off " + std::to_string(cutoff_hz) +
+                " Hz must lie between 0 and half the frame rate (" + std::to_string(0.5 * fps) +
+                " Hz)");
+  const double wc = std::tan(M_PI * cutoff_hz / fps) / correction;
+  const double k1 = std::sqrt(2.0) * wc, k2 = wc * wc;
+  Coefficients c;
+  c.a0 = k2 / (1 + k1 + k2);
+  c.a1 = 2 * c.a0;
+  c.a2 = c.a0;
+  const double k3 = 2 * c.a0 / k2;
+  c.b1 = -2 * c.a0 + k3;
+  c.b2 = 1 - 2 * c.a0 - k3;
+  return c;
+}
+
+// One forward pass over `x`, started at rest on its first value (no transient from zero).
+std::vector<double> pass(const std::vector<double>& x, const Coefficients& c) {
+  std::vector<double> y(x.size());
+  double x1 = x.front(), x2 = x.front(), y1 = x.front(), y2 = x.front();
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    y[n] = c.a0 * x[n] + c.a1 * x1 + c.a2 * x2 + c.b1 * y1 + c.b2 * y2;
+    x2 = x1, x1 = x[n], y2 = y1, y1 = y[n];
+  }
+  return y;
+}
+
+// Forwards and backwards, the ends extended by point reflection (so that a trend runs on through
+// the ends instead of the filter settling from a step there).
+std::vector<double> zeroPhase(const std::vector<double>& x, const Coefficients& c, int pad) {
+  const int n = static_cast<int>(x.size());
+  pad = std::min(pad, n - 1);
+  std::vector<double> ext;
+  ext.reserve(n + 2 * pad);
+  for (int k = pad; k >= 1; --k) ext.push_back(2 * x.front() - x[k]);
+  ext.insert(ext.end(), x.begin(), x.end());
+  for (int k = 1; k <= pad; ++k) ext.push_back(2 * x.back() - x[n - 1 - k]);
+  std::vector<double> y = pass(ext, c);
+  std::reverse(y.begin(), y.end());
+  y = pass(y, c);
+  std::reverse(y.begin(), y.end());
+  return std::vector<double>(y.begin() + pad, y.begin() + pad + n);
+}
+
+}  // namespace
+
+std::vector<PoseRow> smoothPoses(const std::vector<PoseRow>& rows, double fps,
+                                 const SmoothOptions& options) {
+  const Coefficients c =
+      butterworth(fps, options.cutoff_hz, options.online ? 1.0 : kTwoPassCorrection);
+  // The reflected ends: a period of the cut-off.
+  const int pad = static_cast<int>(std::ceil(fps / options.cutoff_hz));
+  std::vector<PoseRow> out = rows;
+  std::size_t start = 0;
+  while (start < rows.size()) {
+    // A run: consecutive frames, each with a complete pose.
+    if (!rows[start].pose.complete()) {
+      ++start;
+      continue;
+    }
+    std::size_t end = start + 1;
+    while (end < rows.size() && rows[end].pose.complete() &&
+           rows[end].frame == rows[end - 1].frame + 1)
+      ++end;
+    if (end - start >= 3)
+      for (int j = 0; j < kNumJoints; ++j)
+        for (int axis = 0; axis < 3; ++axis) {
+          std::vector<double> x;
+          for (std::size_t r = start; r < end; ++r)
+            x.push_back(rows[r].pose[static_cast<Joint>(j)][axis]);
+          const std::vector<double> y = options.online ? pass(x, c) : zeroPhase(x, c, pad);
+          for (std::size_t r = start; r < end; ++r) {
+            Eigen::Vector3d p = out[r].pose[static_cast<Joint>(j)];
+            p[axis] = y[r - start];
+            out[r].pose.set(static_cast<Joint>(j), p);
+          }
+        }
+    start = end;
+  }
+  return out;
+}
+
+OnlinePoseSmoother::OnlinePoseSmoother(double fps, double cutoff_hz) {
+  const Coefficients c = butterworth(fps, cutoff_hz);
+  a0_ = c.a0, a1_ = c.a1, a2_ = c.a2, b1_ = c.b1, b2_ = c.b2;
+}
+
+Skeleton OnlinePoseSmoother::next(const Skeleton& pose) {
+  if (!pose.complete()) {
+    started_ = false;
+    return pose;
+  }
+  const int n = 3 * kNumJoints;
+  if (!started_) {
+    x1_.assign(n, 0), x2_.assign(n, 0), y1_.assign(n, 0), y2_.assign(n, 0);
+    for (int j = 0; j < kNumJoints; ++j)
+      for (int axis = 0; axis < 3; ++axis)
+        x1_[3 * j + axis] = x2_[3 * j + axis] = y1_[3 * j + axis] = y2_[3 * j + axis] =
+            pose[static_cast<Joint>(j)][axis];
+    started_ = true;
+  }
+  Skeleton out = pose;
+  for (int j = 0; j < kNumJoints; ++j) {
+    Eigen::Vector3d p;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int k = 3 * j + axis;
+      const double x = pose[static_cast<Joint>(j)][axis];
+      p[axis] = a0_ * x + a1_ * x1_[k] + a2_ * x2_[k] + b1_ * y1_[k] + b2_ * y2_[k];
+      x2_[k] = x1_[k], x1_[k] = x, y2_[k] = y1_[k], y1_[k] = p[axis];
+    }
+    out.set(static_cast<Joint>(j), p);
+  }
+  return out;
+}
+
+}  // namespace voxcap
