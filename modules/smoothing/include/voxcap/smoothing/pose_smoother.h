@@ -1,6 +1,6 @@
 #pragma once
 // Smoothing of a tracked motion, as biomechanics tools filter marker trajectories (Winter,
-// "Biomechanics and Motor Control of Human Movement", Sec. 2.2): a second-order Butterworth
+// "Biomechanics and Motor Control of Human Movement"): a second-order Butterworth
 // low-pass on every joint coordinate. Offline it runs forwards and then backwards (zero phase, no
 // lag; the cut-off corrected for the two passes); online it runs forwards only, each frame from
 // the frames before it (no look-ahead, for live use; it lags). Frames without a complete pose split
