@@ -144,6 +144,61 @@ double meanOver(const std::vector<double>& e, int from, int to, int* missing) {
 // Measured: dark camera 30.8 mm during (clean 26.0), 30.2 after (clean 29.9); corrupted silhouettes
 // (all 10 frames skipped, re-initialised on frame 40) 34.0 mm over frames 70-120 (clean 31.5; clean
 // tracked from frame 40: 34.6).
+TEST_CASE("a forearm hidden for 20 frames is tracked again within 15 frames of its return",
+          "[track_sequence]") {
+  // A walk on he4; frames 40-59 lose the left forearm and hand in every camera (a band over the
+  // projected elbow-to-fingertip segment, 14 cm wide), as an occlusion or a colour clash would.
+  test::TempDir dir;
+  makeDataset(dir.file("ds"), "builtin:walk", 120);
+  const auto dataset = Dataset::open(dir.file("ds"));
+  const Rig rig = dataset->rig();
+  const std::vector<PoseRow> truth = readJointsCsv(dir.file("ds/joints.csv"));
+  constexpr int kHiddenFrom = 40, kHiddenTo = 60, kBack = 15;
+  int removed = 1 << 30;  // the fewest pixels the band took from a mask
+  for (int f = kHiddenFrom; f < kHiddenTo; ++f) {
+    const Skeleton& t = truth[f].pose;
+    const Eigen::Vector3d tip = t[Joint::LWrist] + 0.6 * (t[Joint::LWrist] - t[Joint::LElbow]);
+    for (const Camera& cam : rig.cameras) {
+      const std::string file = dir.file("ds/" + cam.name + "/silhouette/" + frameFileName(f));
+      cv::Mat mask = cv::imread(file, cv::IMREAD_GRAYSCALE);
+      const auto a = cam.project(t[Joint::LElbow]), b = cam.project(tip);
+      REQUIRE(a);
+      REQUIRE(b);
+      const double depth = cam.toCamera(t[Joint::LWrist]).z();
+      const int width = static_cast<int>(std::ceil(cam.K(0, 0) * 0.14 / depth));
+      const int before = cv::countNonZero(mask);
+      cv::line(mask, cv::Point(static_cast<int>(a->x()), static_cast<int>(a->y())),
+               cv::Point(static_cast<int>(b->x()), static_cast<int>(b->y())), cv::Scalar(0), width);
+      removed = std::min(removed, before - cv::countNonZero(mask));
+      cv::imwrite(file, mask);
+    }
+  }
+  REQUIRE(removed > 100);  // the forearm is gone in every view (measured: the wrist 36 cm off then)
+  Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages());
+  RunOptions run;
+  run.out_dir = dir.file("out");
+  run.progress = false;
+  runPipeline(p, dataset, run);
+  const auto rows = readJointsCsv(dir.file("out/joints.csv"));
+  REQUIRE(rows.size() == 120);
+  auto wristOff = [&](int f) {
+    return rows[f].pose.empty()
+               ? 1e9
+               : (rows[f].pose[Joint::LWrist] - truth[f].pose[Joint::LWrist]).norm();
+  };
+  // Back within 15 frames of the return, and held from there to the end.
+  int back_at = -1;
+  for (int f = kHiddenTo; f < kHiddenTo + kBack && back_at < 0; ++f)
+    if (wristOff(f) < 0.08) back_at = f;
+  CAPTURE(back_at, wristOff(kHiddenTo), wristOff(kHiddenTo + kBack));
+  CHECK(back_at >= 0);
+  double late = 0;
+  for (int f = kHiddenTo + kBack; f < 120; ++f) late += wristOff(f);
+  late /= 120 - kHiddenTo - kBack;
+  CAPTURE(late);
+  CHECK(late < 0.08);
+}
+
 TEST_CASE("a camera dark for 30 frames is left out, and tracking stays on",
           "[track_sequence][faults]") {
   const CleanRun& clean = cleanRun();
