@@ -211,10 +211,18 @@ TEST_CASE("own footage end to end: frames and a rig in, silhouettes out, poses t
   CHECK_THAT(imported.output, Catch::Contains("40 frames x 3 cameras (0 camera frames missing)"));
   CHECK(std::filesystem::exists(d + "/mine/C2/silhouette/000039.png"));
   const Result tracked =
-      run("run " + test::sourceDir() + "/pipelines/track.yaml --quiet --dataset " + d +
+      run("run " + test::sourceDir() + "/pipelines/track.yaml --quiet --smooth 6 --dataset " + d +
           "/mine --out " + d + "/run");
   INFO(tracked.output);
   REQUIRE(tracked.code == 0);
+  // --smooth writes the low-passed poses beside the raw ones, every frame of them.
+  CHECK(readJointsCsv(d + "/run/joints_smooth.csv").size() ==
+        readJointsCsv(d + "/run/joints.csv").size());
+  const Result bad_cutoff = run("run " + test::sourceDir() + "/pipelines/track.yaml --quiet " +
+                                "--smooth 45 --dataset " + d + "/mine --out " + d + "/run2");
+  CHECK(bad_cutoff.code != 0);
+  CHECK_THAT(bad_cutoff.output, Catch::Contains("cut-off 45 Hz"));
+  CHECK_FALSE(std::filesystem::exists(d + "/run2/joints.csv"));
   const Result eval =
       run("eval --truth " + d + "/truth/joints.csv --estimate " + d + "/run/joints.csv");
   INFO(eval.output);

@@ -32,6 +32,16 @@ std::vector<Override> parseOverrides(const std::vector<std::string>& args) {
   return out;
 }
 
+// `in` (a joints.csv) low-passed into `out`; the frames written.
+std::size_t writeSmoothed(const std::string& in, const std::string& out, double fps,
+                          const SmoothOptions& options) {
+  const std::vector<PoseRow> rows = smoothPoses(readJointsCsv(in), fps, options);
+  std::string text = jointsCsvHeader() + "\n";
+  for (const PoseRow& r : rows) text += jointsCsvRow(r.frame, r.pose) + "\n";
+  writeTextFile(out, text);
+  return rows.size();
+}
+
 }  // namespace
 
 int runCommand(const RunArgs& args) {
@@ -44,6 +54,8 @@ int runCommand(const RunArgs& args) {
   opt.resume = args.resume;
   opt.sinks = builtinSinks();
   if (!args.frames.empty()) parseFrameRange(args.frames, opt.first_frame, opt.end_frame);
+  const double fps = dataset->rig().fps > 0 ? dataset->rig().fps : 60.0;
+  if (args.smooth > 0) OnlinePoseSmoother(fps, args.smooth);  // a bad cut-off, before any frame
   spdlog::info("pipeline {} on {} ({} cameras, {} frames)", args.pipeline, args.dataset,
                dataset->rig().cameras.size(), dataset->frameCount());
   const RunSummary s = runPipeline(pipeline, dataset, opt);
@@ -53,6 +65,15 @@ int runCommand(const RunArgs& args) {
     std::printf("  %-22s %8.2f ms mean  %8.2f ms max  %d failed\n", st.type.c_str(), st.meanMs(),
                 st.max_ms, st.frames_failed);
   if (!s.joints_csv.empty()) std::printf("poses:   %s\n", s.joints_csv.c_str());
+  if (args.smooth > 0 && !s.joints_csv.empty()) {
+    SmoothOptions o;
+    o.cutoff_hz = args.smooth;
+    o.online = args.smooth_online;
+    const std::string path = (std::filesystem::path(args.out) / "joints_smooth.csv").string();
+    writeSmoothed(s.joints_csv, path, fps, o);
+    std::printf("smoothed: %s (%s, %.1f Hz)\n", path.c_str(), o.online ? "online" : "zero-phase",
+                o.cutoff_hz);
+  }
   for (const std::string& e : s.outputs) std::printf("output:  %s\n", e.c_str());
   std::printf("summary: %s\n", s.run_json.c_str());
   std::printf("dumps:   %s\n", (std::filesystem::path(args.out) / "dumps").string().c_str());
@@ -103,11 +124,8 @@ int smoothCommand(const SmoothArgs& args) {
   SmoothOptions o;
   o.cutoff_hz = args.cutoff;
   o.online = args.online;
-  const std::vector<PoseRow> rows = smoothPoses(readJointsCsv(args.in), args.fps, o);
-  std::string text = jointsCsvHeader() + "\n";
-  for (const PoseRow& r : rows) text += jointsCsvRow(r.frame, r.pose) + "\n";
-  writeTextFile(args.out, text);
-  std::printf("wrote %s: %zu frames, %s low-pass at %.1f Hz\n", args.out.c_str(), rows.size(),
+  const std::size_t n = writeSmoothed(args.in, args.out, args.fps, o);
+  std::printf("wrote %s: %zu frames, %s low-pass at %.1f Hz\n", args.out.c_str(), n,
               args.online ? "online (causal)" : "zero-phase", args.cutoff);
   return 0;
 }

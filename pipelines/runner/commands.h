@@ -17,6 +17,8 @@ struct RunArgs {
   bool quiet = false;
   bool overlays = false;
   bool resume = false;  // every frame's overlay as PNG and a video per camera
+  double smooth = 0.0;  // > 0: also write joints_smooth.csv, low-passed at this many Hz
+  bool smooth_online = false;
 };
 int runCommand(const RunArgs& args);
 

@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_args.out, "output folder")->required();
   run->add_option("--frames", run_args.frames, "frame range A:B (B exclusive)");
   run->add_flag("--quiet", run_args.quiet, "no progress line");
+  run->add_option("--smooth", run_args.smooth,
+                  "also write joints_smooth.csv, the poses low-passed at this cut-off (Hz; "
+                  "voxcap smooth)");
+  run->add_flag("--smooth-online", run_args.smooth_online,
+                "with --smooth: causal, each frame from the frames before it (it lags)");
   run->add_flag("--resume", run_args.resume,
                 "continue an interrupted run in --out from its last complete frame");
   run->add_flag(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "voxcap/core/error.h"
@@ -20,10 +21,13 @@ struct Coefficients {
 
 // y[n] = a0 x[n] + a1 x[n-1] + a2 x[n-2] + b1 y[n-1] + b2 y[n-2] (bilinear transform, pre-warped).
 Coefficients butterworth(double fps, double cutoff_hz, double correction = 1.0) {
-  if (!(cutoff_hz > 0) || !(cutoff_hz < 0.5 * fps))
-    throw Error("smoothing cut-off " + std::to_string(cutoff_hz) +
-                " Hz must lie between 0 and half the frame rate (" + std::to_string(0.5 * fps) +
-                " Hz)");
+  if (!(cutoff_hz > 0) || !(cutoff_hz < 0.5 * fps)) {
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "smoothing cut-off %g Hz must lie between 0 and half the frame rate (%g Hz)",
+                  cutoff_hz, 0.5 * fps);
+    throw Error(text);
+  }
   const double wc = std::tan(M_PI * cutoff_hz / fps) / correction;
   const double k1 = std::sqrt(2.0) * wc, k2 = wc * wc;
   Coefficients c;
