@@ -33,11 +33,6 @@ constexpr double kShinBandLo = 0.12, kShinBandHi = 0.25;
 // Two-means along a line settles in a few rounds.
 constexpr int kTwoMeansIterations = 10;
 
-struct Candidate {
-  int tip = -1;
-  bool upper = false;  // its path meets the trunk above the core (head, hands)
-};
-
 // The voxels `depth` (within half a voxel) from `tip` along the body: a cross-section of the limb.
 // Only those `keep` accepts, if given.
 std::vector<int> slice(const VoxelGraph& graph, int tip, double depth,
@@ -161,16 +156,14 @@ BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& gri
       *std::max_element(from_core.begin(), from_core.end(), [](double a, double b) {
         return (a == VoxelGraph::kUnreached ? -1 : a) < (b == VoxelGraph::kUnreached ? -1 : b);
       });
-  std::vector<Candidate> candidates;
+  std::vector<int> lower, upper;
   for (const VoxelGraph::Peak& p : graph.peaks(from_core, kMinProminence * farthest)) {
     // Where its path back to the core enters the trunk: above the core for the head and the hands
     // (neck, shoulders), below it for the feet (thighs) and for phantoms between the legs.
     int entry = p.voxel;
     while (!inTrunk(entry) && parent[entry] >= 0) entry = parent[entry];
-    candidates.push_back({p.voxel, graph.centre(entry).z() > out.core.z()});
+    (graph.centre(entry).z() > out.core.z() ? upper : lower).push_back(p.voxel);
   }
-  std::vector<int> lower, upper;
-  for (const Candidate& c : candidates) (c.upper ? upper : lower).push_back(c.tip);
   if (lower.empty() || upper.empty()) {
     out.reason = "found " + std::to_string(upper.size()) + " extremities above the core and " +
                  std::to_string(lower.size()) + " below, not a head and feet";
@@ -182,11 +175,12 @@ BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& gri
 
   // The head: of the tips above, the one thickest a head's depth in (the farthest foot sizes it).
   const double head_depth = kHeadCentreDepth * from_core[lower[0]] / kFeetShare;
-  const auto head_it = std::max_element(upper.begin(), upper.end(), [&](int a, int b) {
-    return slice(graph, a, head_depth).size() < slice(graph, b, head_depth).size();
-  });
-  const int head = *head_it;
-  upper.erase(head_it);  // the hands: the two farthest left (fewer where a hand touches the body)
+  std::vector<std::size_t> thickness;
+  for (int tip : upper) thickness.push_back(slice(graph, tip, head_depth).size());
+  const auto thickest = std::max_element(thickness.begin(), thickness.end()) - thickness.begin();
+  const int head = upper[thickest];
+  upper.erase(upper.begin() +
+              thickest);  // the hands: the two farthest left (fewer where a hand touches the body)
 
   // The feet: the farthest tip below, and the next farthest if it lies farther along the body than
   // the head (a leg is longer than head and neck: shorter tips below are phantoms or bumps).

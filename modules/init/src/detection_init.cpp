@@ -25,8 +25,9 @@ constexpr double kMinToesAgreement = 1.0;
 // hip-ankle line bends its knees backwards: it faces the wrong way. Half the KneesForward check's
 // (init_checks.h): here a body turned round is told from the right one, not a pose from none.
 constexpr double kMaxKneesBack = 0.025;
-// The hypotheses' screening: the fit's first step's cost, on this many voxels.
-constexpr int kScreenVoxels = 1500;
+// The hypotheses' screening: the fit's first step's cost, on this many voxels; the refined fits'
+// voxels, as the standing template's (template_init.cpp).
+constexpr int kScreenVoxels = 1500, kRefineVoxels = 3000;
 
 // The middle joint of a two-bone chain from `root` (lengths `upper`, `lower`) towards `target`,
 // bent towards `bend`; the chain straight along the way to it when the target lies out of reach.
@@ -94,6 +95,16 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
 
   const FitVoxels voxels = fitVoxels(cloud);
   const DistanceField field(voxels.all, grid);
+  // `pose` fitted in place, floor held (a start's legs cannot sink through it): its cost.
+  auto fit = [&](Skeleton& pose, const BodyModel& model, int iterations, int max_voxels) {
+    ArticulatedFitOptions o;
+    o.iterations = iterations;
+    o.max_voxels = max_voxels;
+    o.volume = options.volume;
+    o.floor = true;
+    const ArticulatedFit f = fitArticulated(voxels.boundary, field, model, pose, o, rays);
+    return f.applied ? f.cost_after : f.cost_before;
+  };
   const BodyDimensions dims = BodyDimensions::fromHeight(out.height);
   const Eigen::Vector3d up = d.up;
 
@@ -118,15 +129,8 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
           reach(pose, kLimbChains[(k + hand) % 2], hands[k], elbow_bend);
         reach(pose, kLimbChains[2], feet[foot], knee_bend);
         reach(pose, kLimbChains[3], feet[1 - foot], knee_bend);
-        ArticulatedFitOptions o;
-        o.iterations = 1;
-        o.max_voxels = kScreenVoxels;
-        o.volume = options.volume;
-        o.floor = true;
         Hypothesis hyp{pose, 0.0};
-        const ArticulatedFit fit = fitArticulated(voxels.boundary, field,
-                                                  BodyModel::fromSkeleton(pose), hyp.pose, o, rays);
-        hyp.cost = fit.applied ? fit.cost_after : fit.cost_before;
+        hyp.cost = fit(hyp.pose, BodyModel::fromSkeleton(pose), 1, kScreenVoxels);
         screened.push_back(hyp);
       }
   std::sort(screened.begin(), screened.end(),
@@ -147,13 +151,7 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
   for (int k = 0; k < std::min<int>(options.refined, static_cast<int>(screened.size())); ++k) {
     Skeleton pose = screened[k].pose;
     const BodyModel model = BodyModel::fromSkeleton(pose);
-    ArticulatedFitOptions o;
-    o.iterations = options.iterations;
-    o.max_voxels = 3000;
-    o.volume = options.volume;
-    o.floor = true;
-    const ArticulatedFit fit = fitArticulated(voxels.boundary, field, model, pose, o, rays);
-    const double cost = fit.applied ? fit.cost_after : fit.cost_before;
+    const double cost = fit(pose, model, options.iterations, kRefineVoxels);
     const auto r = rank(pose, cost);
     if (!any || r < best) {
       any = true;

@@ -1,11 +1,18 @@
 #include "voxcap/init/init_attempt.h"
 
+#include "voxcap/core/error.h"
 #include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/init/body_fit.h"
 #include "voxcap/init/detection_init.h"
 #include "voxcap/init/template_init.h"
 
 namespace voxcap {
+
+InitStart parseInitStart(const std::string& text) {
+  if (text == "paper") return InitStart::Paper;
+  if (text == "detection") return InitStart::Detection;
+  throw Error("must be paper or detection, got '" + text + "'");
+}
 
 InitAttempt::InitAttempt(const StageContext& context, const InitAttemptOptions& options)
     : context_(context), options_(options), volume_(captureVolume(context.rig)) {}
@@ -27,6 +34,22 @@ const std::vector<Ray>* InitAttempt::raysOf(const SilhouetteSet& sil, const std:
   if (given) return given;
   own = silhouetteRays(context_.rig.cameras, sil.masks);
   return &own;
+}
+
+void InitAttempt::refitAs(const KnownSubject& subject, const CloudPayload& cloud,
+                          const std::vector<Ray>& rays, InitOutcome& out) const {
+  out.pose = withBoneLengths(out.pose, subject.lengths);
+  out.model = subject.model;
+  BodyFitOptions o;
+  o.volume = volume_;
+  fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, o, rays);
+}
+
+InitOutcome InitAttempt::attempt(InitStart how, const CloudPayload& cloud, const SilhouetteSet& sil,
+                                 const std::vector<Ray>* rays, const KnownSubject* subject,
+                                 const FitStart* start) {
+  return how == InitStart::Detection ? fromDetection(cloud, sil, rays, subject)
+                                     : paper(cloud, sil, rays, subject, start);
 }
 
 InitOutcome InitAttempt::paper(const CloudPayload& cloud, const SilhouetteSet& sil,
@@ -93,13 +116,7 @@ InitOutcome InitAttempt::fromDetection(const CloudPayload& cloud, const Silhouet
   }
   out.pose = d.pose;
   out.model = d.model;
-  if (subject) {
-    out.pose = withBoneLengths(out.pose, subject->lengths);
-    out.model = subject->model;
-    BodyFitOptions fit;
-    fit.volume = volume_;
-    fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, fit, *rays);
-  }
+  if (subject) refitAs(*subject, cloud, *rays, out);
   // The standing checks (fittedPoseRefusal) are not asked: the hypotheses' cost chose this pose,
   // and a run or a squat fails them.
   return out;
@@ -125,13 +142,7 @@ InitOutcome InitAttempt::standingTemplate(const CloudPayload& cloud, const Silho
   out.note = t.reason;
   out.pose = t.pose;
   out.model = t.model;
-  if (subject) {
-    out.pose = withBoneLengths(out.pose, subject->lengths);
-    out.model = subject->model;
-    BodyFitOptions o;
-    o.volume = volume_;
-    fitBodyToVoxels(*cloud.cloud, cloud.grid, out.pose, out.model, o, *rays);
-  }
+  if (subject) refitAs(*subject, cloud, *rays, out);
   return out;
 }
 

@@ -38,9 +38,13 @@ void InitStage::checkOptions() const {
   if (!(t > 0 && t < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
-  if (start_ != "paper" && start_ != "detection")
-    throw optionError("start", "must be paper or detection, got '" + start_ + "'");
-  if (start_ == "detection" && !fit_from_.empty())
+  InitStart start;
+  try {
+    start = parseInitStart(start_);
+  } catch (const Error& e) {
+    throw optionError("start", e.what());
+  }
+  if (start == InitStart::Detection && !fit_from_.empty())
     throw optionError("fit_from", "sets where the paper's body fit starts: needs start: paper");
   if (!fit_from_.empty() && !attempt_options_.fit_body)
     throw optionError("fit_from", "needs fit_body: it sets where the body fit starts");
@@ -50,6 +54,7 @@ void InitStage::checkOptions() const {
 
 void InitStage::prepare(const StageContext& context) {
   attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
+  start_kind_ = parseInitStart(start_);
   done_ = false;
   tries_ = 0;
   fit_from_poses_.clear();
@@ -74,10 +79,8 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
     start.pose = it == fit_from_poses_.end() ? nullptr : &it->second;
     start.source = fit_from_;
   }
-  const InitOutcome r =
-      start_ == "detection"
-          ? attempt_->fromDetection(cloud, sil)
-          : attempt_->paper(cloud, sil, nullptr, nullptr, fit_from_.empty() ? nullptr : &start);
+  const InitOutcome r = attempt_->attempt(start_kind_, cloud, sil, nullptr, nullptr,
+                                          fit_from_.empty() ? nullptr : &start);
   if (!dumpDir().empty() && !r.from_detection) Initializer::dump(r.paper, cloud.frame, dumpDir());
   if (!r.ok()) return refused(cloud, sil, r.refusal);
   if (!done_) {

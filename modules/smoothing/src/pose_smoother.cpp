@@ -15,12 +15,8 @@ namespace {
 // asked one (Winter: (2^(1/passes) - 1)^(1/4)).
 const double kTwoPassCorrection = std::pow(std::sqrt(2.0) - 1.0, 0.25);
 
-struct Coefficients {
-  double a0, a1, a2, b1, b2;
-};
-
-// y[n] = a0 x[n] + a1 x[n-1] + a2 x[n-2] + b1 y[n-1] + b2 y[n-2] (bilinear transform, pre-warped).
-Coefficients butterworth(double fps, double cutoff_hz, double correction = 1.0) {
+// The Butterworth section's coefficients (bilinear transform, pre-warped), its state at zero.
+LowPassSection butterworth(double fps, double cutoff_hz, double correction = 1.0) {
   if (!(cutoff_hz > 0) || !(cutoff_hz < 0.5 * fps)) {
     char text[160];
     std::snprintf(text, sizeof(text),
@@ -30,7 +26,7 @@ Coefficients butterworth(double fps, double cutoff_hz, double correction = 1.0) 
   }
   const double wc = std::tan(M_PI * cutoff_hz / fps) / correction;
   const double k1 = std::sqrt(2.0) * wc, k2 = wc * wc;
-  Coefficients c;
+  LowPassSection c;
   c.a0 = k2 / (1 + k1 + k2);
   c.a1 = 2 * c.a0;
   c.a2 = c.a0;
@@ -41,19 +37,16 @@ Coefficients butterworth(double fps, double cutoff_hz, double correction = 1.0) 
 }
 
 // One forward pass over `x`, started at rest on its first value (no transient from zero).
-std::vector<double> pass(const std::vector<double>& x, const Coefficients& c) {
+std::vector<double> pass(const std::vector<double>& x, LowPassSection c) {
   std::vector<double> y(x.size());
-  double x1 = x.front(), x2 = x.front(), y1 = x.front(), y2 = x.front();
-  for (std::size_t n = 0; n < x.size(); ++n) {
-    y[n] = c.a0 * x[n] + c.a1 * x1 + c.a2 * x2 + c.b1 * y1 + c.b2 * y2;
-    x2 = x1, x1 = x[n], y2 = y1, y1 = y[n];
-  }
+  c.rest(x.front());
+  for (std::size_t n = 0; n < x.size(); ++n) y[n] = c.step(x[n]);
   return y;
 }
 
 // Forwards and backwards, the ends extended by point reflection (so that a trend runs on through
 // the ends instead of the filter settling from a step there).
-std::vector<double> zeroPhase(const std::vector<double>& x, const Coefficients& c, int pad) {
+std::vector<double> zeroPhase(const std::vector<double>& x, const LowPassSection& c, int pad) {
   const int n = static_cast<int>(x.size());
   pad = std::min(pad, n - 1);
   std::vector<double> ext;
@@ -72,7 +65,7 @@ std::vector<double> zeroPhase(const std::vector<double>& x, const Coefficients& 
 
 std::vector<PoseRow> smoothPoses(const std::vector<PoseRow>& rows, double fps,
                                  const SmoothOptions& options) {
-  const Coefficients c =
+  const LowPassSection c =
       butterworth(fps, options.cutoff_hz, options.online ? 1.0 : kTwoPassCorrection);
   // The reflected ends: a period of the cut-off.
   const int pad = static_cast<int>(std::ceil(fps / options.cutoff_hz));
@@ -106,36 +99,26 @@ std::vector<PoseRow> smoothPoses(const std::vector<PoseRow>& rows, double fps,
   return out;
 }
 
-OnlinePoseSmoother::OnlinePoseSmoother(double fps, double cutoff_hz) {
-  const Coefficients c = butterworth(fps, cutoff_hz);
-  a0_ = c.a0, a1_ = c.a1, a2_ = c.a2, b1_ = c.b1, b2_ = c.b2;
-}
+OnlinePoseSmoother::OnlinePoseSmoother(double fps, double cutoff_hz)
+    : sections_(3 * kNumJoints, butterworth(fps, cutoff_hz)) {}
 
 Skeleton OnlinePoseSmoother::next(const Skeleton& pose) {
   if (!pose.complete()) {
     started_ = false;
     return pose;
   }
-  const int n = 3 * kNumJoints;
-  if (!started_) {
-    x1_.assign(n, 0), x2_.assign(n, 0), y1_.assign(n, 0), y2_.assign(n, 0);
-    for (int j = 0; j < kNumJoints; ++j)
-      for (int axis = 0; axis < 3; ++axis)
-        x1_[3 * j + axis] = x2_[3 * j + axis] = y1_[3 * j + axis] = y2_[3 * j + axis] =
-            pose[static_cast<Joint>(j)][axis];
-    started_ = true;
-  }
   Skeleton out = pose;
   for (int j = 0; j < kNumJoints; ++j) {
-    Eigen::Vector3d p;
+    const Eigen::Vector3d& x = pose[static_cast<Joint>(j)];
+    Eigen::Vector3d y;
     for (int axis = 0; axis < 3; ++axis) {
-      const int k = 3 * j + axis;
-      const double x = pose[static_cast<Joint>(j)][axis];
-      p[axis] = a0_ * x + a1_ * x1_[k] + a2_ * x2_[k] + b1_ * y1_[k] + b2_ * y2_[k];
-      x2_[k] = x1_[k], x1_[k] = x, y2_[k] = y1_[k], y1_[k] = p[axis];
+      LowPassSection& section = sections_[3 * j + axis];
+      if (!started_) section.rest(x[axis]);
+      y[axis] = section.step(x[axis]);
     }
-    out.set(static_cast<Joint>(j), p);
+    out.set(static_cast<Joint>(j), y);
   }
+  started_ = true;
   return out;
 }
 

@@ -106,8 +106,11 @@ void TrackStage::checkOptions() const {
     throw optionError("fault_cover", "must be in [0, 1]");
   if (reinit_after_faults_ < 1) throw optionError("reinit_after_faults", "must be at least 1");
   requireNonNegative("reinit_retry_frames", reinit_retry_frames_);
-  if (reinit_start_ != "paper" && reinit_start_ != "detection")
-    throw optionError("reinit_start", "must be paper or detection, got '" + reinit_start_ + "'");
+  try {
+    parseInitStart(reinit_start_);
+  } catch (const Error& e) {
+    throw optionError("reinit_start", e.what());
+  }
   if (const auto p = initCheckLimitsProblem(attempt_options_.limits))
     throw optionError(p->option, p->problem);
 }
@@ -121,6 +124,7 @@ void TrackStage::prepare(const StageContext& context) {
   o.articulated.volume = captureVolume(context.rig);
   tracker_ = std::make_unique<HierarchicalTracker>(o);
   attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
+  reinit_kind_ = parseInitStart(reinit_start_);
   lost_ = false;
 }
 
@@ -150,9 +154,7 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vecto
   // The subject stays who the first initialisation found: its bone lengths and radii are kept.
   const KnownSubject subject{tracker_->pose(), tracker_->model()};
   const KnownSubject* known = tracker_->initialised() ? &subject : nullptr;
-  InitOutcome r = reinit_start_ == "detection"
-                      ? attempt_->fromDetection(cloud, frame.silhouettes(), &rays, known)
-                      : attempt_->paper(cloud, frame.silhouettes(), &rays, known);
+  InitOutcome r = attempt_->attempt(reinit_kind_, cloud, frame.silhouettes(), &rays, known);
   if (!r.ok() && !r.paper.ok) {  // refused before any fit (the paper's steps, or no detection)
     // After a run of input faults (the prediction that many frames old), as at the start
     // (init.silhouette's template_after): a standing template fitted to the voxels. Not on every

@@ -17,6 +17,12 @@
 
 namespace voxcap {
 
+// How an attempt finds its pose: the paper's Sec. 3 (InitAttempt::paper) or the extremities
+// detected in the voxels (InitAttempt::fromDetection). Stage options spell it paper | detection.
+enum class InitStart { Paper, Detection };
+// "paper" or "detection"; throws voxcap::Error naming the valid values.
+InitStart parseInitStart(const std::string& text);
+
 struct InitAttemptOptions {
   double torso_threshold =
       Skeleton2dOptions{}.torso_threshold;  // the paper's Step 1 (skeleton2d.h)
@@ -66,6 +72,10 @@ class InitAttempt {
   InitOutcome fromDetection(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
                             const std::vector<Ray>* rays = nullptr,
                             const KnownSubject* subject = nullptr);
+  // paper() or fromDetection(), as `how` says; `start` is the paper's only.
+  InitOutcome attempt(InitStart how, const CloudPayload& cloud, const SilhouetteSet& silhouettes,
+                      const std::vector<Ray>* rays = nullptr, const KnownSubject* subject = nullptr,
+                      const FitStart* start = nullptr);
   // The standing template on the frame's voxels; with a known subject, its lengths kept and the
   // pose fitted again at them.
   InitOutcome standingTemplate(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
@@ -81,6 +91,9 @@ class InitAttempt {
   // `given` when there is one, else the frame's rays computed into `own`.
   const std::vector<Ray>* raysOf(const SilhouetteSet& silhouettes, const std::vector<Ray>* given,
                                  std::vector<Ray>& own) const;
+  // `out`'s pose given the known subject's bone lengths and model, fitted to the voxels again.
+  void refitAs(const KnownSubject& subject, const CloudPayload& cloud, const std::vector<Ray>& rays,
+               InitOutcome& out) const;
 
   StageContext context_;
   InitAttemptOptions options_;

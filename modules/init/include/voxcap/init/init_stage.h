@@ -46,7 +46,8 @@ class InitStage : public Stage {
   std::string fit_from_;
   std::map<int, Skeleton> fit_from_poses_;
   bool every_frame_ = false;
-  std::string start_;  // paper | detection
+  std::string start_;  // paper | detection (parseInitStart)
+  InitStart start_kind_ = InitStart::Paper;
   int max_tries_ = 0, template_after_ = 0;
   std::unique_ptr<InitAttempt> attempt_;
   bool done_ = false;

@@ -21,7 +21,20 @@ struct SmoothOptions {
 std::vector<PoseRow> smoothPoses(const std::vector<PoseRow>& rows, double fps,
                                  const SmoothOptions& options = {});
 
-// Online, one frame at a time: the filter state per joint coordinate.
+// One second-order low-pass section and its state:
+//   y[n] = a0 x[n] + a1 x[n-1] + a2 x[n-2] + b1 y[n-1] + b2 y[n-2].
+struct LowPassSection {
+  double a0 = 1, a1 = 0, a2 = 0, b1 = 0, b2 = 0;
+  double x1 = 0, x2 = 0, y1 = 0, y2 = 0;          // the two previous inputs and outputs
+  void rest(double x) { x1 = x2 = y1 = y2 = x; }  // as if it had seen `x` for ever
+  double step(double x) {
+    const double y = a0 * x + a1 * x1 + a2 * x2 + b1 * y1 + b2 * y2;
+    x2 = x1, x1 = x, y2 = y1, y1 = y;
+    return y;
+  }
+};
+
+// Online, one frame at a time: a section per joint coordinate.
 class OnlinePoseSmoother {
  public:
   OnlinePoseSmoother(double fps, double cutoff_hz);
@@ -30,9 +43,8 @@ class OnlinePoseSmoother {
   Skeleton next(const Skeleton& pose);
 
  private:
-  double a0_, a1_, a2_, b1_, b2_;
   bool started_ = false;
-  std::vector<double> x1_, x2_, y1_, y2_;  // the two previous inputs and outputs
+  std::vector<LowPassSection> sections_;  // joint j's axis a at 3 j + a
 };
 
 }  // namespace voxcap

@@ -48,7 +48,8 @@ class TrackStage : public Stage {
   std::string labelling_, limb_estimator_;
   double max_pair_distance_ = 0;
   int reinit_after_faults_ = 0, reinit_retry_frames_ = 0, refine_passes_ = 0;
-  std::string reinit_start_;  // paper | detection
+  std::string reinit_start_;  // paper | detection (parseInitStart)
+  InitStart reinit_kind_ = InitStart::Paper;
   double reinit_fitness_ = 0;
   StageContext context_;
   std::unique_ptr<HierarchicalTracker> tracker_;
