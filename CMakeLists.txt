@@ -37,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
 
 # Where the read-only shared material (paper, spec, CMU mocap, MakeHuman body) lives.
 set(VOXCAP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Path to the shared data folder")

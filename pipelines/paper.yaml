@@ -11,3 +11,5 @@
   start: paper
 - type: track.hierarchical
   reinit_start: paper
+  detection_seeds: false  # ours, beyond Sec. 4 (tracking/detection_seeds.h)
+  subject_model: false    # ours: the initialisation's dimensions are kept, as in the paper

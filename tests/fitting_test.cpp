@@ -59,19 +59,6 @@ TEST_CASE(
 
 namespace {
 
-// Voxels filling every cylinder of `model` at `pose`: a subject that is exactly the model.
-std::vector<Eigen::Vector3f> modelVoxels(const BodyModel& model, const Skeleton& pose) {
-  std::vector<Eigen::Vector3f> out;
-  std::unordered_set<std::int64_t> seen;
-  for (const Cylinder& c : model.cylinders()) {
-    Eigen::Vector3d a, e;
-    model.axis(c.part, pose, a, e);
-    for (const auto& p : solidCylinder(a, e, c.radius, 0.02))
-      if (seen.insert(test::cellKey(p)).second) out.push_back(p);
-  }
-  return out;
-}
-
 Skeleton walkFrame(int f) { return builtinMotion("walk", 60, 60).frames[f]; }
 
 // Each camera's silhouette of 2 cm voxels: a disc per voxel, its projected size.
@@ -96,7 +83,7 @@ TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bo
           "[tracking]") {
   const Skeleton truth = walkFrame(20);
   const BodyModel model = BodyModel::fromSkeleton(truth);
-  const auto voxels = modelVoxels(model, truth);
+  const auto voxels = test::modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
   // Start: the body 4 cm aside, the left arm swung 20 degrees forward, the right knee bent 20
   // degrees.
@@ -139,7 +126,7 @@ TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") 
           .normalized();
   folded.set(Joint::RWrist, truth[Joint::RElbow] +
                                 into_torso * (truth[Joint::RWrist] - truth[Joint::RElbow]).norm());
-  const auto voxels = modelVoxels(model, truth);
+  const auto voxels = test::modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
   auto axisGap =
       [&](const Skeleton& s) {  // distance of the wrist from the torso axis, in torso radii
@@ -169,7 +156,7 @@ TEST_CASE(
   // leg's knee) the legs still lie in leg voxels, and the two-sided terms hardly tell them apart.
   const Skeleton truth = walkFrame(15);
   const BodyModel model = BodyModel::fromSkeleton(truth);
-  const auto voxels = modelVoxels(model, truth);
+  const auto voxels = test::modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
   Skeleton crossed = truth;
   crossed.set(Joint::LKnee, truth[Joint::RKnee]);
@@ -263,7 +250,7 @@ TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the vo
   Skeleton bent = truth;
   bent.set(Joint::RWrist, truth[Joint::RElbow] + Eigen::AngleAxisd(50 * M_PI / 180, axis) *
                                                      (truth[Joint::RWrist] - truth[Joint::RElbow]));
-  auto voxels = modelVoxels(model, truth);
+  auto voxels = test::modelVoxels(model, truth);
   const Rig rig = test::ringRig(4);
   const std::vector<cv::Mat> masks = voxelMasks(rig, voxels);
   const double r = model.cylinder(BodyPart::RLowerArm).radius;
@@ -309,7 +296,7 @@ TEST_CASE("model points outside the carved volume are not asked to lie near voxe
   Box3d volume{Eigen::Vector3d::Constant(-10), Eigen::Vector3d::Constant(10)};
   (beyond_max ? volume.max : volume.min)[k] = edge;
   std::vector<Eigen::Vector3f> voxels;
-  for (const auto& v : modelVoxels(model, truth))
+  for (const auto& v : test::modelVoxels(model, truth))
     if (beyond_max ? v[k] <= edge : v[k] >= edge) voxels.push_back(v);
   const DistanceField field(voxels, test::gridOf(voxels));
   ArticulatedFitOptions o;
@@ -331,7 +318,7 @@ TEST_CASE("with the floor set, model points below the volume's floor are asked t
   // outside the volume they cost nothing; with `floor` set they cost their distance to the voxels.
   const Skeleton truth = walkFrame(10);
   const BodyModel model = BodyModel::fromSkeleton(truth);
-  const auto voxels = modelVoxels(model, truth);
+  const auto voxels = test::modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
   float lowest = voxels.front().z();
   for (const auto& v : voxels) lowest = std::min(lowest, v.z());
@@ -354,7 +341,7 @@ TEST_CASE("with the floor set, model points below the volume's floor are asked t
 
 TEST_CASE("the distance field's gradient is its interpolant's", "[tracking]") {
   const Skeleton truth = walkFrame(5);
-  const auto voxels = modelVoxels(BodyModel::fromSkeleton(truth), truth);
+  const auto voxels = test::modelVoxels(BodyModel::fromSkeleton(truth), truth);
   const DistanceField field(voxels, test::gridOf(voxels));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> offset(-0.15, 0.15);
@@ -408,7 +395,7 @@ TEST_CASE("one step with the analytic Jacobian moves the model as the forward-di
   // crossed knees and the twist; a limb held.
   const Skeleton truth = walkFrame(20);
   const BodyModel model = BodyModel::fromSkeleton(truth);
-  const auto voxels = modelVoxels(model, truth);
+  const auto voxels = test::modelVoxels(model, truth);
   const DistanceField field(voxels, test::gridOf(voxels));
   const Rig rig = test::ringRig(4);
   const std::vector<Ray> rays = silhouetteRays(rig.cameras, voxelMasks(rig, voxels));

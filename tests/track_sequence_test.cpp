@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
@@ -14,6 +15,7 @@
 #include "captured_log.h"
 #include "carved_body.h"
 #include "scene.h"
+#include "voxcap/core/parallel.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/runner.h"
@@ -372,4 +374,28 @@ TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and t
   const PosePayload& tracked = std::get<PosePayload>(out);
   CHECK_FALSE(tracked.pose.empty());
   CHECK_FALSE(tracked.reinitialised);
+}
+
+TEST_CASE("a run gives the same poses on one thread and on two", "[track_sequence]") {
+  // --threads spreads the fit's starts, the subject model's probes and the detection start's
+  // hypotheses over threads; each writes only its own result, so the poses are the same.
+  test::TempDir dir;
+  makeDataset(dir.file("ds"), "builtin:jog", 40);
+  auto run = [&](int threads, const std::string& out) {
+    const ThreadLimit limit(threads);
+    CHECK(threadsAllowed() == threads);
+    Pipeline p = Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages());
+    RunOptions o;
+    o.out_dir = dir.file(out);
+    o.progress = false;
+    runPipeline(p, Dataset::open(dir.file("ds")), o);
+    std::ifstream in(dir.file(out + "/joints.csv"));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string one = run(1, "one"), two = run(2, "two");
+  CHECK(threadsAllowed() == 1);
+  const auto rows = readJointsCsv(dir.file("one/joints.csv"));
+  REQUIRE(rows.size() == 40);
+  CHECK_FALSE(rows[39].pose.empty());
+  CHECK(one == two);
 }

@@ -7,6 +7,7 @@
 
 #include "builtin_stages.h"
 #include "voxcap/core/error.h"
+#include "voxcap/core/parallel.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/io/atomic_file.h"
 #include "voxcap/smoothing/pose_smoother.h"
@@ -56,8 +57,11 @@ int runCommand(const RunArgs& args) {
   if (!args.frames.empty()) parseFrameRange(args.frames, opt.first_frame, opt.end_frame);
   const double fps = dataset->rig().fps > 0 ? dataset->rig().fps : 60.0;
   if (args.smooth > 0) OnlinePoseSmoother(fps, args.smooth);  // a bad cut-off, before any frame
-  spdlog::info("pipeline {} on {} ({} cameras, {} frames)", args.pipeline, args.dataset,
-               dataset->rig().cameras.size(), dataset->frameCount());
+  if (args.threads < 0)
+    throw Error("--threads must be 0 (one per core) or more, not " + std::to_string(args.threads));
+  const ThreadLimit threads(args.threads);
+  spdlog::info("pipeline {} on {} ({} cameras, {} frames, {} threads)", args.pipeline, args.dataset,
+               dataset->rig().cameras.size(), dataset->frameCount(), threadsAllowed());
   const RunSummary s = runPipeline(pipeline, dataset, opt);
   std::printf("%d frames (%d ok, %d failed, %d camera frames missing) at %.1f fps end to end\n",
               s.frames_total, s.frames_ok, s.frames_failed, s.camera_frames_missing, s.fps);

@@ -19,6 +19,7 @@ struct RunArgs {
   bool resume = false;  // every frame's overlay as PNG and a video per camera
   double smooth = 0.0;  // > 0: also write joints_smooth.csv, low-passed at this many Hz
   bool smooth_online = false;
+  int threads = 1;  // for the fit's hypotheses (core/parallel.h); 0: one per core
 };
 int runCommand(const RunArgs& args);
 

@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
                   "voxcap smooth)");
   run->add_flag("--smooth-online", run_args.smooth_online,
                 "with --smooth: causal, each frame from the frames before it (it lags)");
+  run->add_option("--threads", run_args.threads,
+                  "threads for the fit's hypotheses and the subject model's probes (0: one per "
+                  "core); the poses are the same on any number")
+      ->capture_default_str();
   run->add_flag("--resume", run_args.resume,
                 "continue an interrupted run in --out from its last complete frame");
   run->add_flag(

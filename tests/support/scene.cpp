@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <unordered_set>
 #include <opencv2/imgcodecs.hpp>
 
 #include "voxcap/io/dataset.h"
@@ -212,6 +213,18 @@ VoxelGrid centredGrid(double size) {
 std::int64_t cellKey(const Eigen::Vector3f& p, double size) {
   const Eigen::Vector3i c = centredGrid(size).cellOf(p);
   return (static_cast<std::int64_t>(c.z()) * 100000 + c.y()) * 100000 + c.x();
+}
+
+std::vector<Eigen::Vector3f> modelVoxels(const BodyModel& model, const Skeleton& pose) {
+  std::vector<Eigen::Vector3f> out;
+  std::unordered_set<std::int64_t> seen;
+  for (const Cylinder& c : model.cylinders()) {
+    Eigen::Vector3d a, e;
+    model.axis(c.part, pose, a, e);
+    for (const auto& p : solidCylinder(a, e, c.radius, 0.02))
+      if (seen.insert(cellKey(p)).second) out.push_back(p);
+  }
+  return out;
 }
 
 }  // namespace voxcap::test

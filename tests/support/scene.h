@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "voxcap/core/body_model.h"
 #include "voxcap/core/camera.h"
 
 namespace voxcap::test {
@@ -87,6 +88,10 @@ VoxelGrid gridOf(const std::vector<Eigen::Vector3f>& centres, double size = 0.02
 // and a point's cell on it as one number, for sets of distinct cells.
 VoxelGrid centredGrid(double size = 0.02);
 std::int64_t cellKey(const Eigen::Vector3f& p, double size = 0.02);
+
+// Voxels (2 cm, on centredGrid) filling every cylinder of `model` at `pose`: a subject that is
+// exactly the model.
+std::vector<Eigen::Vector3f> modelVoxels(const BodyModel& model, const Skeleton& pose);
 
 // Writes a dataset per the spec: rig.yaml and <camera>/silhouette/NNNNNN.png for each frame.
 // masks[frame][camera]; an empty Mat leaves that file out (a dropped frame).

@@ -71,4 +71,29 @@ double Skeleton::boneLength(Joint j) const {
   return (position[idx(j)] - position[idx(p)]).norm();
 }
 
+BoneLengths boneLengths(const Skeleton& pose) {
+  BoneLengths out{};
+  for (int j = 0; j < kNumJoints; ++j) out[j] = pose.boneLength(static_cast<Joint>(j));
+  return out;
+}
+
+Skeleton withBoneLengths(const Skeleton& pose, const BoneLengths& lengths) {
+  // Parents before children.
+  const Joint order[] = {Joint::Neck,   Joint::Head,   Joint::LShoulder, Joint::RShoulder,
+                         Joint::LElbow, Joint::RElbow, Joint::LWrist,    Joint::RWrist,
+                         Joint::LHip,   Joint::RHip,   Joint::LKnee,     Joint::RKnee,
+                         Joint::LAnkle, Joint::RAnkle};
+  Skeleton out = pose;
+  for (Joint j : order) {
+    const Joint parent = jointParent(j);
+    const Eigen::Vector3d d = pose[j] - pose[parent];
+    if (d.norm() > 1e-9) out.set(j, out[parent] + d.normalized() * lengths[idx(j)]);
+  }
+  return out;
+}
+
+Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
+  return withBoneLengths(pose, boneLengths(lengths));
+}
+
 }  // namespace voxcap

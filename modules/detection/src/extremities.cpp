@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <optional>
+#include <unordered_set>
 
 #include "voxcap/carving/components.h"
 #include "voxcap/core/principal_axis.h"
@@ -111,6 +112,29 @@ const Extremity* BodyDetection::first(ExtremityKind kind) const {
 
 BodyDetection detectExtremities(const LabelledCloud& cloud, const VoxelGrid& grid,
                                 const ExtremityOptions& options) {
+  if (options.coarsen > 1) {
+    // The coarse grid shares the fine one's origin, so each coarse cell holds whole fine cells.
+    const int f = options.coarsen;
+    const double size = f * grid.voxelSize();
+    const Box3d box{grid.origin(), grid.origin() + grid.voxelSize() * grid.dims().cast<double>()};
+    const VoxelGrid coarse(box, size);
+    std::unordered_set<std::int64_t> seen;
+    LabelledCloud coarse_cloud;
+    for (const VoxelPoint& v : cloud) {
+      const Eigen::Vector3i c = coarse.cellOf(v);
+      const std::int64_t key =
+          (static_cast<std::int64_t>(c.z()) * coarse.ny() + c.y()) * coarse.nx() + c.x();
+      if (!seen.insert(key).second) continue;
+      const Eigen::Vector3d centre = coarse.centre(c);
+      coarse_cloud.push_back(VoxelPoint(static_cast<float>(centre.x()),
+                                        static_cast<float>(centre.y()),
+                                        static_cast<float>(centre.z()), 0));
+    }
+    ExtremityOptions o = options;
+    o.coarsen = 1;
+    o.min_voxels = std::max(1, options.min_voxels / (f * f * f));
+    return detectExtremities(coarse_cloud, coarse, o);
+  }
   BodyDetection out;
   const LabelledCloud body = largestComponent(cloud, grid);
   if (static_cast<int>(body.size()) < options.min_voxels) {

@@ -129,20 +129,6 @@ ArticulatedFitOptions articulatedOptions(const BodyFitOptions& options) {
 
 }  // namespace
 
-Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths) {
-  Skeleton out = pose;
-  const Joint order[] = {Joint::Neck,   Joint::Head,   Joint::LShoulder, Joint::RShoulder,
-                         Joint::LElbow, Joint::RElbow, Joint::LWrist,    Joint::RWrist,
-                         Joint::LHip,   Joint::RHip,   Joint::LKnee,     Joint::RKnee,
-                         Joint::LAnkle, Joint::RAnkle};
-  for (Joint j : order) {
-    const Joint parent = jointParent(j);
-    const Eigen::Vector3d d = pose[j] - pose[parent];
-    if (d.norm() > 1e-9) out.set(j, out[parent] + d.normalized() * lengths.boneLength(j));
-  }
-  return out;
-}
-
 bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton& pose,
                      BodyModel& model, const BodyFitOptions& options,
                      const std::vector<Ray>& rays) {

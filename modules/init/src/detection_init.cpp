@@ -4,6 +4,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "voxcap/core/limb_reach.h"
+#include "voxcap/core/parallel.h"
 #include "voxcap/detection/extremities.h"
 #include "voxcap/fitting/articulated_fit.h"
 #include "voxcap/fitting/distance_field.h"
@@ -28,31 +30,6 @@ constexpr double kMaxKneesBack = 0.025;
 // The hypotheses' screening: the fit's first step's cost, on this many voxels; the refined fits'
 // voxels, as the standing template's (template_init.cpp).
 constexpr int kScreenVoxels = 1500, kRefineVoxels = 3000;
-
-// The middle joint of a two-bone chain from `root` (lengths `upper`, `lower`) towards `target`,
-// bent towards `bend`; the chain straight along the way to it when the target lies out of reach.
-Eigen::Vector3d middleJoint(const Eigen::Vector3d& root, const Eigen::Vector3d& target,
-                            double upper, double lower, const Eigen::Vector3d& bend) {
-  const Eigen::Vector3d along = target - root;
-  const double c = std::min(along.norm(), upper + lower - 1e-6);
-  if (c < 1e-6) return root + upper * bend.normalized();
-  const Eigen::Vector3d axis = along.normalized();
-  const double x = (upper * upper - lower * lower + c * c) / (2 * c);
-  Eigen::Vector3d out = bend - bend.dot(axis) * axis;
-  if (out.norm() < 1e-9) out = axis.unitOrthogonal();
-  return root + x * axis + std::sqrt(std::max(0.0, upper * upper - x * x)) * out.normalized();
-}
-
-// `pose`'s limb chain moved to reach `target` with its bone lengths kept, bent towards `bend`.
-void reach(Skeleton& pose, const LimbChain& chain, const Eigen::Vector3d& target,
-           const Eigen::Vector3d& bend) {
-  const double upper = pose.boneLength(chain.b), lower = pose.boneLength(chain.c);
-  const Eigen::Vector3d root = pose[chain.a];
-  const Eigen::Vector3d middle = middleJoint(root, target, upper, lower, bend);
-  const Eigen::Vector3d end = middle + lower * (target - middle).normalized();
-  pose.set(chain.b, middle);
-  pose.set(chain.c, end);
-}
 
 struct Hypothesis {
   Skeleton pose;
@@ -126,13 +103,15 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
         const Eigen::Vector3d elbow_bend = -forward - up, knee_bend = forward;
         // A hand the detection did not find keeps the template's arm.
         for (std::size_t k = 0; k < hands.size(); ++k)
-          reach(pose, kLimbChains[(k + hand) % 2], hands[k], elbow_bend);
-        reach(pose, kLimbChains[2], feet[foot], knee_bend);
-        reach(pose, kLimbChains[3], feet[1 - foot], knee_bend);
-        Hypothesis hyp{pose, 0.0};
-        hyp.cost = fit(hyp.pose, BodyModel::fromSkeleton(pose), 1, kScreenVoxels);
-        screened.push_back(hyp);
+          reachFor(pose, kLimbChains[(k + hand) % 2], hands[k], elbow_bend);
+        reachFor(pose, kLimbChains[2], feet[foot], knee_bend);
+        reachFor(pose, kLimbChains[3], feet[1 - foot], knee_bend);
+        screened.push_back({pose, 0.0});
       }
+  parallelFor(static_cast<int>(screened.size()), [&](int k) {
+    Hypothesis& hyp = screened[k];
+    hyp.cost = fit(hyp.pose, BodyModel::fromSkeleton(hyp.pose), 1, kScreenVoxels);
+  });
   std::sort(screened.begin(), screened.end(),
             [](const Hypothesis& a, const Hypothesis& b) { return a.cost < b.cost; });
   out.hypotheses = static_cast<int>(screened.size());
@@ -146,19 +125,24 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
     const bool against_toes = toes_agree && torsoForward(pose).dot(toes) < 0;
     return std::make_tuple(knees_back, against_toes, cost);
   };
+  const int refined = std::min<int>(options.refined, static_cast<int>(screened.size()));
+  std::vector<Hypothesis> fitted(screened.begin(), screened.begin() + refined);
+  std::vector<BodyModel> models(refined);
+  parallelFor(refined, [&](int k) {
+    Hypothesis& hyp = fitted[k];
+    models[k] = BodyModel::fromSkeleton(hyp.pose);
+    hyp.cost = fit(hyp.pose, models[k], options.iterations, kRefineVoxels);
+  });
   bool any = false;
   std::tuple<bool, bool, double> best;
-  for (int k = 0; k < std::min<int>(options.refined, static_cast<int>(screened.size())); ++k) {
-    Skeleton pose = screened[k].pose;
-    const BodyModel model = BodyModel::fromSkeleton(pose);
-    const double cost = fit(pose, model, options.iterations, kRefineVoxels);
-    const auto r = rank(pose, cost);
+  for (int k = 0; k < refined; ++k) {
+    const auto r = rank(fitted[k].pose, fitted[k].cost);
     if (!any || r < best) {
       any = true;
       best = r;
-      out.cost = cost;
-      out.pose = pose;
-      out.model = model;
+      out.cost = fitted[k].cost;
+      out.pose = fitted[k].pose;
+      out.model = models[k];
     }
   }
   if (!any) {

@@ -28,6 +28,14 @@ void TrackStage::declareOptions(Options& o) {
   o.add("articulated_fit",
         "refine all segments together so model and voxels agree both ways (ours, docs/method.md)",
         &t.articulated_fit, d.articulated_fit);
+  o.add("detection_seeds",
+        "also start the articulated fit from the limbs reaching for the hands and feet detected in "
+        "the frame (tracking/detection_seeds.h); the lowest cost wins",
+        &t.detection_seeds, d.detection_seeds);
+  o.add("seed_coarsen",
+        "the seeds' detection on voxels this many times the grid's size (2: 8 times fewer voxels, "
+        "faster, the extremities rougher; docs/method.md)",
+        &t.seed_coarsen, d.seed_coarsen);
   o.add("global_fit",
         "global SVD fit of the model to the surface voxels (paper Eq. 6); off by default: it "
         "lowers the residual but moves joints away on our data (docs/method.md)",
@@ -75,6 +83,16 @@ void TrackStage::declareOptions(Options& o) {
         "input faults) or detection (the head, hands and feet found in the voxels, any pose; "
         "init/detection_init.h)",
         &reinit_start_, std::string("paper"));
+  o.add("subject_model",
+        "fit the subject's bone lengths and limb radii over the tracked frames "
+        "(fitting/subject_model.h) instead of keeping the initialisation's",
+        &t.subject_model, d.subject_model);
+  o.add("subject_every", "frames between two that the subject model observes", &t.subject_every,
+        d.subject_every);
+  o.add("subject_fitness", "the least fitness of a frame the subject model observes",
+        &t.subject_fitness, d.subject_fitness);
+  o.add("subject_warmup", "frames the subject model observes before it first changes the model",
+        &t.subject.warmup, d.subject.warmup);
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set",
         &t.torso.delta, d.torso.delta);
   declareInitCheckOptions(o, attempt_options_.limits);
@@ -92,6 +110,11 @@ void TrackStage::checkOptions() const {
   requirePositive("max_pair_distance", max_pair_distance_);
   requirePositive("head_search", t.head.search_radius);
   requirePositive("torso_delta", t.torso.delta);
+  if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
+  if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
+  if (t.subject.warmup < 1) throw optionError("subject_warmup", "must be at least 1");
+  if (!(t.subject_fitness >= 0 && t.subject_fitness <= 1))
+    throw optionError("subject_fitness", "must be in [0, 1]");
   if (t.limb.iterations < 1) throw optionError("icp_iterations", "must be at least 1");
   try {
     parseLimbEstimator(limb_estimator_);
@@ -177,7 +200,7 @@ PosePayload TrackStage::reinitialise(const FrameContext& frame, const std::vecto
                  r.refusal.text());
     return out;
   }
-  tracker_->reset(r.pose, r.model);
+  tracker_->reset(r.pose, r.model, known != nullptr);
   out.pose = r.pose;
   out.model = r.model;
   out.reinitialised = true;

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "voxcap/core/parallel.h"
 #include "voxcap/core/voxel_index.h"
+#include "voxcap/tracking/detection_seeds.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/joint_limits.h"
 #include "voxcap/tracking/limb_search.h"
@@ -85,9 +87,13 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
   return cloud;
 }
 
-void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model) {
+void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model, bool same_subject) {
   pose_ = previous_ = pose;
   model_ = model;
+  if (!same_subject || !subject_.started()) {
+    subject_ = SubjectModel(options_.subject);
+    subject_counter_ = 0;
+  }
   head_to_neck_ = (pose[Joint::Head] - pose[Joint::Neck]).norm();
   torso_length_ = (pose[Joint::Pelvis] - pose[Joint::Neck]).norm();
   left_ = torsoLeft(pose);
@@ -353,11 +359,23 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
         r.note += std::string(r.note.empty() ? "" : "; ") + jointName(ch.c) +
                   " limb held (no voxels near it)";
       }
-    Skeleton from_prediction = pred;
-    const ArticulatedFit a = fitArticulated(body, field, model_, pose, fit_options, rays);
-    const ArticulatedFit b =
-        fitArticulated(body, field, model_, from_prediction, fit_options, rays);
-    if (b.cost_after < a.cost_after) pose = from_prediction;
+    // Each start fitted; the lowest cost wins. A held limb stays held in the detection's seeds
+    // too: a limb reaching for an extremity of the rest of the body would fold into it.
+    std::vector<Skeleton> starts = {pose, pred};
+    if (options_.detection_seeds) {
+      ExtremityOptions detect;
+      detect.volume = options_.articulated.volume;
+      detect.coarsen = options_.seed_coarsen;
+      for (const Skeleton& s :
+           detectionSeeds(detectExtremities(cloud, grid, detect), pose, fit_options.held_chains))
+        starts.push_back(s);
+    }
+    std::vector<double> costs(starts.size());
+    parallelFor(static_cast<int>(starts.size()), [&](int k) {
+      const ArticulatedFit f = fitArticulated(body, field, model_, starts[k], fit_options, rays);
+      costs[k] = f.applied ? f.cost_after : f.cost_before;
+    });
+    pose = starts[std::min_element(costs.begin(), costs.end()) - costs.begin()];
     applyJointLimits(pose, left_);
     refitted = true;
   }
@@ -432,6 +450,16 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   recent_counts_.push_back(static_cast<int>(body.size()));
   if (recent_counts_.size() > kRecentCounts) recent_counts_.pop_front();
 
+  // The subject's dimensions, refined on this frame (subject_model.h); the pose takes them.
+  if (options_.subject_model && r.fitness >= options_.subject_fitness &&
+      ++subject_counter_ >= options_.subject_every) {
+    subject_counter_ = 0;
+    if (subject_.observe(body, field, options_.articulated, rays, pose, model_)) {
+      head_to_neck_ = (pose[Joint::Head] - pose[Joint::Neck]).norm();
+      torso_length_ = (pose[Joint::Pelvis] - pose[Joint::Neck]).norm();
+    }
+  }
+
   previous_ = pose_;
   pose_ = pose;
   left_ = refitted ? torsoLeft(pose) : torso.left;
@@ -450,6 +478,8 @@ void HierarchicalTracker::save(StateWriter& out) const {
       .real(torso_length_);
   out.integer(consecutive_faults_).integer(static_cast<long long>(recent_counts_.size()));
   for (int n : recent_counts_) out.integer(n);
+  subject_.save(out);
+  out.integer(subject_counter_);
 }
 
 void HierarchicalTracker::restore(StateReader& in) {
@@ -464,6 +494,9 @@ void HierarchicalTracker::restore(StateReader& in) {
   recent_counts_.clear();
   for (long long k = in.integer(); k > 0; --k)
     recent_counts_.push_back(static_cast<int>(in.integer()));
+  subject_ = SubjectModel(options_.subject);
+  subject_.restore(in);
+  subject_counter_ = static_cast<int>(in.integer());
 }
 
 }  // namespace voxcap

@@ -65,4 +65,12 @@ Eigen::Vector3d torsoLeft(const Skeleton& pose);
 // The way the body faces: its left crossed with the torso's axis (pelvis to neck), unit length.
 Eigen::Vector3d torsoForward(const Skeleton& pose);
 
+// Bone lengths indexed by the bone's distal joint (Skeleton::boneLength; the pelvis's is unused).
+using BoneLengths = std::array<double, kNumJoints>;
+BoneLengths boneLengths(const Skeleton& pose);
+// `pose` with the bone lengths of `lengths`: every bone keeps its direction and the pelvis stays,
+// so the joints below a changed bone move with it.
+Skeleton withBoneLengths(const Skeleton& pose, const BoneLengths& lengths);
+Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths);
+
 }  // namespace voxcap

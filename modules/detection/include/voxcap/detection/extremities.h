@@ -44,6 +44,9 @@ struct ExtremityOptions {
   // The carved volume, if known: a body with a voxel in its outermost layer (sides or top) is cut
   // by it, not whole (a subject walking in), and is refused.
   Box3d volume;
+  // Detect on voxels this many times the grid's size (each the union of the fine ones it holds):
+  // 8 times fewer voxels at 2, for the per-frame seeds, where rough extremities suffice.
+  int coarsen = 1;
 };
 
 // The extremities of the largest 26-connected component of `cloud` on `grid`.

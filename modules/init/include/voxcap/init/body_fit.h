@@ -55,8 +55,4 @@ bool fitBodyToVoxels(const LabelledCloud& cloud, const VoxelGrid& grid, Skeleton
 double legsSwappedCostRatio(const LabelledCloud& cloud, const VoxelGrid& grid, const Skeleton& pose,
                             const BodyModel& model, const BodyFitOptions& options = {},
                             const std::vector<Ray>& rays = {});
-// `pose` with the bone lengths of `lengths` (every bone keeps its direction; the root stays), for a
-// re-initialisation that keeps the subject's skeleton found at the first one.
-Skeleton withBoneLengths(const Skeleton& pose, const Skeleton& lengths);
-
 }  // namespace voxcap

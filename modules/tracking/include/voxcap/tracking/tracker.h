@@ -21,6 +21,7 @@
 #include "voxcap/core/state_codec.h"
 #include "voxcap/core/voxel_grid.h"
 #include "voxcap/fitting/articulated_fit.h"
+#include "voxcap/fitting/subject_model.h"
 #include "voxcap/tracking/head_tracker.h"
 #include "voxcap/tracking/limb_icp.h"
 #include "voxcap/tracking/torso_tracker.h"
@@ -36,7 +37,11 @@ struct TrackerOptions {
   LabelMethod labelling = LabelMethod::Mahalanobis;
   bool constant_velocity = false;
   bool articulated_fit = true;  // whole-body refinement after the limbs (articulated_fit.h)
-  bool global_fit = false;      // Eq. (6); see track_stage.cpp for why it is off by default
+  // More starts for that refinement: the limbs reaching for the frame's detected extremities
+  // (detection_seeds.h).
+  bool detection_seeds = true;
+  int seed_coarsen = 1;     // the seeds' detection on voxels this many times the grid's size
+  bool global_fit = false;  // Eq. (6); see track_stage.cpp for why it is off by default
   bool surface_for_limbs =
       true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
@@ -47,6 +52,12 @@ struct TrackerOptions {
   double fault_cover = 0.8;  // ... and so is one whose fitted body is under 80% covered (bodyCover)
   double fault_reach = 0.08;  // metres: a model surface point this close to a voxel is covered
   double search_angle = 0.8;  // radians around the predicted direction
+  // The subject's dimensions fitted over the tracked frames (subject_model.h): on every
+  // `subject_every`-th accepted frame whose fitness is at least `subject_fitness`.
+  bool subject_model = true;
+  SubjectModelOptions subject;
+  int subject_every = 4;
+  double subject_fitness = 0.5;
 };
 
 struct TrackResult {
@@ -64,10 +75,13 @@ struct TrackResult {
 class HierarchicalTracker {
  public:
   explicit HierarchicalTracker(const TrackerOptions& options = {}) : options_(options) {}
-  void reset(const Skeleton& pose, const BodyModel& model);
+  // `same_subject`: a re-initialisation of the subject tracked so far, whose dimensions are still
+  // being fitted (subject_model.h); false starts the subject model again from `model`.
+  void reset(const Skeleton& pose, const BodyModel& model, bool same_subject = false);
   bool initialised() const { return initialised_; }
   const Skeleton& pose() const { return pose_; }
   const BodyModel& model() const { return model_; }
+  const SubjectModel& subject() const { return subject_; }
   const TrackerOptions& options() const { return options_; }
   // `rays`: the frame's silhouette rays, for the articulated fit's silhouette term
   // (silhouette_rays.h; none: the term is off).
@@ -97,6 +111,8 @@ class HierarchicalTracker {
   double head_to_neck_ = 0.17, torso_length_ = 0.5;
   std::deque<int> recent_counts_;  // voxel counts of the last accepted frames
   int consecutive_faults_ = 0;
+  SubjectModel subject_;
+  int subject_counter_ = 0;  // frames eligible for the subject model since the last observed
 };
 
 // Limb chains (bit i: left arm, right arm, left leg, right leg) with fewer than 30% of their axis
