@@ -108,7 +108,9 @@ TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
   CHECK_THAT(bad.output, Catch::Contains("none.csv: cannot be opened"));
 }
 
-TEST_CASE("voxcap run on a fixture dataset writes run.json and refuses a bad override", "[cli]") {
+TEST_CASE(
+    "voxcap run on a fixture dataset writes run.json and refuses a bad override or thread count",
+    "[cli]") {
   test::TempDir dir;
   Rig rig = test::ringRig(2, 4.0, 2.0, 64, 48);
   test::Scene scene{std::make_shared<test::Sphere>(Eigen::Vector3d(0, 0, 1), 0.4)};
@@ -131,6 +133,14 @@ TEST_CASE("voxcap run on a fixture dataset writes run.json and refuses a bad ove
                           " --out " + dir.file("out3"));
   CHECK(nods.code != 0);
   CHECK_THAT(nods.output, Catch::Contains("dataset folder not found"));
+  const Result threads = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") +
+                             " --out " + dir.file("out4") + " --quiet --threads 2");
+  CHECK(threads.code == 0);
+  CHECK_THAT(threads.output, Catch::Contains("3 frames (3 ok, 0 failed"));
+  const Result bad_threads = run("run " + dir.file("p.yaml") + " --dataset " + dir.file("ds") +
+                                 " --out " + dir.file("out5") + " --threads -1");
+  CHECK(bad_threads.code != 0);
+  CHECK_THAT(bad_threads.output, Catch::Contains("--threads must be 0 (one per core) or more"));
 }
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <atomic>
 #include <thread>
@@ -37,6 +38,30 @@ void parallelFor(int n, const std::function<void(int)>& body) {
     return;
   }
   tbb::parallel_for(0, n, 1, [&](int i) { body(i); });
+}
+
+struct BackgroundTask::Group {
+  tbb::task_group group;
+};
+
+BackgroundTask::BackgroundTask(std::function<void()> task) : task_(std::move(task)) {
+  if (g_threads <= 1) return;
+  group_ = std::make_unique<Group>();
+  group_->group.run([this] { task_(); });
+}
+
+// Not waited for on one thread, the task is dropped: nobody asked for its result.
+BackgroundTask::~BackgroundTask() {
+  if (group_ && !done_) group_->group.wait();
+}
+
+void BackgroundTask::wait() {
+  if (done_) return;
+  done_ = true;
+  if (group_)
+    group_->group.wait();
+  else
+    task_();
 }
 
 }  // namespace voxcap

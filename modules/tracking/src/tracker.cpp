@@ -248,6 +248,16 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     r.note = "input fault: " + fault + "; frame skipped";
     return r;
   }
+  // The extremities for the fit's seeds, found while the hierarchy below runs (on another thread
+  // when the run has one: core/parallel.h).
+  BodyDetection detection;
+  BackgroundTask detect([&] {
+    if (!options_.articulated_fit || !options_.detection_seeds) return;
+    ExtremityOptions o;
+    o.volume = options_.articulated.volume;
+    o.coarsen = options_.seed_coarsen;
+    detection = detectExtremities(cloud, grid, o);
+  });
   const DistanceField field(all_voxels, grid);
 
   // Step 1 of 4.3 (the prediction), used by every level below.
@@ -362,14 +372,9 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     // Each start fitted; the lowest cost wins. A held limb stays held in the detection's seeds
     // too: a limb reaching for an extremity of the rest of the body would fold into it.
     std::vector<Skeleton> starts = {pose, pred};
-    if (options_.detection_seeds) {
-      ExtremityOptions detect;
-      detect.volume = options_.articulated.volume;
-      detect.coarsen = options_.seed_coarsen;
-      for (const Skeleton& s :
-           detectionSeeds(detectExtremities(cloud, grid, detect), pose, fit_options.held_chains))
-        starts.push_back(s);
-    }
+    detect.wait();
+    for (const Skeleton& s : detectionSeeds(detection, pose, fit_options.held_chains))
+      starts.push_back(s);
     std::vector<double> costs(starts.size());
     parallelFor(static_cast<int>(starts.size()), [&](int k) {
       const ArticulatedFit f = fitArticulated(body, field, model_, starts[k], fit_options, rays);

@@ -24,6 +24,24 @@ class ThreadLimit {
   std::unique_ptr<Control> control_;
 };
 
+// A task run beside the caller's own work when the ThreadLimit allows a second thread, else at
+// wait(); wait() returns once it has run. Destroyed unwaited, it waits for a task already handed
+// to another thread and drops one that was not. The task must not throw.
+class BackgroundTask {
+ public:
+  explicit BackgroundTask(std::function<void()> task);
+  ~BackgroundTask();
+  BackgroundTask(const BackgroundTask&) = delete;
+  BackgroundTask& operator=(const BackgroundTask&) = delete;
+  void wait();
+
+ private:
+  struct Group;
+  std::function<void()> task_;
+  std::unique_ptr<Group> group_;  // set when the task was handed to another thread
+  bool done_ = false;
+};
+
 // The threads parallelFor may use now.
 int threadsAllowed();
 

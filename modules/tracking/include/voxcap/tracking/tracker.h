@@ -1,15 +1,17 @@
 #pragma once
 // The hierarchical tracker of paper Sec. 4, one frame at a time:
-//   voxel sets  - interior voxels dropped, middle voxels (and, by option, surface voxels) for
-//   tracking,
-//                 surface voxels for the global fit;
+//   voxel sets  - interior voxels dropped; middle voxels (and, by option, surface voxels) for
+//                 tracking; surface voxels for the global fit;
 //   4.1 head    - spherical-crust fitting, then the neck;
 //   4.2 torso   - direction from the sampled direction set, then the root; shoulders and hips move
 //                 with the torso;
 //   4.3 limbs   - prediction X^t = X^{t-1} (or constant velocity), refined per segment by a
 //                 direction-set search (limb_search.h), voxel labelling by Eq. (5),
 //                 bottom-up constrained ICP per segment with joint limits, then (ours) a whole-body
-//                 articulated fit of model and voxels both ways, and the global SVD fit (Eq. 6);
+//                 articulated fit of model and voxels both ways from several starts (the
+//                 hierarchy's pose, the prediction, the detection's seeds: detection_seeds.h), the
+//                 lowest cost kept, and the global SVD fit (Eq. 6);
+//   subject     - (ours) the subject's bone lengths and radii refined (fitting/subject_model.h);
 //   fitness     - the smaller of the fraction of voxels the fitted model explains and the fraction
 //                 of the model's surface that voxels support; and the mean voxel-to-model distance.
 
