@@ -2,6 +2,9 @@
 // lengths it converges to on a tracked clip.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "carved_body.h"
 #include "scene.h"
 #include "voxcap/fitting/distance_field.h"
@@ -82,4 +85,39 @@ TEST_CASE("the subject model's dimensions fit later frames better than the start
   }
   CAPTURE(cost_start, cost_fitted);
   CHECK(cost_fitted < 0.9 * cost_start);
+}
+
+TEST_CASE("the subject model's prior holds the start's dimensions", "[subject]") {
+  // Voxels filling the model's own cylinders, the estimate started with every bone 10% long: with
+  // no prior the dimensions move, with the start weighing as a million frames they stay.
+  const Motion motion = builtinMotion("walk", 40, 60);
+  const BodyModel truth = BodyModel::fromSkeleton(motion.frames[0]);
+  BoneLengths start_lengths = boneLengths(motion.frames[0]);
+  for (double& l : start_lengths) l *= 1.1;
+  auto largestMove = [&](double prior_frames) {
+    SubjectModelOptions o;
+    o.prior_frames = prior_frames;
+    SubjectModel subject(o);
+    BoneLengths lengths = start_lengths;
+    Skeleton pose = withBoneLengths(motion.frames[0], lengths);
+    BodyModel model = BodyModel::fromSkeleton(pose);
+    const Skeleton start = pose;
+    const BodyModel start_model = model;
+    for (int f = 0; f < motion.frameCount(); f += 2) {
+      pose = withBoneLengths(motion.frames[f], lengths);
+      const auto voxels = test::modelVoxels(truth, motion.frames[f]);
+      subject.observe(voxels, DistanceField(voxels, test::gridOf(voxels)), ArticulatedFitOptions{},
+                      {}, pose, model);
+      lengths = boneLengths(pose);
+    }
+    double largest = 0;
+    for (int i = 0; i < kNumSubjectDimensions; ++i) {
+      const auto d = static_cast<SubjectDimension>(i);
+      largest =
+          std::max(largest, std::abs(subject.value(d) - subjectDimension(d, start, start_model)));
+    }
+    return largest;
+  };
+  CHECK(largestMove(0.0) > 0.01);
+  CHECK(largestMove(1e6) < 0.001);
 }

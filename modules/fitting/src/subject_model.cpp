@@ -64,6 +64,7 @@ void SubjectModel::reset(const BodyModel& model, const Skeleton& pose) {
     value_[i] = initial_[i] = subjectDimension(static_cast<SubjectDimension>(i), pose, model);
   curvature_sum_.fill(0);
   weighted_minimum_sum_.fill(0);
+  curvature_total_.fill(0);
   observed_ = 0;
   started_ = true;
 }
@@ -114,6 +115,7 @@ bool SubjectModel::observe(const std::vector<Eigen::Vector3f>& voxels, const Dis
                                      options_.max_steps * h);
     curvature_sum_[i] += curvature;
     weighted_minimum_sum_[i] += curvature * (v + offset);
+    curvature_total_[i] += curvature;
   }
   ++observed_;
   if (observed_ < options_.warmup) return false;
@@ -121,7 +123,10 @@ bool SubjectModel::observe(const std::vector<Eigen::Vector3f>& voxels, const Dis
     if (!(curvature_sum_[i] > 0)) continue;
     const double lo = initial_[i] * (1 - options_.max_change),
                  hi = initial_[i] * (1 + options_.max_change);
-    value_[i] = std::clamp(weighted_minimum_sum_[i] / curvature_sum_[i], lo, hi);
+    // The start's value as `prior_frames` frames of the mean curvature seen so far.
+    const double prior = options_.prior_frames * curvature_total_[i] / observed_;
+    value_[i] = std::clamp(
+        (weighted_minimum_sum_[i] + prior * initial_[i]) / (curvature_sum_[i] + prior), lo, hi);
     setSubjectDimension(static_cast<SubjectDimension>(i), value_[i], pose, model);
   }
   return true;
@@ -130,7 +135,11 @@ bool SubjectModel::observe(const std::vector<Eigen::Vector3f>& voxels, const Dis
 void SubjectModel::save(StateWriter& out) const {
   out.flag(started_).integer(observed_);
   for (int i = 0; i < kNumSubjectDimensions; ++i)
-    out.real(value_[i]).real(initial_[i]).real(curvature_sum_[i]).real(weighted_minimum_sum_[i]);
+    out.real(value_[i])
+        .real(initial_[i])
+        .real(curvature_sum_[i])
+        .real(weighted_minimum_sum_[i])
+        .real(curvature_total_[i]);
 }
 
 void SubjectModel::restore(StateReader& in) {
@@ -141,6 +150,7 @@ void SubjectModel::restore(StateReader& in) {
     initial_[i] = in.real();
     curvature_sum_[i] = in.real();
     weighted_minimum_sum_[i] = in.real();
+    curvature_total_[i] = in.real();
   }
 }
 

@@ -91,6 +91,10 @@ void TrackStage::declareOptions(Options& o) {
         d.subject_every);
   o.add("subject_fitness", "the least fitness of a frame the subject model observes",
         &t.subject_fitness, d.subject_fitness);
+  o.add("subject_prior",
+        "the start's dimensions weigh as this many frames' observations in the subject model "
+        "(0: the frames alone decide; docs/method.md)",
+        &t.subject.prior_frames, d.subject.prior_frames);
   o.add("subject_warmup", "frames the subject model observes before it first changes the model",
         &t.subject.warmup, d.subject.warmup);
   o.add("torso_delta", "radius delta (metres) of the sampled root disc of the torso direction set",
@@ -113,6 +117,7 @@ void TrackStage::checkOptions() const {
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
   if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
   if (t.subject.warmup < 1) throw optionError("subject_warmup", "must be at least 1");
+  requireNonNegative("subject_prior", t.subject.prior_frames);
   if (!(t.subject_fitness >= 0 && t.subject_fitness <= 1))
     throw optionError("subject_fitness", "must be in [0, 1]");
   if (t.limb.iterations < 1) throw optionError("icp_iterations", "must be at least 1");

@@ -45,6 +45,10 @@ struct SubjectModelOptions {
   // Frames the estimate remembers: each frame's weight fades by 1 - 1/memory per frame observed
   // after it, since its minima were measured about older values of the other dimensions.
   double memory = 8.0;
+  // The start's value (the initialisation's) weighs as this many frames of the mean curvature
+  // observed, against the frames' minima: 0, the frames alone decide. The cylinder model's optimum
+  // is not the subject's joints (docs/method.md), so a start that is right is kept nearer.
+  double prior_frames = 0.0;
   // The probe either side of a dimension's current value, metres.
   double length_step = 0.02, radius_step = 0.01;
   // A frame's parabola minimum is taken at most this many probe steps from the current value (the
@@ -87,6 +91,7 @@ class SubjectModel {
   // Sums over the observed frames of each dimension's parabola curvature, and of the curvature
   // times the parabola's minimum.
   std::array<double, kNumSubjectDimensions> curvature_sum_{}, weighted_minimum_sum_{};
+  std::array<double, kNumSubjectDimensions> curvature_total_{};  // unfaded
 };
 
 // `model` and `pose` with dimension `d` set to `value` (both sides; lengths keep the bones'
