@@ -78,7 +78,7 @@ TEST_CASE("the subject model's dimensions fit later frames better than the start
     auto cost = [&](const BoneLengths& lengths, const BodyModel& model) {
       Skeleton pose = withBoneLengths(motion.frames[f], lengths);
       const ArticulatedFit fit = fitArticulated(voxels.boundary, field, model, pose, o);
-      return fit.applied ? fit.cost_after : fit.cost_before;
+      return fit.cost_after;
     };
     cost_start += cost(wrong, start_model);
     cost_fitted += cost(fitted, fitted_model);

@@ -82,7 +82,7 @@ bool SubjectModel::observe(const std::vector<Eigen::Vector3f>& voxels, const Dis
   // The cost of `model` at `start` after a brief refit.
   auto cost = [&](Skeleton start, const BodyModel& m) {
     const ArticulatedFit f = fitArticulated(voxels, field, m, start, o, rays);
-    return f.applied ? f.cost_after : f.cost_before;
+    return f.cost_after;
   };
   // The centre and both probes of every dimension, each an independent refit.
   std::array<double, 2 * kNumSubjectDimensions> probe{};

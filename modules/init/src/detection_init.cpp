@@ -80,7 +80,7 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
     o.volume = options.volume;
     o.floor = true;
     const ArticulatedFit f = fitArticulated(voxels.boundary, field, model, pose, o, rays);
-    return f.applied ? f.cost_after : f.cost_before;
+    return f.cost_after;
   };
   const BodyDimensions dims = BodyDimensions::fromHeight(out.height);
   const Eigen::Vector3d up = d.up;

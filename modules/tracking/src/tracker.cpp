@@ -378,7 +378,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     std::vector<double> costs(starts.size());
     parallelFor(static_cast<int>(starts.size()), [&](int k) {
       const ArticulatedFit f = fitArticulated(body, field, model_, starts[k], fit_options, rays);
-      costs[k] = f.applied ? f.cost_after : f.cost_before;
+      costs[k] = f.cost_after;
     });
     pose = starts[std::min_element(costs.begin(), costs.end()) - costs.begin()];
     applyJointLimits(pose, left_);

@@ -74,7 +74,8 @@ struct ArticulatedFitOptions {
 
 struct ArticulatedFit {
   bool applied = false;
-  double cost_before = 0.0, cost_after = 0.0;  // E, metres^2
+  // E, metres^2, before and after the fit; cost_after is cost_before when no step was taken.
+  double cost_before = 0.0, cost_after = 0.0;
   int iterations = 0;
 };
 
