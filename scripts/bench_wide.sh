@@ -15,6 +15,8 @@
 #   BENCH_TRACK_ARGS  more arguments for the default pipeline's runs (e.g. an option to try:
 #                 --init.silhouette.start=paper); the doc is then benchmarks-wide-$BENCH_LABEL.md
 #   BENCH_LABEL   that doc's name (default variant)
+#   BENCH_KEEP    a folder that keeps each case's true and tracked joints.csv (for
+#                 scripts/fit_joint_offsets.py)
 #   BENCH_CONDITIONS  the cases per clip, RIG:MASKS:BODY with BODY mh or proc (default: he4 with
 #                 clean, noisy and hard masks on the MakeHuman body, ring8 and tri3 clean, and he4
 #                 clean on the procedural body)
@@ -93,6 +95,12 @@ run_case() {
     "$voxcap" eval --truth "$d/ds/joints.csv" --estimate "$d/$p/joints.csv" --out "$d/$p/eval" \
       >/dev/null 2>&1 || true
   done
+  if [ -n "${BENCH_KEEP:-}" ]; then
+    local keep="$BENCH_KEEP/$id-$(basename "$clip")-$rig-$noise"
+    mkdir -p "$keep"
+    cp "$d/ds/joints.csv" "$keep/truth.csv"
+    [ -f "$d/track/joints.csv" ] && cp "$d/track/joints.csv" "$keep/track.csv"
+  fi
   python3 "$root/scripts/bench_wide_case.py" "$id" "$h" "$clip" "$rig" "$noise" "$body" "$d" \
     >"$work/cases/$id.json"
   rm -rf "$d"
@@ -102,7 +110,7 @@ r = json.load(open(sys.argv[1]))
 print("%.1f mm" % r["mean"] if r.get("mean") is not None else "no pose")' "$work/cases/$id.json")"
 }
 export -f run_case
-export work voxcap root shared frames total BENCH_TRACK_ARGS
+export work voxcap root shared frames total BENCH_TRACK_ARGS BENCH_KEEP
 tr '\n' '\0' <"$work/cases.txt" | xargs -0 -P "$jobs" -I{} bash -c 'run_case "$@"' _ {}
 
 python3 "$root/scripts/bench_wide_report.py" "$work/cases" "$frames" "${BENCH_TRACK_ARGS:-}" \

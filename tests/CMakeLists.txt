@@ -69,3 +69,4 @@ voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxca
 voxcap_add_test(silhouette DEPS voxcap_builtin_stages voxcap::silhouette voxcap::synth opencv_imgcodecs)
 voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs opencv_videoio)
 voxcap_add_test(calib DEPS voxcap::calib voxcap::synth opencv_imgcodecs)
+voxcap_add_test(joint_offsets DEPS voxcap::joint_map voxcap::motion voxcap_builtin_stages)

@@ -82,6 +82,42 @@ TEST_CASE("voxcap smooth low-passes a joints.csv and names a bad cut-off", "[cli
   CHECK_THAT(bad.output, Catch::Contains("cut-off") && Catch::Contains("half the frame rate"));
 }
 
+TEST_CASE("voxcap offsets learns a pose.joint_offsets step that a pipeline takes", "[cli]") {
+  test::TempDir dir;
+  REQUIRE(run("synth --motion builtin:walk --rig tri3 --frames 30 --quiet --out " + dir.file("ds"))
+              .code == 0);
+  // The estimate: the truth 5 cm too low everywhere.
+  {
+    JointsCsvWriter est(dir.file("est.csv"));
+    for (PoseRow r : readJointsCsv(dir.file("ds/joints.csv"))) {
+      for (auto& p : r.pose.position) p.z() -= 0.05;
+      est.write(r.frame, r.pose);
+    }
+  }
+  const Result r = run("offsets --truth " + dir.file("ds/joints.csv") + " --estimate " +
+                       dir.file("est.csv") + " --out " + dir.file("step.yaml"));
+  REQUIRE(r.code == 0);
+  double before = 0, after = 0;
+  REQUIRE(std::sscanf(r.output.substr(r.output.find("on them")).c_str(), "on them %lf -> %lf",
+                      &before, &after) == 2);
+  CHECK(before == Approx(50.0).margin(0.1));
+  CHECK(after < 0.5 * before);
+  // The step, appended to a pipeline that gives poses, validates.
+  {
+    std::ifstream track(test::sourceDir() + "/pipelines/paper.yaml");
+    std::ifstream step(dir.file("step.yaml"));
+    std::ofstream p(dir.file("p.yaml"));
+    p << track.rdbuf() << "\n" << step.rdbuf();
+  }
+  const Result valid = run("validate " + dir.file("p.yaml"));
+  CHECK(valid.code == 0);
+  CHECK_THAT(valid.output, Catch::Contains("pose.joint_offsets") && Catch::Contains("l_wrist"));
+  const Result mismatch = run("offsets --truth " + dir.file("ds/joints.csv") + " " +
+                              dir.file("ds/joints.csv") + " --estimate " + dir.file("est.csv"));
+  CHECK(mismatch.code == 1);
+  CHECK_THAT(mismatch.output, Catch::Contains("2 --truth files against 1 --estimate"));
+}
+
 TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
   test::TempDir dir;
   {

@@ -3,6 +3,7 @@
 #include "voxcap/carving/sfs_stage.h"
 #include "voxcap/exports/pose_sinks.h"
 #include "voxcap/init/init_stage.h"
+#include "voxcap/joint_map/joint_offsets_stage.h"
 #include "voxcap/silhouette/extract_stage.h"
 #include "voxcap/silhouette/load_stage.h"
 #include "voxcap/tracking/track_stage.h"
@@ -32,6 +33,9 @@ const StageRegistry& builtinStages() {
     r.add<TrackStage>("track.hierarchical",
                       "hierarchical tracking: head, torso, limbs by constrained ICP, global fit; "
                       "paper Sec. 4 (pose -> pose)");
+    r.add<JointOffsetsStage>("pose.joint_offsets",
+                             "the body model's joints moved to a skeleton's joint centres by "
+                             "learned offsets (pose -> pose)");
     return r;
   }();
   return registry;

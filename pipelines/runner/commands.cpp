@@ -10,6 +10,7 @@
 #include "voxcap/core/parallel.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/joint_map/joint_offsets.h"
 #include "voxcap/smoothing/pose_smoother.h"
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/report/finish_run.h"
@@ -131,6 +132,39 @@ int smoothCommand(const SmoothArgs& args) {
   const std::size_t n = writeSmoothed(args.in, args.out, args.fps, o);
   std::printf("wrote %s: %zu frames, %s low-pass at %.1f Hz\n", args.out.c_str(), n,
               args.online ? "online (causal)" : "zero-phase", args.cutoff);
+  return 0;
+}
+
+int offsetsCommand(const OffsetsArgs& args) {
+  if (args.truth.size() != args.estimate.size())
+    throw Error("offsets: " + std::to_string(args.truth.size()) + " --truth files against " +
+                std::to_string(args.estimate.size()) + " --estimate files (they pair in order)");
+  std::vector<PosePair> pairs;
+  for (std::size_t i = 0; i < args.truth.size(); ++i)
+    pairByFrame(readJointsCsv(args.estimate[i]), readJointsCsv(args.truth[i]), pairs);
+  if (pairs.empty()) throw Error("offsets: the files share no frame with a pose");
+  const JointOffsets offsets = fitJointOffsets(pairs);
+  // The mean joint error on the same pairs, before and after: a fit's own figure, not a test.
+  double before = 0, after = 0;
+  int n = 0;
+  for (const PosePair& p : pairs) {
+    const Skeleton moved = applyJointOffsets(p.estimate, offsets);
+    for (int k = 0; k < kNumJoints; ++k)
+      if (p.estimate.valid[k] && p.truth.valid[k]) {
+        before += (p.estimate.position[k] - p.truth.position[k]).norm();
+        after += (moved.position[k] - p.truth.position[k]).norm();
+        ++n;
+      }
+  }
+  std::fprintf(stderr,
+               "offsets: %zu frames from %zu files; mean joint error on them %.1f -> %.1f mm\n",
+               pairs.size(), args.truth.size(), 1000 * before / std::max(n, 1),
+               1000 * after / std::max(n, 1));
+  const std::string step = jointOffsetsStep(offsets);
+  if (args.out.empty())
+    std::fputs(step.c_str(), stdout);
+  else
+    writeTextFile(args.out, step);
   return 0;
 }
 

@@ -47,6 +47,12 @@ struct SmoothArgs {
 };
 int smoothCommand(const SmoothArgs& args);
 
+struct OffsetsArgs {
+  std::vector<std::string> truth, estimate;  // paired in order
+  std::string out;                           // empty: standard output
+};
+int offsetsCommand(const OffsetsArgs& args);
+
 int synthCommand(const struct SynthArgs& args);
 
 struct ImportArgs {

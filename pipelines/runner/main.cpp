@@ -72,6 +72,16 @@ int main(int argc, char** argv) {
   smooth->add_flag("--online", smooth_args.online,
                    "causal: each frame from the frames before it only (live use; it lags)");
 
+  OffsetsArgs offsets_args;
+  CLI::App* offsets = app.add_subcommand(
+      "offsets", "learn the pose.joint_offsets step that carries tracked joints onto true ones");
+  offsets->add_option("--truth", offsets_args.truth, "true joints.csv files")->required();
+  offsets
+      ->add_option("--estimate", offsets_args.estimate,
+                   "tracked joints.csv files, one per --truth, in the same order")
+      ->required();
+  offsets->add_option("--out", offsets_args.out, "write the step here (default: print it)");
+
   SynthArgs synth_args;
   CLI::App* synth = app.add_subcommand(
       "synth", "generate a synthetic multi-view dataset with exact ground truth");
@@ -210,6 +220,7 @@ int main(int argc, char** argv) {
     if (*validate) return validateCommand(validate_path, validate->remaining());
     if (*eval) return evalCommand(eval_args);
     if (*smooth) return smoothCommand(smooth_args);
+    if (*offsets) return offsetsCommand(offsets_args);
     if (*synth) return synthCommand(synth_args);
     if (*import_video) return importVideoCommand(import_args);
     if (*cal_check) return calibrateCheckCommand(cal_args);
