@@ -22,14 +22,12 @@ std::vector<Eigen::Vector3d> capDirections(const Eigen::Vector3d& axis, double m
 
 SegmentSearch searchSegmentDirection(const std::vector<Eigen::Vector3f>& voxels,
                                      const Eigen::Vector3d& pivot, const Eigen::Vector3d& predicted,
-                                     double length, double radius, double max_angle, int samples,
-                                     const Eigen::Vector3d& parent, double min_dot) {
+                                     double length, double radius, double max_angle, int samples) {
   const PivotVoxels near(voxels, pivot.cast<float>(), static_cast<float>(length + radius));
   SegmentSearch best;
   best.direction = predicted.normalized();
   double best_score = -1e9;
   for (const Eigen::Vector3d& d : capDirections(predicted, max_angle, samples)) {
-    if (parent.squaredNorm() > 0 && d.dot(parent) < min_dot) continue;
     const int count = near.countInside(d.cast<float>(), static_cast<float>(length / 6),
                                        static_cast<float>(length), static_cast<float>(radius));
     const double angle = std::acos(std::clamp(d.dot(predicted.normalized()), -1.0, 1.0));

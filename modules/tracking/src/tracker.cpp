@@ -24,11 +24,6 @@ constexpr double kMinLimbSamplesNear = 0.3;
 constexpr double kSupportSpacing = 0.05, kGlobalFitSpacing = 0.04;
 // Limb ICP model points, metres apart along and around a segment.
 constexpr double kLimbPointSpacing = 0.025;
-// The direction-set search's limits (limb_search.h): how far a thigh's direction may point towards
-// the other leg, and how far a lower segment may fold back on its upper one (cosines).
-constexpr double kThighInwardCos = -0.2, kMaxFoldCos = -0.85;
-// Constant velocity: a root displacement over this (metres a frame) is not taken as motion.
-constexpr double kMaxRootStep = 0.3;
 // The torso's direction count uses a slimmer radius than the torso's, so arms beside it do not pull
 // it; the limbs' search leaves out voxels within a slightly slimmer torso too.
 constexpr double kTorsoSearchSlim = 0.75, kTorsoClaimSlim = 0.9;
@@ -148,20 +143,16 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
                                       std::vector<Eigen::Vector3f>& free_voxels,
                                       Skeleton& pose) const {
   if (options_.search_samples <= 0) return;
-  // Upper segment about its proximal joint; the rest of the chain turns with it. A thigh may not
-  // cross far over to the other side (its direction's component towards the other leg is limited).
+  // Upper segment about its proximal joint; the rest of the chain turns with it.
   const Eigen::Vector3d d1 = pose[b] - pose[a];
-  const bool leg = upper == BodyPart::LUpperLeg || upper == BodyPart::RUpperLeg;
-  const Eigen::Vector3d outward = (upper == BodyPart::LUpperLeg ? 1.0 : -1.0) * left_;
-  const SegmentSearch s1 = searchSegmentDirection(
-      free_voxels, pose[a], d1, d1.norm(), model_.cylinder(upper).radius, options_.search_angle,
-      options_.search_samples, leg ? outward : Eigen::Vector3d::Zero(), kThighInwardCos);
+  const SegmentSearch s1 =
+      searchSegmentDirection(free_voxels, pose[a], d1, d1.norm(), model_.cylinder(upper).radius,
+                             options_.search_angle, options_.search_samples);
   const Eigen::Matrix3d R1 =
       Eigen::Quaterniond::FromTwoVectors(d1, s1.direction).toRotationMatrix();
   pose.set(b, pose[a] + R1 * d1);
   pose.set(c, pose[a] + R1 * (pose[c] - pose[a]));
-  // Lower segment: over the voxels the upper segment does not explain, bending at most ~150
-  // degrees.
+  // Lower segment: over the voxels the upper segment does not explain.
   std::vector<Eigen::Vector3f> rest;
   rest.reserve(free_voxels.size());
   const double r_upper = model_.cylinder(upper).radius;
@@ -174,9 +165,9 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
     rest.push_back(p);
   }
   const Eigen::Vector3d d2 = pose[c] - pose[b];
-  const SegmentSearch s2 = searchSegmentDirection(
-      rest, pose[b], d2, d2.norm(), model_.cylinder(lower).radius, options_.search_angle,
-      options_.search_samples, (pose[b] - pose[a]).normalized(), kMaxFoldCos);
+  const SegmentSearch s2 =
+      searchSegmentDirection(rest, pose[b], d2, d2.norm(), model_.cylinder(lower).radius,
+                             options_.search_angle, options_.search_samples);
   pose.set(c, pose[b] + s2.direction * d2.norm());
   // The voxels this chain now explains are not for the chains after it.
   std::vector<Eigen::Vector3f> left_over;
@@ -265,7 +256,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   Skeleton pred = pose_;
   if (options_.constant_velocity) {
     const Eigen::Vector3d v = pose_[Joint::Pelvis] - previous_[Joint::Pelvis];
-    if (v.allFinite() && v.norm() < kMaxRootStep)
+    if (v.allFinite())
       for (int j = 0; j < kNumJoints; ++j) pred.position[j] += v;
   }
 

@@ -16,13 +16,9 @@ struct SegmentSearch {
   int count = 0;
 };
 
-// `parent` (unit, may be zero) limits the bend: candidates d with d . parent < min_dot are skipped
-// (an elbow or knee flexes at most ~150 degrees).
 SegmentSearch searchSegmentDirection(const std::vector<Eigen::Vector3f>& voxels,
                                      const Eigen::Vector3d& pivot, const Eigen::Vector3d& predicted,
-                                     double length, double radius, double max_angle, int samples,
-                                     const Eigen::Vector3d& parent = Eigen::Vector3d::Zero(),
-                                     double min_dot = -1.0);
+                                     double length, double radius, double max_angle, int samples);
 
 // Directions spread over the cap of half-angle `max_angle` around `axis` (Fibonacci lattice), the
 // axis itself first.
