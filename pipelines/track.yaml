@@ -2,7 +2,7 @@
 # initialisation from the extremities detected in the voxels, in any pose, on the first frame that
 # shows the whole body -> hierarchical tracking (paper Sec. 4), its fit also started from every
 # frame's detected extremities and the subject's dimensions fitted as it goes, re-initialised from
-# the detection.
+# the detection -> the joints moved to a motion-capture skeleton's joint centres.
 # pipelines/paper.yaml starts from the paper's Sec. 3 instead; docs/benchmarks-wide.md measures
 # both. Writes <out>/joints.csv (dataset-spec format) and <out>/run.json.
 - type: silhouette.load
@@ -14,3 +14,23 @@
   start: detection
 - type: track.hierarchical
   reinit_start: detection
+# The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
+# bodies carry them): offsets learned by `voxcap offsets` on the tune half of scripts/bench_wide.sh
+# (docs/method.md, "joint offsets"). Another skeleton convention needs its own; apply: false turns
+# it off.
+- type: pose.joint_offsets
+  head: "0.0449 0.0009 0.0149"
+  neck: "0.1088 -0.0042 0.0160"
+  pelvis: "-0.0275 0.0004 0.0414"
+  l_shoulder: "-0.0070 0.0047 0.0074"
+  r_shoulder: "-0.0258 -0.0101 0.0022"
+  l_elbow: "-0.0954 0.0361 -0.0355"
+  r_elbow: "-0.0760 -0.0354 -0.0320"
+  l_wrist: "-0.1248 0.0551 -0.0055"
+  r_wrist: "-0.1094 -0.0550 -0.0082"
+  l_hip: "-0.0272 0.0399 0.0396"
+  r_hip: "-0.0247 -0.0388 0.0458"
+  l_knee: "0.0136 0.0084 0.0289"
+  r_knee: "0.0127 -0.0071 0.0406"
+  l_ankle: "-0.0437 -0.0049 -0.0573"
+  r_ankle: "-0.0510 0.0066 -0.0602"

@@ -1,6 +1,7 @@
 # The default pipeline for recordings without masks: silhouettes extracted from the colour frames
 # (silhouette.extract: background.png or a median of frames), then as track.yaml: labelled
-# shape-from-silhouette, voxel classes, initialisation (paper Sec. 3), hierarchical tracking (Sec. 4).
+# shape-from-silhouette, voxel classes, initialisation (paper Sec. 3), hierarchical tracking (Sec. 4),
+# the joints moved to a motion-capture skeleton's joint centres.
 - type: silhouette.extract
 - type: carve.sfs
   voxel_size: 0.02
@@ -8,3 +9,23 @@
   interior_depth: 2
 - type: init.silhouette
 - type: track.hierarchical
+# The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
+# bodies carry them): offsets learned by `voxcap offsets` on the tune half of scripts/bench_wide.sh
+# (docs/method.md, "joint offsets"). Another skeleton convention needs its own; apply: false turns
+# it off.
+- type: pose.joint_offsets
+  head: "0.0449 0.0009 0.0149"
+  neck: "0.1088 -0.0042 0.0160"
+  pelvis: "-0.0275 0.0004 0.0414"
+  l_shoulder: "-0.0070 0.0047 0.0074"
+  r_shoulder: "-0.0258 -0.0101 0.0022"
+  l_elbow: "-0.0954 0.0361 -0.0355"
+  r_elbow: "-0.0760 -0.0354 -0.0320"
+  l_wrist: "-0.1248 0.0551 -0.0055"
+  r_wrist: "-0.1094 -0.0550 -0.0082"
+  l_hip: "-0.0272 0.0399 0.0396"
+  r_hip: "-0.0247 -0.0388 0.0458"
+  l_knee: "0.0136 0.0084 0.0289"
+  r_knee: "0.0127 -0.0071 0.0406"
+  l_ankle: "-0.0437 -0.0049 -0.0573"
+  r_ankle: "-0.0510 0.0066 -0.0602"

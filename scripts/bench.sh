@@ -27,7 +27,7 @@ if [ -f "$shared/data/body/base.obj" ]; then
 else
   echo "[bench] $shared/data/body is absent: procedural body only"
 fi
-# A forward jump (session 14), last so that the cases above keep their numbers and seeds.
+# A forward jump, last so that the cases above keep their numbers and seeds.
 if [ -d "$shared/data/mocap" ]; then
   cases+=("$shared/data/mocap/cmu_dazfriendly/13_11.bvh he4 clean procedural")
   [ -f "$shared/data/body/base.obj" ] && cases+=("$shared/data/mocap/cmu_dazfriendly/13_11.bvh he4 clean makehuman")
@@ -49,7 +49,7 @@ done
 # The tracked runs again, for their speed: the machine's speed drifts by a third for minutes at a
 # time, so the fastest of a case's runs is the figure (their poses are the same, checked below).
 # Each repeat goes over all the cases in turn, so that a case's runs lie minutes apart rather than
-# inside one slow spell (back to back, until session 9, all three of the combo's once fell in one).
+# inside one slow spell (run back to back, all three of a case's runs can fall in one).
 for r in $(seq 2 "$repeats"); do
   echo "[bench] tracked runs again ($r of $repeats)"
   for i in $(seq 1 "${#cases[@]}"); do

@@ -14,6 +14,11 @@
 
 namespace fs = std::filesystem;
 
+namespace {
+// The dumped model surface's sample spacing, metres (one voxel at the default 2 cm).
+constexpr double kDumpSurfaceSpacing = 0.02;
+}  // namespace
+
 namespace voxcap {
 
 void TrackStage::declareOptions(Options& o) {
@@ -281,7 +286,7 @@ void TrackStage::dumpFrame(const TrackResult& r, const FrameContext& frame, cons
   savePcd(stem + "_labelled.pcd", r.labelled);
   if (pose.empty()) return;
   LabelledCloud model;
-  for (const ModelPoint& p : tracker_->model().sampleSurface(pose, 0.02))
+  for (const ModelPoint& p : tracker_->model().sampleSurface(pose, kDumpSurfaceSpacing))
     model.push_back(
         VoxelPoint(static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
                    static_cast<float>(p.position.z()), static_cast<std::uint32_t>(idx(p.part))));
