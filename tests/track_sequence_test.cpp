@@ -39,25 +39,35 @@ void makeDataset(const std::string& out, const std::string& motion, int frames) 
 
 }  // namespace
 
-TEST_CASE("a short clean walk is tracked under 40 mm mean from its first pose",
-          "[track_sequence]") {
+TEST_CASE(
+    "a short clean walk is tracked under 40 mm mean from its first pose, with or without "
+    "the limb ICP",
+    "[track_sequence]") {
   // The tracker alone (Sec. 4), started from the generator's first pose: initialisation is tested
   // on its own in init_test.cpp.
   const Motion motion = builtinMotion("walk", 60, 60);
   const test::CarvedBody capture(rigPreset("he4"));
-  HierarchicalTracker tracker;
-  tracker.reset(motion.frames[0], BodyModel::fromSkeleton(motion.frames[0]));
-  double sum = 0;
-  int n = 0;
-  for (int f = 1; f < motion.frameCount(); ++f) {
-    const LabelledCloud cloud = capture.carve(motion.frames[f]);
-    const TrackResult r = tracker.track(cloud, test::gridOf(cloud));
-    REQUIRE(r.ok);
-    sum += poseErrorMm(motion.frames[f], r.pose);
-    ++n;
+  std::vector<double> means;
+  for (bool limb_icp : {true, false}) {
+    CAPTURE(limb_icp);
+    TrackerOptions options;
+    options.limb_icp = limb_icp;
+    HierarchicalTracker tracker(options);
+    tracker.reset(motion.frames[0], BodyModel::fromSkeleton(motion.frames[0]));
+    double sum = 0;
+    int n = 0;
+    for (int f = 1; f < motion.frameCount(); ++f) {
+      const LabelledCloud cloud = capture.carve(motion.frames[f]);
+      const TrackResult r = tracker.track(cloud, test::gridOf(cloud));
+      REQUIRE(r.ok);
+      sum += poseErrorMm(motion.frames[f], r.pose);
+      ++n;
+    }
+    CAPTURE(sum / n);
+    CHECK(sum / n < 40.0);  // the figure; measured 30 mm either way
+    means.push_back(sum / n);
   }
-  CAPTURE(sum / n);
-  CHECK(sum / n < 40.0);  // the figure; measured 16.6 mm (44.7 before the articulated fit)
+  CHECK(means[0] != means[1]);  // the option turns a step off
 }
 
 TEST_CASE("frames without the subject give empty rows and tracking resumes when it returns",

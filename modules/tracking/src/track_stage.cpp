@@ -30,6 +30,10 @@ void TrackStage::declareOptions(Options& o) {
   o.add("constant_velocity",
         "predict by moving the body with the root's last displacement instead of X_t = X_{t-1}",
         &t.constant_velocity, d.constant_velocity);
+  o.add("limb_icp",
+        "the paper's constrained ICP per limb segment (Sec. 4.3 step 3); off saves about 2 ms a "
+        "frame, and the default is then about 8 mm worse on hard masks (docs/method.md)",
+        &t.limb_icp, d.limb_icp);
   o.add("articulated_fit",
         "refine all segments together so model and voxels agree both ways (ours, docs/method.md)",
         &t.articulated_fit, d.articulated_fit);

@@ -330,16 +330,18 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   r.labelled = *target;
 
   // Step 3: bottom-up constrained ICP, limb by limb.
-  const VoxelLattice lattice(target, grid, options_.limb.max_distance);
-  fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm, BodyPart::LLowerArm,
-           lattice, pose);
-  fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm, BodyPart::RLowerArm,
-           lattice, pose);
-  fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg,
-           lattice, pose);
-  fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg,
-           lattice, pose);
-  applyJointLimits(pose, left_);
+  if (options_.limb_icp) {
+    const VoxelLattice lattice(target, grid, options_.limb.max_distance);
+    fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm,
+             BodyPart::LLowerArm, lattice, pose);
+    fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm,
+             BodyPart::RLowerArm, lattice, pose);
+    fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg,
+             lattice, pose);
+    fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg,
+             lattice, pose);
+    applyJointLimits(pose, left_);
+  }
 
   // Ours: every segment adjusted together against the voxels, both ways (articulated_fit.h), from
   // two starts: the hierarchical pose above and the plain prediction. The lower cost wins: the

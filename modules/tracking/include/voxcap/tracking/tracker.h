@@ -38,6 +38,7 @@ struct TrackerOptions {
   ArticulatedFitOptions articulated;
   LabelMethod labelling = LabelMethod::Mahalanobis;
   bool constant_velocity = false;
+  bool limb_icp = true;         // Sec. 4.3 step 3: a constrained ICP per limb segment
   bool articulated_fit = true;  // whole-body refinement after the limbs (articulated_fit.h)
   // More starts for that refinement: the limbs reaching for the frame's detected extremities
   // (detection_seeds.h).
