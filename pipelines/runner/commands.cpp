@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -144,22 +146,19 @@ int offsetsCommand(const OffsetsArgs& args) {
     pairByFrame(readJointsCsv(args.estimate[i]), readJointsCsv(args.truth[i]), pairs);
   if (pairs.empty()) throw Error("offsets: the files share no frame with a pose");
   const JointOffsets offsets = fitJointOffsets(pairs);
-  // The mean joint error on the same pairs, before and after: a fit's own figure, not a test.
+  // Eq. (7) on the same pairs, before and after: a fit's own figure, not a test.
   double before = 0, after = 0;
   int n = 0;
   for (const PosePair& p : pairs) {
-    const Skeleton moved = applyJointOffsets(p.estimate, offsets);
-    for (int k = 0; k < kNumJoints; ++k)
-      if (p.estimate.valid[k] && p.truth.valid[k]) {
-        before += (p.estimate.position[k] - p.truth.position[k]).norm();
-        after += (moved.position[k] - p.truth.position[k]).norm();
-        ++n;
-      }
+    const double e = poseErrorMm(p.truth, p.estimate);
+    if (std::isnan(e)) continue;  // no joint in both
+    before += e;
+    after += poseErrorMm(p.truth, applyJointOffsets(p.estimate, offsets));
+    ++n;
   }
   std::fprintf(stderr,
                "offsets: %zu frames from %zu files; mean joint error on them %.1f -> %.1f mm\n",
-               pairs.size(), args.truth.size(), 1000 * before / std::max(n, 1),
-               1000 * after / std::max(n, 1));
+               pairs.size(), args.truth.size(), before / std::max(n, 1), after / std::max(n, 1));
   const std::string step = jointOffsetsStep(offsets);
   if (args.out.empty())
     std::fputs(step.c_str(), stdout);

@@ -44,11 +44,6 @@ double median(std::vector<double>& values) {
 
 }  // namespace
 
-bool JointOffsets::zero() const {
-  return std::all_of(offset.begin(), offset.end(),
-                     [](const Eigen::Vector3d& o) { return o.isZero(0.0); });
-}
-
 bool jointFrame(const Skeleton& pose, Joint j, Eigen::Matrix3d& axes) {
   for (Joint k :
        {Joint::Neck, Joint::Pelvis, Joint::LShoulder, Joint::RShoulder, Joint::LHip, Joint::RHip})

@@ -139,10 +139,11 @@ std::string HierarchicalTracker::countFault(std::size_t count) const {
          std::to_string(static_cast<int>(median));
 }
 
-void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
+void HierarchicalTracker::searchChain(const LimbChain& chain,
                                       std::vector<Eigen::Vector3f>& free_voxels,
                                       Skeleton& pose) const {
   if (options_.search_samples <= 0) return;
+  const auto [a, b, c, upper, lower] = chain;
   // Upper segment about its proximal joint; the rest of the chain turns with it.
   const Eigen::Vector3d d1 = pose[b] - pose[a];
   const SegmentSearch s1 =
@@ -182,8 +183,9 @@ void HierarchicalTracker::searchChain(Joint a, Joint b, Joint c, BodyPart upper,
   free_voxels.swap(left_over);
 }
 
-void HierarchicalTracker::fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
-                                   const VoxelLattice& voxels, Skeleton& pose) const {
+void HierarchicalTracker::fitChain(const LimbChain& chain, const VoxelLattice& voxels,
+                                   Skeleton& pose) const {
+  const auto [a, b, c, upper, lower] = chain;
   const double spacing = kLimbPointSpacing;
   // Pairs with the chain's own voxels and the torso's; those with the wrong part are rejected, not
   // pulled to.
@@ -308,14 +310,8 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
       if ((x - pose[Joint::Head]).norm() < head_r) continue;
       free_voxels.push_back(p);
     }
-    searchChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm,
-                BodyPart::LLowerArm, free_voxels, pose);
-    searchChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm,
-                BodyPart::RLowerArm, free_voxels, pose);
-    searchChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg,
-                free_voxels, pose);
-    searchChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg,
-                free_voxels, pose);
+    // Arms first, then legs (kLimbChains' order): each chain claims its voxels for itself.
+    for (const LimbChain& chain : kLimbChains) searchChain(chain, free_voxels, pose);
     applyJointLimits(pose, left_);
   }
 
@@ -332,14 +328,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
   // Step 3: bottom-up constrained ICP, limb by limb.
   if (options_.limb_icp) {
     const VoxelLattice lattice(target, grid, options_.limb.max_distance);
-    fitChain(Joint::LShoulder, Joint::LElbow, Joint::LWrist, BodyPart::LUpperArm,
-             BodyPart::LLowerArm, lattice, pose);
-    fitChain(Joint::RShoulder, Joint::RElbow, Joint::RWrist, BodyPart::RUpperArm,
-             BodyPart::RLowerArm, lattice, pose);
-    fitChain(Joint::LHip, Joint::LKnee, Joint::LAnkle, BodyPart::LUpperLeg, BodyPart::LLowerLeg,
-             lattice, pose);
-    fitChain(Joint::RHip, Joint::RKnee, Joint::RAnkle, BodyPart::RUpperLeg, BodyPart::RLowerLeg,
-             lattice, pose);
+    for (const LimbChain& chain : kLimbChains) fitChain(chain, lattice, pose);
     applyJointLimits(pose, left_);
   }
 

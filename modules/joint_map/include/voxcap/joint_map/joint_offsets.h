@@ -8,9 +8,8 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <vector>
-
 #include <string>
+#include <vector>
 
 #include "voxcap/core/skeleton.h"
 #include "voxcap/io/joints_csv.h"
@@ -21,7 +20,6 @@ namespace voxcap {
 struct JointOffsets {
   std::array<Eigen::Vector3d, kNumJoints> offset;
   JointOffsets() { offset.fill(Eigen::Vector3d::Zero()); }
-  bool zero() const;
 };
 
 // Joint j's frame in `pose`, its axes as rows. For an elbow, wrist, knee or ankle: along the bone

@@ -96,10 +96,9 @@ class HierarchicalTracker {
   void restore(StateReader& in);
 
  private:
-  void searchChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
-                   std::vector<Eigen::Vector3f>& free_voxels, Skeleton& pose) const;
-  void fitChain(Joint a, Joint b, Joint c, BodyPart upper, BodyPart lower,
-                const VoxelLattice& voxels, Skeleton& pose) const;
+  void searchChain(const LimbChain& chain, std::vector<Eigen::Vector3f>& free_voxels,
+                   Skeleton& pose) const;
+  void fitChain(const LimbChain& chain, const VoxelLattice& voxels, Skeleton& pose) const;
   // Whether a frame may be called an input fault: at least 10 accepted frames of history and fewer
   // than `fault_frames` faults in a row.
   bool faultChecksApply() const;
