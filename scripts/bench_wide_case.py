@@ -5,6 +5,39 @@ import os
 import sys
 
 LOST_MM, BACK_MM = 150.0, 80.0  # the issue's recovery rule: over 150 mm, back under 80 mm
+# A frame shows the whole body when every true joint lies this far inside the rig's volume
+# sideways: the skin reaches about this far past the joints (hands, feet, shoulders).
+BODY_MARGIN_M = 0.15
+
+
+def rig_volume(path):
+    """(min, max) of the dataset's rig.yaml volume, read without an OpenCV-YAML parser."""
+    lines = [l.strip() for l in open(path)]
+    i = lines.index("volume:")
+    bounds = {}
+    for key in ("min:", "max:"):
+        j = lines.index(key, i)
+        bounds[key] = [float(lines[j + k][2:]) for k in (1, 2, 3)]
+    return bounds["min:"], bounds["max:"]
+
+
+def whole_body_frames(truth_csv, rig_yaml):
+    """The frames whose true joints all lie inside the volume by BODY_MARGIN_M in x and y."""
+    if not (os.path.exists(truth_csv) and os.path.exists(rig_yaml)):
+        return None
+    lo, hi = rig_volume(rig_yaml)
+    inside = set()
+    for r in csv.DictReader(open(truth_csv)):
+        ok = True
+        for k, v in r.items():
+            axis = k[-2:]
+            if k == "frame" or axis not in ("_x", "_y") or v == "":
+                continue
+            a = 0 if axis == "_x" else 1
+            ok = ok and lo[a] + BODY_MARGIN_M <= float(v) <= hi[a] - BODY_MARGIN_M
+        if ok:
+            inside.add(int(r["frame"]))
+    return inside
 
 
 def per_frame(path):
@@ -44,8 +77,15 @@ def main():
     out["first_pose"] = next((f for f, e in frames if e is not None), None)
     out["over150"] = sum(1 for e in errors if e is not None and e > LOST_MM)
     out["recovery"] = recovery(errors)
-    tail = [e for e in errors[-15:]]
-    out["ends_lost"] = bool(tail) and (tail[-1] is None or tail[-1] > LOST_MM)
+    # The issue's "first pose on frame 0" and "no clip ends lost" hold where the whole body is in
+    # view: a subject who walks into or out of the volume cannot be posed there.
+    whole = whole_body_frames(os.path.join(d, "ds", "joints.csv"), os.path.join(d, "ds", "rig.yaml"))
+    in_view = [(f, e) for f, e in frames if whole is None or f in whole]
+    out["first_whole_body"] = in_view[0][0] if in_view else None
+    out["first_pose_ok"] = (bool(in_view) and out["first_pose"] is not None and
+                            out["first_pose"] <= in_view[0][0])
+    last = in_view[-1][1] if in_view else None
+    out["ends_lost"] = bool(in_view) and (last is None or last > LOST_MM)
     joints = t.get("per_joint_mean_mm") or {}
     wrists = [joints.get(j) for j in ("l_wrist", "r_wrist") if joints.get(j) is not None]
     out["wrists"] = sum(wrists) / len(wrists) if wrists else None

@@ -43,9 +43,10 @@ if track_args:
 
 print("## Per condition, both halves\n")
 print("A case's figure is its mean over its frames; the columns summarise the cases of a condition. "
-      "`first pose 0`: cases posed on frame 0; `recovered`: cases where every frame over 150 mm is followed "
-      "by one under 80 mm within 15 frames; `ends lost`: the last frame over 150 mm or without a pose.\n")
-print("| half | rig | masks | body | cases | median | mean | worst | cases > 60 | wrists | first pose 0 | "
+      "`first pose`: cases posed on the first frame whose whole body is in the rig's volume (from the "
+      "generator's joints); `recovered`: cases where every frame over 150 mm is followed by one under 80 mm "
+      "within 15 frames; `ends lost`: the last whole-body frame over 150 mm or without a pose.\n")
+print("| half | rig | masks | body | cases | median | mean | worst | cases > 60 | wrists | first pose | "
       "recovered | ends lost | paper init median | paper init missing |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 order = []
@@ -62,7 +63,7 @@ for k in order:
         missing = [c["base_missing"] / c["frames"] for c in rows if c.get("base_missing") is not None and c["frames"]]
         print(f"| {half} | {k[0]} | {k[1]} | {k[2]} | {len(rows)} | {f1(med(m))} | {f1(avg(m))} | "
               f"{f1(max(m) if m else None)} | {sum(1 for v in m if v > 60)} | {f1(avg(means(rows, 'wrists')))} | "
-              f"{sum(1 for c in rows if c['first_pose'] == 0)} | "
+              f"{sum(1 for c in rows if c.get('first_pose_ok'))} | "
               f"{sum(1 for c in rows if c['recovery'] is not None and c['recovery'] <= 15)} | "
               f"{sum(1 for c in rows if c['ends_lost'])} | {f1(med(means(rows, 'base_mean')))} | "
               f"{'-' if not missing else '%.0f%%' % (100 * avg(missing))} |")
@@ -83,7 +84,8 @@ def target_rows(half):
     out["hard mean <= 55 mm"] = f1(avg(means(sel("hard"))))
     out["wrists <= 60 mm (clean)"] = f1(avg(means(clean, "wrists")))
     allhe4 = sel("clean") + sel("noisy") + sel("hard")
-    out["first pose on frame 0"] = f"{sum(1 for c in allhe4 if c['first_pose'] == 0)} of {len(allhe4)}"
+    out["first pose on the first whole-body frame"] = (
+        f"{sum(1 for c in allhe4 if c.get('first_pose_ok'))} of {len(allhe4)}")
     out["back under 80 mm within 15 frames"] = (
         f"{sum(1 for c in allhe4 if c['recovery'] is not None and c['recovery'] <= 15)} of {len(allhe4)}")
     out["no clip ends lost"] = f"{sum(1 for c in allhe4 if c['ends_lost'])} lost"
@@ -99,12 +101,12 @@ for k in t:
     print(f"| {k} | {t[k]} | {c[k]} |")
 
 print("\n## Every case\n")
-print("| half | clip | rig | masks | body | mean | p95 | wrists | frames > 150 | first pose | longest recovery | "
+print("| half | clip | rig | masks | body | mean | p95 | wrists | frames > 150 | first pose (first whole body) | longest recovery | "
       "paper init mean | paper init missing |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for c in cases:
     rec = "never" if c["recovery"] is None else str(c["recovery"])
     body = c["body_spec"].replace("makehuman:", "MH ").replace("procedural:", "proc. ")
     print(f"| {c['half']} | {c['clip']} | {c['rig']} | {c['noise']} | {body} | {f1(c['mean'])} | {f1(c['p95'])} | "
-          f"{f1(c['wrists'])} | {c['over150']} | {'-' if c['first_pose'] is None else c['first_pose']} | {rec} | "
+          f"{f1(c['wrists'])} | {c['over150']} | {'-' if c['first_pose'] is None else c['first_pose']} ({'-' if c.get('first_whole_body') is None else c['first_whole_body']}) | {rec} | "
           f"{f1(c['base_mean'])} | {c['base_missing'] if c['base_missing'] is not None else '-'} |")
