@@ -15,7 +15,7 @@
 #include "voxcap/importers/recording_import.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/io/rig_io.h"
-#include "voxcap/silhouette/mask_cleanup.h"
+#include "voxcap/silhouette/mask_score.h"
 #include "voxcap/synth/generator.h"
 
 namespace fs = std::filesystem;

@@ -14,6 +14,7 @@
 #include "voxcap/silhouette/background.h"
 #include "voxcap/silhouette/extractor.h"
 #include "voxcap/silhouette/mask_cleanup.h"
+#include "voxcap/silhouette/mask_score.h"
 #include "voxcap/synth/generator.h"
 
 namespace fs = std::filesystem;
@@ -109,6 +110,94 @@ TEST_CASE("a cast shadow is told from the person by its chromaticity", "[silhoue
   CHECK(cv::countNonZero(outside) == 0);
   CHECK_THROWS_WITH(subtractBackground(img, bg(cv::Rect(0, 0, 40, 30)).clone(), o),
                     Catch::Contains("one size"));
+}
+
+TEST_CASE("a grey shirt against a grey wall that differs only in texture is kept, its shadow not",
+          "[silhouette]") {
+  // A grey wall with vertical panels (a texture), a flat grey shirt of the wall's own colour at
+  // 72% of its brightness (as a shadow would be), and a true shadow: the wall at 60%.
+  const int w = 120, h = 80;
+  cv::Mat bg(h, w, CV_8UC3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int v = 160 + ((x / 4) % 2 ? 22 : -22) + (y % 7 == 0 ? -15 : 0);
+      bg.at<cv::Vec3b>(y, x) = cv::Vec3b(v, v, v);
+    }
+  cv::Mat img = bg.clone();
+  const cv::Rect shirt(10, 10, 40, 60), shadow(70, 20, 40, 50);
+  img(shirt).setTo(cv::Scalar(115, 115, 115));
+  img(shadow) *= 0.6;
+  cv::Mat noise(h, w, CV_16SC3);
+  cv::RNG(3).fill(noise, cv::RNG::NORMAL, 0, 3);
+  cv::Mat noisy;
+  img.convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(img, CV_8UC3);
+
+  ForegroundOptions o;
+  const cv::Mat fg = subtractBackground(img, bg, o);
+  // The window straddling the shirt's edge sees some wall: the rim is the texture test's loss.
+  CHECK(cv::countNonZero(fg(shirt)) > 0.9 * shirt.area());
+  CHECK(cv::countNonZero(fg(shadow)) < 0.05 * shadow.area());
+  // The colour tests alone take the shirt for a shadow.
+  o.shadow_texture = false;
+  CHECK(cv::countNonZero(subtractBackground(img, bg, o)(shirt)) < 0.2 * shirt.area());
+}
+
+TEST_CASE(
+    "silhouette.extract holds on a dark-skinned subject in dark clothes before a light wall, "
+    "with the lamp's shadow on the floor and the wall",
+    "[silhouette][synth]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 12;
+  o.images = true;
+  o.scene = "room:skin=1,clothes=dark";
+  o.out = dir.file("room");
+  generateDataset(o);
+  // The frames hold a cast shadow: room pixels outside the subject darkened well below the plate.
+  auto dataset = Dataset::open(o.out);
+  int shadowed = 0;
+  for (int c = 0; c < static_cast<int>(dataset->rig().cameras.size()); ++c) {
+    std::string problem;
+    const cv::Mat img = dataset->loadImage(c, 6, problem),
+                  mask = dataset->loadSilhouette(c, 6, problem);
+    cv::Mat grey_img, grey_bg;
+    cv::cvtColor(img, grey_img, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(dataset->background(c), grey_bg, cv::COLOR_BGR2GRAY);
+    grey_img.convertTo(grey_img, CV_32F);
+    grey_bg.convertTo(grey_bg, CV_32F);
+    const cv::Mat dark = (grey_img < 0.75 * grey_bg) & (mask == 0);
+    shadowed += cv::countNonZero(dark);
+  }
+  INFO("shadowed room pixels in frame 6: " << shadowed);
+  CHECK(shadowed > 2000);
+
+  std::vector<MaskScoreRow> rows;
+  {
+    auto stage = builtinStages().create("silhouette.extract");
+    StageContext ctx;
+    ctx.rig = dataset->rig();
+    ctx.dataset_dir = o.out;
+    stage->initialize(ctx);
+    for (int f = 0; f < o.frames; ++f) {
+      FrameContext frame(dataset->frame(f));
+      const Payload out = stage->process(frame.frames, frame);
+      const auto& set = std::get<SilhouetteSet>(out);
+      for (int c = 0; c < static_cast<int>(set.masks.size()); ++c) {
+        std::string problem;
+        rows.push_back({f, "", scoreMask(set.masks[c], dataset->loadSilhouette(c, f, problem))});
+      }
+    }
+  }
+  const MaskScoreSummary s = summariseMaskScores(rows, 0);
+  INFO("IoU mean " << s.iou_mean << ", 10th percentile " << s.iou_p10 << ", missed "
+                   << s.missed_mean << ", false positive " << s.false_positive_mean);
+  CHECK(s.iou_mean >= 0.97);
+  CHECK(s.iou_p10 >= 0.94);
+  WARN("silhouette.extract, dark subject in the room: IoU mean " << s.iou_mean << ", p10 "
+                                                                 << s.iou_p10);
 }
 
 TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large ones",

@@ -15,6 +15,7 @@
 #include "voxcap/joint_map/joint_offsets.h"
 #include "voxcap/smoothing/pose_smoother.h"
 #include "voxcap/pipeline/runner.h"
+#include "voxcap/silhouette/mask_score.h"
 #include "voxcap/report/finish_run.h"
 #include "voxcap/synth/generator.h"
 #include <unistd.h>
@@ -180,6 +181,25 @@ int evalCommand(const EvalArgs& args) {
   return 0;
 }
 
+int masksCommand(const MasksArgs& args) {
+  int missing = 0;
+  const std::vector<MaskScoreRow> rows = scoreDatasetMasks(args.truth, args.estimate, &missing);
+  const MaskScoreSummary s = summariseMaskScores(rows, missing);
+  std::printf(
+      "%d masks (%d missing): IoU mean %.3f, 10th percentile %.3f; person missed %.1f%%, false "
+      "positive %.1f%%\n",
+      s.masks, s.missing, s.iou_mean, s.iou_p10, 100 * s.missed_mean, 100 * s.false_positive_mean);
+  if (!args.out.empty()) {
+    std::string csv = "frame,camera,iou,missed,false_positive\n";
+    for (const MaskScoreRow& r : rows)
+      csv += std::to_string(r.frame) + "," + r.camera + "," + std::to_string(r.score.iou) + "," +
+             std::to_string(r.score.missed) + "," + std::to_string(r.score.false_positive) + "\n";
+    writeTextFile(args.out, csv);
+    std::printf("wrote %s\n", args.out.c_str());
+  }
+  return 0;
+}
+
 std::function<void(int, int)> terminalProgress(const std::string& what, bool quiet) {
   const bool tty = !quiet && isatty(STDERR_FILENO);
   return [tty, what](int done, int total) {
@@ -199,6 +219,7 @@ int synthCommand(const SynthArgs& args) {
   o.seed = args.seed;
   o.fps = args.fps;
   o.images = args.images;
+  o.scene = args.scene;
   o.body_assets = args.body_assets;
   o.out = args.out;
 #ifdef __GLIBC__

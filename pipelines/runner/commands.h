@@ -28,7 +28,7 @@ int validateCommand(const std::string& pipeline, const std::vector<std::string>&
 
 struct SynthArgs {
   std::string motion = "builtin:combo", body = "procedural", rig = "he4", noise = "clean", out,
-              body_assets;
+              body_assets, scene = "plain";
   int frames = 300;
   unsigned seed = 1;
   double fps = 0;
@@ -39,6 +39,11 @@ struct EvalArgs {
   std::string truth, estimate, out;
 };
 int evalCommand(const EvalArgs& args);
+
+struct MasksArgs {
+  std::string truth, estimate, out;
+};
+int masksCommand(const MasksArgs& args);
 
 struct SmoothArgs {
   std::string in, out;

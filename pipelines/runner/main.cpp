@@ -54,6 +54,20 @@ int main(int argc, char** argv) {
   validate->add_option("pipeline", validate_path, "pipeline file (YAML)")->required();
   validate->allow_extras();
 
+  MasksArgs masks_args;
+  CLI::App* masks = app.add_subcommand(
+      "masks",
+      "score extracted silhouettes against a dataset's true masks (IoU, missed, false "
+      "positive)");
+  masks->add_option("--truth", masks_args.truth, "dataset folder holding the true silhouettes")
+      ->required();
+  masks
+      ->add_option("--estimate", masks_args.estimate,
+                   "folder of extracted masks as silhouette.extract dumps them "
+                   "(<out>/dumps/silhouette.extract of a run with dump: true)")
+      ->required();
+  masks->add_option("--out", masks_args.out, "per-mask scores CSV to write");
+
   EvalArgs eval_args;
   CLI::App* eval =
       app.add_subcommand("eval", "joint error (paper Eq. 7) of an estimate against the truth");
@@ -103,6 +117,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   synth->add_option("--fps", synth_args.fps, "frame rate (default: the rig's, 60 for presets)");
   synth->add_flag("--images", synth_args.images, "also write colour frames and background.png");
+  synth
+      ->add_option("--scene", synth_args.scene,
+                   "the colour frames' look: plain, or room[:skin=0..1,clothes=any|dark|wall|"
+                   "bright,shadow=0|1,noise=N,drift=D] (a textured room, a lamp's soft shadow, "
+                   "white balance, exposure drift, sensor noise)")
+      ->capture_default_str();
   synth->add_option("--body-assets", synth_args.body_assets,
                     "MakeHuman asset folder (default ../shared/data/body)");
   synth->add_option("--out", synth_args.out, "dataset folder to write")->required();
@@ -219,6 +239,7 @@ int main(int argc, char** argv) {
     if (*stages) return stagesCommand();
     if (*validate) return validateCommand(validate_path, validate->remaining());
     if (*eval) return evalCommand(eval_args);
+    if (*masks) return masksCommand(masks_args);
     if (*smooth) return smoothCommand(smooth_args);
     if (*offsets) return offsetsCommand(offsets_args);
     if (*synth) return synthCommand(synth_args);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <opencv2/imgproc.hpp>
 
 #include "voxcap/core/error.h"
 
@@ -36,19 +38,73 @@ std::vector<int> medianFrameIndices(int frame_count, int count, int stride) {
   return out;
 }
 
+namespace {
+
+// What the colour tests say of a pixel.
+enum : uchar { kBackground = 0, kShadowByColour = 1, kPerson = 2 };
+
+// A window with fewer shadows by colour than this has too few to compare textures over.
+constexpr double kMinTexturePixels = 6;
+
+// The normalised cross-correlation of a frame's and its background's grey levels over a window,
+// taken over the window's shadows by colour alone (`use` non-zero): a window at a shadow's edge or
+// beside the person sees only the shadow; one on a shirt that the colour tests take for shadow sees
+// only the shirt. Summed directly per pixel asked: the shadows by colour are few.
+class WindowCorrelation {
+ public:
+  WindowCorrelation(const cv::Mat& image, const cv::Mat& background, const cv::Mat& use, int radius)
+      : use_(use), r_(radius) {
+    cv::cvtColor(image, a_, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(background, b_, cv::COLOR_BGR2GRAY);
+  }
+  // The correlation over the window at (x, y) (clipped to the image), and the background's
+  // standard deviation there.
+  void at(int x, int y, double& ncc, double& background_std) const {
+    double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+    for (int v = std::max(0, y - r_); v <= std::min(a_.rows - 1, y + r_); ++v) {
+      const uchar* a = a_.ptr<uchar>(v);
+      const uchar* b = b_.ptr<uchar>(v);
+      const uchar* m = use_.ptr<uchar>(v);
+      for (int u = std::max(0, x - r_); u <= std::min(a_.cols - 1, x + r_); ++u) {
+        if (!m[u]) continue;
+        const double i = a[u], j = b[u];
+        n += 1;
+        sa += i;
+        sb += j;
+        saa += i * i;
+        sbb += j * j;
+        sab += i * j;
+      }
+    }
+    if (n < kMinTexturePixels) {
+      ncc = background_std = 0.0;
+      return;
+    }
+    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
+    background_std = std::sqrt(std::max(0.0, vb) / n);
+    ncc = va > 0 && vb > 0 ? cab / std::sqrt(va * vb) : 0.0;
+  }
+
+ private:
+  cv::Mat a_, b_, use_;
+  int r_;
+};
+
+}  // namespace
+
 cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
                            const ForegroundOptions& o, cv::Mat* shadows) {
   if (image.type() != CV_8UC3 || background.type() != CV_8UC3 || image.size() != background.size())
     throw Error(
         "background subtraction: the frame and its background must be 8-bit colour images of one "
         "size");
-  cv::Mat fg(image.size(), CV_8UC1, cv::Scalar(0));
-  if (shadows) shadows->create(image.size(), CV_8UC1), shadows->setTo(0);
+  // The colour tests first: distance, then a shadow's brightness ratio and chromaticity.
+  cv::Mat kind(image.size(), CV_8UC1, cv::Scalar(kBackground));
   const double t2 = o.threshold * o.threshold;
   for (int y = 0; y < image.rows; ++y) {
     const cv::Vec3b* in = image.ptr<cv::Vec3b>(y);
     const cv::Vec3b* bg = background.ptr<cv::Vec3b>(y);
-    uchar* out = fg.ptr<uchar>(y);
+    uchar* out = kind.ptr<uchar>(y);
     for (int x = 0; x < image.cols; ++x) {
       double d2 = 0, ib = 0, bb = 0, is = 0, bs = 0;
       for (int k = 0; k < 3; ++k) {
@@ -60,6 +116,7 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
         bs += b;
       }
       if (d2 <= t2) continue;
+      out[x] = kPerson;
       if (o.suppress_shadows && bb > 0 && is > 0) {
         const double brightness =
             ib / bb;  // the scale that best maps the background onto the pixel
@@ -69,12 +126,34 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
           chroma2 += c * c;
         }
         if (brightness >= o.shadow_min_brightness && brightness <= o.shadow_max_brightness &&
-            chroma2 <= o.shadow_max_chroma * o.shadow_max_chroma) {
-          if (shadows) shadows->at<uchar>(y, x) = 255;
-          continue;
-        }
+            chroma2 <= o.shadow_max_chroma * o.shadow_max_chroma)
+          out[x] = kShadowByColour;
       }
-      out[x] = 255;
+    }
+  }
+  // Then the texture test on the shadows by colour.
+  std::unique_ptr<WindowCorrelation> texture;
+  if (o.suppress_shadows && o.shadow_texture)
+    texture = std::make_unique<WindowCorrelation>(image, background, kind == kShadowByColour,
+                                                  o.shadow_window_px);
+  cv::Mat fg(image.size(), CV_8UC1, cv::Scalar(0));
+  if (shadows) shadows->create(image.size(), CV_8UC1), shadows->setTo(0);
+  for (int y = 0; y < image.rows; ++y) {
+    const uchar* k = kind.ptr<uchar>(y);
+    uchar* out = fg.ptr<uchar>(y);
+    for (int x = 0; x < image.cols; ++x) {
+      if (k[x] == kBackground) continue;
+      bool shadow = k[x] == kShadowByColour;
+      if (shadow && texture) {
+        double ncc = 0, contrast = 0;
+        texture->at(x, y, ncc, contrast);
+        shadow = contrast < o.shadow_min_contrast || ncc >= o.shadow_min_ncc;
+      }
+      if (shadow) {
+        if (shadows) shadows->at<uchar>(y, x) = 255;
+      } else {
+        out[x] = 255;
+      }
     }
   }
   return fg;

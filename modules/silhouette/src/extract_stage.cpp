@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "voxcap/core/error.h"
+#include "voxcap/core/parallel.h"
 #include "voxcap/io/dataset.h"
 
 namespace fs = std::filesystem;
@@ -31,6 +32,17 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("shadow_max_chroma",
         "a shadow's normalised rgb differs from the background's by under this", &shadow_chroma_,
         0.035);
+  o.add("shadow_texture",
+        "a shadow must also keep the background's texture (normalised cross-correlation over a "
+        "window)",
+        &shadow_texture_, true);
+  o.add("shadow_window_px", "the texture test's window radius, pixels", &shadow_window_, 3);
+  o.add("shadow_min_ncc", "a shadow's correlation with the background over the window, at least",
+        &shadow_ncc_, 0.5);
+  o.add("shadow_min_contrast",
+        "the background's grey standard deviation over the window below which it has no texture "
+        "to compare (the colour tests decide there)",
+        &shadow_contrast_, 5.0);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
   o.add("max_components", "keep at most this many connected components (0: all)", &max_components_,
@@ -59,6 +71,10 @@ void SilhouetteExtractStage::checkOptions() const {
     throw optionError("shadow_min_brightness",
                       "needs 0 <= shadow_min_brightness < shadow_max_brightness <= 1");
   requireNonNegative("shadow_max_chroma", shadow_chroma_);
+  if (shadow_window_ < 1) throw optionError("shadow_window_px", "must be at least 1");
+  if (!(shadow_ncc_ >= -1 && shadow_ncc_ <= 1))
+    throw optionError("shadow_min_ncc", "must be in [-1, 1]");
+  requireNonNegative("shadow_min_contrast", shadow_contrast_);
   if (open_px_ < 0 || close_px_ < 0)
     throw optionError(open_px_ < 0 ? "open_px" : "close_px", "must not be negative");
   if (max_components_ < 0) throw optionError("max_components", "must not be negative");
@@ -78,6 +94,10 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   e.foreground.shadow_min_brightness = shadow_min_;
   e.foreground.shadow_max_brightness = shadow_max_;
   e.foreground.shadow_max_chroma = shadow_chroma_;
+  e.foreground.shadow_texture = shadow_texture_;
+  e.foreground.shadow_window_px = shadow_window_;
+  e.foreground.shadow_min_ncc = shadow_ncc_;
+  e.foreground.shadow_min_contrast = shadow_contrast_;
   e.cleanup.open_radius_px = open_px_;
   e.cleanup.close_radius_px = close_px_;
   e.cleanup.max_components = max_components_;
@@ -131,15 +151,16 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
   SilhouetteSet out;
   out.frame = frames.frame();
   out.masks.resize(frames.cameraCount());
-  for (int c = 0; c < frames.cameraCount(); ++c) {
+  // Each camera on its own thread when the run has several: each reads its own frame slot and
+  // writes its own mask.
+  parallelFor(frames.cameraCount(), [&](int c) {
     const cv::Mat& img = frames.image(c);
-    if (img.empty()) {
+    if (!img.empty()) out.masks[c] = extractors_[c].extract(img);
+  });
+  for (int c = 0; c < frames.cameraCount(); ++c)
+    if (frames.image(c).empty())
       spdlog::warn("silhouette.extract: frame {}: camera {}: {}", frames.frame(), names_[c],
                    frames.problem(c).empty() ? "no colour frame" : frames.problem(c));
-      continue;
-    }
-    out.masks[c] = extractors_[c].extract(img);
-  }
   cameras_.apply(out);
   return out;
 }

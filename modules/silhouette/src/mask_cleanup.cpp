@@ -70,12 +70,4 @@ cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& o) {
   return mask;
 }
 
-double maskIoU(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat ia, ib;
-  cv::threshold(a, ia, 0, 255, cv::THRESH_BINARY);
-  cv::threshold(b, ib, 0, 255, cv::THRESH_BINARY);
-  const int inter = cv::countNonZero(ia & ib), uni = cv::countNonZero(ia | ib);
-  return uni == 0 ? 1.0 : static_cast<double>(inter) / uni;
-}
-
 }  // namespace voxcap

@@ -16,50 +16,12 @@
 #include "voxcap/motion/procedural_motion.h"
 #include "voxcap/synth/noise.h"
 #include "voxcap/synth/rig_presets.h"
+#include "voxcap/synth/scene.h"
 #include "subject.h"
 
 namespace fs = std::filesystem;
 
 namespace voxcap {
-namespace {
-
-// A textured, seeded background per camera: a colour gradient, floor tiles and fine noise.
-cv::Mat background(int w, int h, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> c(60, 200);
-  const cv::Vec3b a(c(rng), c(rng), c(rng)), b(c(rng), c(rng), c(rng));
-  cv::Mat img(h, w, CV_8UC3);
-  std::normal_distribution<float> n(0, 6);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const float t = static_cast<float>(y) / h;
-      const bool tile = ((x / 32) + (y / 32)) % 2 == 0 && y > h / 2;
-      for (int k = 0; k < 3; ++k) {
-        const float v = (1 - t) * a[k] + t * b[k] + (tile ? 25.f : 0.f) + n(rng);
-        img.at<cv::Vec3b>(y, x)[k] = cv::saturate_cast<uchar>(v);
-      }
-    }
-  return img;
-}
-
-cv::Vec3f clothing(int part) {
-  switch (static_cast<BodyPart>(part)) {
-    case BodyPart::Head:
-      return {120, 150, 205};  // skin (BGR)
-    case BodyPart::Torso:
-      return {170, 90, 40};
-    case BodyPart::LUpperArm:
-    case BodyPart::RUpperArm:
-      return {160, 85, 40};
-    case BodyPart::LLowerArm:
-    case BodyPart::RLowerArm:
-      return {115, 145, 200};
-    default:
-      return {60, 50, 45};  // trousers
-  }
-}
-
-}  // namespace
 
 Motion loadSynthMotion(const SynthOptions& opt, double fps, double height) {
   if (opt.motion.rfind("builtin:", 0) == 0) {
@@ -103,23 +65,24 @@ SynthSummary generateDataset(const SynthOptions& opt,
   const NoisePreset noise = parseNoisePreset(opt.noise);
   Rig rig = rigPreset(opt.rig);
   if (opt.fps > 0) rig.fps = opt.fps;
-  const std::unique_ptr<SynthSubject> subject = makeSubject(opt, rig);
+  const Scene scene(parseScene(opt.scene), rig, opt.seed);
+  // The subject is rendered into the lamp too, for its shadow (the lamp is no camera of the rig).
+  Rig render_rig = rig;
+  if (opt.images && scene.needsLampView()) render_rig.cameras.push_back(scene.lamp());
+  const std::unique_ptr<SynthSubject> subject = makeSubject(opt, render_rig);
   const int frame_count = subject->frameCount();
   rig.frame_count = frame_count;
   rig.subject_height = subject->height();
 
   fs::create_directories(opt.out);
   writeRig((fs::path(opt.out) / "rig.yaml").string(), rig);
-  std::vector<cv::Mat> backgrounds;
   for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
     const Camera& cam = rig.cameras[c];
     fs::create_directories(fs::path(opt.out) / cam.name / "silhouette");
     if (opt.images) {
       fs::create_directories(fs::path(opt.out) / cam.name / "image");
-      backgrounds.push_back(
-          background(cam.width, cam.height, opt.seed * 7919u + static_cast<unsigned>(c)));
       writeImageFile((fs::path(opt.out) / cam.name / "background.png").string(),
-                     backgrounds.back());
+                     scene.background(c));
     }
   }
 
@@ -130,9 +93,11 @@ SynthSummary generateDataset(const SynthOptions& opt,
   std::mt19937 image_rng(opt.seed * 2654435761u +
                          17u);  // its own stream: masks do not change with --images
   const int chunk_camera = static_cast<int>(opt.seed % rig.cameras.size());
-  cv::Mat mask, part_labels, shade;
+  cv::Mat mask, part_labels, shade, lamp_mask;
   for (int f = 0; f < frame_count; ++f) {
     const Skeleton pose = subject->pose(f);
+    if (opt.images && scene.needsLampView())
+      subject->render(rig.cameras.size(), lamp_mask, nullptr, nullptr);
     for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
       const Camera& cam = rig.cameras[c];
       subject->render(c, mask, opt.images ? &part_labels : nullptr, opt.images ? &shade : nullptr);
@@ -147,16 +112,8 @@ SynthSummary generateDataset(const SynthOptions& opt,
       const double dist = (cam.toCamera(pose[Joint::Pelvis])).z();
       hints.scale_px = static_cast<float>(cam.K(0, 0) * 0.1 / std::max(dist, 0.5));
       if (opt.images) {
-        cv::Mat img = backgrounds[c].clone();
-        for (int y = 0; y < img.rows; ++y)
-          for (int x = 0; x < img.cols; ++x) {
-            if (!mask.at<uchar>(y, x)) continue;
-            const cv::Vec3f base = clothing(part_labels.at<uchar>(y, x));
-            const float s = 0.35f + 0.65f * shade.at<float>(y, x);
-            img.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(base[0] * s),
-                                                cv::saturate_cast<uchar>(base[1] * s),
-                                                cv::saturate_cast<uchar>(base[2] * s));
-          }
+        cv::Mat img = scene.compose(c, f, mask, part_labels, shade, lamp_mask, pose[Joint::Pelvis],
+                                    image_rng);
         applyImageNoise(noise, img, mask, hints, image_rng);
         writeImageFile((fs::path(opt.out) / cam.name / "image" / frameFileName(f)).string(), img);
       }

@@ -1,8 +1,11 @@
 #pragma once
 // Static background subtraction for colour frames: a background image (the dataset's
 // background.png, or the per-pixel median of frames of the sequence), a colour-distance threshold,
-// and shadow suppression by a chromaticity test (a cast shadow darkens the background but keeps its
-// colour; Horprasert et al., ICCV FRAME-RATE workshop 1999, in its simplest form).
+// and shadow suppression. A cast shadow dims the background by a bounded ratio and keeps its colour
+// (a chromaticity test: Horprasert et al., ICCV FRAME-RATE workshop 1999, in its simplest form) and
+// its texture: over a small window the frame correlates with the background (normalised
+// cross-correlation), which a person in front of it does not. Where the background has no texture
+// to compare, the colour tests alone decide.
 
 #include <opencv2/core.hpp>
 #include <vector>
@@ -16,7 +19,13 @@ struct ForegroundOptions {
       0.35;  // a shadow keeps this much of the background's brightness, at least...
   double shadow_max_brightness = 0.92;  // ...and at most this much
   double shadow_max_chroma =
-      0.035;  // and its normalised rgb differs from the background's by under this
+      0.035;                   // and its normalised rgb differs from the background's by under this
+  bool shadow_texture = true;  // a shadow must also keep the background's texture
+  int shadow_window_px = 3;    // the texture test's window: (2 r + 1)^2 pixels
+  double shadow_min_ncc = 0.5;  // the frame's correlation with the background there, at least
+  // The background's grey standard deviation over the window below which it has no texture to
+  // compare (sensor noise alone): the colour tests decide there.
+  double shadow_min_contrast = 5.0;
 };
 
 // Per-pixel, per-channel median of same-size CV_8UC3 frames (throws voxcap::Error if they differ or

@@ -21,7 +21,4 @@ struct CleanupOptions {
 // CV_8UC1 in (>0 foreground), CV_8UC1 0/255 out.
 cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& options);
 
-// Intersection over union of two masks (>0 set); 1 when both are empty.
-double maskIoU(const cv::Mat& a, const cv::Mat& b);
-
 }  // namespace voxcap

@@ -17,9 +17,10 @@ struct SynthOptions {
   std::string noise = "clean";           // clean | noisy | hard
   int frames = 300;                      // 0: the whole BVH clip
   unsigned seed = 1;
-  double fps = 0;           // 0: the rig's rate (60 for the presets)
-  bool images = false;      // also colour frames and background.png
-  std::string body_assets;  // MakeHuman folder (for the makehuman body)
+  double fps = 0;               // 0: the rig's rate (60 for the presets)
+  bool images = false;          // also colour frames and background.png
+  std::string scene = "plain";  // their look: plain | room[:...] (scene.h)
+  std::string body_assets;      // MakeHuman folder (for the makehuman body)
   std::string out;
 };
 

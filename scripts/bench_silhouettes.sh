@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Silhouettes from colour video: synthetic captures in a textured room (`voxcap synth --images
+# --scene room:...`: tiled floor, panelled walls with posters, a lamp's soft shadow on the floor and
+# the walls, white balance per camera, exposure drift, sensor noise), subjects of light to dark skin
+# in dark, wall-coloured or bright clothes. Per case: the extracted masks against the true ones
+# (IoU mean and 10th percentile, the fraction of the person missed, the false-positive fraction),
+# the same with the shadow model's colour tests alone (the baseline, in the same run), and the
+# tracking error from the extracted masks (pipelines/track_from_images.yaml, one core, with its
+# speed) against the error from the true masks (pipelines/track.yaml). Writes
+# docs/benchmarks-silhouettes.md.
+# Usage: scripts/bench_silhouettes.sh [FRAMES]   (default 80 frames per case)
+source "$(dirname "$0")/bench_common.sh"
+frames="${1:-80}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+# Each case: motion rig scene body. The CMU clips are from the tracking bench's tune half.
+mh=0
+[ -f "$shared/data/body/base.obj" ] && mh=1
+[ -d "$shared/data/mocap" ] && have_mocap=1 || have_mocap=0
+walk=builtin:walk run=builtin:jog
+if [ "$have_mocap" = 1 ]; then
+  walk="$shared/data/mocap/cmu_dazfriendly/02_01.bvh"
+  run="$shared/data/mocap/cmu_dazfriendly/09_01.bvh"
+fi
+body() {  # a MakeHuman body drawn from the case number, or the procedural body without the assets
+  if [ "$mh" = 1 ]; then python3 -c "
+import sys; sys.path.insert(0, '$root/scripts')
+from bench_bodies import bodies
+print(bodies('silhouettes-$1')[0])"; else echo procedural; fi
+}
+cases=("$walk he4 room:skin=1,clothes=dark"
+       "$walk he4 room:skin=0.6,clothes=wall"
+       "$walk he4 room:skin=0,clothes=bright"
+       "$run he4 room:skin=0.9,clothes=wall"
+       "$run tri3 room:skin=0.3,clothes=dark"
+       "$walk tri3 room:skin=0.8,clothes=any"
+       "$walk he4 plain")
+rows="$work/rows.md"
+: >"$rows"
+i=0
+for c in "${cases[@]}"; do
+  read -r motion rig scene <<<"$c"
+  i=$((i + 1))
+  b="$(body "$i")"
+  ds="$work/ds$i"
+  echo "[bench_silhouettes] case $i: $(basename "$motion") $rig $scene ${b%%:*}"
+  "$voxcap" synth --motion "$motion" --rig "$rig" --body "$b" --body-assets "$shared/data/body" \
+    --images --scene "$scene" --frames "$frames" --seed "$i" --out "$ds" --quiet >/dev/null
+  score() {  # masks extracted with extra options $@: the masks' figures
+    rm -rf "$work/sil"
+    "$voxcap" run "$root/pipelines/silhouettes_from_images.yaml" --dataset "$ds" --out "$work/sil" \
+      --quiet "$@" >/dev/null 2>&1
+    "$voxcap" masks --truth "$ds" --estimate "$work/sil/dumps/silhouette.extract"
+  }
+  ours="$(score)"
+  base="$(score --silhouette.extract.shadow_texture=false)"
+  one_core "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$ds" --out "$work/img$i" \
+    >"$work/img$i.log" 2>&1 || true
+  "$voxcap" run "$root/pipelines/track.yaml" --dataset "$ds" --out "$work/true$i" --quiet >/dev/null 2>&1 || true
+  err() { "$voxcap" eval --truth "$ds/joints.csv" --estimate "$1/joints.csv" 2>/dev/null |
+            sed -n 's/.*mean error \([0-9.]*\) mm.*/\1/p'; }
+  e_img="$(err "$work/img$i")"
+  e_true="$(err "$work/true$i")"
+  fps="$(sed -n 's/.* at \([0-9.]*\) fps end to end.*/\1/p' "$work/img$i.log" | tail -1)"
+  python3 - "$ours" "$base" "${e_img:-}" "${e_true:-}" "${fps:-}" "$(basename "$motion")" "$rig" \
+    "$scene" "$b" >>"$rows" <<'EOF'
+import re, sys
+ours, base, e_img, e_true, fps, motion, rig, scene, body = sys.argv[1:]
+def figures(text):
+    m = re.search(r"IoU mean ([\d.]+), 10th percentile ([\d.]+); person missed ([\d.]+)%, "
+                  r"false positive ([\d.]+)%", text)
+    return [float(v) for v in m.groups()] if m else [None] * 4
+o, b = figures(ours), figures(base)
+f = lambda v, p="%.3f": "-" if v is None else p % v
+ratio = "-" if not (e_img and e_true) else "%.2f" % (float(e_img) / float(e_true))
+body = body.replace("makehuman:", "MH ").replace("procedural", "proc.")
+print(f"| {motion} | {rig} | `{scene}` | {body} | {f(o[0])} | {f(o[1])} | {f(o[2], '%.1f%%')} | "
+      f"{f(o[3], '%.1f%%')} | {f(b[0])} | {f(b[1])} | {e_img or '-'} | {e_true or '-'} | {ratio} | "
+      f"{fps or '-'} |")
+EOF
+  tail -1 "$rows"
+done
+
+doc="$root/docs/benchmarks-silhouettes.md"
+{
+  echo "# Silhouettes from colour video"
+  echo
+  echo "Written by \`scripts/bench_silhouettes.sh\` on $(date -u +%F) ($(uname -m)), $frames frames per case at 60 fps."
+  echo "Each case is a synthetic capture whose true masks the generator rendered. \`room\` scenes:"
+  echo "a textured room seen through its own geometry, a lamp's soft shadow of the subject on the floor"
+  echo "and the walls, white balance per camera, exposure drift (±6%) and sensor noise (σ 3 grey levels);"
+  echo "\`skin\` runs from light (0) to dark (1), \`clothes=wall\` is a shirt of the wall's colour at 72% of"
+  echo "its brightness (what a colour-only shadow test takes for shadow). \`plain\` is the older look."
+  echo
+  echo "Masks: \`silhouette.extract\` on background.png, scored by \`voxcap masks\`; \`colour only\` is"
+  echo "the same with \`shadow_texture: false\`, in the same run. Errors: Eq. (7), mm, from"
+  echo "\`pipelines/track_from_images.yaml\` (extracted masks) and \`pipelines/track.yaml\` (true"
+  echo "masks); \`fps\`: the extracted-mask run end to end on one core, 656x490 frames."
+  echo
+  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  cat "$rows"
+} >"$doc"
+cat "$doc"
