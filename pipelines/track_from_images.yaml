@@ -2,7 +2,10 @@
 # (silhouette.extract: background.png or a median of frames), then as track.yaml: labelled
 # shape-from-silhouette, voxel classes, initialisation (paper Sec. 3), hierarchical tracking (Sec. 4),
 # the joints moved to a motion-capture skeleton's joint centres.
+# The other cameras decide the shadows that no texture confirms (docs/method.md, "silhouettes from
+# colour frames": IoU 0.69 -> 0.80 over the seven cases of scripts/bench_silhouettes.sh).
 - type: silhouette.extract
+  consistency: true
 - type: carve.sfs
   voxel_size: 0.02
 - type: voxels.classify

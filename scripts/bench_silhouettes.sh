@@ -4,7 +4,8 @@
 # the walls, white balance per camera, exposure drift, sensor noise), subjects of light to dark skin
 # in dark, wall-coloured or bright clothes. Per case: the extracted masks against the true ones
 # (IoU mean and 10th percentile, the fraction of the person missed, the false-positive fraction),
-# the same with the shadow model's colour tests alone (the baseline, in the same run), and the
+# the same from one view (no consistency) and with the shadow model's colour tests alone (the
+# baselines, in the same run), and the
 # tracking error from the extracted masks (pipelines/track_from_images.yaml, one core, with its
 # speed) against the error from the true masks (pipelines/track.yaml). Writes
 # docs/benchmarks-silhouettes.md.
@@ -54,7 +55,8 @@ for c in "${cases[@]}"; do
     "$voxcap" masks --truth "$ds" --estimate "$work/sil/dumps/silhouette.extract"
   }
   ours="$(score)"
-  base="$(score --silhouette.extract.shadow_texture=false)"
+  one="$(score --silhouette.extract.consistency=false)"
+  base="$(score --silhouette.extract.consistency=false --silhouette.extract.shadow_texture=false)"
   one_core "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$ds" --out "$work/img$i" \
     >"$work/img$i.log" 2>&1 || true
   "$voxcap" run "$root/pipelines/track.yaml" --dataset "$ds" --out "$work/true$i" --quiet >/dev/null 2>&1 || true
@@ -63,20 +65,21 @@ for c in "${cases[@]}"; do
   e_img="$(err "$work/img$i")"
   e_true="$(err "$work/true$i")"
   fps="$(sed -n 's/.* at \([0-9.]*\) fps end to end.*/\1/p' "$work/img$i.log" | tail -1)"
-  python3 - "$ours" "$base" "${e_img:-}" "${e_true:-}" "${fps:-}" "$(basename "$motion")" "$rig" \
+  python3 - "$ours" "$one" "$base" "${e_img:-}" "${e_true:-}" "${fps:-}" "$(basename "$motion")" "$rig" \
     "$scene" "$b" >>"$rows" <<'EOF'
 import re, sys
-ours, base, e_img, e_true, fps, motion, rig, scene, body = sys.argv[1:]
+ours, one, base, e_img, e_true, fps, motion, rig, scene, body = sys.argv[1:]
 def figures(text):
     m = re.search(r"IoU mean ([\d.]+), 10th percentile ([\d.]+); person missed ([\d.]+)%, "
                   r"false positive ([\d.]+)%", text)
     return [float(v) for v in m.groups()] if m else [None] * 4
-o, b = figures(ours), figures(base)
+o, v, b = figures(ours), figures(one), figures(base)
 f = lambda v, p="%.3f": "-" if v is None else p % v
 ratio = "-" if not (e_img and e_true) else "%.2f" % (float(e_img) / float(e_true))
 body = body.replace("makehuman:", "MH ").replace("procedural", "proc.")
 print(f"| {motion} | {rig} | `{scene}` | {body} | {f(o[0])} | {f(o[1])} | {f(o[2], '%.1f%%')} | "
-      f"{f(o[3], '%.1f%%')} | {f(b[0])} | {f(b[1])} | {e_img or '-'} | {e_true or '-'} | {ratio} | "
+      f"{f(o[3], '%.1f%%')} | {f(v[0])} | {f(v[1])} | {f(v[2], '%.1f%%')} | {f(v[3], '%.1f%%')} | "
+      f"{f(b[0])} | {f(b[1])} | {e_img or '-'} | {e_true or '-'} | {ratio} | "
       f"{fps or '-'} |")
 EOF
   tail -1 "$rows"
@@ -93,13 +96,15 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo "\`skin\` runs from light (0) to dark (1), \`clothes=wall\` is a shirt of the wall's colour at 72% of"
   echo "its brightness (what a colour-only shadow test takes for shadow). \`plain\` is the older look."
   echo
-  echo "Masks: \`silhouette.extract\` on background.png, scored by \`voxcap masks\`; \`colour only\` is"
-  echo "the same with \`shadow_texture: false\`, in the same run. Errors: Eq. (7), mm, from"
+  echo "Masks: \`silhouette.extract\` on background.png as the pipelines run it (texture test, and the"
+  echo "other cameras deciding the shadows no texture confirms), scored by \`voxcap masks\`; \`one view\`:"
+  echo "the same with \`consistency: false\`; \`colour only\`: also \`shadow_texture: false\`; all in the"
+  echo "same run. Errors: Eq. (7), mm, from"
   echo "\`pipelines/track_from_images.yaml\` (extracted masks) and \`pipelines/track.yaml\` (true"
   echo "masks); \`fps\`: the extracted-mask run end to end on one core, 656x490 frames."
   echo
-  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   cat "$rows"
 } >"$doc"
 cat "$doc"

@@ -67,6 +67,34 @@ IoUFigures extractAndCompare(const std::string& images_dir, const std::string& t
   return fig;
 }
 
+// The stage's masks (with `options`) scored against the dataset's own true masks, over frames
+// [from, frames); a camera the stage leaves out counts as a missing mask.
+MaskScoreSummary scoreExtraction(const std::string& dir, int from, int frames,
+                                 const std::vector<std::pair<std::string, std::string>>& options) {
+  auto stage = builtinStages().create("silhouette.extract");
+  for (const auto& [k, v] : options) stage->options().set(k, v);
+  auto dataset = Dataset::open(dir);
+  StageContext ctx;
+  ctx.rig = dataset->rig();
+  ctx.dataset_dir = dir;
+  stage->initialize(ctx);
+  std::vector<MaskScoreRow> rows;
+  int left_out = 0;
+  for (int f = 0; f < frames; ++f) {
+    FrameContext frame(dataset->frame(f));
+    const Payload out = stage->process(frame.frames, frame);
+    const auto& set = std::get<SilhouetteSet>(out);
+    for (int c = 0; f >= from && c < static_cast<int>(set.masks.size()); ++c) {
+      std::string problem;
+      if (set.masks[c].empty())
+        ++left_out;
+      else
+        rows.push_back({f, "", scoreMask(set.masks[c], dataset->loadSilhouette(c, f, problem))});
+    }
+  }
+  return summariseMaskScores(rows, left_out);
+}
+
 }  // namespace
 
 TEST_CASE("the median of frames is the background wherever the subject stays under half the time",
@@ -174,30 +202,42 @@ TEST_CASE(
   INFO("shadowed room pixels in frame 6: " << shadowed);
   CHECK(shadowed > 2000);
 
-  std::vector<MaskScoreRow> rows;
-  {
-    auto stage = builtinStages().create("silhouette.extract");
-    StageContext ctx;
-    ctx.rig = dataset->rig();
-    ctx.dataset_dir = o.out;
-    stage->initialize(ctx);
-    for (int f = 0; f < o.frames; ++f) {
-      FrameContext frame(dataset->frame(f));
-      const Payload out = stage->process(frame.frames, frame);
-      const auto& set = std::get<SilhouetteSet>(out);
-      for (int c = 0; c < static_cast<int>(set.masks.size()); ++c) {
-        std::string problem;
-        rows.push_back({f, "", scoreMask(set.masks[c], dataset->loadSilhouette(c, f, problem))});
-      }
-    }
-  }
-  const MaskScoreSummary s = summariseMaskScores(rows, 0);
+  const MaskScoreSummary s = scoreExtraction(o.out, 0, o.frames, {});
   INFO("IoU mean " << s.iou_mean << ", 10th percentile " << s.iou_p10 << ", missed "
                    << s.missed_mean << ", false positive " << s.false_positive_mean);
   CHECK(s.iou_mean >= 0.97);
   CHECK(s.iou_p10 >= 0.94);
   WARN("silhouette.extract, dark subject in the room: IoU mean " << s.iou_mean << ", p10 "
                                                                  << s.iou_p10);
+  // With the other cameras deciding the doubted pixels, the floor shadow stays out.
+  const MaskScoreSummary views = scoreExtraction(o.out, 0, o.frames, {{"consistency", "true"}});
+  INFO("with consistency: IoU mean " << views.iou_mean << ", false positive "
+                                     << views.false_positive_mean);
+  CHECK(views.iou_mean >= 0.97);
+  CHECK(views.false_positive_mean < 0.02);
+}
+
+TEST_CASE("a background that follows drifting exposure keeps the room out of the masks",
+          "[silhouette][synth]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 60;
+  o.images = true;
+  o.scene = "room:skin=0.5,clothes=bright,shadow=0,drift=0.15";
+  o.out = dir.file("drift");
+  generateDataset(o);
+  // The second half's masks, with the background fixed and following the frames.
+  const MaskScoreSummary fixed = scoreExtraction(o.out, 30, 60, {{"background_rate", "0"}}),
+                         following = scoreExtraction(o.out, 30, 60, {{"background_rate", "0.25"}});
+  INFO("fixed background: IoU " << fixed.iou_mean << ", false positives "
+                                << fixed.false_positive_mean << ", cameras left out "
+                                << fixed.missing << "; following: IoU " << following.iou_mean
+                                << ", false positives " << following.false_positive_mean);
+  CHECK(following.missing == 0);
+  CHECK(following.false_positive_mean < 0.05);
+  CHECK(following.iou_mean > 0.9);
+  CHECK(fixed.iou_mean < following.iou_mean - 0.05);
 }
 
 TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large ones",
@@ -315,5 +355,14 @@ TEST_CASE("silhouette.extract leaves out a camera without a colour frame and nam
   stage->options().set("method", "static");
   stage->options().set("shadow_min_brightness", "0.95");
   CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("shadow_min_brightness"));
+  stage->options().set("shadow_min_brightness", "0.35");
+  stage->options().set("consistency_step", "0");
+  CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("consistency_step"));
+  stage->options().set("consistency_step", "0.03");
+  stage->options().set("consistency", "true");
+  StageContext no_volume = ctx;
+  no_volume.rig.volume.reset();
+  CHECK_THROWS_WITH(stage->initialize(no_volume), Catch::Contains("volume"));
+  stage->options().set("consistency", "false");
   CHECK_THROWS_WITH(stage->options().set("treshold", "3"), Catch::Contains("threshold"));
 }

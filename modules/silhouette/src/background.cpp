@@ -93,7 +93,7 @@ class WindowCorrelation {
 }  // namespace
 
 cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
-                           const ForegroundOptions& o, cv::Mat* shadows) {
+                           const ForegroundOptions& o, cv::Mat* shadows, cv::Mat* doubted) {
   if (image.type() != CV_8UC3 || background.type() != CV_8UC3 || image.size() != background.size())
     throw Error(
         "background subtraction: the frame and its background must be 8-bit colour images of one "
@@ -138,17 +138,20 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
                                                   o.shadow_window_px);
   cv::Mat fg(image.size(), CV_8UC1, cv::Scalar(0));
   if (shadows) shadows->create(image.size(), CV_8UC1), shadows->setTo(0);
+  if (doubted) doubted->create(image.size(), CV_8UC1), doubted->setTo(0);
   for (int y = 0; y < image.rows; ++y) {
     const uchar* k = kind.ptr<uchar>(y);
     uchar* out = fg.ptr<uchar>(y);
     for (int x = 0; x < image.cols; ++x) {
       if (k[x] == kBackground) continue;
-      bool shadow = k[x] == kShadowByColour;
+      bool shadow = k[x] == kShadowByColour, confirmed = false;
       if (shadow && texture) {
         double ncc = 0, contrast = 0;
         texture->at(x, y, ncc, contrast);
-        shadow = contrast < o.shadow_min_contrast || ncc >= o.shadow_min_ncc;
+        confirmed = contrast >= o.shadow_min_contrast && ncc >= o.shadow_min_ncc;
+        shadow = contrast < o.shadow_min_contrast || confirmed;
       }
+      if (shadow && !confirmed && doubted) doubted->at<uchar>(y, x) = 255;
       if (shadow) {
         if (shadows) shadows->at<uchar>(y, x) = 255;
       } else {

@@ -8,6 +8,7 @@
 #include "voxcap/core/error.h"
 #include "voxcap/core/parallel.h"
 #include "voxcap/io/dataset.h"
+#include "voxcap/silhouette/view_consistency.h"
 
 namespace fs = std::filesystem;
 
@@ -43,6 +44,17 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         "the background's grey standard deviation over the window below which it has no texture "
         "to compare (the colour tests decide there)",
         &shadow_contrast_, 5.0);
+  o.add("consistency",
+        "let the other cameras decide the shadows that no texture confirms: such a pixel is the "
+        "person where its ray meets a point every other camera sees as the person or doubts, one "
+        "of them for certain (needs the rig's volume)",
+        &consistency_, false);
+  o.add("consistency_step", "metres between the points tried along a doubted pixel's ray",
+        &consistency_step_, 0.03);
+  o.add("consistency_floor",
+        "metres above the floor below which no point is tried (a cast shadow lies on the floor, "
+        "by the feet the other views see)",
+        &consistency_floor_, 0.1);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
   o.add("max_components", "keep at most this many connected components (0: all)", &max_components_,
@@ -53,6 +65,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("max_hole_fraction", "fill holes under this fraction of the silhouette's area (0: none)",
         &max_hole_fraction_, 0.001);
   o.add("history", "frames of history of the mog2 / knn models", &history_, 300);
+  o.add("background_rate",
+        "static model: each frame's background pixels move the background this fraction of the "
+        "way to the frame, for light that drifts (0: fixed)",
+        &background_rate_, 0.0);
   cameras_.declareOptions(o);
 }
 
@@ -83,6 +99,9 @@ void SilhouetteExtractStage::checkOptions() const {
   if (!(max_hole_fraction_ >= 0 && max_hole_fraction_ <= 1))
     throw optionError("max_hole_fraction", "must be in [0, 1]");
   if (history_ < 1) throw optionError("history", "must be at least 1");
+  if (!(background_rate_ >= 0 && background_rate_ < 1))
+    throw optionError("background_rate", "must be in [0, 1)");
+  if (!(consistency_step_ > 0)) throw optionError("consistency_step", "must be positive");
   if (const auto p = cameras_.problem()) throw optionError(p->first, p->second);
 }
 
@@ -104,6 +123,7 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   e.cleanup.min_component_fraction = min_component_fraction_;
   e.cleanup.max_hole_fraction = max_hole_fraction_;
   e.history = history_;
+  e.background_rate = background_rate_;
   return e;
 }
 
@@ -144,6 +164,12 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
     extractors_.emplace_back(options, background);
   }
   cameras_.prepare(context.rig, "silhouette.extract");
+  rig_ = context.rig;
+  if (consistency_) {
+    if (!context.rig.volume || !context.rig.volume->valid())
+      throw optionError("consistency", "needs the rig's capture volume (rig.yaml: volume)");
+    volume_ = *context.rig.volume;
+  }
 }
 
 Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
@@ -153,10 +179,27 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
   out.masks.resize(frames.cameraCount());
   // Each camera on its own thread when the run has several: each reads its own frame slot and
   // writes its own mask.
-  parallelFor(frames.cameraCount(), [&](int c) {
-    const cv::Mat& img = frames.image(c);
-    if (!img.empty()) out.masks[c] = extractors_[c].extract(img);
-  });
+  if (consistency_) {
+    // Raw masks and doubts first; the cameras decide the doubts together, then each is cleaned.
+    std::vector<cv::Mat> doubts(frames.cameraCount());
+    parallelFor(frames.cameraCount(), [&](int c) {
+      const cv::Mat& img = frames.image(c);
+      if (!img.empty()) out.masks[c] = extractors_[c].extractRaw(img, &doubts[c]);
+    });
+    ViewConsistencyOptions o;
+    o.step = consistency_step_;
+    o.floor_clearance = consistency_floor_;
+    resolveDoubts(rig_, volume_, out.masks, doubts, o);
+    parallelFor(frames.cameraCount(), [&](int c) {
+      if (!out.masks[c].empty())
+        out.masks[c] = cleanMask(out.masks[c], extractors_[c].options().cleanup);
+    });
+  } else {
+    parallelFor(frames.cameraCount(), [&](int c) {
+      const cv::Mat& img = frames.image(c);
+      if (!img.empty()) out.masks[c] = extractors_[c].extract(img);
+    });
+  }
   for (int c = 0; c < frames.cameraCount(); ++c)
     if (frames.image(c).empty())
       spdlog::warn("silhouette.extract: frame {}: camera {}: {}", frames.frame(), names_[c],

@@ -57,6 +57,11 @@ SilhouetteExtractor::SilhouetteExtractor(SilhouetteExtractor&&) noexcept = defau
 SilhouetteExtractor& SilhouetteExtractor::operator=(SilhouetteExtractor&&) noexcept = default;
 
 cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
+  return cleanMask(extractRaw(frame, nullptr), options_.cleanup);
+}
+
+cv::Mat SilhouetteExtractor::extractRaw(const cv::Mat& frame, cv::Mat* doubted) {
+  if (doubted) doubted->release();
   const cv::Mat bgr = bgrOrThrow(frame);
   cv::Mat raw;
   if (adaptive_) {
@@ -67,9 +72,16 @@ cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
       throw Error("frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
                   " but its background is " + std::to_string(background_.cols) + "x" +
                   std::to_string(background_.rows));
-    raw = subtractBackground(bgr, background_, options_.foreground);
+    cv::Mat shadows;
+    raw = subtractBackground(bgr, background_, options_.foreground, &shadows, doubted);
+    if (options_.background_rate > 0) {
+      // Only where the frame shows the background: the person and shadows would be learnt.
+      if (background_f_.empty()) background_.convertTo(background_f_, CV_32FC3);
+      cv::accumulateWeighted(bgr, background_f_, options_.background_rate, (raw | shadows) == 0);
+      background_f_.convertTo(background_, CV_8UC3);
+    }
   }
-  return cleanMask(raw, options_.cleanup);
+  return raw;
 }
 
 }  // namespace voxcap

@@ -42,6 +42,11 @@ class SilhouetteExtractStage : public Stage {
   int open_px_ = 1, close_px_ = 1, max_components_ = 1;
   double min_component_fraction_ = 0.1, max_hole_fraction_ = 0.001;
   int history_ = 300;
+  double background_rate_ = 0.0;
+  bool consistency_ = false;
+  double consistency_step_ = 0.03, consistency_floor_ = 0.1;
+  Rig rig_;
+  Box3d volume_;
 
   std::vector<SilhouetteExtractor> extractors_;  // per camera
   std::vector<std::string> names_;

@@ -24,6 +24,10 @@ struct ExtractorOptions {
   ForegroundOptions foreground;  // static model
   CleanupOptions cleanup;
   int history = 300;  // MOG2 / KNN: frames of history
+  // Static model: each frame's background pixels (neither the person nor a shadow) move the
+  // background this fraction of the way to the frame, so that it follows slowly drifting light.
+  // 0: the background stays as given.
+  double background_rate = 0.0;
 };
 
 class SilhouetteExtractor {
@@ -38,10 +42,15 @@ class SilhouetteExtractor {
   // The cleaned silhouette (CV_8UC1 0/255) of a frame (8-bit BGR, grey or BGRA) of this camera.
   // MOG2 / KNN learn from every frame given, so frames must come in order.
   cv::Mat extract(const cv::Mat& frame);
+  // The same before the clean-up, and the pixels it doubts (background.h; the static model only,
+  // else left empty).
+  cv::Mat extractRaw(const cv::Mat& frame, cv::Mat* doubted);
+  const ExtractorOptions& options() const { return options_; }
 
  private:
   ExtractorOptions options_;
   cv::Mat background_;
+  cv::Mat background_f_;  // the drifting background, kept in floating point (background_rate)
   cv::Ptr<cv::BackgroundSubtractor> adaptive_;
   double learning_rate_ = -1.0;  // OpenCV's automatic rate until a background image is given
 };

@@ -1,0 +1,32 @@
+#pragma once
+// The cameras decide together what one camera doubts (issue 28, item 3). A pixel that the colour
+// tests call a shadow where the background has no texture to confirm it is doubted: a flat wall
+// dimmed by a shadow and a shirt of the wall's colour look alike there. The doubted pixel is the
+// person when its ray, inside the capture volume, meets a point that every other camera sees as
+// the person or doubts too, and at least one of them sees as the person for certain. A cast shadow
+// is doubted (or background) in every view, so it never becomes the person; a shirt seen against
+// the textured floor or a poster by another camera does.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "voxcap/core/camera.h"
+
+namespace voxcap {
+
+struct ViewConsistencyOptions {
+  double step = 0.03;  // metres between the points tried along a doubted pixel's ray
+  int stride = 2;      // doubted pixels decided on a grid this many pixels apart, blocks filled
+  // Points lower than this (metres) are not tried: a cast shadow lies on the floor, and a ray
+  // through it passes by the feet, which the other views see, just above it.
+  double floor_clearance = 0.0;
+};
+
+// `masks`: each camera's certain person pixels (CV_8UC1, non-zero; an empty Mat: a camera left
+// out), extended in place by the doubted pixels the others confirm; `doubts`: each camera's
+// doubted pixels (empty: none). Returns the doubted pixels turned into the person, over all
+// cameras.
+long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
+                   const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& options);
+
+}  // namespace voxcap

@@ -1,0 +1,86 @@
+#include "voxcap/silhouette/view_consistency.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "voxcap/core/parallel.h"
+
+namespace voxcap {
+namespace {
+
+// The ray's stretch inside the box, [t0, t1] (false when it misses it).
+bool clipToBox(const Ray& ray, const Box3d& box, double& t0, double& t1) {
+  t0 = 0.0;
+  t1 = 1e9;
+  for (int k = 0; k < 3; ++k) {
+    const double d = ray.direction[k], o = ray.origin[k];
+    if (std::abs(d) < 1e-12) {
+      if (o < box.min[k] || o > box.max[k]) return false;
+      continue;
+    }
+    double a = (box.min[k] - o) / d, b = (box.max[k] - o) / d;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1;
+}
+
+}  // namespace
+
+long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
+                   const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& o) {
+  const int n = static_cast<int>(rig.cameras.size());
+  // The others' views are read as they were before any camera's doubts were resolved.
+  const std::vector<cv::Mat> certain = [&] {
+    std::vector<cv::Mat> out(masks.size());
+    for (std::size_t c = 0; c < masks.size(); ++c) out[c] = masks[c].clone();
+    return out;
+  }();
+  // What camera k says of a world point: 2 the person, 1 doubted, 0 neither (or out of its view).
+  auto says = [&](int k, const Eigen::Vector3d& x) {
+    const auto p = rig.cameras[k].project(x);
+    if (!p || !rig.cameras[k].inImage(*p)) return 0;
+    const Eigen::Vector2i q = Camera::pixelOf(*p);
+    if (certain[k].at<uchar>(q.y(), q.x())) return 2;
+    if (!doubts[k].empty() && doubts[k].at<uchar>(q.y(), q.x())) return 1;
+    return 0;
+  };
+  std::vector<long> turned(n, 0);
+  parallelFor(n, [&](int c) {
+    if (masks[c].empty() || doubts[c].empty()) return;
+    const Camera& cam = rig.cameras[c];
+    const int s = std::max(1, o.stride);
+    for (int y = 0; y < doubts[c].rows; y += s)
+      for (int x = 0; x < doubts[c].cols; x += s) {
+        const cv::Rect block =
+            cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubts[c].cols, doubts[c].rows);
+        if (cv::countNonZero(doubts[c](block)) == 0) continue;
+        const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
+        double t0 = 0, t1 = 0;
+        if (!clipToBox(ray, volume, t0, t1)) continue;
+        bool person = false;
+        for (double t = t0; t <= t1 && !person; t += o.step) {
+          const Eigen::Vector3d point = ray.origin + t * ray.direction;
+          if (point.z() < o.floor_clearance) continue;
+          bool all = true, sure = false;
+          for (int k = 0; k < n && all; ++k) {
+            if (k == c || certain[k].empty()) continue;
+            const int v = says(k, point);
+            all = v > 0;
+            sure = sure || v == 2;
+          }
+          person = all && sure;
+        }
+        if (!person) continue;
+        cv::Mat target = masks[c](block);
+        target.setTo(255, doubts[c](block));
+        turned[c] += cv::countNonZero(doubts[c](block));
+      }
+  });
+  long total = 0;
+  for (long t : turned) total += t;
+  return total;
+}
+
+}  // namespace voxcap
