@@ -145,6 +145,29 @@ TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
 }
 
 TEST_CASE(
+    "voxcap masks scores a run's extracted masks against the dataset's and names a bad folder",
+    "[cli]") {
+  test::TempDir dir;
+  REQUIRE(
+      run("synth --motion builtin:walk --frames 3 --images --out " + dir.file("ds") + " --quiet")
+          .code == 0);
+  REQUIRE(run("run " + test::sourceDir() + "/pipelines/silhouettes_from_images.yaml " +
+              "--dataset " + dir.file("ds") + " --out " + dir.file("out") + " --quiet")
+              .code == 0);
+  const Result r = run("masks --truth " + dir.file("ds") + " --estimate " +
+                       dir.file("out/dumps/silhouette.extract") + " --out " + dir.file("s.csv"));
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("12 masks (0 missing): IoU mean 0.9"));
+  std::ifstream csv(dir.file("s.csv"));
+  std::string header;
+  std::getline(csv, header);
+  CHECK(header == "frame,camera,iou,missed,false_positive");
+  const Result bad = run("masks --truth " + dir.file("ds") + " --estimate " + dir.file("nowhere"));
+  CHECK(bad.code != 0);
+  CHECK_THAT(bad.output, Catch::Contains("nowhere: not a folder of extracted masks"));
+}
+
+TEST_CASE(
     "voxcap run on a fixture dataset writes run.json and refuses a bad override or thread count",
     "[cli]") {
   test::TempDir dir;
