@@ -178,28 +178,24 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
   out.frame = frames.frame();
   out.masks.resize(frames.cameraCount());
   // Each camera on its own thread when the run has several: each reads its own frame slot and
-  // writes its own mask.
+  // writes its own mask. With consistency the cameras decide the doubts together before each mask
+  // is cleaned.
+  std::vector<cv::Mat> doubts(frames.cameraCount());
+  parallelFor(frames.cameraCount(), [&](int c) {
+    const cv::Mat& img = frames.image(c);
+    if (!img.empty())
+      out.masks[c] = extractors_[c].extractRaw(img, consistency_ ? &doubts[c] : nullptr);
+  });
   if (consistency_) {
-    // Raw masks and doubts first; the cameras decide the doubts together, then each is cleaned.
-    std::vector<cv::Mat> doubts(frames.cameraCount());
-    parallelFor(frames.cameraCount(), [&](int c) {
-      const cv::Mat& img = frames.image(c);
-      if (!img.empty()) out.masks[c] = extractors_[c].extractRaw(img, &doubts[c]);
-    });
     ViewConsistencyOptions o;
     o.step = consistency_step_;
     o.floor_clearance = consistency_floor_;
     resolveDoubts(rig_, volume_, out.masks, doubts, o);
-    parallelFor(frames.cameraCount(), [&](int c) {
-      if (!out.masks[c].empty())
-        out.masks[c] = cleanMask(out.masks[c], extractors_[c].options().cleanup);
-    });
-  } else {
-    parallelFor(frames.cameraCount(), [&](int c) {
-      const cv::Mat& img = frames.image(c);
-      if (!img.empty()) out.masks[c] = extractors_[c].extract(img);
-    });
   }
+  parallelFor(frames.cameraCount(), [&](int c) {
+    if (!out.masks[c].empty())
+      out.masks[c] = cleanMask(out.masks[c], extractors_[c].options().cleanup);
+  });
   for (int c = 0; c < frames.cameraCount(); ++c)
     if (frames.image(c).empty())
       spdlog::warn("silhouette.extract: frame {}: camera {}: {}", frames.frame(), names_[c],

@@ -26,11 +26,7 @@ MaskScore scoreMask(const cv::Mat& estimate, const cv::Mat& truth) {
   return s;
 }
 
-double maskIoU(const cv::Mat& a, const cv::Mat& b) {
-  const cv::Mat ea = a > 0, eb = b > 0;
-  const double either = cv::countNonZero(ea | eb);
-  return either > 0 ? cv::countNonZero(ea & eb) / either : 1.0;
-}
+double maskIoU(const cv::Mat& a, const cv::Mat& b) { return scoreMask(a > 0, b > 0).iou; }
 
 MaskScoreSummary summariseMaskScores(const std::vector<MaskScoreRow>& rows, int missing) {
   MaskScoreSummary out;

@@ -18,7 +18,8 @@ struct MaskScore {
 // An extracted mask against the true one (both CV_8UC1, non-zero person, one size; throws
 // voxcap::Error otherwise).
 MaskScore scoreMask(const cv::Mat& estimate, const cv::Mat& truth);
-// Intersection over union of two masks of one size (>0 set, any type); 1 when both are empty.
+// Intersection over union of two single-channel masks of one size (>0 set, any depth); 1 when both
+// are empty.
 double maskIoU(const cv::Mat& a, const cv::Mat& b);
 
 struct MaskScoreRow {
