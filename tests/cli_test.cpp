@@ -7,6 +7,7 @@
 
 #include "scene.h"
 #include "voxcap/io/joints_csv.h"
+#include "voxcap/io/rig_io.h"
 
 using namespace voxcap;
 
@@ -331,4 +332,46 @@ TEST_CASE("voxcap calibrate on a rendered session writes a rig that its check pa
   CHECK_THAT(
       run("calibrate --images " + d + "/session --pattern 9by6 --out " + d + "/r.yaml").output,
       Catch::Contains("expected COLSxROWS"));
+}
+
+TEST_CASE("voxcap rig export then import gives back the rig; bad arguments are named",
+          "[cli][rig_formats]") {
+  test::TempDir dir;
+  const std::string d = dir.path();
+  const std::string preset = test::sourceDir() + "/calib/rigs/he4.yaml";
+  const Result exported = run("rig export --to pose2sim " + preset + " --out " + d + "/Calib.toml");
+  INFO(exported.output);
+  REQUIRE(exported.code == 0);
+  CHECK_THAT(exported.output, Catch::Contains("4 cameras as pose2sim"));
+  const Result imported = run("rig import --from pose2sim " + d +
+                              "/Calib.toml --fps 50 --volume "
+                              "\"-1.5 -1.5 0 1.5 1.5 2.2\" --out " +
+                              d + "/rig.yaml");
+  INFO(imported.output);
+  REQUIRE(imported.code == 0);
+  const Rig a = readRig(preset), b = readRig(d + "/rig.yaml");
+  CHECK(b.fps == 50);
+  REQUIRE(b.volume);
+  CHECK(b.volume->max.z() == 2.2);
+  REQUIRE(b.cameras.size() == a.cameras.size());
+  for (size_t c = 0; c < a.cameras.size(); ++c)
+    for (const Eigen::Vector3d x : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-1, 1, 0.1)})
+      CHECK((*a.cameras[c].project(x) - *b.cameras[c].project(x)).norm() <= 1e-6);
+
+  CHECK_THAT(run("rig import --from pose2sim " + d +
+                 "/Calib.toml --fps 50 --volume \"1 2 3\" "
+                 "--out " +
+                 d + "/r.yaml")
+                 .output,
+             Catch::Contains("expected six numbers"));
+  CHECK_THAT(
+      run("rig import --from easy " + d + "/Calib.toml --fps 50 --out " + d + "/r.yaml").output,
+      Catch::Contains("unknown calibration format 'easy'"));
+  // A volume behind the cameras is caught when the written rig is read back.
+  const Result behind = run("rig import --from pose2sim " + d +
+                            "/Calib.toml --fps 50 --volume "
+                            "\"20 20 0 21 21 1\" --out " +
+                            d + "/r.yaml");
+  CHECK(behind.code == 1);
+  CHECK_THAT(behind.output, Catch::Contains("the capture volume is behind it"));
 }

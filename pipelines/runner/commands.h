@@ -75,6 +75,13 @@ struct ImportArgs {
 int importVideoCommand(const ImportArgs& args);
 int importHumanEvaCommand(const ImportArgs& args);
 
+struct RigArgs {
+  std::string format, in, out, volume;
+  double fps = 0;  // import: the format carries none
+};
+int rigImportCommand(const RigArgs& args);
+int rigExportCommand(const RigArgs& args);
+
 struct CalibrateArgs {
   std::string images, out, rig, intrinsics, pattern = "9x6", board = "chessboard",
                                             dictionary = "DICT_5X5_100";

@@ -175,6 +175,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   common(import_he);
 
+  RigArgs rig_args;
+  CLI::App* rig = app.add_subcommand(
+      "rig", "convert calibrations: other tools' files to rig.yaml (import) and back (export)");
+  rig->require_subcommand(1);
+  CLI::App* rig_import = rig->add_subcommand("import", "another tool's calibration to rig.yaml");
+  rig_import->add_option("--from", rig_args.format, "format of the file: pose2sim")->required();
+  rig_import->add_option("file", rig_args.in, "the calibration file")->required();
+  rig_import->add_option("--out", rig_args.out, "rig.yaml to write")->required();
+  rig_import->add_option("--fps", rig_args.fps, "the recordings' frame rate")->required();
+  rig_import->add_option("--volume", rig_args.volume,
+                         "capture volume to carve, \"xmin ymin zmin xmax ymax zmax\" (metres; "
+                         "default: what every camera sees)");
+  CLI::App* rig_export = rig->add_subcommand("export", "rig.yaml to another tool's calibration");
+  rig_export->add_option("--to", rig_args.format, "format to write: pose2sim")->required();
+  rig_export->add_option("rig", rig_args.in, "rig.yaml to convert")->required();
+  rig_export->add_option("--out", rig_args.out, "file to write")->required();
+
   CalibrateArgs cal_args;
   auto board = [&](CLI::App* c) {
     c->add_option("--board", cal_args.board, "chessboard or charuco")->capture_default_str();
@@ -249,6 +266,8 @@ int main(int argc, char** argv) {
     if (*cal_board) return calibrateBoardCommand(cal_args);
     if (*calibrate) return calibrateCommand(cal_args);
     if (*import_he) return importHumanEvaCommand(import_args);
+    if (*rig_import) return rigImportCommand(rig_args);
+    if (*rig_export) return rigExportCommand(rig_args);
   } catch (const voxcap::Error& e) {
     std::fprintf(stderr, "voxcap: error: %s\n", e.what());
     return 1;

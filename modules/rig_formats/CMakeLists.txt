@@ -1,0 +1,6 @@
+# Calibration files of neighbouring tools read into a Rig and written from one (`voxcap rig
+# import/export`).
+voxcap_add_module(rig_formats
+  SOURCES src/toml_subset.cpp src/pose2sim_calib.cpp src/rig_formats.cpp
+  DEPS voxcap::core
+  PRIVATE_DEPS voxcap::io)

@@ -1,0 +1,38 @@
+#include "voxcap/rig_formats/rig_formats.h"
+
+#include "voxcap/core/error.h"
+#include "voxcap/rig_formats/pose2sim_calib.h"
+
+namespace voxcap {
+namespace {
+
+std::string validNames() {
+  std::string s;
+  for (const std::string& n : rigFormatNames()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+void checkKnown(const std::string& format) {
+  for (const std::string& n : rigFormatNames())
+    if (n == format) return;
+  throw Error("unknown calibration format '" + format + "' (valid: " + validNames() + ")");
+}
+
+}  // namespace
+
+const std::vector<std::string>& rigFormatNames() {
+  static const std::vector<std::string> names = {"pose2sim"};
+  return names;
+}
+
+Rig importRig(const std::string& format, const std::string& path) {
+  checkKnown(format);
+  return readPose2SimCalib(path);
+}
+
+void exportRig(const std::string& format, const Rig& rig, const std::string& path) {
+  checkKnown(format);
+  writePose2SimCalib(path, rig);
+}
+
+}  // namespace voxcap
