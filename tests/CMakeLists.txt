@@ -68,6 +68,7 @@ voxcap_add_test(subject_model DEPS voxcap::tracking voxcap::motion voxcap::synth
 voxcap_add_test(track_sequence DEPS voxcap_builtin_stages voxcap::tracking voxcap::synth voxcap::eval voxcap_testing_carved spdlog::spdlog)
 voxcap_add_test(silhouette DEPS voxcap_builtin_stages voxcap::silhouette voxcap::synth opencv_imgcodecs)
 voxcap_add_test(view_consistency DEPS voxcap::silhouette opencv_imgproc)
+voxcap_add_test(background_estimate DEPS voxcap::silhouette voxcap::synth opencv_imgproc opencv_imgcodecs)
 voxcap_add_test(mask_score DEPS voxcap::silhouette voxcap::synth opencv_imgcodecs opencv_imgproc)
 voxcap_add_test(synth_scene DEPS voxcap::synth voxcap::silhouette opencv_imgproc)
 voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs opencv_videoio)

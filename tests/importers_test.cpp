@@ -274,3 +274,32 @@ TEST_CASE("a recording with a missing frame and a camera offset imports the rest
   CHECK_THROWS_WITH(importRecording(rec),
                     Catch::Contains("camera 'C7' is not in the rig (cameras: C1, C2, C3)"));
 }
+
+TEST_CASE("frames a codec block narrower than the rig says import with the rig's pixel coordinates",
+          "[importers]") {
+  // The Pose2Sim demo's case: the calibration gives the coded width (1088), two videos decode to
+  // the display width (1080). The frames keep the calibration's pixel coordinates.
+  test::TempDir dir;
+  RecordingImport rec;
+  rec.rig = test::ringRig(2);  // 656 x 490
+  for (const Camera& cam : rec.rig.cameras) {
+    const fs::path src = dir.file("rec_" + cam.name);
+    fs::create_directories(src);
+    const int width = cam.name == rec.rig.cameras[0].name ? 648 : 656;
+    for (int f = 0; f < 3; ++f)
+      cv::imwrite((src / ("f" + std::to_string(f) + ".png")).string(),
+                  cv::Mat(490, width, CV_8UC3, cv::Scalar(40, 80, 120)));
+    rec.recordings.push_back({cam.name, src.string(), 0, ""});
+  }
+  rec.silhouettes = false;
+  rec.out = dir.file("ds");
+  CHECK(importRecording(rec).frames == 3);
+  const Rig written = readRig(dir.file("ds/rig.yaml"));
+  CHECK(written.cameras[0].width == 648);
+  CHECK(written.cameras[1].width == 656);
+  CHECK(written.cameras[0].K == rec.rig.cameras[0].K);
+  // More than a block apart is a different camera or a scaled video: refused.
+  rec.rig.cameras[0].width = 700;
+  CHECK_THROWS_WITH(importRecording(rec),
+                    Catch::Contains("frames are 648x490 but the rig says 700x490"));
+}

@@ -320,11 +320,14 @@ TEST_CASE("without background.png, the median of frames spread over the sequence
   generateDataset(o);
   for (const char* cam : {"C1", "C2", "C3"})
     fs::remove(dir.file(std::string("ds/") + cam + "/background.png"));
-  const IoUFigures fig =
-      extractAndCompare(dir.file("ds"), dir.file("ds"), 150, {{"median_stride", "6"}});
+  const IoUFigures fig = extractAndCompare(dir.file("ds"), dir.file("ds"), 150,
+                                           {{"background", "median"}, {"median_stride", "6"}});
   CHECK(fig.mean > 0.95);
   WARN("silhouette.extract, median background of 25 frames: mean IoU " << fig.mean << ", worst "
                                                                        << fig.min);
+  // The estimate from the capture (what auto takes with the rig's volume) serves as well here.
+  const IoUFigures estimated = extractAndCompare(dir.file("ds"), dir.file("ds"), 150, {});
+  CHECK(estimated.mean > 0.95);
   CHECK_THROWS_WITH(extractAndCompare(dir.file("ds"), dir.file("ds"), 1, {{"background", "file"}}),
                     Catch::Contains("background.png: not found"));
 }
@@ -364,5 +367,15 @@ TEST_CASE("silhouette.extract leaves out a camera without a colour frame and nam
   no_volume.rig.volume.reset();
   CHECK_THROWS_WITH(stage->initialize(no_volume), Catch::Contains("volume"));
   stage->options().set("consistency", "false");
+  stage->options().set("background", "estimate");
+  CHECK_THROWS_WITH(stage->initialize(no_volume),
+                    Catch::Contains("estimate needs the rig's capture volume"));
+  stage->options().set("background", "guess");
+  CHECK_THROWS_WITH(stage->initialize(ctx),
+                    Catch::Contains("must be auto, file, estimate or median, not 'guess'"));
+  stage->options().set("background", "auto");
+  stage->options().set("estimate_cell", "-1");
+  CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("estimate_cell"));
+  stage->options().set("estimate_cell", "0.04");
   CHECK_THROWS_WITH(stage->options().set("treshold", "3"), Catch::Contains("threshold"));
 }

@@ -19,6 +19,11 @@ namespace fs = std::filesystem;
 namespace voxcap {
 namespace {
 
+// Video codecs code frames in blocks of 16 pixels and crop the decoded frame to its display size;
+// a calibration made on the coded size then reads a frame up to a block wider or taller than the
+// video. Pixel coordinates from the top-left corner are the same in both.
+constexpr int kCodecBlockPx = 16;
+
 // The median of `count` frames `stride` apart among the `available` from `first` on
 // (medianFrameIndices, as silhouette.extract picks them).
 cv::Mat medianOf(FrameSource& source, int first, int available, int count, int stride) {
@@ -62,12 +67,25 @@ ImportSummary importRecording(const RecordingImport& imp,
     }
     sources.push_back(FrameSource::open(r.source, r.offset));
     const cv::Size size = sources.back()->frameSize();
-    const Camera& cam = imp.rig.cameras[c];
-    if (size.width != cam.width || size.height != cam.height)
+    Camera cam = imp.rig.cameras[c];
+    const int short_x = cam.width - size.width, short_y = cam.height - size.height;
+    const bool cropped = short_x >= 0 && short_y >= 0 && short_x < kCodecBlockPx &&
+                         short_y < kCodecBlockPx && (short_x > 0 || short_y > 0);
+    if (cropped) {
+      spdlog::warn(
+          "import: {}: frames are {}x{}, the rig says {}x{} for camera {}: taken as the coded "
+          "frame cropped at its right and bottom (same pixel coordinates; the rig written says "
+          "{}x{})",
+          r.source, size.width, size.height, cam.width, cam.height, cam.name, size.width,
+          size.height);
+      cam.width = size.width;
+      cam.height = size.height;
+    } else if (size.width != cam.width || size.height != cam.height) {
       throw fileError(r.source, "frames are " + std::to_string(size.width) + "x" +
                                     std::to_string(size.height) + " but the rig says " +
                                     std::to_string(cam.width) + "x" + std::to_string(cam.height) +
                                     " for camera " + cam.name);
+    }
     rig.cameras.push_back(cam);
   }
   int end = imp.end_frame;

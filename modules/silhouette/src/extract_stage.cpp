@@ -2,12 +2,14 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
 #include "voxcap/core/error.h"
 #include "voxcap/core/parallel.h"
 #include "voxcap/io/dataset.h"
+#include "voxcap/silhouette/background_estimate.h"
 #include "voxcap/silhouette/view_consistency.h"
 
 namespace fs = std::filesystem;
@@ -18,12 +20,16 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("method", "background model: static (background image), mog2 or knn (OpenCV, adaptive)",
         &method_, "static");
   o.add("background",
-        "where the background comes from: auto (background.png, else a median of frames), file "
-        "(background.png "
-        "only) or median",
+        "where the background comes from: auto (background.png, else estimate when the rig has a "
+        "volume, else median), file (background.png only), estimate (from the frames the "
+        "cameras' hull leaves uncovered) or median (of frames)",
         &background_, "auto");
   o.add("median_frames", "frames in a median background", &median_frames_, 25);
   o.add("median_stride", "frames between two frames of a median background", &median_stride_, 10);
+  o.add("estimate_frames", "estimate: frames spread over the sequence to build it from",
+        &estimate_frames_, 25);
+  o.add("estimate_cell", "estimate: metres, the cells of the coarse hull that covers the subject",
+        &estimate_cell_, 0.04);
   o.add("threshold", "colour distance (0..441) above which a pixel is foreground (static)",
         &threshold_, 30.0);
   o.add("shadows", "suppress cast shadows (chromaticity test)", &shadows_, true);
@@ -78,8 +84,12 @@ void SilhouetteExtractStage::checkOptions() const {
   } catch (const Error& e) {
     throw optionError("method", e.what());
   }
-  if (background_ != "auto" && background_ != "file" && background_ != "median")
-    throw optionError("background", "must be auto, file or median, not '" + background_ + "'");
+  if (background_ != "auto" && background_ != "file" && background_ != "median" &&
+      background_ != "estimate")
+    throw optionError("background",
+                      "must be auto, file, estimate or median, not '" + background_ + "'");
+  if (estimate_frames_ < 1) throw optionError("estimate_frames", "must be at least 1");
+  if (!(estimate_cell_ > 0)) throw optionError("estimate_cell", "must be positive");
   if (median_frames_ < 1) throw optionError("median_frames", "must be at least 1");
   if (median_stride_ < 1) throw optionError("median_stride", "must be at least 1");
   if (!(threshold_ > 0 && threshold_ < 442)) throw optionError("threshold", "must be in (0, 442)");
@@ -127,41 +137,95 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   return e;
 }
 
-void SilhouetteExtractStage::prepare(const StageContext& context) {
+void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
+                                                std::vector<cv::Mat>& backgrounds) {
   const std::shared_ptr<Dataset> dataset = Dataset::open(context.dataset_dir);
+  const int n = static_cast<int>(context.rig.cameras.size());
+  const bool is_static = parseExtractMethod(method_) == ExtractMethod::Static;
+  const bool has_volume = context.rig.volume && context.rig.volume->valid();
+  backgrounds.assign(n, cv::Mat());
+  undecided_.assign(n, cv::Mat());
+  std::vector<int> missing;
+  for (int c = 0; c < n; ++c) {
+    if (background_ == "auto" || background_ == "file") backgrounds[c] = dataset->background(c);
+    if (backgrounds[c].empty()) missing.push_back(c);
+  }
+  if (missing.empty()) return;
+  const std::string& first = context.rig.cameras[missing[0]].name;
+  if (background_ == "file")
+    throw fileError((fs::path(context.dataset_dir) / first / "background.png").string(),
+                    "not found (silhouette.extract has background: file; use auto, estimate or "
+                    "median to build one from the frames)");
+  if (!is_static && background_ == "auto") return;  // MOG2 / KNN learn it from the frames
+  auto noFrames = [&](int c) {
+    return Error("silhouette.extract: camera " + context.rig.cameras[c].name +
+                 " has no background.png and no colour frames in " +
+                 (fs::path(context.dataset_dir) / context.rig.cameras[c].name / "image").string() +
+                 " to build one from");
+  };
+  if (background_ == "estimate" && !has_volume)
+    throw optionError("background", "estimate needs the rig's capture volume (rig.yaml: volume)");
+  if (background_ == "estimate" || (background_ == "auto" && has_volume)) {
+    // Every camera's frames at the same instants, spread over the whole sequence.
+    const int frames = dataset->frameCount();
+    const int count = std::min(estimate_frames_, frames);
+    std::vector<std::vector<cv::Mat>> samples(n, std::vector<cv::Mat>(count));
+    for (int k = 0; k < count; ++k) {
+      const int f = count > 1 ? static_cast<int>(std::lround(k * (frames - 1.0) / (count - 1))) : 0;
+      for (int c = 0; c < n; ++c) {
+        std::string problem;
+        samples[c][k] = dataset->loadImage(c, f, problem);
+      }
+    }
+    for (int c : missing) {
+      bool any = false;
+      for (const cv::Mat& m : samples[c]) any = any || !m.empty();
+      if (!any) throw noFrames(c);
+    }
+    // Cameras with a plate keep it, and their frames still help the others' covers.
+    const std::vector<EstimatedBackground> estimated = estimateBackgrounds(
+        context.rig, *context.rig.volume, samples, extractorOptions(), estimate_cell_);
+    for (int c : missing) {
+      backgrounds[c] = estimated[c].image;
+      undecided_[c] = estimated[c].undecided;
+      spdlog::info(
+          "silhouette.extract: camera {}: background estimated from {} frames; {:.1f}% of pixels "
+          "undecided (no frame shows them uncovered: {})",
+          context.rig.cameras[c].name, count, 100.0 * estimated[c].undecided_fraction,
+          consistency_ ? "the other cameras decide them" : "counted as the subject's");
+    }
+    return;
+  }
+  for (int c : missing) {
+    std::vector<cv::Mat> frames;
+    for (int f : medianFrameIndices(dataset->frameCount(), median_frames_, median_stride_)) {
+      std::string problem;
+      cv::Mat img = dataset->loadImage(c, f, problem);
+      if (!img.empty()) frames.push_back(img);
+    }
+    if (frames.empty()) throw noFrames(c);
+    backgrounds[c] = medianBackground(frames);
+    spdlog::info("silhouette.extract: camera {}: background is the median of {} frames",
+                 context.rig.cameras[c].name, frames.size());
+  }
+}
+
+void SilhouetteExtractStage::prepare(const StageContext& context) {
   const ExtractorOptions options = extractorOptions();
+  std::vector<cv::Mat> backgrounds;
+  prepareBackgrounds(context, backgrounds);
   extractors_.clear();
   names_.clear();
   for (int c = 0; c < static_cast<int>(context.rig.cameras.size()); ++c) {
     const std::string& name = context.rig.cameras[c].name;
     names_.push_back(name);
-    cv::Mat background = background_ == "median" ? cv::Mat() : dataset->background(c);
-    if (background.empty() && background_ == "file")
-      throw fileError((fs::path(context.dataset_dir) / name / "background.png").string(),
-                      "not found (silhouette.extract has background: file; use auto or median to "
-                      "build one from the frames)");
-    if (background.empty() &&
-        (options.method == ExtractMethod::Static || background_ == "median")) {
-      std::vector<cv::Mat> frames;
-      for (int f : medianFrameIndices(dataset->frameCount(), median_frames_, median_stride_)) {
-        std::string problem;
-        cv::Mat img = dataset->loadImage(c, f, problem);
-        if (!img.empty()) frames.push_back(img);
-      }
-      if (frames.empty())
-        throw Error("silhouette.extract: camera " + name +
-                    " has no background.png and no colour frames in " +
-                    (fs::path(context.dataset_dir) / name / "image").string() +
-                    " to build one from");
-      background = medianBackground(frames);
-      spdlog::info("silhouette.extract: camera {}: background is the median of {} frames", name,
-                   frames.size());
-    }
-    if (!dumpDir().empty() && !background.empty()) {
+    if (!dumpDir().empty() && !backgrounds[c].empty()) {
       fs::create_directories(dumpDir());
-      cv::imwrite((fs::path(dumpDir()) / (name + "_background.png")).string(), background);
+      cv::imwrite((fs::path(dumpDir()) / (name + "_background.png")).string(), backgrounds[c]);
+      if (!undecided_[c].empty())
+        cv::imwrite((fs::path(dumpDir()) / (name + "_undecided.png")).string(), undecided_[c]);
     }
-    extractors_.emplace_back(options, background);
+    extractors_.emplace_back(options, backgrounds[c]);
   }
   cameras_.prepare(context.rig, "silhouette.extract");
   rig_ = context.rig;
@@ -183,14 +247,19 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
   std::vector<cv::Mat> doubts(frames.cameraCount());
   parallelFor(frames.cameraCount(), [&](int c) {
     const cv::Mat& img = frames.image(c);
-    if (!img.empty())
-      out.masks[c] = extractors_[c].extractRaw(img, consistency_ ? &doubts[c] : nullptr);
+    if (img.empty()) return;
+    out.masks[c] = extractors_[c].extractRaw(img, consistency_ ? &doubts[c] : nullptr);
+    // Where the background estimate is undecided, its colour is no evidence either way (it may
+    // be the subject's): the other views decide, or, without them, the pixel is the subject's.
+    if (undecided_[c].empty()) return;
+    out.masks[c].setTo(consistency_ ? 0 : 255, undecided_[c]);
+    if (consistency_ && !doubts[c].empty()) doubts[c].setTo(0, undecided_[c]);
   });
   if (consistency_) {
     ViewConsistencyOptions o;
     o.step = consistency_step_;
     o.floor_clearance = consistency_floor_;
-    resolveDoubts(rig_, volume_, out.masks, doubts, o);
+    resolveDoubts(rig_, volume_, out.masks, doubts, o, undecided_);
   }
   parallelFor(frames.cameraCount(), [&](int c) {
     if (!out.masks[c].empty())

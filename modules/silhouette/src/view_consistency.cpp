@@ -29,7 +29,8 @@ bool clipToBox(const Ray& ray, const Box3d& box, double& t0, double& t1) {
 }  // namespace
 
 long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
-                   const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& o) {
+                   const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& o,
+                   const std::vector<cv::Mat>& unknown) {
   const int n = static_cast<int>(rig.cameras.size());
   // The others' views are read as they were before any camera's doubts were resolved.
   const std::vector<cv::Mat> certain = [&] {
@@ -37,25 +38,36 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     for (std::size_t c = 0; c < masks.size(); ++c) out[c] = masks[c].clone();
     return out;
   }();
-  // What camera k says of a world point: 2 the person, 1 doubted, 0 neither (or out of its view).
+  auto has = [](const std::vector<cv::Mat>& m, int k, const Eigen::Vector2i& q) {
+    return k < static_cast<int>(m.size()) && !m[k].empty() && m[k].at<uchar>(q.y(), q.x());
+  };
+  // What camera k says of a world point: the person, doubted, no evidence, or neither (or out of
+  // its view).
+  enum Say { kNo, kDoubt, kUnknown, kPerson };
   auto says = [&](int k, const Eigen::Vector3d& x) {
     const auto p = rig.cameras[k].project(x);
-    if (!p || !rig.cameras[k].inImage(*p)) return 0;
+    if (!p || !rig.cameras[k].inImage(*p)) return kNo;
     const Eigen::Vector2i q = Camera::pixelOf(*p);
-    if (certain[k].at<uchar>(q.y(), q.x())) return 2;
-    if (!doubts[k].empty() && doubts[k].at<uchar>(q.y(), q.x())) return 1;
-    return 0;
+    if (certain[k].at<uchar>(q.y(), q.x())) return kPerson;
+    if (has(unknown, k, q)) return kUnknown;
+    if (has(doubts, k, q)) return kDoubt;
+    return kNo;
   };
   std::vector<long> turned(n, 0);
   parallelFor(n, [&](int c) {
-    if (masks[c].empty() || doubts[c].empty()) return;
+    if (masks[c].empty()) return;
+    // The pixels this camera doubts: its shadows without texture and its unknown pixels.
+    cv::Mat doubted;
+    if (!doubts[c].empty()) doubted = doubts[c].clone();
+    if (c < static_cast<int>(unknown.size()) && !unknown[c].empty())
+      doubted = doubted.empty() ? unknown[c].clone() : (doubted | unknown[c]);
+    if (doubted.empty()) return;
     const Camera& cam = rig.cameras[c];
     const int s = std::max(1, o.stride);
-    for (int y = 0; y < doubts[c].rows; y += s)
-      for (int x = 0; x < doubts[c].cols; x += s) {
-        const cv::Rect block =
-            cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubts[c].cols, doubts[c].rows);
-        if (cv::countNonZero(doubts[c](block)) == 0) continue;
+    for (int y = 0; y < doubted.rows; y += s)
+      for (int x = 0; x < doubted.cols; x += s) {
+        const cv::Rect block = cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubted.cols, doubted.rows);
+        if (cv::countNonZero(doubted(block)) == 0) continue;
         const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
         double t0 = 0, t1 = 0;
         if (!clipToBox(ray, volume, t0, t1)) continue;
@@ -63,19 +75,20 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
         for (double t = t0; t <= t1 && !person; t += o.step) {
           const Eigen::Vector3d point = ray.origin + t * ray.direction;
           if (point.z() < o.floor_clearance) continue;
-          bool all = true, sure = false;
+          bool all = true, sure = false, blind = true;
           for (int k = 0; k < n && all; ++k) {
             if (k == c || certain[k].empty()) continue;
-            const int v = says(k, point);
-            all = v > 0;
-            sure = sure || v == 2;
+            const Say v = says(k, point);
+            all = v != kNo;
+            sure = sure || v == kPerson;
+            blind = blind && v == kUnknown;
           }
-          person = all && sure;
+          person = all && (sure || blind);
         }
         if (!person) continue;
         cv::Mat target = masks[c](block);
-        target.setTo(255, doubts[c](block));
-        turned[c] += cv::countNonZero(doubts[c](block));
+        target.setTo(255, doubted(block));
+        turned[c] += cv::countNonZero(doubted(block));
       }
   });
   long total = 0;

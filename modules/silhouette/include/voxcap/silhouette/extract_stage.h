@@ -1,10 +1,11 @@
 #pragma once
 // Stage `silhouette.extract`: silhouettes from the dataset's colour frames (frame set -> silhouette
 // set), for recordings that come without masks. Background per camera: the dataset's
-// background.png, else the per-pixel median of frames spread over the sequence. A camera without a
+// background.png, else one estimated from the capture (background_estimate.h; needs the rig's
+// volume), else the per-pixel median of frames spread over the sequence. A camera without a
 // colour frame for a frame is left out of that frame (and said so); a dark camera is left out as
-// in `silhouette.load` (camera_gate.h). With `dump: true` the backgrounds used are written to the
-// dump folder.
+// in `silhouette.load` (camera_gate.h). With `dump: true` the backgrounds used (and an estimate's
+// undecided pixels) are written to the dump folder.
 
 #include <string>
 #include <vector>
@@ -28,11 +29,15 @@ class SilhouetteExtractStage : public Stage {
 
  private:
   ExtractorOptions extractorOptions() const;
+  // Every camera's background (and undecided pixels) as the `background` option says.
+  void prepareBackgrounds(const StageContext& context, std::vector<cv::Mat>& backgrounds);
 
   std::string method_ = "static";
   std::string background_ = "auto";
   int median_frames_ = 25;
   int median_stride_ = 10;
+  int estimate_frames_ = 25;
+  double estimate_cell_ = 0.04;
   double threshold_ = 30.0;
   bool shadows_ = true;
   double shadow_min_ = 0.35, shadow_max_ = 0.92, shadow_chroma_ = 0.035;
@@ -49,6 +54,7 @@ class SilhouetteExtractStage : public Stage {
   Box3d volume_;
 
   std::vector<SilhouetteExtractor> extractors_;  // per camera
+  std::vector<cv::Mat> undecided_;  // per camera: an estimate's undecided pixels, added to the mask
   std::vector<std::string> names_;
   CameraGate cameras_;  // min_cameras, dark_fraction
 };

@@ -6,6 +6,10 @@
 // the person or doubts too, and at least one of them sees as the person for certain. A cast shadow
 // is doubted (or background) in every view, so it never becomes the person; a shirt seen against
 // the textured floor or a poster by another camera does.
+// A camera may also have no evidence at a pixel (`unknown`: a background estimate that no frame
+// showed uncovered, background_estimate.h). Such a pixel is doubted in its own view; in the
+// others it neither confirms nor refutes, and a point that every other camera sees as unknown is
+// the person's: none can say otherwise, and calling it background would carve the subject away.
 
 #include <opencv2/core.hpp>
 #include <vector>
@@ -26,7 +30,9 @@ struct ViewConsistencyOptions {
 // out), extended in place by the doubted pixels the others confirm; `doubts`: each camera's
 // doubted pixels (empty: none). Returns the doubted pixels turned into the person, over all
 // cameras.
+// `unknown` (empty, or empty Mats: none): each camera's pixels without evidence, doubted too.
 long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
-                   const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& options);
+                   const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& options,
+                   const std::vector<cv::Mat>& unknown = {});
 
 }  // namespace voxcap
