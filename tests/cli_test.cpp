@@ -367,6 +367,17 @@ TEST_CASE("voxcap rig export then import gives back the rig; bad arguments are n
   CHECK_THAT(
       run("rig import --from easy " + d + "/Calib.toml --fps 50 --out " + d + "/r.yaml").output,
       Catch::Contains("unknown calibration format 'easy'"));
+  // EasyMocap's folder, which stores no image size: --image-size gives it.
+  REQUIRE(run("rig export --to easymocap " + preset + " --out " + d + "/em").code == 0);
+  const Result em = run("rig import --from easymocap " + d + "/em --fps 30 --image-size 656x490 " +
+                        "--out " + d + "/em.yaml");
+  INFO(em.output);
+  REQUIRE(em.code == 0);
+  CHECK(readRig(d + "/em.yaml").cameras[0].width == 656);
+  CHECK_THAT(run("rig import --from easymocap " + d + "/em --fps 30 --image-size 656 --out " + d +
+                 "/em2.yaml")
+                 .output,
+             Catch::Contains("expected WxH"));
   // A volume behind the cameras is caught when the written rig is read back.
   const Result behind = run("rig import --from pose2sim " + d +
                             "/Calib.toml --fps 50 --volume "

@@ -201,7 +201,121 @@ TEST_CASE("a bad Calib.toml is refused with the file, the line and the key named
                     Catch::Contains("rig.yaml:1") && Catch::Contains("not TOML"));
   CHECK_THROWS_WITH(importRig("pose2sim", "/no/such/Calib.toml"),
                     Catch::Contains("/no/such/Calib.toml") && Catch::Contains("not found"));
-  CHECK_THROWS_WITH(
-      importRig("colmap", "x"),
-      Catch::Contains("unknown calibration format 'colmap'") && Catch::Contains("valid: pose2sim"));
+  CHECK_THROWS_WITH(importRig("colmap", "x"),
+                    Catch::Contains("unknown calibration format 'colmap'") &&
+                        Catch::Contains("valid: pose2sim, easymocap, opencv"));
+}
+
+TEST_CASE(
+    "EasyMocap's intri.yml and extri.yml: written and read back, and read as EasyMocap "
+    "writes them",
+    "[rig_formats]") {
+  test::TempDir tmp;
+  const Rig rig = distortedRig();
+  exportRig("easymocap", rig, tmp.file("easymocap"));
+  CHECK(std::filesystem::exists(tmp.file("easymocap/intri.yml")));
+  const Rig back = importRig("easymocap", tmp.file("easymocap"));
+  REQUIRE(back.cameras.size() == rig.cameras.size());
+  double worst = 0;
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    CHECK(back.cameras[c].name == rig.cameras[c].name);
+    // No size in the format: the principal point's doubled.
+    CHECK(back.cameras[c].width == std::lround(2 * rig.cameras[c].K(0, 2) + 1));
+    for (const Eigen::Vector3d& x : samplePoints({0, 0, 0}, 200))
+      worst = std::max(worst, (*rig.cameras[c].project(x) - *back.cameras[c].project(x)).norm());
+  }
+  CHECK(worst <= 1e-6);
+
+  // The layout EasyMocap's FileStorage writes (camera names that look like numbers, 1x5 dist,
+  // R_ the Rodrigues vector beside Rot_), checked against cv::projectPoints with its numbers.
+  std::filesystem::create_directories(tmp.file("em"));
+  std::ofstream(tmp.file("em/intri.yml")) << "%YAML:1.0\n---\nnames:\n  - \"01\"\n"
+                                             "K_01: !!opencv-matrix\n  rows: 3\n  cols: 3\n"
+                                             "  dt: d\n  data: [ 1000., 0., 639.5, 0., 1001., "
+                                             "359.5, 0., 0., 1. ]\n"
+                                             "dist_01: !!opencv-matrix\n  rows: 1\n  cols: 5\n"
+                                             "  dt: d\n  data: [ -0.1, 0.02, 0.001, -0.002, 0. ]\n";
+  std::ofstream(tmp.file("em/extri.yml"))
+      << "%YAML:1.0\n---\nnames:\n  - \"01\"\n"
+         "R_01: !!opencv-matrix\n  rows: 3\n  cols: 1\n  dt: d\n  data: [ 1.9, 0.1, -0.2 ]\n"
+         "T_01: !!opencv-matrix\n  rows: 3\n  cols: 1\n  dt: d\n  data: [ 0.1, 1.2, 3.5 ]\n";
+  const Rig em = importRig("easymocap", tmp.file("em"));
+  REQUIRE(em.cameras.size() == 1);
+  CHECK(em.cameras[0].name == "01");
+  CHECK(em.cameras[0].width == 1280);
+  CHECK(em.cameras[0].height == 720);
+  double K[9] = {1000, 0, 639.5, 0, 1001, 359.5, 0, 0, 1}, dist[5] = {-0.1, 0.02, 0.001, -0.002, 0},
+         rvec[3] = {1.9, 0.1, -0.2}, tvec[3] = {0.1, 1.2, 3.5};
+  std::vector<cv::Point3d> pts;
+  for (const Eigen::Vector3d& x : samplePoints({0, 0, 0}, 50))
+    pts.emplace_back(x.x(), x.y(), x.z());
+  std::vector<cv::Point2d> expected;
+  cv::projectPoints(pts, cv::Mat(3, 1, CV_64F, rvec), cv::Mat(3, 1, CV_64F, tvec),
+                    cv::Mat(3, 3, CV_64F, K), cv::Mat(1, 5, CV_64F, dist), expected);
+  double gap = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const auto p = em.cameras[0].project({pts[i].x, pts[i].y, pts[i].z});
+    if (p) gap = std::max(gap, (*p - Eigen::Vector2d(expected[i].x, expected[i].y)).norm());
+  }
+  CHECK(gap <= 1e-6);
+
+  std::ofstream(tmp.file("em/extri.yml")) << "%YAML:1.0\n---\nnames:\n  - \"02\"\n";
+  CHECK_THROWS_WITH(importRig("easymocap", tmp.file("em")),
+                    Catch::Contains("extri.yml") && Catch::Contains("camera '01'"));
+  std::ofstream(tmp.file("em/extri.yml")) << "%YAML:1.0\n---\nnames:\n  - \"01\"\n";
+  CHECK_THROWS_WITH(importRig("easymocap", tmp.file("em")),
+                    Catch::Contains("extri.yml") && Catch::Contains("missing key 'R_01'"));
+  CHECK_THROWS_WITH(importRig("easymocap", tmp.file("none")),
+                    Catch::Contains("intri.yml") && Catch::Contains("not found"));
+}
+
+TEST_CASE(
+    "OpenCV FileStorage per camera: written and read back, the calibration sample's keys "
+    "read, bad files named",
+    "[rig_formats]") {
+  test::TempDir tmp;
+  const Rig rig = distortedRig();
+  exportRig("opencv", rig, tmp.file("cv"));
+  const Rig back = importRig("opencv", tmp.file("cv"));
+  CHECK(largestProjectionGap(rig, back, samplePoints({0, 0, 0}, 300)) <= 1e-6);
+
+  // What OpenCV's calibration sample writes for a camera, plus the board's rvec and tvec as the
+  // world: read without a conversion.
+  std::filesystem::create_directories(tmp.file("sample"));
+  std::ofstream(tmp.file("sample/left.yml"))
+      << "%YAML:1.0\n---\ncalibration_time: \"x\"\nimage_width: 640\nimage_height: 480\n"
+         "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+         "   data: [ 520., 0., 320.5, 0., 521., 240.5, 0., 0., 1. ]\n"
+         "distortion_coefficients: !!opencv-matrix\n   rows: 5\n   cols: 1\n   dt: d\n"
+         "   data: [ 0.05, -0.1, 0., 0., 0.01 ]\n"
+         "rvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ 0.3, -0.2, 0.1 ]\n"
+         "tvec: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ 0., 0.1, 2.5 ]\n";
+  const Rig sample = importRig("opencv", tmp.file("sample"));
+  REQUIRE(sample.cameras.size() == 1);
+  CHECK(sample.cameras[0].name == "left");
+  CHECK(sample.cameras[0].width == 640);
+  CHECK(sample.cameras[0].dist[4] == 0.01);
+  double K[9] = {520, 0, 320.5, 0, 521, 240.5, 0, 0, 1}, dist[5] = {0.05, -0.1, 0, 0, 0.01},
+         rvec[3] = {0.3, -0.2, 0.1}, tvec[3] = {0, 0.1, 2.5};
+  std::vector<cv::Point3d> pts = {{0.1, 0.2, 0.3}, {-0.4, 0.1, 0.0}, {0.3, -0.3, 0.5}};
+  std::vector<cv::Point2d> expected;
+  cv::projectPoints(pts, cv::Mat(3, 1, CV_64F, rvec), cv::Mat(3, 1, CV_64F, tvec),
+                    cv::Mat(3, 3, CV_64F, K), cv::Mat(1, 5, CV_64F, dist), expected);
+  for (size_t i = 0; i < pts.size(); ++i)
+    CHECK((*sample.cameras[0].project({pts[i].x, pts[i].y, pts[i].z}) -
+           Eigen::Vector2d(expected[i].x, expected[i].y))
+              .norm() <= 1e-6);
+
+  std::ofstream(tmp.file("sample/right.yml"))
+      << "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+         "   data: [ 520., 0., 320.5, 0., 521., 240.5, 0., 0., 1. ]\n";
+  CHECK_THROWS_WITH(importRig("opencv", tmp.file("sample")),
+                    Catch::Contains("right.yml") && Catch::Contains("missing the distortion") &&
+                        Catch::Contains("distortion_coefficients"));
+  std::ofstream(tmp.file("sample/right.yml")) << "camera_matrix: [1, 2\n";
+  CHECK_THROWS_WITH(importRig("opencv", tmp.file("sample")),
+                    Catch::Contains("right.yml") && Catch::Contains("not valid YAML"));
+  std::filesystem::remove(tmp.file("sample/right.yml"));
+  std::ofstream(tmp.file("sample/right.xml")) << "<opencv_storage></opencv_storage>\n";
+  CHECK_THROWS_WITH(importRig("opencv", tmp.file("sample")), Catch::Contains("XML is not read"));
 }

@@ -76,7 +76,7 @@ int importVideoCommand(const ImportArgs& args);
 int importHumanEvaCommand(const ImportArgs& args);
 
 struct RigArgs {
-  std::string format, in, out, volume;
+  std::string format, in, out, volume, image_size;
   double fps = 0;  // import: the format carries none
 };
 int rigImportCommand(const RigArgs& args);

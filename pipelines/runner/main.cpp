@@ -180,17 +180,24 @@ int main(int argc, char** argv) {
       "rig", "convert calibrations: other tools' files to rig.yaml (import) and back (export)");
   rig->require_subcommand(1);
   CLI::App* rig_import = rig->add_subcommand("import", "another tool's calibration to rig.yaml");
-  rig_import->add_option("--from", rig_args.format, "format of the file: pose2sim")->required();
-  rig_import->add_option("file", rig_args.in, "the calibration file")->required();
+  rig_import
+      ->add_option(
+          "--from", rig_args.format,
+          "pose2sim (Calib.toml), easymocap (a folder with intri.yml, extri.yml) or opencv (a "
+          "folder of <camera>.yml)")
+      ->required();
+  rig_import->add_option("path", rig_args.in, "the calibration file or folder")->required();
   rig_import->add_option("--out", rig_args.out, "rig.yaml to write")->required();
   rig_import->add_option("--fps", rig_args.fps, "the recordings' frame rate")->required();
   rig_import->add_option("--volume", rig_args.volume,
                          "capture volume to carve, \"xmin ymin zmin xmax ymax zmax\" (metres; "
                          "default: what every camera sees)");
+  rig_import->add_option("--image-size", rig_args.image_size,
+                         "WxH of every camera's images (for formats that store none)");
   CLI::App* rig_export = rig->add_subcommand("export", "rig.yaml to another tool's calibration");
-  rig_export->add_option("--to", rig_args.format, "format to write: pose2sim")->required();
+  rig_export->add_option("--to", rig_args.format, "pose2sim, easymocap or opencv")->required();
   rig_export->add_option("rig", rig_args.in, "rig.yaml to convert")->required();
-  rig_export->add_option("--out", rig_args.out, "file to write")->required();
+  rig_export->add_option("--out", rig_args.out, "file (pose2sim) or folder to write")->required();
 
   CalibrateArgs cal_args;
   auto board = [&](CLI::App* c) {

@@ -35,6 +35,17 @@ int rigImportCommand(const RigArgs& args) {
     throw Error(args.in + ": a " + args.format + " calibration has no frame rate; give --fps");
   rig.fps = args.fps;
   if (!args.volume.empty()) rig.volume = parseVolume(args.volume);
+  if (!args.image_size.empty()) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(args.image_size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' ||
+        w < 1 || h < 1)
+      throw Error("--image-size '" + args.image_size + "': expected WxH, e.g. 1920x1080");
+    for (Camera& cam : rig.cameras) {
+      cam.width = w;
+      cam.height = h;
+    }
+  }
   writeRig(args.out, rig);
   // Read back through the dataset reader, so what was written is what a run will accept (the
   // volume in front of every camera, among others).

@@ -3,6 +3,7 @@
 // vectors, and the checks a camera must pass whichever file it came from.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <initializer_list>
 #include <string>
@@ -59,6 +60,13 @@ inline void checkUniqueNames(const Rig& rig, const std::string& path) {
     for (size_t j = 0; j < i; ++j)
       if (rig.cameras[i].name == rig.cameras[j].name)
         throw fileError(path, "camera name '" + rig.cameras[i].name + "' appears twice");
+}
+
+// The image size a format that stores none implies: the principal point at the image's centre,
+// (width - 1) / 2 in OpenCV's pixel convention.
+inline void sizeFromPrincipalPoint(Camera& cam) {
+  cam.width = static_cast<int>(std::lround(2 * cam.K(0, 2) + 1));
+  cam.height = static_cast<int>(std::lround(2 * cam.K(1, 2) + 1));
 }
 
 inline std::string readText(const std::string& path) {

@@ -1,6 +1,8 @@
 #include "voxcap/rig_formats/rig_formats.h"
 
 #include "voxcap/core/error.h"
+#include "voxcap/rig_formats/easymocap_calib.h"
+#include "voxcap/rig_formats/opencv_calib.h"
 #include "voxcap/rig_formats/pose2sim_calib.h"
 
 namespace voxcap {
@@ -21,17 +23,21 @@ void checkKnown(const std::string& format) {
 }  // namespace
 
 const std::vector<std::string>& rigFormatNames() {
-  static const std::vector<std::string> names = {"pose2sim"};
+  static const std::vector<std::string> names = {"pose2sim", "easymocap", "opencv"};
   return names;
 }
 
 Rig importRig(const std::string& format, const std::string& path) {
   checkKnown(format);
+  if (format == "easymocap") return readEasyMocapCalib(path);
+  if (format == "opencv") return readOpenCvCalib(path);
   return readPose2SimCalib(path);
 }
 
 void exportRig(const std::string& format, const Rig& rig, const std::string& path) {
   checkKnown(format);
+  if (format == "easymocap") return writeEasyMocapCalib(path, rig);
+  if (format == "opencv") return writeOpenCvCalib(path, rig);
   writePose2SimCalib(path, rig);
 }
 
