@@ -319,3 +319,19 @@ TEST_CASE(
   std::ofstream(tmp.file("sample/right.xml")) << "<opencv_storage></opencv_storage>\n";
   CHECK_THROWS_WITH(importRig("opencv", tmp.file("sample")), Catch::Contains("XML is not read"));
 }
+
+TEST_CASE("HumanEva .cal files: written and read back through the toolkit's reader",
+          "[rig_formats]") {
+  test::TempDir tmp;
+  const Rig rig = distortedRig();
+  exportRig("humaneva", rig, tmp.file("cal"));
+  CHECK(std::filesystem::exists(tmp.file("cal/" + rig.cameras[0].name + ".cal")));
+  Rig back = importRig("humaneva", tmp.file("cal"));
+  REQUIRE(back.cameras.size() == rig.cameras.size());
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    back.cameras[c].width = rig.cameras[c].width;  // .cal has no size
+    back.cameras[c].height = rig.cameras[c].height;
+  }
+  CHECK(largestProjectionGap(rig, back, samplePoints({0, 0, 0}, 300)) <= 1e-6);
+  CHECK_THROWS_WITH(importRig("humaneva", tmp.file("nothing")), Catch::Contains("not a folder"));
+}

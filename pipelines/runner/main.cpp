@@ -195,7 +195,8 @@ int main(int argc, char** argv) {
   rig_import->add_option("--image-size", rig_args.image_size,
                          "WxH of every camera's images (for formats that store none)");
   CLI::App* rig_export = rig->add_subcommand("export", "rig.yaml to another tool's calibration");
-  rig_export->add_option("--to", rig_args.format, "pose2sim, easymocap or opencv")->required();
+  rig_export->add_option("--to", rig_args.format, "pose2sim, easymocap, opencv or humaneva")
+      ->required();
   rig_export->add_option("rig", rig_args.in, "rig.yaml to convert")->required();
   rig_export->add_option("--out", rig_args.out, "file (pose2sim) or folder to write")->required();
 

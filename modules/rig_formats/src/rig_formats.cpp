@@ -2,6 +2,7 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/rig_formats/easymocap_calib.h"
+#include "voxcap/rig_formats/humaneva_calib.h"
 #include "voxcap/rig_formats/opencv_calib.h"
 #include "voxcap/rig_formats/pose2sim_calib.h"
 
@@ -23,7 +24,7 @@ void checkKnown(const std::string& format) {
 }  // namespace
 
 const std::vector<std::string>& rigFormatNames() {
-  static const std::vector<std::string> names = {"pose2sim", "easymocap", "opencv"};
+  static const std::vector<std::string> names = {"pose2sim", "easymocap", "opencv", "humaneva"};
   return names;
 }
 
@@ -31,6 +32,7 @@ Rig importRig(const std::string& format, const std::string& path) {
   checkKnown(format);
   if (format == "easymocap") return readEasyMocapCalib(path);
   if (format == "opencv") return readOpenCvCalib(path);
+  if (format == "humaneva") return readHumanEvaCalib(path);
   return readPose2SimCalib(path);
 }
 
@@ -38,6 +40,7 @@ void exportRig(const std::string& format, const Rig& rig, const std::string& pat
   checkKnown(format);
   if (format == "easymocap") return writeEasyMocapCalib(path, rig);
   if (format == "opencv") return writeOpenCvCalib(path, rig);
+  if (format == "humaneva") return writeHumanEvaCalib(path, rig);
   writePose2SimCalib(path, rig);
 }
 
