@@ -28,6 +28,7 @@ if(VOXCAP_FUZZ)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(VoxcapHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -45,6 +46,18 @@ set(VOXCAP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Path t
 add_subdirectory(modules)
 add_subdirectory(calib)
 add_subdirectory(pipelines)
+
+# `cmake --install`: headers, libraries, the voxcap command, and voxcapConfig.cmake so that
+# find_package(voxcap) gives the voxcap::<module> targets (docs/library.md).
+include(CMakePackageConfigHelpers)
+set(VOXCAP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/voxcap)
+install(EXPORT voxcapTargets NAMESPACE voxcap:: DESTINATION ${VOXCAP_CMAKE_DIR})
+configure_package_config_file(cmake/voxcapConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/voxcapConfig.cmake INSTALL_DESTINATION ${VOXCAP_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/voxcapConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/voxcapConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/voxcapConfigVersion.cmake DESTINATION ${VOXCAP_CMAKE_DIR})
 
 if(VOXCAP_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

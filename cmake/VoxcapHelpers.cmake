@@ -8,12 +8,22 @@ function(voxcap_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   set(target voxcap_${name})
   add_library(${target} STATIC ${ARG_SOURCES})
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:include>)
   # -fno-math-errno: no code of ours reads errno after a math call, and without it GCC keeps a
   # branch to the library beside every sqrt (so loops over them do not vectorise).
   target_compile_options(${target} PRIVATE ${VOXCAP_WARNINGS} -fno-math-errno)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   add_library(voxcap::${name} ALIAS ${target})
+  voxcap_install(${target} ${name})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# voxcap_install(TARGET EXPORT_NAME): the library under the install prefix, exported as
+# voxcap::EXPORT_NAME by voxcapConfig.cmake (docs/library.md).
+function(voxcap_install target export_name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  install(TARGETS ${target} EXPORT voxcapTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 # voxcap_add_test(NAME DEPS voxcap::core ...)

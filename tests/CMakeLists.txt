@@ -75,3 +75,8 @@ voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs 
 voxcap_add_test(rig_formats DEPS voxcap::rig_formats opencv_calib3d)
 voxcap_add_test(calib DEPS voxcap::calib voxcap::synth opencv_imgcodecs)
 voxcap_add_test(joint_offsets DEPS voxcap::joint_map voxcap::motion voxcap_builtin_stages)
+
+# The library as another program uses it: installed, found with find_package(voxcap), the example
+# built and run against the install alone.
+add_test(NAME install_and_build_example
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
