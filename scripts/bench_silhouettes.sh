@@ -7,7 +7,9 @@
 # the same from one view (no consistency) and with the shadow model's colour tests alone (the
 # baselines, in the same run), and the
 # tracking error from the extracted masks (pipelines/track_from_images.yaml, one core, with its
-# speed) against the error from the true masks (pipelines/track.yaml). Writes
+# speed) against the error from the true masks (pipelines/track.yaml). Then the same capture
+# without its background.png: the masks from the background estimated from the capture
+# (background: auto) against the median of frames, and the tracking error from them. Writes
 # docs/benchmarks-silhouettes.md.
 # Usage: scripts/bench_silhouettes.sh [FRAMES]   (default 80 frames per case)
 source "$(dirname "$0")/bench_common.sh"
@@ -48,15 +50,29 @@ for c in "${cases[@]}"; do
   echo "[bench_silhouettes] case $i: $(basename "$motion") $rig $scene ${b%%:*}"
   "$voxcap" synth --motion "$motion" --rig "$rig" --body "$b" --body-assets "$shared/data/body" \
     --images --scene "$scene" --frames "$frames" --seed "$i" --out "$ds" --quiet >/dev/null
-  score() {  # masks extracted with extra options $@: the masks' figures
+  score() {  # masks extracted from dataset $1 with extra options $2...: the masks' figures
+    local data="$1"
+    shift
     rm -rf "$work/sil"
-    "$voxcap" run "$root/pipelines/silhouettes_from_images.yaml" --dataset "$ds" --out "$work/sil" \
+    "$voxcap" run "$root/pipelines/silhouettes_from_images.yaml" --dataset "$data" --out "$work/sil" \
       --quiet "$@" >/dev/null 2>&1
     "$voxcap" masks --truth "$ds" --estimate "$work/sil/dumps/silhouette.extract"
   }
-  ours="$(score)"
-  one="$(score --silhouette.extract.consistency=false)"
-  base="$(score --silhouette.extract.consistency=false --silhouette.extract.shadow_texture=false)"
+  ours="$(score "$ds")"
+  one="$(score "$ds" --silhouette.extract.consistency=false)"
+  base="$(score "$ds" --silhouette.extract.consistency=false --silhouette.extract.shadow_texture=false)"
+  # The same capture without its plate (links to its frames, truth and rig).
+  np="$work/noplate$i"
+  mkdir -p "$np"
+  ln -s "$ds/rig.yaml" "$ds/joints.csv" "$np/"
+  for cam in "$ds"/*/; do
+    mkdir -p "$np/$(basename "$cam")"
+    ln -s "$cam/image" "$cam/silhouette" "$np/$(basename "$cam")/"
+  done
+  est="$(score "$np")"
+  med="$(score "$np" --silhouette.extract.background=median)"
+  "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$np" --out "$work/np$i" \
+    --quiet >/dev/null 2>&1 || true
   one_core "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$ds" --out "$work/img$i" \
     >"$work/img$i.log" 2>&1 || true
   "$voxcap" run "$root/pipelines/track.yaml" --dataset "$ds" --out "$work/true$i" --quiet >/dev/null 2>&1 || true
@@ -64,23 +80,25 @@ for c in "${cases[@]}"; do
             sed -n 's/.*mean error \([0-9.]*\) mm.*/\1/p'; }
   e_img="$(err "$work/img$i")"
   e_true="$(err "$work/true$i")"
+  e_np="$(err "$work/np$i")"
   fps="$(sed -n 's/.* at \([0-9.]*\) fps end to end.*/\1/p' "$work/img$i.log" | tail -1)"
   python3 - "$ours" "$one" "$base" "${e_img:-}" "${e_true:-}" "${fps:-}" "$(basename "$motion")" "$rig" \
-    "$scene" "$b" >>"$rows" <<'EOF'
+    "$scene" "$b" "$est" "$med" "${e_np:-}" >>"$rows" <<'EOF'
 import re, sys
-ours, one, base, e_img, e_true, fps, motion, rig, scene, body = sys.argv[1:]
+ours, one, base, e_img, e_true, fps, motion, rig, scene, body, est, med, e_np = sys.argv[1:]
 def figures(text):
     m = re.search(r"IoU mean ([\d.]+), 10th percentile ([\d.]+); person missed ([\d.]+)%, "
                   r"false positive ([\d.]+)%", text)
     return [float(v) for v in m.groups()] if m else [None] * 4
 o, v, b = figures(ours), figures(one), figures(base)
+e, m = figures(est), figures(med)
 f = lambda v, p="%.3f": "-" if v is None else p % v
 ratio = "-" if not (e_img and e_true) else "%.2f" % (float(e_img) / float(e_true))
 body = body.replace("makehuman:", "MH ").replace("procedural", "proc.")
 print(f"| {motion} | {rig} | `{scene}` | {body} | {f(o[0])} | {f(o[1])} | {f(o[2], '%.1f%%')} | "
       f"{f(o[3], '%.1f%%')} | {f(v[0])} | {f(v[1])} | {f(v[2], '%.1f%%')} | {f(v[3], '%.1f%%')} | "
       f"{f(b[0])} | {f(b[1])} | {e_img or '-'} | {e_true or '-'} | {ratio} | "
-      f"{fps or '-'} |")
+      f"{fps or '-'} | {f(e[0])} | {f(e[1])} | {f(m[0])} | {f(m[1])} | {e_np or '-'} |")
 EOF
   tail -1 "$rows"
 done
@@ -102,9 +120,12 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo "same run. Errors: Eq. (7), mm, from"
   echo "\`pipelines/track_from_images.yaml\` (extracted masks) and \`pipelines/track.yaml\` (true"
   echo "masks); \`fps\`: the extracted-mask run end to end on one core, 656x490 frames."
+  echo "\`no plate\`: the same capture without background.png, masks from the background estimated"
+  echo "from the capture (\`background: auto\`, docs/method.md) and from the median of frames, and the"
+  echo "tracking error from the estimated one's."
   echo
-  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   cat "$rows"
 } >"$doc"
 cat "$doc"

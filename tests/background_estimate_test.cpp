@@ -54,6 +54,15 @@ TEST_CASE("the hull's cover holds the subject in every view and ignores what one
   missing[1].setTo(0);
   const std::vector<cv::Mat> cover_missing = hullCover(rig, volume, missing, 0.04);
   CHECK(cv::countNonZero(masks[1] & ~cover_missing[1]) == 0);
+
+  // With three cameras, two that agree are not enough when the third sees nothing there: what
+  // two views share is as often clutter as the subject.
+  const Rig three = test::ringRig(3, 4.0, 2.0, 160, 120);
+  std::vector<cv::Mat> two_of_three;
+  for (const Camera& cam : three.cameras) two_of_three.push_back(test::renderMask(cam, body));
+  two_of_three[2].setTo(0);
+  for (const cv::Mat& c : hullCover(three, volume, two_of_three, 0.04))
+    CHECK(cv::countNonZero(c) == 0);
 }
 
 TEST_CASE("a subject who walks along a camera's view gets masks the median's ghost would lose",

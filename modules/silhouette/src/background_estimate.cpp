@@ -18,32 +18,26 @@ double pixelsPerMetre(const Camera& cam, const Box3d& volume) {
   return 0.5 * (cam.K(0, 0) + cam.K(1, 1)) / depth;
 }
 
-// Views that may miss a cell that stays in the hull: the masks against a ghosted background lose
-// what the ghost hides, each view somewhere else.
-constexpr int kMisses = 1;
+// A cell stays in the hull when every view that sees it has it in its mask, or all but one when at
+// least this many do: the masks against a ghosted background lose what the ghost hides, each view
+// somewhere else, and three views agreeing are rarely all wrong (two are, often, on clutter).
+constexpr int kAgreeingToForgiveAMiss = 3;
 
-int squaredDistance(const cv::Vec3b& a, const cv::Vec3b& b) {
-  const int d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
-  return d0 * d0 + d1 * d1 + d2 * d2;
-}
-
-// Step 4 for one camera. `covers[k]` empty where sample k is missing.
-void chooseBackground(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& covers,
-                      double threshold, cv::Mat& background, cv::Mat& undecided) {
+// Step 3 for one camera: per pixel the median of the samples its covers leave free (`background`
+// holds the median of all samples, which stands where no sample covers the pixel).
+void uncoveredMedian(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& covers,
+                     cv::Mat& background, cv::Mat& undecided) {
   const int n = static_cast<int>(images.size());
-  const int limit = static_cast<int>(threshold * threshold);
   undecided = cv::Mat::zeros(background.size(), CV_8UC1);
   std::vector<int> present;
   for (int k = 0; k < n; ++k)
     if (!images[k].empty()) present.push_back(k);
   parallelFor(background.rows, [&](int y) {
-    std::vector<cv::Vec3b> colour(n);
     std::vector<uchar> covered(n);
     std::vector<uchar> values[3];
     for (int x = 0; x < background.cols; ++x) {
       int count_covered = 0;
       for (int k : present) {
-        colour[k] = images[k].at<cv::Vec3b>(y, x);
         covered[k] = covers[k].at<uchar>(y, x) ? 1 : 0;
         count_covered += covered[k];
       }
@@ -52,24 +46,12 @@ void chooseBackground(const std::vector<cv::Mat>& images, const std::vector<cv::
         undecided.at<uchar>(y, x) = 255;
         continue;
       }
-      // Each free sample's colour is a hypothesis; its score is how many samples its foreground
-      // test agrees with the cover on (differs where covered, matches where free).
-      int best_score = -1, best = -1;
-      for (int j : present) {
-        if (covered[j]) continue;
-        int score = 0;
-        for (int k : present)
-          score += (squaredDistance(colour[j], colour[k]) > limit) == (covered[k] != 0);
-        if (score > best_score) {
-          best_score = score;
-          best = j;
-        }
-      }
-      // The background is the median of the free samples that match the winner (noise averaged).
+      // The background is the median of the samples that leave the pixel free.
       for (auto& v : values) v.clear();
       for (int k : present) {
-        if (covered[k] || squaredDistance(colour[best], colour[k]) > limit) continue;
-        for (int ch = 0; ch < 3; ++ch) values[ch].push_back(colour[k][ch]);
+        if (covered[k]) continue;
+        const cv::Vec3b& p = images[k].at<cv::Vec3b>(y, x);
+        for (int ch = 0; ch < 3; ++ch) values[ch].push_back(p[ch]);
       }
       cv::Vec3b& out = background.at<cv::Vec3b>(y, x);
       for (int ch = 0; ch < 3; ++ch) {
@@ -108,14 +90,17 @@ std::vector<cv::Mat> hullCover(const Rig& rig, const Box3d& volume,
         // A cell out of a view's image counts against it: where fewer views look, clutter
         // that two of them happen to share would pass.
         int views = 0, against = 0;
-        for (int c = 0; c < n && against <= kMisses; ++c) {
+        for (int c = 0; c < n && against <= 1; ++c) {
           if (grown[c].empty()) continue;
           ++views;
           const auto p = rig.cameras[c].project(x);
           against += !p || !rig.cameras[c].inImage(*p) ||
                      grown[c].at<uchar>(Camera::pixelOf(*p).y(), Camera::pixelOf(*p).x()) == 0;
         }
-        if (against <= kMisses && views - against >= 2) kept.push_back(x);
+        const int agreeing = views - against;
+        if ((against == 0 && agreeing >= 2) ||
+            (against == 1 && agreeing >= kAgreeingToForgiveAMiss))
+          kept.push_back(x);
       }
   std::vector<cv::Mat> covers(n);
   for (int c = 0; c < n; ++c) {
@@ -163,19 +148,20 @@ std::vector<EstimatedBackground> estimateBackgrounds(
   masks_options.cleanup.max_components = 0;
   std::vector<std::vector<cv::Mat>> covers(n, std::vector<cv::Mat>(count));
   parallelFor(count, [&](int k) {
-    std::vector<cv::Mat> masks(n);
+    std::vector<cv::Mat> masks(n), shadows(n);
     for (int c = 0; c < n; ++c) {
       if (samples[c][k].empty()) continue;
-      SilhouetteExtractor extractor(masks_options, out[c].image);
-      masks[c] = extractor.extract(samples[c][k]);
+      const cv::Mat raw =
+          subtractBackground(samples[c][k], out[c].image, masks_options.foreground, &shadows[c]);
+      masks[c] = cleanMask(raw, masks_options.cleanup);
     }
-    const std::vector<cv::Mat> cover = hullCover(rig, volume, masks, cell_size);
+    std::vector<cv::Mat> cover = hullCover(rig, volume, masks, cell_size);
+    // A frame that casts the subject's shadow on a pixel does not show its background either.
     for (int c = 0; c < n; ++c)
-      if (!samples[c][k].empty()) covers[c][k] = cover[c];
+      if (!samples[c][k].empty()) covers[c][k] = cover[c] | shadows[c];
   });
   for (int c = 0; c < n; ++c) {
-    chooseBackground(samples[c], covers[c], extract.foreground.threshold, out[c].image,
-                     out[c].undecided);
+    uncoveredMedian(samples[c], covers[c], out[c].image, out[c].undecided);
     out[c].undecided_fraction =
         static_cast<double>(cv::countNonZero(out[c].undecided)) / out[c].undecided.total();
   }

@@ -7,10 +7,7 @@
 //      carve nothing) whose convex hull, projected into each view, covers where the subject may
 //      be: it spans what the masks lose between the parts they find, such as a torso that the
 //      ghost hides between a head and legs that move;
-//   3. per pixel, each colour that a free (uncovered) sample shows is a hypothesis for the
-//      background, scored by how many samples its foreground test agrees with the covers on; the
-//      background is the median of the free samples that match the winner. One cost scores every
-//      hypothesis, so no threshold picks between them.
+//   3. per pixel, the median of the samples that the covers leave it free in.
 // A pixel that every sample covers is undecided, not background: no frame shows what lies behind
 // it. silhouette.extract lets the other views decide it frame by frame (view_consistency.h).
 
@@ -30,8 +27,7 @@ struct EstimatedBackground {
 
 // `samples[c][k]`: camera c's colour frame of sample k (all cameras' k-th frames are the same
 // instant; an empty Mat where the camera lacks it). `extract`: the static model's options for the
-// masks of step 1; its threshold is also the foreground test of step 3. `cell_size`: metres, the
-// coarse hull's cells. Throws voxcap::Error when a camera has no sample at all.
+// masks of step 1. `cell_size`: metres, the coarse hull's cells. Throws voxcap::Error when a camera has no sample at all.
 std::vector<EstimatedBackground> estimateBackgrounds(
     const Rig& rig, const Box3d& volume, const std::vector<std::vector<cv::Mat>>& samples,
     const ExtractorOptions& extract, double cell_size);
