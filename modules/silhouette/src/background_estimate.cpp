@@ -142,23 +142,22 @@ std::vector<EstimatedBackground> estimateBackgrounds(
   }
   // The masks of step 1 keep every component: the volume, not a component's size, tells the
   // subject from the people around.
-  ExtractorOptions masks_options = extract;
-  masks_options.method = ExtractMethod::Static;
-  masks_options.background_rate = 0;
-  masks_options.cleanup.max_components = 0;
+  CleanupOptions cleanup = extract.cleanup;
+  cleanup.max_components = 0;
   std::vector<std::vector<cv::Mat>> covers(n, std::vector<cv::Mat>(count));
   parallelFor(count, [&](int k) {
     std::vector<cv::Mat> masks(n), shadows(n);
     for (int c = 0; c < n; ++c) {
       if (samples[c][k].empty()) continue;
       const cv::Mat raw =
-          subtractBackground(samples[c][k], out[c].image, masks_options.foreground, &shadows[c]);
-      masks[c] = cleanMask(raw, masks_options.cleanup);
+          subtractBackground(samples[c][k], out[c].image, extract.foreground, &shadows[c]);
+      masks[c] = cleanMask(raw, cleanup);
     }
     std::vector<cv::Mat> cover = hullCover(rig, volume, masks, cell_size);
     // A frame that casts the subject's shadow on a pixel does not show its background either.
     for (int c = 0; c < n; ++c)
-      if (!samples[c][k].empty()) covers[c][k] = cover[c] | shadows[c];
+      if (!samples[c][k].empty())
+        covers[c][k] = shadows[c].empty() ? cover[c] : (cover[c] | shadows[c]);
   });
   for (int c = 0; c < n; ++c) {
     uncoveredMedian(samples[c], covers[c], out[c].image, out[c].undecided);

@@ -26,8 +26,8 @@ struct EstimatedBackground {
 };
 
 // `samples[c][k]`: camera c's colour frame of sample k (all cameras' k-th frames are the same
-// instant; an empty Mat where the camera lacks it). `extract`: the static model's options for the
-// masks of step 1. `cell_size`: metres, the coarse hull's cells. Throws voxcap::Error when a camera has no sample at all.
+// instant; an empty Mat where the camera lacks it). `extract`: the static model's foreground test
+// and clean-up for the masks of step 1. `cell_size`: metres, the coarse hull's cells. Throws voxcap::Error when a camera has no sample at all.
 std::vector<EstimatedBackground> estimateBackgrounds(
     const Rig& rig, const Box3d& volume, const std::vector<std::vector<cv::Mat>>& samples,
     const ExtractorOptions& extract, double cell_size);
