@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
 
 #include "format_support.h"
 #include "opencv_yaml.h"
@@ -66,10 +67,9 @@ void writeEasyMocapCalib(const std::string& folder, const Rig& rig) {
     }
     out.commit();
   };
-  auto mat = [](const Eigen::MatrixXd& m) {
-    cv::Mat out(static_cast<int>(m.rows()), static_cast<int>(m.cols()), CV_64F);
-    for (int i = 0; i < out.rows; ++i)
-      for (int j = 0; j < out.cols; ++j) out.at<double>(i, j) = m(i, j);
+  auto mat = [](const auto& m) {
+    cv::Mat out;
+    cv::eigen2cv(Eigen::MatrixXd(m), out);
     return out;
   };
   write("intri.yml", [&](cv::FileStorage& fs, const Camera& cam) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/core/eigen.hpp>
 
 #include "format_support.h"
 #include "opencv_yaml.h"
@@ -35,12 +36,10 @@ Camera readCamera(const std::string& path, const std::string& name) {
       path);
   for (size_t i = 0; i < d.size(); ++i) cam.dist[i] = d[i];
   const std::string r_key = key({"R", "rvec"}, "the rotation, world to camera");
+  // Three numbers are a Rodrigues vector, nine a matrix (matrix() names any other count).
   const YAML::Node r_node = root[r_key];
-  const bool vector = r_node.IsMap() ? (r_node["rows"].as<std::string>("") == "3" &&
-                                        r_node["cols"].as<std::string>("") == "1") ||
-                                           (r_node["rows"].as<std::string>("") == "1" &&
-                                            r_node["cols"].as<std::string>("") == "3")
-                                     : r_node.size() == 3;
+  const YAML::Node r_data = r_node.IsMap() ? r_node["data"] : r_node;
+  const bool vector = r_data && r_data.IsSequence() && r_data.size() == 3;
   if (vector) {
     const std::vector<double> r = opencvYaml::matrix(root, r_key, 3, 1, path);
     cam.cam_from_world.rotation =
@@ -98,15 +97,11 @@ void writeOpenCvCalib(const std::string& folder, const Rig& rig) {
     {
       cv::FileStorage fs(out.tempPath(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
       if (!fs.isOpened()) throw fileError(out.path(), "cannot be written");
-      cv::Mat K(3, 3, CV_64F), dist(1, 5, CV_64F), R(3, 3, CV_64F), T(3, 1, CV_64F);
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-          K.at<double>(i, j) = cam.K(i, j);
-          R.at<double>(i, j) = cam.cam_from_world.rotation(i, j);
-        }
-        T.at<double>(i) = cam.cam_from_world.translation(i);
-      }
-      for (int i = 0; i < 5; ++i) dist.at<double>(i) = cam.dist[i];
+      cv::Mat K, R, T;
+      cv::eigen2cv(cam.K, K);
+      cv::eigen2cv(cam.cam_from_world.rotation, R);
+      cv::eigen2cv(cam.cam_from_world.translation, T);
+      const cv::Mat dist(1, 5, CV_64F, const_cast<double*>(cam.dist.data()));
       fs.writeComment("R, T: world to camera, x_cam = R x_world + T (metres)");
       fs << "image_width" << cam.width << "image_height" << cam.height << "camera_matrix" << K
          << "distortion_coefficients" << dist << "R" << R << "T" << T;
