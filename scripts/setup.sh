@@ -8,6 +8,7 @@ PACKAGES=(
   cmake g++ make pkg-config
   libpcl-dev libopencv-dev libeigen3-dev libflann-dev libboost-dev
   catch2 libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
+  libjs-three
 )
 OPTIONAL=(chromium)
 

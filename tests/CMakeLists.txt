@@ -60,6 +60,7 @@ voxcap_add_test(synth DEPS voxcap::synth opencv_imgproc opencv_imgcodecs)
 voxcap_add_test(synth_makehuman DEPS voxcap::synth)
 voxcap_add_test(exports DEPS voxcap::exports voxcap::motion)
 voxcap_add_test(report DEPS voxcap_builtin_stages voxcap::report voxcap::plot voxcap::synth opencv_videoio)
+voxcap_add_test(viewer_page DEPS voxcap::report voxcap::motion voxcap::synth nlohmann_json::nlohmann_json)
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(fitting DEPS voxcap::fitting voxcap::motion voxcap::eval)
 voxcap_add_test(init DEPS voxcap::init voxcap::synth voxcap::eval voxcap_testing_carved voxcap_builtin_stages)
@@ -80,3 +81,14 @@ voxcap_add_test(joint_offsets DEPS voxcap::joint_map voxcap::motion voxcap_built
 # built and run against the install alone.
 add_test(NAME install_and_build_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# The report's 3D view in headless Chromium (skips, exit 77, without Chromium or three.js).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME report_viewer_in_chromium
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report_viewer_test.py
+            $<TARGET_FILE:voxcap> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+else()
+  message(STATUS "python3 not found: the report's browser test is left out")
+endif()

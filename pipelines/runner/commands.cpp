@@ -17,6 +17,7 @@
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/silhouette/mask_score.h"
 #include "voxcap/report/finish_run.h"
+#include "voxcap/report/hull_recorder.h"
 #include "voxcap/synth/generator.h"
 #include <unistd.h>
 #ifdef __GLIBC__
@@ -66,6 +67,9 @@ int runCommand(const RunArgs& args) {
   const ThreadLimit threads(args.threads);
   spdlog::info("pipeline {} on {} ({} cameras, {} frames, {} threads)", args.pipeline, args.dataset,
                dataset->rig().cameras.size(), dataset->frameCount(), threadsAllowed());
+  // The voxels of the report's 3D view, thinned to its budget over the frames this run will give.
+  HullRecorder hulls((opt.end_frame < 0 ? dataset->frameCount() : opt.end_frame) - opt.first_frame);
+  opt.frame_observers.push_back(hulls.observer());
   const RunSummary s = runPipeline(pipeline, dataset, opt);
   std::printf("%d frames (%d ok, %d failed, %d camera frames missing) at %.1f fps end to end\n",
               s.frames_total, s.frames_ok, s.frames_failed, s.camera_frames_missing, s.fps);
@@ -89,6 +93,7 @@ int runCommand(const RunArgs& args) {
   finish.pipeline_file = args.pipeline;
   finish.overrides = args.overrides;
   finish.all_overlays = args.overlays;
+  finish.hulls = &hulls.hulls();
   const FinishedRun done = finishRun(*dataset, s, args.out, finish);
   if (done.eval)
     std::printf("eval:    %s (%s)\n", done.eval_dir.c_str(), evalSummaryText(*done.eval).c_str());

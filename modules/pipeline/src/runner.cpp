@@ -209,6 +209,13 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
       ++summary.camera_frames_missing;
       spdlog::warn("frame {}: {}", f, p);
     }
+    for (const auto& observe : options.frame_observers) {
+      try {
+        observe(f, frame);
+      } catch (const std::exception& e) {
+        spdlog::warn("frame {}: frame observer failed: {}", f, e.what());
+      }
+    }
     ++summary.frames_total;
     ok ? ++summary.frames_ok : ++summary.frames_failed;
     if (joints) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/report/viewer_page.h"
 
 namespace fs = std::filesystem;
 
@@ -64,11 +65,16 @@ table { border-collapse: collapse; margin: 0.5em 0 1.5em; }
 td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
 td:first-child, th:first-child { text-align: left; }
 figure { display: inline-block; margin: 0.5em; } figure img { max-width: 520px; border: 1px solid #ddd; }
+#voxcap-viewer canvas { border: 1px solid #ddd; display: block; }
+.viewer-controls { margin: 0.4em 0; } .viewer-controls > * { margin-right: 0.6em; vertical-align: middle; }
+#viewer-frame { width: 40%; } #viewer-error { width: 100%; height: 48px; cursor: pointer; }
 pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
 </style></head>
 <body data-figures-loaded="0">
 <h1>voxcap run report</h1>
 )";
+  h += "<h2>3D view</h2>\n";
+  h += in.viewer ? viewerHtml() : "<p>No 3D view: " + escape(in.viewer_error) + ".</p>\n";
   h += "<h2>Settings</h2>\n<table>\n";
   h += row({"dataset", escape(in.dataset_dir)});
   h += row({"cameras", std::to_string(in.cameras)});

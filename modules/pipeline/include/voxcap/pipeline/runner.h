@@ -13,6 +13,7 @@
 #include "voxcap/pipeline/pipeline.h"
 #include "voxcap/pipeline/run_sink.h"
 #include "voxcap/pipeline/run_summary.h"
+#include "voxcap/pipeline/stage.h"
 
 namespace voxcap {
 
@@ -26,6 +27,9 @@ struct RunOptions {
   bool resume = false;
   // Outputs written once the frames are done (run_sink.h); `voxcap run` passes the built-in ones.
   RunSinks sinks;
+  // Called after each frame with what its stages gave (also for a frame that failed part-way),
+  // e.g. to keep the voxels for the report's 3D view. An observer that throws is logged.
+  std::vector<std::function<void(int frame, const FrameContext& context)>> frame_observers;
 };
 
 // "A:B" -> [A, B) ; "A:" -> [A, end); throws voxcap::Error if malformed.

@@ -1,7 +1,7 @@
 #pragma once
 // What `voxcap run` does after the frames: Eq. (7) against the dataset's truth when it has one
 // (<out>/eval/), overlays (a few frames for the report, or every frame and a video per camera), and
-// <out>/report.html.
+// <out>/report.html with its 3D view (viewer_page.h).
 
 #include <optional>
 #include <string>
@@ -9,6 +9,7 @@
 
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/pipeline/runner.h"
+#include "voxcap/report/hull_recorder.h"
 #include "voxcap/report/overlays.h"
 
 namespace voxcap {
@@ -18,6 +19,8 @@ struct FinishOptions {
   std::vector<std::string> overrides;
   bool all_overlays = false;  // every frame as PNG, and a video per camera
   int report_frames = 4;      // overlay frames shown in the report
+  // The voxels the report's 3D view shows (HullRecorder::hulls()); none: the skeletons alone.
+  const std::vector<FrameHull>* hulls = nullptr;
 };
 
 struct FinishedRun {
@@ -25,6 +28,7 @@ struct FinishedRun {
   std::string eval_dir;
   OverlayOutputs overlays;
   std::string report;
+  std::string viewer_error;  // why the report has no 3D view; empty when it has one
 };
 
 // Never throws for a failed step: each is logged and left out, the rest goes on.
