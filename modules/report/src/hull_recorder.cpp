@@ -32,10 +32,13 @@ FrameHull thinHull(int frame, const CloudPayload& cloud, std::size_t max_points)
   for (const VoxelPoint& p : *cloud.cloud)
     if (!classified || p.voxel_class == static_cast<std::uint8_t>(VoxelClass::Surface))
       kept.push_back(&p);
-  // A surface's voxel count falls as 1/d^2 with the block edge d: start near the d that fits.
-  int d = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(kept.size()) / max_points)));
+  // A surface's voxel count falls about as 1/d^2 with the block edge d: start at the d that
+  // would fit, and go coarser only if the surface folds more than that.
+  int d = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(kept.size()) /
+                                                           std::max<std::size_t>(1, max_points)))));
   for (;; ++d) {
     std::unordered_set<std::uint64_t> taken;
+    taken.reserve(std::min(kept.size(), 2 * max_points));
     hull.points.clear();
     for (const VoxelPoint* p : kept)
       if (taken.insert(blockKey(cloud.grid.cellOf(*p), d)).second)
