@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Fuzzes voxcap's readers with clang's libFuzzer (+ AddressSanitizer and UBSan): rig.yaml, BVH,
-# joints.csv and the pipeline loader. Each target runs for SECONDS (default 60) from its corpus in
+# joints.csv, the pipeline loader and the batch manifest. Each target runs for SECONDS (default
+# 60) from its corpus in
 # tests/fuzz/corpus/<reader>/; an input that crashes is copied there as a regression (the Catch2
 # test fuzz_regression runs the corpus in CI) and the script exits non-zero.
-# Usage: scripts/fuzz.sh [SECONDS] [reader ...]    (readers: rig bvh joints_csv pipeline)
+# Usage: scripts/fuzz.sh [SECONDS] [reader ...]    (readers: rig bvh joints_csv pipeline manifest)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 readers=("$@")
-[ ${#readers[@]} -eq 0 ] && readers=(rig bvh joints_csv pipeline)
+[ ${#readers[@]} -eq 0 ] && readers=(rig bvh joints_csv pipeline manifest)
 command -v clang++ >/dev/null || { echo "[fuzz] clang++ is needed (apt-get install clang)"; exit 2; }
 build="${VOXCAP_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 echo "[fuzz] configuring $build (clang, libFuzzer, ASan, UBSan)"

@@ -35,10 +35,10 @@ voxcap_add_test(carving DEPS voxcap::carving voxcap_builtin_stages opencv_calib3
 # The readers the fuzz targets exercise, and the corpus regression test that runs them in CI.
 add_library(voxcap_fuzz_parsers STATIC fuzz/parsers.cpp)
 target_include_directories(voxcap_fuzz_parsers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(voxcap_fuzz_parsers PUBLIC voxcap::io voxcap::motion voxcap::pipeline)
+target_link_libraries(voxcap_fuzz_parsers PUBLIC voxcap::io voxcap::motion voxcap::pipeline voxcap::batch)
 voxcap_add_test(fuzz_regression DEPS voxcap_fuzz_parsers voxcap::exports)
 if(VOXCAP_FUZZ)
-  foreach(target rig bvh joints_csv pipeline)
+  foreach(target rig bvh joints_csv pipeline manifest)
     add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE voxcap_fuzz_parsers)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -60,6 +60,7 @@ voxcap_add_test(synth DEPS voxcap::synth opencv_imgproc opencv_imgcodecs)
 voxcap_add_test(synth_makehuman DEPS voxcap::synth)
 voxcap_add_test(exports DEPS voxcap::exports voxcap::motion)
 voxcap_add_test(report DEPS voxcap_builtin_stages voxcap::report voxcap::plot voxcap::synth opencv_videoio)
+voxcap_add_test(batch DEPS voxcap::batch)
 voxcap_add_test(viewer_page DEPS voxcap::report voxcap::motion voxcap::synth nlohmann_json::nlohmann_json)
 voxcap_add_test(tracking DEPS voxcap::tracking voxcap::motion)
 voxcap_add_test(fitting DEPS voxcap::fitting voxcap::motion voxcap::eval)
@@ -92,3 +93,7 @@ if(Python3_Interpreter_FOUND)
 else()
   message(STATUS "python3 not found: the report's browser test is left out")
 endif()
+
+# The Slurm job array's scripts, run task by task without a cluster.
+add_test(NAME slurm_array_logic
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh $<TARGET_FILE:voxcap> ${PROJECT_SOURCE_DIR})

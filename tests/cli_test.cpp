@@ -386,3 +386,148 @@ TEST_CASE("voxcap rig export then import gives back the rig; bad arguments are n
   CHECK(behind.code == 1);
   CHECK_THAT(behind.output, Catch::Contains("the capture volume is behind it"));
 }
+
+TEST_CASE("inputs that used to give an internal error get a named error", "[cli][bad-input]") {
+  test::TempDir dir;
+  const std::string ds = dir.file("ds");
+  REQUIRE(run("synth --motion builtin:walk --rig tri3 --frames 2 --quiet --out " + ds).code == 0);
+  const std::string pipeline = test::sourceDir() + "/pipelines/track.yaml";
+
+  SECTION("a capture volume 5 km wide: the grid's size, before any allocation") {
+    Rig rig = readRig(ds + "/rig.yaml");
+    rig.volume = Box3d{Eigen::Vector3d(-2500, -2500, 0), Eigen::Vector3d(2500, 2500, 2.2)};
+    writeRig(ds + "/rig.yaml", rig);
+    // Under a 2 GB address-space limit: a refusal that allocated the grid first would fail.
+    const Result limited = [&] {
+      const std::string cmd = "bash -c 'ulimit -v 2000000; " + std::string(VOXCAP_BIN) + " run " +
+                              pipeline + " --dataset " + ds + " --out " + dir.file("out") +
+                              " --quiet' 2>&1";
+      FILE* pipe = popen(cmd.c_str(), "r");
+      std::string out;
+      std::array<char, 4096> buf;
+      while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+      return Result{WEXITSTATUS(pclose(pipe)), out};
+    }();
+    CHECK(limited.code == 1);
+    CHECK_THAT(limited.output,
+               Catch::Contains("stage 'carve.sfs'") &&
+                   Catch::Contains("5000.00 x 5000.00 x 2.20 m") &&
+                   Catch::Contains("250000 x 250000 x 112") && Catch::Contains("cells, about") &&
+                   Catch::Contains("TB") && Catch::Contains("shrink the rig's `volume`") &&
+                   Catch::Contains("raise voxel_size") && !Catch::Contains("internal error"));
+  }
+  SECTION("a 5 km volume with no background plate: the estimate's hull is refused first") {
+    const std::string img = dir.file("img");
+    REQUIRE(run("synth --motion builtin:walk --rig tri3 --frames 2 --images --quiet --out " + img)
+                .code == 0);
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(img))
+      std::filesystem::remove(e.path() / "background.png", ec);
+    Rig rig = readRig(img + "/rig.yaml");
+    rig.volume = Box3d{Eigen::Vector3d(-2500, -2500, 0), Eigen::Vector3d(2500, 2500, 2.2)};
+    writeRig(img + "/rig.yaml", rig);
+    const Result r = run("run " + test::sourceDir() + "/pipelines/track_from_images.yaml" +
+                         " --dataset " + img + " --out " + dir.file("out_img") + " --quiet");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.output, Catch::Contains("stage 'silhouette.extract': the background estimate's "
+                                         "hull") &&
+                             Catch::Contains("125000 x 125000 x 56") &&
+                             Catch::Contains("raise estimate_cell") &&
+                             !Catch::Contains("internal error"));
+  }
+  SECTION("--out naming an existing file") {
+    std::ofstream(dir.file("taken")) << "a file\n";
+    const Result r =
+        run("run " + pipeline + " --dataset " + ds + " --out " + dir.file("taken") + " --quiet");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.output, Catch::Contains(dir.file("taken") + ": is a file, not a folder") &&
+                             !Catch::Contains("internal error"));
+    const Result below = run("run " + pipeline + " --dataset " + ds + " --out " +
+                             dir.file("taken/run") + " --quiet");
+    CHECK(below.code == 1);
+    CHECK_THAT(below.output, Catch::Contains(dir.file("taken") + ": is a file, so"));
+    const Result synth = run("synth --frames 1 --quiet --out " + dir.file("taken"));
+    CHECK(synth.code == 1);
+    CHECK_THAT(synth.output, Catch::Contains("is a file, not a folder"));
+  }
+  SECTION("voxcap validate refuses an option value that run refuses") {
+    std::ofstream(dir.file("neg.yaml")) << "- type: silhouette.load\n- type: carve.sfs\n"
+                                           "  voxel_size: -1\n";
+    const Result file = run("validate " + dir.file("neg.yaml"));
+    CHECK(file.code == 1);
+    CHECK_THAT(file.output, Catch::Contains("neg.yaml:2") && Catch::Contains("'voxel_size'") &&
+                                Catch::Contains("must be > 0 (got -1)"));
+    const Result over = run("validate " + pipeline + " --carve.sfs.voxel_size=-1");
+    CHECK(over.code == 1);
+    CHECK_THAT(over.output, Catch::Contains("'voxel_size'"));
+  }
+}
+
+TEST_CASE("voxcap batch runs three takes, records the broken one, and resumes after a kill",
+          "[cli][batch]") {
+  test::TempDir dir;
+  for (const char* motion : {"walk", "jog"})
+    REQUIRE(run("synth --motion builtin:" + std::string(motion) +
+                " --rig tri3 --frames 150 --quiet --out " + dir.file(motion))
+                .code == 0);
+  std::filesystem::create_directories(dir.file("broken"));
+  std::ofstream(dir.file("broken/rig.yaml")) << "cameras: [{{\n";
+  std::ofstream(dir.file("m.yaml")) << "pipeline: " << test::sourceDir()
+                                    << "/pipelines/track.yaml\n"
+                                       "takes:\n  - dataset: walk\n  - dataset: broken\n"
+                                       "  - dataset: jog\n    name: jog_start\n"
+                                       "    frames: \"0:120\"\n";
+  const std::string batch = "batch " + dir.file("m.yaml") + " --quiet --out ";
+  const Result whole = run(batch + dir.file("whole") + " --jobs 2");
+  CHECK(whole.code == 3);  // one take failed
+  CHECK_THAT(whole.output, Catch::Contains("3 takes: 2 ok, 1 failed") &&
+                               Catch::Contains("broken: failed: ") &&
+                               Catch::Contains("broken/rig.yaml: not valid YAML"));
+  const std::string csv = slurp(dir.file("whole/batch.csv"));
+  CHECK_THAT(csv, Catch::Contains("\nwalk,ok,0,150,150,") &&
+                      Catch::Contains("\nbroken,failed,1,") &&
+                      Catch::Contains("\njog_start,ok,0,120,120,") &&
+                      Catch::Contains("takes/walk/report.html"));
+  CHECK_THAT(slurp(dir.file("whole/batch.html")), Catch::Contains("takes/jog_start/report.html"));
+
+  // The same batch killed (SIGKILL, one take at a time) once the first take is well in.
+  const std::string killed = dir.file("killed");
+  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + batch + killed +
+                       " >/dev/null 2>&1 & echo $! > " + dir.file("pid") + ")")
+                          .c_str()) == 0);
+  const std::string partial = killed + "/takes/walk/joints.csv.partial";
+  for (int i = 0; i < 600 && (lineCount(partial) < 60 ||
+                              !std::filesystem::exists(killed + "/takes/walk/.voxcap-checkpoint"));
+       ++i)
+    std::system("sleep 0.1");
+  REQUIRE(std::system(("kill -9 $(cat " + dir.file("pid") + ")").c_str()) == 0);
+  std::system("sleep 0.5");
+  const int done = lineCount(partial) - 1;
+  INFO("frames of the first take done when killed: " << done);
+  CHECK(done >= 59);
+  CHECK(done < 150);
+  // The take's run ended with the batch: no frame more after the kill.
+  std::system("sleep 0.5");
+  CHECK(lineCount(partial) - 1 == done);
+  CHECK_THAT(slurp(killed + "/takes/walk/take.json"), Catch::Contains("\"state\": \"running\""));
+
+  const Result resumed = run(batch + killed + " --resume --jobs 2");
+  CHECK(resumed.code == 3);
+  CHECK_THAT(resumed.output, Catch::Contains("3 takes: 2 ok, 1 failed"));
+  CHECK_THAT(slurp(killed + "/takes/walk/log.txt"), Catch::Contains("resuming"));
+  for (const char* take : {"walk", "jog_start"})
+    for (const char* f : {"joints.csv", "poses.json", "poses.bvh", "eval/eval.json"}) {
+      INFO(take << "/" << f);
+      CHECK(slurp(dir.file("whole/takes/") + take + "/" + f) ==
+            slurp(killed + "/takes/" + take + "/" + f));
+    }
+  // Resuming a finished batch runs nothing again.
+  const std::string before = slurp(killed + "/takes/walk/take.json");
+  CHECK(run(batch + killed + " --resume").code == 3);
+  CHECK(slurp(killed + "/takes/walk/take.json") == before);
+  // A manifest with a mistake is named before any take starts.
+  std::ofstream(dir.file("typo.yaml")) << "takes:\n  - datset: walk\n";
+  const Result bad = run("batch " + dir.file("typo.yaml") + " --out " + dir.file("typo_out"));
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Catch::Contains("typo.yaml:2: unknown key 'datset'; valid keys: dataset"));
+}

@@ -57,7 +57,8 @@ TEST_CASE("every fuzz corpus input is accepted or refused with a clear error", "
       {"rig", voxcap::fuzz::rigYaml},
       {"bvh", voxcap::fuzz::bvh},
       {"joints_csv", voxcap::fuzz::jointsCsv},
-      {"pipeline", voxcap::fuzz::pipelineYaml}};
+      {"pipeline", voxcap::fuzz::pipelineYaml},
+      {"manifest", voxcap::fuzz::manifest}};
   for (const auto& [name, parse] : readers) {
     INFO(name);
     int accepted = 0;

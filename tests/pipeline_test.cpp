@@ -133,12 +133,17 @@ TEST_CASE("overrides parse as --<stage>.<option>=value and apply", "[pipeline]")
              Catch::Contains("has no option 'size'"));
 }
 
-TEST_CASE("out-of-range option values fail at initialisation, naming the stage", "[pipeline]") {
-  Pipeline p = Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0\n",
-                               "p.yaml", testRegistry());
+TEST_CASE("out-of-range option values are refused when the pipeline is read, naming the stage",
+          "[pipeline]") {
+  // At parse time, so that `voxcap validate` refuses what `voxcap run` would.
   CHECK_THROWS_WITH(
-      p.initialize(StageContext{}),
+      Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n  voxel_size: 0\n", "p.yaml",
+                      testRegistry()),
       Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 (got 0)"));
+  CHECK_THROWS_WITH(Pipeline::parse("- type: silhouette.load\n- type: test.cloud\n", "p.yaml",
+                                    testRegistry(), {parseOverride("--test.cloud.voxel_size=-1")}),
+                    Catch::Contains("p.yaml:2: stage 'test.cloud': option 'voxel_size' must be > 0 "
+                                    "(got -1)"));
 }
 
 TEST_CASE(
@@ -146,21 +151,18 @@ TEST_CASE(
     "estimator, naming each",
     "[pipeline]") {
   const std::string path = test::sourceDir() + "/pipelines/track.yaml";
-  Pipeline zero =
-      Pipeline::load(path, builtinStages(), {parseOverride("--carve.sfs.voxel_size=0")});
-  CHECK_THROWS_WITH(zero.initialize(StageContext{}), Catch::Contains("track.yaml") &&
-                                                         Catch::Contains("carve.sfs") &&
-                                                         Catch::Contains("voxel_size"));
-  Pipeline negative = Pipeline::load(path, builtinStages(),
-                                     {parseOverride("--track.hierarchical.head_search=-0.1")});
-  CHECK_THROWS_WITH(negative.initialize(StageContext{}), Catch::Contains("track.hierarchical") &&
-                                                             Catch::Contains("head_search") &&
-                                                             Catch::Contains("> 0"));
-  Pipeline estimator = Pipeline::load(path, builtinStages(),
-                                      {parseOverride("--track.hierarchical.limb_estimator=gauss")});
-  CHECK_THROWS_WITH(estimator.initialize(StageContext{}), Catch::Contains("limb_estimator") &&
-                                                              Catch::Contains("svd or lm") &&
-                                                              Catch::Contains("gauss"));
+  CHECK_THROWS_WITH(
+      Pipeline::load(path, builtinStages(), {parseOverride("--carve.sfs.voxel_size=0")}),
+      Catch::Contains("track.yaml") && Catch::Contains("carve.sfs") &&
+          Catch::Contains("voxel_size"));
+  CHECK_THROWS_WITH(Pipeline::load(path, builtinStages(),
+                                   {parseOverride("--track.hierarchical.head_search=-0.1")}),
+                    Catch::Contains("track.hierarchical") && Catch::Contains("head_search") &&
+                        Catch::Contains("> 0"));
+  CHECK_THROWS_WITH(Pipeline::load(path, builtinStages(),
+                                   {parseOverride("--track.hierarchical.limb_estimator=gauss")}),
+                    Catch::Contains("limb_estimator") && Catch::Contains("svd or lm") &&
+                        Catch::Contains("gauss"));
 }
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {

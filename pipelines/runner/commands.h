@@ -80,6 +80,16 @@ struct RigArgs {
   double fps = 0;  // import: the format carries none
 };
 int rigImportCommand(const RigArgs& args);
+
+struct BatchArgs {
+  std::string manifest, out;
+  int jobs = 1;
+  bool resume = false, quiet = false;
+  std::vector<int> takes;  // --take: only these (a Slurm array task); no summary then
+  bool summary_only = false, list = false;
+};
+// Exit 0 when every take finished ok, 3 when some failed or did not finish.
+int batchCommand(const BatchArgs& args);
 int rigExportCommand(const RigArgs& args);
 
 struct CalibrateArgs {

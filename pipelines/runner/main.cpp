@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <new>
 
 #include "commands.h"
 #include "voxcap/core/error.h"
@@ -200,6 +202,26 @@ int main(int argc, char** argv) {
   rig_export->add_option("rig", rig_args.in, "rig.yaml to convert")->required();
   rig_export->add_option("--out", rig_args.out, "file (pose2sim) or folder to write")->required();
 
+  BatchArgs batch_args;
+  CLI::App* batch = app.add_subcommand(
+      "batch", "run many takes from a manifest, one process each (docs/cluster.md)");
+  batch
+      ->add_option("manifest", batch_args.manifest,
+                   "YAML or CSV list of takes: dataset, and optional name, pipeline, overrides, "
+                   "frames (batch/manifest.h)")
+      ->required();
+  batch->add_option("--out", batch_args.out, "folder for takes/<name>/, batch.csv and batch.html");
+  batch->add_option("--jobs", batch_args.jobs, "takes run at once")->capture_default_str();
+  batch->add_flag("--resume", batch_args.resume,
+                  "skip finished takes and continue the interrupted ones");
+  batch->add_option("--take", batch_args.takes,
+                    "run only take I (from 0; repeatable), e.g. $SLURM_ARRAY_TASK_ID; writes no "
+                    "summary");
+  batch->add_flag("--summary", batch_args.summary_only,
+                  "only write batch.csv and batch.html from the takes' folders");
+  batch->add_flag("--list", batch_args.list, "print the takes (index, name, dataset) and exit");
+  batch->add_flag("--quiet", batch_args.quiet, "no progress");
+
   CalibrateArgs cal_args;
   auto board = [&](CLI::App* c) {
     c->add_option("--board", cal_args.board, "chessboard or charuco")->capture_default_str();
@@ -276,8 +298,20 @@ int main(int argc, char** argv) {
     if (*import_he) return importHumanEvaCommand(import_args);
     if (*rig_import) return rigImportCommand(rig_args);
     if (*rig_export) return rigExportCommand(rig_args);
+    if (*batch) return batchCommand(batch_args);
   } catch (const voxcap::Error& e) {
     std::fprintf(stderr, "voxcap: error: %s\n", e.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that the system refused: say which, without "internal".
+    std::fprintf(stderr, "voxcap: error: %s: %s\n",
+                 e.path1().empty() ? "a file" : e.path1().string().c_str(),
+                 e.code().message().c_str());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "voxcap: error: out of memory (a finer voxel_size or a larger capture volume "
+                 "than this machine holds?)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "voxcap: internal error: %s\n", e.what());

@@ -1,5 +1,6 @@
 #include "parsers.h"
 
+#include "voxcap/batch/manifest.h"
 #include "voxcap/core/error.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/io/rig_io.h"
@@ -75,6 +76,12 @@ bool jointsCsv(const std::string& data) {
 bool pipelineYaml(const std::string& data) {
   return accepted(
       [&] { Pipeline::parse(data, "fuzz.yaml", registry(), {}).initialize(StageContext{}); });
+}
+
+bool manifest(const std::string& data) {
+  const bool yaml = accepted([&] { parseManifest(data, "fuzz/manifest.yaml", "/base"); });
+  const bool csv = accepted([&] { parseManifest(data, "fuzz/manifest.csv", "/base"); });
+  return yaml || csv;
 }
 
 }  // namespace voxcap::fuzz

@@ -12,5 +12,7 @@ bool rigYaml(const std::string& data);
 bool bvh(const std::string& data);
 bool jointsCsv(const std::string& data);
 bool pipelineYaml(const std::string& data);
+// A batch manifest, read both as YAML and as CSV: accepted when either reads it.
+bool manifest(const std::string& data);
 
 }  // namespace voxcap::fuzz

@@ -1,6 +1,7 @@
 #include "voxcap/core/voxel_grid.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "voxcap/core/error.h"
 
@@ -9,6 +10,7 @@ namespace voxcap {
 VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size)
     : origin_(volume.min), voxel_size_(voxel_size) {
   if (!(voxel_size > 0)) throw Error("voxel size must be > 0");
+  requireGridFits(volume, voxel_size, GridLimit{}, "the voxel size");
   for (int a = 0; a < 3; ++a) {
     const int n = static_cast<int>(std::ceil((volume.max[a] - volume.min[a]) / voxel_size - 1e-9));
     n_[a] = std::max(1, (n + kBlock - 1) / kBlock) * kBlock;
@@ -57,6 +59,47 @@ void VoxelGrid::voxelOfBlock(int b, int v, int& i, int& j, int& k) const {
   i = bx * kBlock + v % kBlock;
   j = by * kBlock + (v / kBlock) % kBlock;
   k = bz * kBlock + v / (kBlock * kBlock);
+}
+
+namespace {
+
+std::string bytesText(double bytes) {
+  const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB"};
+  int u = 0;
+  while (bytes >= 1000 && u < 5) bytes /= 1000, ++u;
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), u == 0 ? "%.0f %s" : "%.1f %s", bytes, units[u]);
+  return buf;
+}
+
+}  // namespace
+
+void requireGridFits(const Box3d& volume, double cell, const GridLimit& limit,
+                     const std::string& cell_option) {
+  const Eigen::Vector3d extent = volume.max - volume.min;
+  // Counted in double, as the grid would round them (whole blocks), so no size overflows.
+  Eigen::Vector3d n;
+  for (int a = 0; a < 3; ++a)
+    n[a] = std::max(1.0, std::ceil(std::ceil(extent[a] / cell - 1e-9) / VoxelGrid::kBlock)) *
+           VoxelGrid::kBlock;
+  const double cells = n.prod(), bytes = cells * limit.bytes_per_cell;
+  const bool too_many = cells > limit.max_cells;
+  const bool too_big = limit.bytes_per_cell > 0 && bytes > limit.max_bytes;
+  if (!too_many && !too_big) return;
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "the capture volume, %.2f x %.2f x %.2f m, at %g m cells (%s) makes a grid of "
+                "%.0f x %.0f x %.0f = %.3g cells",
+                extent.x(), extent.y(), extent.z(), cell, cell_option.c_str(), n.x(), n.y(), n.z(),
+                cells);
+  std::string text = buf;
+  if (too_big)
+    text += ", about " + bytesText(bytes) + ", over the " + bytesText(limit.max_bytes) + " allowed";
+  if (too_many) {
+    std::snprintf(buf, sizeof(buf), ", over the %.3g cells allowed", limit.max_cells);
+    text += buf;
+  }
+  throw Error(text + ": shrink the rig's `volume` (rig.yaml) or raise " + cell_option);
 }
 
 Box3d captureVolume(const Rig& rig) {

@@ -121,7 +121,7 @@ std::string evalSummaryText(const EvalResult& r) {
 
 void writeEvalOutputs(const EvalResult& r, const std::string& out_dir) {
   namespace fs = std::filesystem;
-  fs::create_directories(out_dir);
+  createOutputFolder(out_dir);
   nlohmann::json j;
   j["metric"] = "mean Euclidean joint error, paper Eq. (7), millimetres";
   j["frames_evaluated"] = r.frames_evaluated;

@@ -99,7 +99,7 @@ ImportSummary importRecording(const RecordingImport& imp,
   const int frames = end - imp.first_frame;
   rig.frame_count = frames;
 
-  fs::create_directories(imp.out);
+  createOutputFolder(imp.out);
   writeRig((fs::path(imp.out) / "rig.yaml").string(), rig);
   ImportSummary summary;
   summary.cameras = static_cast<int>(sources.size());

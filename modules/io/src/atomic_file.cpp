@@ -36,6 +36,24 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+void createOutputFolder(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  // The nearest part of the path that exists must be a folder.
+  for (fs::path p = fs::absolute(path, ec); !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec))
+        throw fileError(p.string(), p == fs::absolute(path)
+                                        ? "is a file, not a folder; " + what + " must name a folder"
+                                        : "is a file, so " + what + " " + path +
+                                              " cannot be created inside it");
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(path, ec);
+  if (ec) throw fileError(path, what + " cannot be created: " + ec.message());
+}
+
 void writeTextFile(const std::string& path, const std::string& text) {
   AtomicFile file(path);
   {

@@ -63,7 +63,7 @@ class KeyReader {
       nc = toNumber(n["cols"], &ok_c);
       if (!ok_r || !ok_c)
         throw error(std::string("key '") + key + "' needs 'rows' and 'cols' (an !!opencv-matrix)");
-      data = n["data"];
+      data.reset(n["data"]);  // rebind: `=` would overwrite the matrix node itself
     }
     const bool fits = (nr == rows && nc == cols) || (allow_transpose && nr == cols && nc == rows);
     auto shape = [](double v) {

@@ -139,6 +139,14 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name,
     given.insert(previous);
     previous_name = "stage '" + step.stage->type() + "'";
   }
+  // Option values out of range, named here so that `voxcap validate` refuses what `run` would.
+  for (const PipelineStep& step : p.steps_) {
+    try {
+      step.stage->validate();
+    } catch (const Error& e) {
+      throw Error(name + ":" + std::to_string(step.line) + ": " + e.what());
+    }
+  }
   return p;
 }
 
@@ -147,10 +155,11 @@ PayloadType Pipeline::outputType() const {
 }
 
 void Pipeline::initialize(const StageContext& context) {
-  // Every stage's options first, so a bad value is named before any stage does work.
+  // Every stage's options and sizes first, so a bad value is named before any stage does work.
   for (PipelineStep& step : steps_) {
     try {
       step.stage->validate();
+      step.stage->checkFits(context);
     } catch (const Error& e) {
       throw Error(name_ + ":" + std::to_string(step.line) + ": " + e.what());
     }

@@ -111,7 +111,7 @@ void writeSinks(const RunSinks& sinks, const std::string& out_dir, RunSummary& s
 RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& dataset,
                        const RunOptions& options) {
   if (options.out_dir.empty()) throw Error("no output folder given (--out DIR)");
-  fs::create_directories(options.out_dir);
+  createOutputFolder(options.out_dir);
   const int first = options.first_frame;
   const int end = options.end_frame < 0 ? dataset->frameCount()
                                         : std::min(options.end_frame, dataset->frameCount());

@@ -22,6 +22,7 @@ const CloudPayload& FrameContext::cloud() const {
 
 void Stage::initialize(const StageContext& context) {
   checkOptions();
+  checkContext(context);
   prepare(context);
 }
 

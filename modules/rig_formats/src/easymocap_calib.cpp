@@ -53,7 +53,7 @@ Rig readEasyMocapCalib(const std::string& folder) {
 }
 
 void writeEasyMocapCalib(const std::string& folder, const Rig& rig) {
-  fs::create_directories(folder);
+  createOutputFolder(folder);
   auto write = [&](const std::string& file, const auto& body) {
     AtomicFile out((fs::path(folder) / file).string());
     {

@@ -38,7 +38,7 @@ Rig readHumanEvaCalib(const std::string& folder) {
 }
 
 void writeHumanEvaCalib(const std::string& folder, const Rig& rig) {
-  fs::create_directories(folder);
+  createOutputFolder(folder);
   for (const Camera& cam : rig.cameras) {
     const BouguetCalibration cal = bouguetFromCamera(cam);
     std::string text;

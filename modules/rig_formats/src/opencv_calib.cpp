@@ -91,7 +91,7 @@ Rig readOpenCvCalib(const std::string& folder) {
 }
 
 void writeOpenCvCalib(const std::string& folder, const Rig& rig) {
-  fs::create_directories(folder);
+  createOutputFolder(folder);
   for (const Camera& cam : rig.cameras) {
     AtomicFile out((fs::path(folder) / (cam.name + ".yml")).string());
     {

@@ -8,6 +8,7 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/core/parallel.h"
+#include "voxcap/core/voxel_grid.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/silhouette/background_estimate.h"
 #include "voxcap/silhouette/view_consistency.h"
@@ -135,6 +136,24 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   e.history = history_;
   e.background_rate = background_rate_;
   return e;
+}
+
+void SilhouetteExtractStage::checkContext(const StageContext& context) const {
+  // The estimate's coarse hull, when the estimate will run: forced, or some camera lacks a plate.
+  if (!context.rig.volume || !context.rig.volume->valid()) return;
+  bool plates = background_ != "estimate";
+  for (const Camera& cam : context.rig.cameras)
+    plates = plates && fs::exists(fs::path(context.dataset_dir) / cam.name / "background.png");
+  const bool learnt = parseExtractMethod(method_) != ExtractMethod::Static && background_ == "auto";
+  if (plates || learnt || background_ == "file" || background_ == "median") return;
+  GridLimit limit;
+  limit.max_cells = kMaxHullCells;
+  try {
+    requireGridFits(*context.rig.volume, estimate_cell_, limit, "estimate_cell");
+  } catch (const Error& e) {
+    throw Error("stage 'silhouette.extract': the background estimate's hull: " +
+                std::string(e.what()));
+  }
 }
 
 void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,

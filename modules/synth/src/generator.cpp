@@ -74,7 +74,7 @@ SynthSummary generateDataset(const SynthOptions& opt,
   rig.frame_count = frame_count;
   rig.subject_height = subject->height();
 
-  fs::create_directories(opt.out);
+  createOutputFolder(opt.out);
   writeRig((fs::path(opt.out) / "rig.yaml").string(), rig);
   for (std::size_t c = 0; c < rig.cameras.size(); ++c) {
     const Camera& cam = rig.cameras[c];

@@ -17,6 +17,7 @@ class SfsStage : public Stage {
  protected:
   void declareOptions(Options& options) override;
   void checkOptions() const override;
+  void checkContext(const StageContext& context) const override;
   void prepare(const StageContext& context) override;
   Payload run(const Payload& input, FrameContext& frame) override;
 
@@ -24,6 +25,7 @@ class SfsStage : public Stage {
   double voxel_size_ = 0.02;
   int min_views_ = 0;
   bool cache_ = true;
+  double max_table_gb_ = 4.0;
   std::unique_ptr<LookupTable> table_;
 };
 

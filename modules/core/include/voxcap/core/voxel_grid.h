@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "voxcap/core/camera.h"
@@ -75,6 +76,20 @@ class VoxelGrid {
   double voxel_size_ = 0.02;
   int n_[3] = {0, 0, 0};
 };
+
+// What a grid may cost: cells, and bytes at `bytes_per_cell` (0: cells only).
+struct GridLimit {
+  double max_cells = 2147483647.0;  // every cell index and count fits an int
+  double bytes_per_cell = 0.0;
+  double max_bytes = 0.0;
+};
+
+// Whether a grid of `cell` metres over `volume` stays within `limit`, computed before anything is
+// allocated. Throws voxcap::Error naming the grid's size in cells (and bytes) and the two things to
+// change: the rig's `volume`, or `cell_option` (what sets the cell size, e.g. "carve.sfs
+// voxel_size").
+void requireGridFits(const Box3d& volume, double cell, const GridLimit& limit,
+                     const std::string& cell_option);
 
 // The capture volume: rig.yaml's `volume` if given, else the region seen by every camera, clipped
 // to 0 <= z <= 2.5 m (dataset spec). Throws voxcap::Error if no region is seen by all cameras.

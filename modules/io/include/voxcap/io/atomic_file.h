@@ -29,6 +29,10 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// Creates an output folder and its parents. Throws voxcap::Error naming the path when it, or a
+// folder above it, is a file, or it cannot be created (`what`: the option that named it).
+void createOutputFolder(const std::string& path, const std::string& what = "--out");
+
 // Convenience: the whole text written atomically.
 void writeTextFile(const std::string& path, const std::string& text);
 // And read back whole; throws voxcap::Error("<path>: <problem>") when the file cannot be opened.

@@ -52,7 +52,10 @@ class Stage {
 
   // Validates the options (throws voxcap::Error naming the stage and option).
   void validate() const { checkOptions(); }
-  // Validates the options, then prepares for the rig.
+  // Whether the stage's work fits the rig (e.g. a grid over its volume), before any stage
+  // prepares; throws voxcap::Error naming what to change.
+  void checkFits(const StageContext& context) const { checkContext(context); }
+  // Validates the options and the fit, then prepares for the rig.
   void initialize(const StageContext& context);
   // Checks the input's type, then runs the stage on one frame.
   Payload process(const Payload& input, FrameContext& frame);
@@ -73,6 +76,8 @@ class Stage {
   virtual void declareOptions(Options& options) {}
   // Throw (via optionError) when an option value is out of range.
   virtual void checkOptions() const {}
+  // Throw when the rig makes the stage's work too large (cheap: nothing allocated).
+  virtual void checkContext(const StageContext& context) const {}
   virtual void prepare(const StageContext& context) {}
   virtual Payload run(const Payload& input, FrameContext& frame) = 0;
 

@@ -19,6 +19,10 @@
 
 namespace voxcap {
 
+// Cells of the coarse hull at most: each sample projects every cell into every camera, so a larger
+// volume or finer cell is refused before the estimate starts.
+constexpr double kMaxHullCells = 2e7;
+
 struct EstimatedBackground {
   cv::Mat image;      // CV_8UC3
   cv::Mat undecided;  // CV_8UC1, 255 where every sample is covered
@@ -27,7 +31,8 @@ struct EstimatedBackground {
 
 // `samples[c][k]`: camera c's colour frame of sample k (all cameras' k-th frames are the same
 // instant; an empty Mat where the camera lacks it). `extract`: the static model's foreground test
-// and clean-up for the masks of step 1. `cell_size`: metres, the coarse hull's cells. Throws voxcap::Error when a camera has no sample at all.
+// and clean-up for the masks of step 1. `cell_size`: metres, the coarse hull's cells. Throws
+// voxcap::Error when a camera has no sample at all.
 std::vector<EstimatedBackground> estimateBackgrounds(
     const Rig& rig, const Box3d& volume, const std::vector<std::vector<cv::Mat>>& samples,
     const ExtractorOptions& extract, double cell_size);

@@ -24,6 +24,7 @@ class SilhouetteExtractStage : public Stage {
  protected:
   void declareOptions(Options& options) override;
   void checkOptions() const override;
+  void checkContext(const StageContext& context) const override;
   void prepare(const StageContext& context) override;
   Payload run(const Payload& input, FrameContext& frame) override;
 

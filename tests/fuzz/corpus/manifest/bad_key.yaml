@@ -1,0 +1,2 @@
+takes:
+  - datset: a

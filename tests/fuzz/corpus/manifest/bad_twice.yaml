@@ -1,0 +1,4 @@
+pipeline: p.yaml
+takes:
+  - {dataset: a, name: x}
+  - {dataset: b, name: x}
