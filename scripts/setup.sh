@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages voxcap needs, if any is missing. Idempotent; says what it does.
-# Optional packages (headless Chromium, for the report test) are tried; if they cannot be installed,
-# setup goes on and the tests that need them skip with a message.
+# Optional packages (headless Chromium for the report tests, three.js for the report's 3D view)
+# are tried; if they cannot be installed, setup goes on, the tests that need them skip with a
+# message and reports say why they have no 3D view.
 set -euo pipefail
 
 PACKAGES=(
   cmake g++ make pkg-config
   libpcl-dev libopencv-dev libeigen3-dev libflann-dev libboost-dev
   catch2 libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libtbb-dev
-  libjs-three
 )
-OPTIONAL=(chromium)
+OPTIONAL=(chromium libjs-three)
 
 missingOf() {
   for p in "$@"; do
