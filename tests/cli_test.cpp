@@ -450,6 +450,12 @@ TEST_CASE("inputs that used to give an internal error get a named error", "[cli]
     CHECK(synth.code == 1);
     CHECK_THAT(synth.output, Catch::Contains("is a file, not a folder"));
   }
+  SECTION("a frame number too large for an int") {
+    const Result r = run("run " + pipeline + " --dataset " + ds + " --out " + dir.file("out") +
+                         " --frames 0:99999999999 --quiet");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.output, Catch::Contains("frame number 99999999999 is too large"));
+  }
   SECTION("voxcap validate refuses an option value that run refuses") {
     std::ofstream(dir.file("neg.yaml")) << "- type: silhouette.load\n- type: carve.sfs\n"
                                            "  voxel_size: -1\n";

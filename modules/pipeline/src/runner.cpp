@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <stdexcept>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,7 +29,11 @@ void parseFrameRange(const std::string& text, int& first, int& end) {
     if (s.empty()) return fallback;
     if (s.find_first_not_of("0123456789") != std::string::npos)
       throw Error("--frames '" + text + "': expected A:B with non-negative frame numbers");
-    return std::stoi(s);
+    try {
+      return std::stoi(s);
+    } catch (const std::out_of_range&) {
+      throw Error("--frames '" + text + "': frame number " + s + " is too large");
+    }
   };
   if (colon == std::string::npos)
     throw Error("--frames '" + text + "': expected A:B (B exclusive), A: or :B");
