@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <queue>
 #include <utility>
 
@@ -66,13 +65,16 @@ std::vector<VoxelGraph::Peak> VoxelGraph::peaks(const std::vector<double>& value
   // Voxels from the highest down; each joins the components of its neighbours seen already. Where
   // two components meet, the one with the lower peak ends there: its prominence is its peak's
   // height above this voxel.
-  std::vector<int> order;
+  // Sorted as (-value, voxel) pairs: highest first, ties by index, without an indirect compare.
+  std::vector<std::pair<double, int>> sorted;
+  sorted.reserve(size());
   for (std::size_t v = 0; v < size(); ++v)
-    if (std::isfinite(value[v])) order.push_back(static_cast<int>(v));
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return value[a] > value[b] || (value[a] == value[b] && a < b); });
+    if (std::isfinite(value[v])) sorted.emplace_back(-value[v], static_cast<int>(v));
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> order(sorted.size());
+  for (std::size_t i = 0; i < sorted.size(); ++i) order[i] = sorted[i].second;
   std::vector<int> root(size(), -1), peak_of(size(), -1);
-  std::function<int(int)> find = [&](int v) {
+  auto find = [&](int v) {
     while (root[v] != v) v = root[v] = root[root[v]];
     return v;
   };
