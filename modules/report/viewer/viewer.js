@@ -175,7 +175,15 @@
     var g = strip.getContext('2d'), w = strip.width, h = strip.height;
     g.clearRect(0, 0, w, h);
     var e = data.error_mm;
-    if (!e) return;
+    if (!e) {
+      // No truth: the strip shows which frames have a pose.
+      g.fillStyle = '#4dabf7';
+      var w1 = w / Math.max(1, data.frames.length);
+      data.poses.forEach(function (p, i) { if (p) g.fillRect(i * w1, 8, Math.ceil(w1), h - 16); });
+      g.fillStyle = '#222';
+      g.fillRect(api.index * w1, 0, Math.max(1, w1), h);
+      return;
+    }
     var top = 1;
     e.forEach(function (v) { if (v !== null && v > top) top = v; });
     g.strokeStyle = '#e8590c';
@@ -219,7 +227,8 @@
     var e = data.error_mm ? data.error_mm[index] : null;
     errorLabel.textContent = data.error_mm
       ? 'Eq. (7) error at frame ' + frame + ': ' + (e === null ? 'no pose' : e.toFixed(1) + ' mm')
-      : 'The dataset has no ground truth: no error per frame.';
+      : 'Frame ' + frame + (data.poses[index] ? ' has a pose' : ' has no pose') +
+        ' (the strip: frames with a pose in blue; the dataset has no ground truth).';
     drawStrip();
   }
 
