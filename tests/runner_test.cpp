@@ -1,12 +1,15 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "builtin_stages.h"
 #include "scene.h"
 #include "voxcap/core/error.h"
+#include "voxcap/core/parallel.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/pipeline/runner.h"
 
@@ -110,6 +113,88 @@ TEST_CASE("the runner streams poses, skips a failed frame and writes run.json", 
   CHECK_FALSE(fs::exists(dir.file("out/dumps/silhouette.load/000001_cam0.png")));
   CHECK(fs::exists(dir.file("out/dumps/silhouette.load/000001_cam1.png")));
   CHECK_FALSE(fs::exists(dir.file("out/dumps/test.pose")));
+}
+
+TEST_CASE("with two threads the next frame's files are read ahead, with the same outcome",
+          "[runner]") {
+  test::TempDir dir;
+  auto ds = fixture(dir);
+  // A corrupt mask as well as the dropped one: both are reported on their own frame either way.
+  std::ofstream(dir.file("ds/C2/silhouette/000003.png")) << "not a png";
+  auto run = [&](int threads, const std::string& out) {
+    const ThreadLimit limit(threads);
+    Pipeline p =
+        Pipeline::parse("- type: silhouette.load\n- type: test.pose\n", "p.yaml", testRegistry());
+    RunOptions opt;
+    opt.out_dir = dir.file(out);
+    opt.progress = false;
+    return runPipeline(p, Dataset::open(dir.file("ds")), opt);
+  };
+  const RunSummary one = run(1, "one"), two = run(2, "two");
+  CHECK(one.camera_frames_missing == 2);
+  CHECK(two.camera_frames_missing == 2);
+  CHECK(two.frames_failed == one.frames_failed);
+  const auto a = readJointsCsv(dir.file("one/joints.csv")),
+             b = readJointsCsv(dir.file("two/joints.csv"));
+  REQUIRE(a.size() == 5);
+  REQUIRE(b.size() == 5);
+  CHECK(b[1].pose[Joint::Pelvis].x() == 2);  // frame 1 without C1
+  CHECK(b[3].pose[Joint::Pelvis].x() == 2);  // frame 3 without the corrupt C2 mask
+  for (int f : {0, 1, 3, 4}) CHECK(a[f].pose[Joint::Pelvis] == b[f].pose[Joint::Pelvis]);
+}
+
+namespace {
+
+// A first stage that records which frames were read ahead, and whether before their turn.
+std::mutex g_ahead_mutex;
+std::set<int> g_read_ahead, g_ahead_of_turn;
+
+class ReadAhead : public Stage {
+ public:
+  PayloadType inputType() const override { return PayloadType::FrameSet; }
+  PayloadType outputType() const override { return PayloadType::SilhouetteSet; }
+
+ protected:
+  void prefetchInput(const FrameSet& frames) const override {
+    const std::lock_guard<std::mutex> lock(g_ahead_mutex);
+    g_read_ahead.insert(frames.frame());
+  }
+  Payload run(const Payload& in, FrameContext&) override {
+    const FrameSet& frames = std::get<FrameSet>(in);
+    {
+      const std::lock_guard<std::mutex> lock(g_ahead_mutex);
+      if (g_read_ahead.count(frames.frame())) g_ahead_of_turn.insert(frames.frame());
+    }
+    SilhouetteSet out;
+    out.frame = frames.frame();
+    out.masks.resize(frames.cameraCount());
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the runner asks the first stage to read each next frame ahead only with threads",
+          "[runner]") {
+  test::TempDir dir;
+  auto ds = fixture(dir);
+  StageRegistry r;
+  r.add<ReadAhead>("test.ahead", "");
+  for (int threads : {1, 2}) {
+    g_read_ahead.clear();
+    g_ahead_of_turn.clear();
+    const ThreadLimit limit(threads);
+    Pipeline p = Pipeline::parse("- type: test.ahead\n", "p.yaml", r);
+    RunOptions opt;
+    opt.out_dir = dir.file("out" + std::to_string(threads));
+    opt.progress = false;
+    runPipeline(p, ds, opt);
+    INFO(threads << " threads");
+    // Frames 1-4 are each read ahead while the one before runs, and always before their turn;
+    // frame 0 is nobody's next.
+    CHECK(g_read_ahead == (threads == 1 ? std::set<int>{} : std::set<int>{1, 2, 3, 4}));
+    CHECK(g_ahead_of_turn == g_read_ahead);
+  }
 }
 
 TEST_CASE("a frame range runs only those frames", "[runner]") {

@@ -388,7 +388,8 @@ TEST_CASE("a re-initialisation whose fitted pose does not stand is refused and t
 
 TEST_CASE("a run gives the same poses on one thread and on two", "[track_sequence]") {
   // --threads spreads the fit's starts, the subject model's probes and the detection start's
-  // hypotheses over threads; each writes only its own result, so the poses are the same.
+  // hypotheses over threads, and the runner reads the next frame's masks ahead; each writes only
+  // its own result, so the poses are the same.
   test::TempDir dir;
   makeDataset(dir.file("ds"), "builtin:jog", 40);
   auto run = [&](int threads, const std::string& out) {

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "voxcap/core/error.h"
+#include "voxcap/core/parallel.h"
 #include "voxcap/io/atomic_file.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/pipeline/checkpoint.h"
@@ -179,8 +181,25 @@ RunSummary runPipeline(Pipeline& pipeline, const std::shared_ptr<Dataset>& datas
   const bool tty = options.progress && isatty(STDERR_FILENO);
   const auto run_start = Clock::now();
   auto last_checkpoint = run_start;
+  // With more than one thread, the next frame's files are read while this frame runs.
+  std::optional<FrameSet> next;
+  std::unique_ptr<BackgroundTask> reading;
+  const Stage* reader = pipeline.steps().empty() ? nullptr : pipeline.steps().front().stage.get();
   for (int f = checkpoint.last_frame + 1; f < end; ++f) {
-    FrameContext frame(dataset->frame(f));
+    if (reading) reading->wait();
+    FrameContext frame(next ? std::move(*next) : dataset->frame(f));
+    next.reset();
+    reading.reset();
+    if (reader && threadsAllowed() > 1 && f + 1 < end) {
+      next = dataset->frame(f + 1);
+      reading = std::make_unique<BackgroundTask>([reader, ahead = *next] {
+        try {
+          reader->prefetch(ahead);
+        } catch (...) {
+          // The frame's own stage reads it again and reports what failed.
+        }
+      });
+    }
     Payload payload = frame.frames;
     bool ok = true;
     for (size_t s = 0; s < pipeline.steps().size(); ++s) {

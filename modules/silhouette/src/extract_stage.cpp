@@ -255,6 +255,10 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
   }
 }
 
+void SilhouetteExtractStage::prefetchInput(const FrameSet& frames) const {
+  for (int c = 0; c < frames.cameraCount(); ++c) frames.image(c);
+}
+
 Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
   const FrameSet& frames = std::get<FrameSet>(input);
   SilhouetteSet out;

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "voxcap/core/error.h"
+#include "voxcap/core/parallel.h"
 
 namespace voxcap {
 
@@ -20,15 +21,20 @@ void SilhouetteLoadStage::prepare(const StageContext& context) {
   cameras_.prepare(context.rig, "silhouette.load");
 }
 
+void SilhouetteLoadStage::prefetchInput(const FrameSet& frames) const {
+  for (int c = 0; c < frames.cameraCount(); ++c) frames.silhouette(c);
+}
+
 Payload SilhouetteLoadStage::run(const Payload& input, FrameContext&) {
   const FrameSet& frames = std::get<FrameSet>(input);
   SilhouetteSet out;
   out.frame = frames.frame();
   out.masks.resize(frames.cameraCount());
-  for (int c = 0; c < frames.cameraCount(); ++c) {
+  // Each camera's PNG decoded on its own thread (--threads): the cameras' slots are independent.
+  parallelFor(frames.cameraCount(), [&](int c) {
     const cv::Mat& s = frames.silhouette(c);
     if (!s.empty()) cv::threshold(s, out.masks[c], threshold_, 255, cv::THRESH_BINARY);
-  }
+  });
   cameras_.apply(out);
   return out;
 }

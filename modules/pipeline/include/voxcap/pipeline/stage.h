@@ -57,6 +57,10 @@ class Stage {
   void checkFits(const StageContext& context) const { checkContext(context); }
   // Validates the options and the fit, then prepares for the rig.
   void initialize(const StageContext& context);
+  // Reads ahead what process() will read of a later frame's FrameSet (its files), on another
+  // thread while the runner processes this frame (--threads above 1). Touches only `frames`,
+  // whose slots cache what it loads; the results are the same with it or without.
+  void prefetch(const FrameSet& frames) const { prefetchInput(frames); }
   // Checks the input's type, then runs the stage on one frame.
   Payload process(const Payload& input, FrameContext& frame);
 
@@ -79,6 +83,8 @@ class Stage {
   // Throw when the rig makes the stage's work too large (cheap: nothing allocated).
   virtual void checkContext(const StageContext& context) const {}
   virtual void prepare(const StageContext& context) {}
+  // What prefetch() loads: nothing, unless the stage reads the dataset's files.
+  virtual void prefetchInput(const FrameSet& frames) const {}
   virtual Payload run(const Payload& input, FrameContext& frame) = 0;
 
   Error optionError(const std::string& option, const std::string& problem) const;

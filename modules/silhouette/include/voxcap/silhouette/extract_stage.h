@@ -26,6 +26,7 @@ class SilhouetteExtractStage : public Stage {
   void checkOptions() const override;
   void checkContext(const StageContext& context) const override;
   void prepare(const StageContext& context) override;
+  void prefetchInput(const FrameSet& frames) const override;
   Payload run(const Payload& input, FrameContext& frame) override;
 
  private:

@@ -17,6 +17,7 @@ class SilhouetteLoadStage : public Stage {
   void declareOptions(Options& options) override;
   void checkOptions() const override;
   void prepare(const StageContext& context) override;
+  void prefetchInput(const FrameSet& frames) const override;
   Payload run(const Payload& input, FrameContext& frame) override;
 
  private:
