@@ -8,6 +8,17 @@
 namespace voxcap {
 namespace {
 
+// Whether any pixel of `m` in `r` is set: a plain loop, as it runs for every block of every view
+// (a ROI header per block cost more than the test).
+bool anySet(const cv::Mat& m, const cv::Rect& r) {
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const uchar* row = m.ptr<uchar>(y);
+    for (int x = r.x; x < r.x + r.width; ++x)
+      if (row[x]) return true;
+  }
+  return false;
+}
+
 // The ray's stretch inside the box, [t0, t1] (false when it misses it).
 bool clipToBox(const Ray& ray, const Box3d& box, double& t0, double& t1) {
   t0 = 0.0;
@@ -67,7 +78,7 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     for (int y = 0; y < doubted.rows; y += s)
       for (int x = 0; x < doubted.cols; x += s) {
         const cv::Rect block = cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubted.cols, doubted.rows);
-        if (cv::countNonZero(doubted(block)) == 0) continue;
+        if (!anySet(doubted, block)) continue;
         const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
         double t0 = 0, t1 = 0;
         if (!clipToBox(ray, volume, t0, t1)) continue;
