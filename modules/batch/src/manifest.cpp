@@ -9,6 +9,7 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/io/yaml_text.h"
 #include "voxcap/pipeline/pipeline.h"
 #include "voxcap/pipeline/runner.h"
 
@@ -99,13 +100,7 @@ std::string scalarOf(const YAML::Node& node, const std::string& key, const std::
 }
 
 Manifest parseYaml(const std::string& text, const std::string& name, const std::string& base) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw fileError(name,
-                    "not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
-  }
+  const YAML::Node root = parseYamlText(text, name);
   Manifest m;
   m.path = name;
   std::string pipeline;

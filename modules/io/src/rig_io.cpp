@@ -8,6 +8,7 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/io/yaml_text.h"
 
 namespace voxcap {
 namespace {
@@ -155,16 +156,14 @@ std::string withoutOpenCvHeader(const std::string& text, int* lines_dropped) {
 }
 
 Rig parseRigYaml(const std::string& text, const std::string& path) {
-  YAML::Node root;
   int dropped = 0;
+  std::string body;
   try {
-    root = YAML::Load(withoutOpenCvHeader(text, &dropped));
-  } catch (const YAML::Exception& e) {
-    throw fileError(
-        path, "not valid YAML (line " + std::to_string(e.mark.line + 1 + dropped) + "): " + e.msg);
+    body = withoutOpenCvHeader(text, &dropped);
   } catch (const Error& e) {
     throw fileError(path, e.what());
   }
+  const YAML::Node root = parseYamlText(body, path, 1 + dropped);
   if (!root || !root.IsMap())
     throw fileError(path, "a rig.yaml is a map of keys (format, fps, cameras, ...)");
   const YAML::Node format = root["format"];

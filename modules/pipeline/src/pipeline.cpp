@@ -6,6 +6,7 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/io/yaml_text.h"
 
 namespace voxcap {
 
@@ -41,13 +42,7 @@ Pipeline Pipeline::parse(const std::string& text, const std::string& name,
                          const StageRegistry& registry, const std::vector<Override>& overrides) {
   Pipeline p;
   p.name_ = name;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw fileError(name,
-                    "not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
-  }
+  const YAML::Node root = parseYamlText(text, name);
   if (!root || root.IsNull())
     throw fileError(name, "empty pipeline: expected a list of stages like '- type: carve.sfs'");
   if (!root.IsSequence())

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "format_support.h"
+#include "voxcap/io/yaml_text.h"
 
 namespace voxcap::opencvYaml {
 namespace {
@@ -25,14 +26,9 @@ YAML::Node load(const std::string& path) {
     text = eol == std::string::npos ? "" : text.substr(eol + 1);
     dropped = 1;
   }
-  try {
-    const YAML::Node root = YAML::Load(text);
-    if (!root.IsMap()) throw fileError(path, "not an OpenCV FileStorage file (a map of keys)");
-    return root;
-  } catch (const YAML::Exception& e) {
-    throw fileError(
-        path, "not valid YAML (line " + std::to_string(e.mark.line + 1 + dropped) + "): " + e.msg);
-  }
+  const YAML::Node root = parseYamlText(text, path, 1 + dropped);
+  if (!root.IsMap()) throw fileError(path, "not an OpenCV FileStorage file (a map of keys)");
+  return root;
 }
 
 std::vector<double> matrix(const YAML::Node& map, const std::string& key, int rows, int cols,
