@@ -26,7 +26,7 @@ configure_file(src/viewer_js.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cpp @O
 
 voxcap_add_module(report
   SOURCES src/overlays.cpp src/run_report.cpp src/finish_run.cpp src/stage_plot.cpp
-          src/hull_recorder.cpp src/viewer_page.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cpp
+          src/hull_recorder.cpp src/viewer_page.cpp src/html_text.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cpp
   DEPS voxcap::pipeline voxcap::eval
   PRIVATE_DEPS voxcap::plot opencv_imgproc opencv_imgcodecs opencv_videoio spdlog::spdlog
                nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/report/html_text.h"
 
 namespace fs = std::filesystem;
 
@@ -16,23 +17,6 @@ std::string csvCell(const std::string& s) {
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
   return out + "\"";
-}
-
-std::string html(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 std::string fixed(double v, const char* fmt) {
@@ -70,12 +54,13 @@ BatchSummary writeBatchSummary(const Manifest& manifest, const std::string& out_
            "," + fixed(r.mean_mm, "%.1f") + "," + fixed(r.median_mm, "%.1f") + "," +
            fixed(r.seconds, "%.1f") + "," + csvCell(t.dataset) + "," + csvCell(r.error) + "," +
            (has_report ? report : "") + "\n";
-    rows += "<tr class=\"" + r.state + "\"><td>" + html(t.name) + "</td><td>" + r.state +
+    rows += "<tr class=\"" + r.state + "\"><td>" + htmlEscape(t.name) + "</td><td>" + r.state +
             "</td><td>" + std::to_string(r.frames) + "</td><td>" + std::to_string(r.posed) +
             "</td><td>" + fixed(r.fps, "%.1f") + "</td><td>" + fixed(r.mean_mm, "%.1f") +
             "</td><td>" + fixed(r.median_mm, "%.1f") + "</td><td>" + fixed(r.seconds, "%.1f") +
-            "</td><td>" + html(t.dataset) + "</td><td>" + html(r.error) + "</td><td>" +
-            (has_report ? "<a href=\"" + html(report) + "\">report</a>" : "") + "</td></tr>\n";
+            "</td><td>" + htmlEscape(t.dataset) + "</td><td>" + htmlEscape(r.error) + "</td><td>" +
+            (has_report ? "<a href=\"" + htmlEscape(report) + "\">report</a>" : "") +
+            "</td></tr>\n";
   }
   writeTextFile((fs::path(out_dir) / "batch.csv").string(), csv);
   const std::string page =
@@ -84,7 +69,7 @@ BatchSummary writeBatchSummary(const Manifest& manifest, const std::string& out_
       "td,th{border:1px solid #ccc;padding:3px 8px}tr.failed td{background:#fde2e2}"
       "tr.running td,tr.pending td{background:#fff4d6}</style></head><body>\n"
       "<h1>voxcap batch</h1>\n<p>" +
-      html(manifest.path) + ": " + std::to_string(manifest.takes.size()) + " takes, " +
+      htmlEscape(manifest.path) + ": " + std::to_string(manifest.takes.size()) + " takes, " +
       std::to_string(s.ok) + " ok, " + std::to_string(s.failed) + " failed, " +
       std::to_string(s.unfinished) +
       " not finished.</p>\n<table>\n<tr><th>take</th><th>state</th><th>frames</th><th>with a "

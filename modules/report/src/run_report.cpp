@@ -5,35 +5,13 @@
 #include <filesystem>
 
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/report/html_text.h"
 #include "voxcap/report/viewer_page.h"
 
 namespace fs = std::filesystem;
 
 namespace voxcap {
 namespace {
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string number(double v, const char* fmt = "%.1f") {
   if (!std::isfinite(v)) return "-";
@@ -43,8 +21,8 @@ std::string number(double v, const char* fmt = "%.1f") {
 }
 
 std::string figure(const std::string& src, const std::string& caption) {
-  return "<figure><img src=\"" + escape(src) + "\" alt=\"" + escape(caption) + "\"><figcaption>" +
-         escape(caption) + "</figcaption></figure>\n";
+  return "<figure><img src=\"" + htmlEscape(src) + "\" alt=\"" + htmlEscape(caption) +
+         "\"><figcaption>" + htmlEscape(caption) + "</figcaption></figure>\n";
 }
 
 std::string row(const std::vector<std::string>& cells, const char* tag = "td") {
@@ -74,24 +52,24 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
 <h1>voxcap run report</h1>
 )";
   h += "<h2>3D view</h2>\n";
-  h += in.viewer ? viewerHtml() : "<p>No 3D view: " + escape(in.viewer_error) + ".</p>\n";
+  h += in.viewer ? viewerHtml() : "<p>No 3D view: " + htmlEscape(in.viewer_error) + ".</p>\n";
   h += "<h2>Settings</h2>\n<table>\n";
-  h += row({"dataset", escape(in.dataset_dir)});
+  h += row({"dataset", htmlEscape(in.dataset_dir)});
   h += row({"cameras", std::to_string(in.cameras)});
-  h += row({"pipeline", escape(in.pipeline_file)});
+  h += row({"pipeline", htmlEscape(in.pipeline_file)});
   std::string overrides;
-  for (const std::string& o : in.overrides) overrides += escape(o) + " ";
+  for (const std::string& o : in.overrides) overrides += htmlEscape(o) + " ";
   h += row({"overrides", overrides.empty() ? "none" : overrides});
   h += row({"frames", std::to_string(s.frames_total) + " (" + std::to_string(s.frames_ok) +
                           " ok, " + std::to_string(s.frames_failed) + " failed, " +
                           std::to_string(s.camera_frames_missing) + " camera frames missing)"});
   h += row({"end to end",
             number(s.fps) + " frames per second (" + number(s.wall_seconds, "%.2f") + " s)"});
-  h += "</table>\n<pre>" + escape(in.pipeline_text) + "</pre>\n";
+  h += "</table>\n<pre>" + htmlEscape(in.pipeline_text) + "</pre>\n";
 
   h += "<h2>Timing</h2>\n<table>\n" + row({"stage", "mean ms", "max ms", "frames", "failed"}, "th");
   for (const StageStats& st : s.stages)
-    h += row({escape(st.type), number(st.meanMs(), "%.2f"), number(st.max_ms, "%.2f"),
+    h += row({htmlEscape(st.type), number(st.meanMs(), "%.2f"), number(st.max_ms, "%.2f"),
               std::to_string(st.frames_processed), std::to_string(st.frames_failed)});
   h += "</table>\n";
   for (const std::string& p : s.outputs)
@@ -128,11 +106,11 @@ pre { background: #f4f4f4; padding: 0.8em; overflow-x: auto; }
   h += "<h2>Outputs</h2>\n<ul>\n";
   for (const std::string& p : {s.joints_csv, s.run_json})
     if (!p.empty())
-      h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" +
-           escape(fs::path(p).filename().string()) + "</a></li>\n";
+      h += "<li><a href=\"" + htmlEscape(fs::path(p).filename().string()) + "\">" +
+           htmlEscape(fs::path(p).filename().string()) + "</a></li>\n";
   for (const std::string& p : s.outputs)
-    h += "<li><a href=\"" + escape(fs::path(p).filename().string()) + "\">" +
-         escape(fs::path(p).filename().string()) + "</a></li>\n";
+    h += "<li><a href=\"" + htmlEscape(fs::path(p).filename().string()) + "\">" +
+         htmlEscape(fs::path(p).filename().string()) + "</a></li>\n";
   h += "</ul>\n";
   h += R"(<script>
 window.addEventListener('load', function () {
