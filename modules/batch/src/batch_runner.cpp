@@ -7,13 +7,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "voxcap/core/error.h"
@@ -33,11 +33,34 @@ constexpr double kProgressSeconds = 1.0;
 // Without a terminal (a log file, a cluster's output), a progress line this often.
 constexpr double kLogProgressSeconds = 30.0;
 
+// Frames the take's run has finished so far: rows of its streaming joints.csv, read from where
+// the last look stopped (a long take's file is not read whole every second); -1 before it exists.
+struct FrameCounter {
+  std::streamoff read = 0;
+  int lines = 0;
+
+  int framesDone(const std::string& take_dir) {
+    std::ifstream in(fs::path(take_dir) / "joints.csv.partial", std::ios::binary);
+    if (!in) return -1;
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (size < read) read = 0, lines = 0;  // rewritten (a resumed run starts the file again)
+    in.seekg(read);
+    char buf[1 << 16];
+    while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+      lines += static_cast<int>(std::count(buf, buf + in.gcount(), '\n'));
+      read += in.gcount();
+    }
+    return std::max(0, lines - 1);  // less the header
+  }
+};
+
 struct Running {
   int index = 0;
   pid_t pid = 0;
   Clock::time_point start;
   int total_frames = -1;  // -1: not known
+  FrameCounter counter;
   TakeRecord record;
 };
 
@@ -53,15 +76,6 @@ int framesOf(const Take& take) {
   } catch (const std::exception&) {
     return -1;
   }
-}
-
-// Frames the take's run has finished so far: rows of its streaming joints.csv.
-int framesDone(const std::string& take_dir) {
-  std::ifstream in(fs::path(take_dir) / "joints.csv.partial");
-  if (!in) return -1;
-  int n = -1;  // the header
-  for (std::string line; std::getline(in, line);) ++n;
-  return std::max(0, n);
 }
 
 pid_t startTake(const std::string& voxcap, const std::vector<std::string>& args,
@@ -91,25 +105,6 @@ pid_t startTake(const std::string& voxcap, const std::vector<std::string>& args,
   return pid;
 }
 
-// The run's own verdict beyond its exit code: a run that processed frames and got none through.
-std::string noFrameError(const std::string& take_dir) {
-  std::ifstream in(fs::path(take_dir) / "run.json");
-  if (!in) return "";
-  try {
-    const nlohmann::json run = nlohmann::json::parse(in);
-    const auto& frames = run.at("frames");
-    if (frames.at("total").get<int>() > 0 && frames.at("ok").get<int>() == 0) {
-      std::string first;
-      if (run.contains("failures") && !run["failures"].empty())
-        first = " (first: " + run["failures"][0].get<std::string>() + ")";
-      return "no frame of " + std::to_string(frames.at("total").get<int>()) +
-             " could be processed" + first;
-    }
-  } catch (const nlohmann::json::exception&) {
-  }
-  return "";
-}
-
 void finish(const Take& take, const std::string& out_dir, Running& r, int status) {
   const std::string dir = takeFolder(out_dir, take);
   r.record.seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
@@ -129,13 +124,13 @@ void finish(const Take& take, const std::string& out_dir, Running& r, int status
   writeTakeState(out_dir, take, r.record);
 }
 
-std::string progressLine(const Manifest& m, const std::vector<Running>& running,
+std::string progressLine(const Manifest& m, std::vector<Running>& running,
                          const std::string& out_dir, int done, int failed, int total) {
   std::string line = "[batch] " + std::to_string(done) + "/" + std::to_string(total) + " done";
   if (failed) line += " (" + std::to_string(failed) + " failed)";
-  for (const Running& r : running) {
+  for (Running& r : running) {
     const Take& t = m.takes[r.index];
-    const int f = framesDone(takeFolder(out_dir, t));
+    const int f = r.counter.framesDone(takeFolder(out_dir, t));
     line += " | " + t.name + " ";
     line += f < 0 ? std::string("starting")
                   : std::to_string(f) + "/" +

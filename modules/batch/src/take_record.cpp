@@ -87,6 +87,22 @@ void writeTakeState(const std::string& out_dir, const Take& take, const TakeReco
   writeTextFile((fs::path(takeFolder(out_dir, take)) / "take.json").string(), j.dump(2) + "\n");
 }
 
+std::string noFrameError(const std::string& take_dir) {
+  const std::optional<json> run = readJson(fs::path(take_dir) / "run.json");
+  if (!run) return "";
+  try {
+    const json& frames = run->at("frames");
+    const int total = frames.at("total").get<int>();
+    if (total == 0 || frames.at("ok").get<int>() != 0) return "";
+    std::string first;
+    if (run->contains("failures") && !(*run)["failures"].empty())
+      first = " (first: " + (*run)["failures"][0].get<std::string>() + ")";
+    return "no frame of " + std::to_string(total) + " could be processed" + first;
+  } catch (const json::exception&) {
+    return "";
+  }
+}
+
 std::string errorFromLog(const std::string& log_path) {
   std::ifstream in(log_path);
   std::string line, last;

@@ -32,6 +32,10 @@ TakeRecord readTakeRecord(const std::string& out_dir, const Take& take);
 // take.json, atomically.
 void writeTakeState(const std::string& out_dir, const Take& take, const TakeRecord& record);
 
+// Why a run that exited 0 still failed: it processed frames and got none through (its
+// run.json; the first failure quoted). Empty otherwise.
+std::string noFrameError(const std::string& take_dir);
+
 // The last line of the take's log that reads "voxcap: error: ..." or "voxcap: internal error:
 // ...", without the prefix; empty when none.
 std::string errorFromLog(const std::string& log_path);
