@@ -55,17 +55,13 @@ Rig readEasyMocapCalib(const std::string& folder) {
 void writeEasyMocapCalib(const std::string& folder, const Rig& rig) {
   createOutputFolder(folder);
   auto write = [&](const std::string& file, const auto& body) {
-    AtomicFile out((fs::path(folder) / file).string());
-    {
-      cv::FileStorage fs(out.tempPath(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-      if (!fs.isOpened()) throw fileError(out.path(), "cannot be written");
+    opencvYaml::write((fs::path(folder) / file).string(), [&](cv::FileStorage& fs) {
       fs << "names"
          << "[";
       for (const Camera& cam : rig.cameras) fs << cam.name;
       fs << "]";
       for (const Camera& cam : rig.cameras) body(fs, cam);
-    }
-    out.commit();
+    });
   };
   auto mat = [](const auto& m) {
     cv::Mat out;

@@ -93,10 +93,7 @@ Rig readOpenCvCalib(const std::string& folder) {
 void writeOpenCvCalib(const std::string& folder, const Rig& rig) {
   createOutputFolder(folder);
   for (const Camera& cam : rig.cameras) {
-    AtomicFile out((fs::path(folder) / (cam.name + ".yml")).string());
-    {
-      cv::FileStorage fs(out.tempPath(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-      if (!fs.isOpened()) throw fileError(out.path(), "cannot be written");
+    opencvYaml::write((fs::path(folder) / (cam.name + ".yml")).string(), [&](cv::FileStorage& fs) {
       cv::Mat K, R, T;
       cv::eigen2cv(cam.K, K);
       cv::eigen2cv(cam.cam_from_world.rotation, R);
@@ -105,8 +102,7 @@ void writeOpenCvCalib(const std::string& folder, const Rig& rig) {
       fs.writeComment("R, T: world to camera, x_cam = R x_world + T (metres)");
       fs << "image_width" << cam.width << "image_height" << cam.height << "camera_matrix" << K
          << "distortion_coefficients" << dist << "R" << R << "T" << T;
-    }
-    out.commit();
+    });
   }
 }
 

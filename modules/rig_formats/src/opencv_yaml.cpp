@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "format_support.h"
+#include "voxcap/io/atomic_file.h"
 #include "voxcap/io/yaml_text.h"
 
 namespace voxcap::opencvYaml {
@@ -111,6 +112,16 @@ Eigen::Matrix3d matrix3(const std::vector<double>& v) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) m(i, j) = v[3 * i + j];
   return m;
+}
+
+void write(const std::string& path, const std::function<void(cv::FileStorage&)>& body) {
+  AtomicFile out(path);
+  {
+    cv::FileStorage fs(out.tempPath(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened()) throw fileError(out.path(), "cannot be written");
+    body(fs);
+  }
+  out.commit();
 }
 
 }  // namespace voxcap::opencvYaml

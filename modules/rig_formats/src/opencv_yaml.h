@@ -6,6 +6,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <functional>
+#include <opencv2/core/persistence.hpp>
 #include <string>
 #include <vector>
 
@@ -32,5 +34,9 @@ double number(const YAML::Node& map, const std::string& key, const std::string& 
 std::string firstKey(const YAML::Node& map, std::initializer_list<const char*> keys);
 
 Eigen::Matrix3d matrix3(const std::vector<double>& row_major);
+
+// Writes `path` atomically as FileStorage YAML, `body` giving its keys; throws naming the file when
+// it cannot be written.
+void write(const std::string& path, const std::function<void(cv::FileStorage&)>& body);
 
 }  // namespace voxcap::opencvYaml
