@@ -6,15 +6,27 @@
 #include "voxcap/core/error.h"
 
 namespace voxcap {
+namespace {
+
+// The grid's cells along each axis over `volume`, rounded up to whole blocks; counted in double,
+// so that no size overflows before requireGridFits has looked at it.
+Eigen::Vector3d cellsPerAxis(const Box3d& volume, double cell) {
+  Eigen::Vector3d n;
+  for (int a = 0; a < 3; ++a)
+    n[a] = std::max(1.0, std::ceil(std::ceil((volume.max[a] - volume.min[a]) / cell - 1e-9) /
+                                   VoxelGrid::kBlock)) *
+           VoxelGrid::kBlock;
+  return n;
+}
+
+}  // namespace
 
 VoxelGrid::VoxelGrid(const Box3d& volume, double voxel_size)
     : origin_(volume.min), voxel_size_(voxel_size) {
   if (!(voxel_size > 0)) throw Error("voxel size must be > 0");
   requireGridFits(volume, voxel_size, GridLimit{}, "the voxel size");
-  for (int a = 0; a < 3; ++a) {
-    const int n = static_cast<int>(std::ceil((volume.max[a] - volume.min[a]) / voxel_size - 1e-9));
-    n_[a] = std::max(1, (n + kBlock - 1) / kBlock) * kBlock;
-  }
+  const Eigen::Vector3d n = cellsPerAxis(volume, voxel_size);
+  for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(n[a]);
 }
 
 VoxelGrid VoxelGrid::around(const std::vector<Eigen::Vector3f>& centres, double voxel_size) {
@@ -77,11 +89,7 @@ std::string bytesText(double bytes) {
 void requireGridFits(const Box3d& volume, double cell, const GridLimit& limit,
                      const std::string& cell_option) {
   const Eigen::Vector3d extent = volume.max - volume.min;
-  // Counted in double, as the grid would round them (whole blocks), so no size overflows.
-  Eigen::Vector3d n;
-  for (int a = 0; a < 3; ++a)
-    n[a] = std::max(1.0, std::ceil(std::ceil(extent[a] / cell - 1e-9) / VoxelGrid::kBlock)) *
-           VoxelGrid::kBlock;
+  const Eigen::Vector3d n = cellsPerAxis(volume, cell);
   const double cells = n.prod(), bytes = cells * limit.bytes_per_cell;
   const bool too_many = cells > limit.max_cells;
   const bool too_big = limit.bytes_per_cell > 0 && bytes > limit.max_bytes;
