@@ -138,14 +138,19 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   return e;
 }
 
-void SilhouetteExtractStage::checkContext(const StageContext& context) const {
-  // The estimate's coarse hull, when the estimate will run: forced, or some camera lacks a plate.
-  if (!context.rig.volume || !context.rig.volume->valid()) return;
-  bool plates = background_ != "estimate";
+bool SilhouetteExtractStage::estimatesBackground(const StageContext& context) const {
+  if (background_ == "estimate") return true;
+  if (background_ != "auto" || parseExtractMethod(method_) != ExtractMethod::Static ||
+      !context.rig.volume || !context.rig.volume->valid())
+    return false;
   for (const Camera& cam : context.rig.cameras)
-    plates = plates && fs::exists(fs::path(context.dataset_dir) / cam.name / "background.png");
-  const bool learnt = parseExtractMethod(method_) != ExtractMethod::Static && background_ == "auto";
-  if (plates || learnt || background_ == "file" || background_ == "median") return;
+    if (!fs::exists(fs::path(context.dataset_dir) / cam.name / "background.png")) return true;
+  return false;
+}
+
+void SilhouetteExtractStage::checkContext(const StageContext& context) const {
+  // The estimate's coarse hull, when the estimate will run.
+  if (!estimatesBackground(context) || !context.rig.volume) return;
   GridLimit limit;
   limit.max_cells = kMaxHullCells;
   try {
@@ -184,7 +189,7 @@ void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
   };
   if (background_ == "estimate" && !has_volume)
     throw optionError("background", "estimate needs the rig's capture volume (rig.yaml: volume)");
-  if (background_ == "estimate" || (background_ == "auto" && has_volume)) {
+  if (estimatesBackground(context)) {
     // Every camera's frames at the same instants, spread over the whole sequence.
     const int frames = dataset->frameCount();
     const int count = std::min(estimate_frames_, frames);

@@ -33,6 +33,9 @@ class SilhouetteExtractStage : public Stage {
   ExtractorOptions extractorOptions() const;
   // Every camera's background (and undecided pixels) as the `background` option says.
   void prepareBackgrounds(const StageContext& context, std::vector<cv::Mat>& backgrounds);
+  // Whether the background is estimated from the frames: `estimate`, or `auto` with the static
+  // model, a capture volume and a camera without background.png.
+  bool estimatesBackground(const StageContext& context) const;
 
   std::string method_ = "static";
   std::string background_ = "auto";
