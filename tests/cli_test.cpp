@@ -217,6 +217,24 @@ std::string slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// Starts `voxcap <args>` in the background and kills it with SIGKILL (no clean-up at all) once
+// the run writing `run_dir` is well in: `lines` lines of its streaming joints.csv and a resume
+// checkpoint written. Returns the frames it had done, read `settle` seconds after the kill.
+int killWhenWellIn(const std::string& args, const std::string& run_dir, int lines,
+                   const std::string& pid_file, double settle) {
+  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + args +
+                       " >/dev/null 2>&1 & echo $! > " + pid_file + ")")
+                          .c_str()) == 0);
+  const std::string partial = run_dir + "/joints.csv.partial";
+  for (int i = 0; i < 600 && (lineCount(partial) < lines ||
+                              !std::filesystem::exists(run_dir + "/.voxcap-checkpoint"));
+       ++i)
+    std::system("sleep 0.1");
+  REQUIRE(std::system(("kill -9 $(cat " + pid_file + ")").c_str()) == 0);
+  std::system(("sleep " + std::to_string(settle)).c_str());
+  return lineCount(partial) - 1;
+}
+
 }  // namespace
 
 TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an uninterrupted run",
@@ -229,21 +247,10 @@ TEST_CASE("a run killed with SIGKILL and resumed gives the same outputs as an un
   const std::string common = "run " + pipeline + " --dataset " + ds + " --quiet --out ";
   REQUIRE(run(common + dir.file("whole")).code == 0);
 
-  // Start a second run in the background and kill it (SIGKILL: no clean-up at all) once it is
-  // well into the sequence.
+  // A second run killed well into the sequence: 40 frames done and a checkpoint written (about a
+  // second into the run).
   const std::string killed = dir.file("killed");
-  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + common + killed +
-                       " >/dev/null 2>&1 & echo $! > " + dir.file("pid") + ")")
-                          .c_str()) == 0);
-  const std::string partial = killed + "/joints.csv.partial";
-  // Well in: 40 frames done and a checkpoint written (about a second into the run).
-  for (int i = 0; i < 600 && (lineCount(partial) < 40 ||
-                              !std::filesystem::exists(killed + "/.voxcap-checkpoint"));
-       ++i)
-    std::system("sleep 0.1");
-  REQUIRE(std::system(("kill -9 $(cat " + dir.file("pid") + ")").c_str()) == 0);
-  std::system("sleep 0.3");
-  const int done = lineCount(partial) - 1;
+  const int done = killWhenWellIn(common + killed, killed, 40, dir.file("pid"), 0.3);
   INFO("frames done when killed: " << done);
   CHECK(done >= 39);
   CHECK(done < 150);
@@ -498,17 +505,8 @@ TEST_CASE("voxcap batch runs three takes, records the broken one, and resumes af
 
   // The same batch killed (SIGKILL, one take at a time) once the first take is well in.
   const std::string killed = dir.file("killed");
-  REQUIRE(std::system(("(" + std::string(VOXCAP_BIN) + " " + batch + killed +
-                       " >/dev/null 2>&1 & echo $! > " + dir.file("pid") + ")")
-                          .c_str()) == 0);
   const std::string partial = killed + "/takes/walk/joints.csv.partial";
-  for (int i = 0; i < 600 && (lineCount(partial) < 60 ||
-                              !std::filesystem::exists(killed + "/takes/walk/.voxcap-checkpoint"));
-       ++i)
-    std::system("sleep 0.1");
-  REQUIRE(std::system(("kill -9 $(cat " + dir.file("pid") + ")").c_str()) == 0);
-  std::system("sleep 0.5");
-  const int done = lineCount(partial) - 1;
+  const int done = killWhenWellIn(batch + killed, killed + "/takes/walk", 60, dir.file("pid"), 0.5);
   INFO("frames of the first take done when killed: " << done);
   CHECK(done >= 59);
   CHECK(done < 150);
