@@ -110,12 +110,13 @@ double rayGap(const PartSolid& capsule, const Ray& ray) {
 // An item's distance to its nearest part, capped at `reach`; `distance(q)`: to part q. `which`:
 // that part, or -1 when none is nearer than `reach`. `beyond(q, best)`: true only where part q is
 // known to be farther than `best` (a bound, cheaper than the distance; parts it passes over cannot
-// be the nearest, so the result is the same).
+// be the nearest, so the result is the same). No distance is below 0, so the search stops at the
+// first part that reaches it: the part the full search would also keep.
 template <typename Distance, typename Beyond>
 double nearestPart(double reach, Distance distance, Beyond beyond, int* which = nullptr) {
   double best = reach;
   int part = -1;
-  for (int q = 0; q < kNumParts; ++q) {
+  for (int q = 0; q < kNumParts && best > 0; ++q) {
     if (beyond(q, best)) continue;
     const double d = distance(q);
     if (d < best) best = d, part = q;

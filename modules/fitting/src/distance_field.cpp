@@ -100,6 +100,9 @@ double DistanceField::distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradie
   // All eight corners inside the grid (nearly always): read them without bounds checks.
   const std::size_t sy = static_cast<std::size_t>(nx_), sz = sy * ny_;
   const float* p = inside ? &cells_[k * sz + j * sy + i] : nullptr;
+  // Deep in the voxels all eight corners read 0, and so do the distance and its gradient.
+  if (p && !(p[0] + p[1] + p[sy] + p[sy + 1] + p[sz] + p[sz + 1] + p[sz + sy] + p[sz + sy + 1] > 0))
+    return 0.0;
   double r = 0;
   Eigen::Vector3d g = Eigen::Vector3d::Zero();  // per cell unit
   for (int dz = 0; dz < 2; ++dz)
