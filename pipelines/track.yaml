@@ -14,6 +14,10 @@
   start: detection
 - type: track.hierarchical
   reinit_start: detection
+  # Knees and elbows bend one way: that, in the fit's cost, tells the body from the same body
+  # facing the other way, and each frame's pose is also scored turned round (docs/method.md).
+  hinge_weight: 0.001
+  facing_start: true
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the tune half of scripts/bench_wide.sh
 # (docs/method.md, "joint offsets"). Another skeleton convention needs its own; apply: false turns

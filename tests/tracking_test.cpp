@@ -2,6 +2,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include <unordered_set>
 
@@ -451,4 +452,48 @@ TEST_CASE("a limb with no voxels near its predicted place is reported missing", 
   for (const VoxelPoint& v : no_leg) voxels.emplace_back(v.x, v.y, v.z);
   CHECK(missingLimbs(DistanceField(voxels, test::gridOf(voxels)), pose, 0.05) ==
         (1u << 2));  // the left leg only
+}
+
+TEST_CASE("a body tracked facing the wrong way is turned round once its knee bends", "[tracking]") {
+  // The walk's frame with the most bent knee, and the tracker started on the same body facing the
+  // other way (each left joint where its right one is): every voxel explained as well either way.
+  const Motion walk = builtinMotion("walk", 60, 60);
+  Skeleton pose;
+  double most = 0;
+  for (const Skeleton& s : walk.frames)
+    for (const auto& [hip, knee, ankle] :
+         {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+          std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+      const double degrees = angleBetween(s[knee] - s[hip], s[ankle] - s[knee]);
+      if (degrees > most) most = degrees, pose = s;
+    }
+  REQUIRE(most > 25);
+  Skeleton turned = pose;
+  for (int j = 0; j < kNumJoints; ++j)
+    turned.position[j] = pose.position[idx(jointMirror(static_cast<Joint>(j)))];
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  const LabelledCloud whole = modelCloud(model, pose);
+  auto track = [&](bool facing_start) {
+    TrackerOptions o;
+    o.articulated.hinge_weight = 1e-3;
+    o.facing_start = facing_start;
+    HierarchicalTracker tracker(o);
+    tracker.reset(turned, model);
+    TrackResult r;
+    for (int f = 0; f < 3; ++f) r = tracker.track(whole, test::gridOf(whole));
+    return r;
+  };
+  // The knee's distance from its true place: about the hips' width while turned round.
+  auto kneeOff = [&](const TrackResult& r) {
+    return std::max((r.pose[Joint::LKnee] - pose[Joint::LKnee]).norm(),
+                    (r.pose[Joint::RKnee] - pose[Joint::RKnee]).norm());
+  };
+  const TrackResult kept = track(false);
+  REQUIRE(kept.ok);
+  CHECK(kneeOff(kept) > 0.1);
+  const TrackResult turned_back = track(true);
+  REQUIRE(turned_back.ok);
+  CAPTURE(kneeOff(kept), kneeOff(turned_back));
+  CHECK(kneeOff(turned_back) < 0.03);
+  CHECK((turned_back.pose[Joint::LShoulder] - pose[Joint::LShoulder]).norm() < 0.04);
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
 
 namespace voxcap {
 namespace {
@@ -470,7 +471,8 @@ class Problem {
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
 
  private:
-  std::size_t tailSize() const { return axis_.size() + 3; }
+  // The hinge rows only with their weight set: the other rows' sums then stay as they were.
+  std::size_t tailSize() const { return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0); }
 
   // The turns each part follows at pose_, for the analytic rows (RowBlocks); held limbs' left out.
   void setTurns() {
@@ -487,7 +489,7 @@ class Problem {
   }
 
   // The rows after the rays, at the increment p (its moved pose and capsules given):
-  // penetration, crossed legs and twist.
+  // penetration, crossed legs, knees and elbows bent the wrong way, and twist.
   void tailResiduals(const Params& p, const Skeleton& moved_pose,
                      const std::array<PartSolid, kNumParts>& capsules, double* out) const {
     // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
@@ -511,6 +513,35 @@ class Problem {
     };
     *out++ = wc * crossing(Joint::LKnee, Joint::RKnee);
     *out++ = wc * crossing(Joint::LAnkle, Joint::RAnkle);
+    // Knees bent forwards and elbows bent backwards: the shin's share ahead of the thigh's line,
+    // "ahead" being thigh x left whatever way the thigh points, and the forearm's share behind the
+    // upper arm's line, weighed by how far the upper arm hangs down (joint_limits.h).
+    if (o_.hinge_weight > 0) {
+      const double wk = std::sqrt(o_.hinge_weight);
+      auto share = [](const Eigen::Vector3d& bone, const Eigen::Vector3d& direction) {
+        const double norms = bone.norm() * direction.norm();
+        return norms > 1e-12 ? bone.dot(direction) / norms : 0.0;
+      };
+      for (const auto& [hip, knee, ankle] :
+           {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+            std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+        const Eigen::Vector3d ahead = (moved_pose[knee] - moved_pose[hip]).cross(left);
+        *out++ = wk * std::max(0.0, share(moved_pose[ankle] - moved_pose[knee], ahead) -
+                                        o_.hinge_margin);
+      }
+      const Eigen::Vector3d up = (moved_pose[Joint::Neck] - moved_pose[Joint::Pelvis]).normalized();
+      const Eigen::Vector3d forward = left.cross(up);
+      for (const auto& [shoulder, elbow, wrist] :
+           {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+            std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+        const Eigen::Vector3d upper = (moved_pose[elbow] - moved_pose[shoulder]).normalized();
+        const double hanging = std::max(0.0, -upper.dot(up));
+        const Eigen::Vector3d ahead = forward - forward.dot(upper) * upper;
+        *out++ =
+            wk * hanging *
+            std::max(0.0, -share(moved_pose[wrist] - moved_pose[elbow], ahead) - o_.hinge_margin);
+      }
+    }
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs
     // follow any turn of the hips, so left free it drifts.
     *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
@@ -626,6 +657,17 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
     if (!accepted) break;
   }
   return out;
+}
+
+double articulatedCost(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
+                       const BodyModel& model, const Skeleton& pose,
+                       const ArticulatedFitOptions& options, const std::vector<Ray>& rays) {
+  if (voxels.size() < 20 || field.empty() || !pose.complete()) return 0.0;
+  Problem problem(voxels, field, model, options, rays);
+  problem.setPose(pose, 0.0);
+  Eigen::VectorXd r;
+  problem.residuals(Params::Zero(), r);
+  return r.squaredNorm();
 }
 
 }  // namespace voxcap

@@ -41,6 +41,16 @@ void TrackStage::declareOptions(Options& o) {
         "also start the articulated fit from the limbs reaching for the hands and feet detected in "
         "the frame (tracking/detection_seeds.h); the lowest cost wins",
         &t.detection_seeds, d.detection_seeds);
+  o.add(
+      "hinge_weight",
+      "the articulated fit's cost per unit^2 of a knee bent forwards or a hanging elbow bent "
+      "backwards (the sine past 0.05); it tells the body from the same body facing the other way, "
+      "which facing_start tries each frame (docs/method.md); 0: off",
+      &t.articulated.hinge_weight, d.articulated.hinge_weight);
+  o.add("facing_start",
+        "also score each frame's pose with its left and right swapped (the body facing the other "
+        "way); the lower cost wins",
+        &t.facing_start, d.facing_start);
   o.add("seed_coarsen",
         "the seeds' detection on voxels this many times the grid's size (2: 8 times fewer voxels, "
         "faster, the extremities rougher; docs/method.md)",

@@ -363,7 +363,21 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
       costs[k] = f.cost_after;
     });
     pose = starts[std::min_element(costs.begin(), costs.end()) - costs.begin()];
-    applyJointLimits(pose, left_);
+    // The same body facing the other way: its left and right swapped, the geometry kept. Only
+    // the cost's asymmetric terms (knees bent forwards) tell the two apart.
+    Eigen::Vector3d limits_left = left_;
+    if (options_.facing_start) {
+      Skeleton turned = pose;
+      for (int j = 0; j < kNumJoints; ++j)
+        turned.position[j] = pose.position[idx(jointMirror(static_cast<Joint>(j)))];
+      if (articulatedCost(body, field, model_, turned, fit_options, rays) <
+          articulatedCost(body, field, model_, pose, fit_options, rays)) {
+        pose = turned;
+        limits_left = torsoLeft(pose);
+        r.note += std::string(r.note.empty() ? "" : "; ") + "turned round (left and right swapped)";
+      }
+    }
+    applyJointLimits(pose, limits_left);
     refitted = true;
   }
 

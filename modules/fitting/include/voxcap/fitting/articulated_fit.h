@@ -12,8 +12,9 @@
 // both terms above are content with a forearm hidden inside it (inside the voxels, every voxel
 // still explained). A fourth holds back the turn about the torso axis, which a round torso does not
 // tell. A fifth keeps the legs from crossing (left knee and ankle on the right one's side): side by
-// side, two legs fit their voxels swapped as well as not. A sixth asks the model to cover every
-// camera's silhouette:
+// side, two legs fit their voxels swapped as well as not. A sixth keeps knees and elbows from
+// bending the wrong way (hinge_weight). A seventh asks the model to cover every camera's
+// silhouette:
 //   + s / N_r sum_r min(d_model(r), c)^2
 // d_model(r): how far the viewing ray r of a silhouette pixel passes outside the model's nearest
 // capsule (0 when it crosses one); silhouette_rays.h says why voxels alone are not enough.
@@ -52,6 +53,13 @@ struct ArticulatedFitOptions {
   double crossing_weight =
       4.0;  // cost per metre^2 that a knee or ankle lies across on the other leg's side,
   double crossing_margin = 0.02;  // ... beyond this many metres
+  // Knees and elbows bend one way: cost per unit^2 of a shin pointing ahead of its thigh's line,
+  // or a hanging forearm behind its upper arm's (the sine of the over-extension, beyond
+  // `hinge_margin`; an elbow's weighed by the cosine of its upper arm to straight down). It is what
+  // tells a body from the same body facing the other way (its left and right swapped), which every
+  // other term rates the same.
+  double hinge_weight = 0.0;
+  double hinge_margin = 0.05;  // the sine allowed
   double silhouette_weight =
       3.0;  // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
   double silhouette_reach =
@@ -92,5 +100,11 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
                               const DistanceField& field, const BodyModel& model, Skeleton& pose,
                               const ArticulatedFitOptions& options = {},
                               const std::vector<Ray>& rays = {});
+
+// E at `pose`, unchanged: what fitArticulated's cost_after would read there.
+double articulatedCost(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
+                       const BodyModel& model, const Skeleton& pose,
+                       const ArticulatedFitOptions& options = {},
+                       const std::vector<Ray>& rays = {});
 
 }  // namespace voxcap

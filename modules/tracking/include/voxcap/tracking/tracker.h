@@ -43,6 +43,9 @@ struct TrackerOptions {
   // More starts for that refinement: the limbs reaching for the frame's detected extremities
   // (detection_seeds.h).
   bool detection_seeds = true;
+  // Each frame's winning pose is also scored with its left and right swapped (the same geometry
+  // facing the other way); only the cost's asymmetric terms (knee_weight) can prefer it.
+  bool facing_start = false;
   int seed_coarsen = 1;     // the seeds' detection on voxels this many times the grid's size
   bool global_fit = false;  // Eq. (6); see track_stage.cpp for why it is off by default
   bool surface_for_limbs =
