@@ -18,6 +18,8 @@
   # facing the other way, and each frame's pose is also scored turned round (docs/method.md).
   hinge_weight: 0.001
   facing_start: true
+  # The subject's dimensions fitted on every 4th frame at first, then ever more rarely.
+  subject_settle: 8
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the tune half of scripts/bench_wide.sh
 # (docs/method.md, "joint offsets"). Another skeleton convention needs its own; apply: false turns

@@ -497,3 +497,22 @@ TEST_CASE("a body tracked facing the wrong way is turned round once its knee ben
   CHECK(kneeOff(turned_back) < 0.03);
   CHECK((turned_back.pose[Joint::LShoulder] - pose[Joint::LShoulder]).norm() < 0.04);
 }
+
+TEST_CASE("with subject_settle the subject model observes ever fewer frames", "[tracking]") {
+  // The same body for 40 frames, every frame eligible: observed on every frame, or, with the
+  // interval doubling after every 4 observations, on frames 1-4, 6-12 (every 2nd), 16-28 (4th), 36.
+  const Skeleton pose = builtinMotion("walk", 60, 60).frames[10];
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  const LabelledCloud whole = modelCloud(model, pose);
+  auto observed = [&](int settle) {
+    TrackerOptions o;
+    o.subject_every = 1;
+    o.subject_settle = settle;
+    HierarchicalTracker tracker(o);
+    tracker.reset(pose, model);
+    for (int f = 0; f < 40; ++f) REQUIRE(tracker.track(whole, test::gridOf(whole)).ok);
+    return tracker.subject().observed();
+  };
+  CHECK(observed(0) == 40);
+  CHECK(observed(4) == 13);
+}

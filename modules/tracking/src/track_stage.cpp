@@ -108,6 +108,10 @@ void TrackStage::declareOptions(Options& o) {
         &t.subject_model, d.subject_model);
   o.add("subject_every", "frames between two that the subject model observes", &t.subject_every,
         d.subject_every);
+  o.add("subject_settle",
+        "after this many frames observed by the subject model, the frames between two observed "
+        "ones double, and again after as many more (at most 64 times subject_every); 0: never",
+        &t.subject_settle, d.subject_settle);
   o.add("subject_fitness", "the least fitness of a frame the subject model observes",
         &t.subject_fitness, d.subject_fitness);
   o.add("subject_prior",
@@ -135,6 +139,7 @@ void TrackStage::checkOptions() const {
   requirePositive("torso_delta", t.torso.delta);
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
   if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
+  if (t.subject_settle < 0) throw optionError("subject_settle", "must be 0 or more");
   if (t.subject.warmup < 1) throw optionError("subject_warmup", "must be at least 1");
   requireNonNegative("subject_prior", t.subject.prior_frames);
   if (!(t.subject_fitness >= 0 && t.subject_fitness <= 1))

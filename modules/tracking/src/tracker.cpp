@@ -453,7 +453,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
 
   // The subject's dimensions, refined on this frame (subject_model.h); the pose takes them.
   if (options_.subject_model && r.fitness >= options_.subject_fitness &&
-      ++subject_counter_ >= options_.subject_every) {
+      ++subject_counter_ >= subjectInterval()) {
     subject_counter_ = 0;
     if (subject_.observe(body, field, options_.articulated, rays, pose, model_)) {
       head_to_neck_ = (pose[Joint::Head] - pose[Joint::Neck]).norm();

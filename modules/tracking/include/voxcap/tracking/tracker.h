@@ -15,6 +15,7 @@
 //   fitness     - the smaller of the fraction of voxels the fitted model explains and the fraction
 //                 of the model's surface that voxels support; and the mean voxel-to-model distance.
 
+#include <algorithm>
 #include <deque>
 #include <string>
 #include <vector>
@@ -63,6 +64,9 @@ struct TrackerOptions {
   bool subject_model = true;
   SubjectModelOptions subject;
   int subject_every = 4;
+  // After every `subject_settle` observations the frames between two double (up to 2^6 times
+  // subject_every): the opening seconds fit the subject, the rest refine it at less cost. 0: never.
+  int subject_settle = 0;
   double subject_fitness = 0.5;
 };
 
@@ -99,6 +103,13 @@ class HierarchicalTracker {
   void restore(StateReader& in);
 
  private:
+  // Eligible frames from one subject-model observation to the next (subject_every, subject_settle).
+  int subjectInterval() const {
+    const int doublings = options_.subject_settle > 0
+                              ? std::min(6, subject_.observed() / options_.subject_settle)
+                              : 0;
+    return options_.subject_every << doublings;
+  }
   void searchChain(const LimbChain& chain, std::vector<Eigen::Vector3f>& free_voxels,
                    Skeleton& pose) const;
   void fitChain(const LimbChain& chain, const VoxelLattice& voxels, Skeleton& pose) const;
