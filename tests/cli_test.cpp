@@ -362,7 +362,7 @@ TEST_CASE("voxcap rig export then import gives back the rig; bad arguments are n
   CHECK(b.volume->max.z() == 2.2);
   REQUIRE(b.cameras.size() == a.cameras.size());
   for (size_t c = 0; c < a.cameras.size(); ++c)
-    for (const Eigen::Vector3d x : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-1, 1, 0.1)})
+    for (const Eigen::Vector3d& x : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-1, 1, 0.1)})
       CHECK((*a.cameras[c].project(x) - *b.cameras[c].project(x)).norm() <= 1e-6);
 
   CHECK_THAT(run("rig import --from pose2sim " + d +

@@ -10,6 +10,7 @@
 #include <tuple>
 #include <unordered_set>
 
+#include "poses.h"
 #include "scene.h"
 #include "voxcap/core/voxel_index.h"
 #include "voxcap/eval/pose_error.h"
@@ -452,51 +453,28 @@ TEST_CASE("one step with the analytic Jacobian moves the model as the forward-di
   }
 }
 
-namespace {
-
-// The walk's frame with the most bent knee, and the same body facing the other way: each left
-// joint where its right one is.
-struct BentKnees {
-  Skeleton pose, turned;
-  double knee_degrees = 0;
-  BentKnees() {
-    const Motion walk = builtinMotion("walk", 60, 60);
-    for (const Skeleton& s : walk.frames)
-      for (const auto& [hip, knee, ankle] :
-           {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-            std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-        const double cosine =
-            (s[knee] - s[hip]).normalized().dot((s[ankle] - s[knee]).normalized());
-        const double degrees = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI;
-        if (degrees > knee_degrees) knee_degrees = degrees, pose = s;
-      }
-    turned = pose;
-    for (int j = 0; j < kNumJoints; ++j)
-      turned.position[j] = pose.position[idx(jointMirror(static_cast<Joint>(j)))];
-  }
-};
-
-}  // namespace
-
 TEST_CASE(
     "only the hinge term tells a body with bent knees from the same body facing the other way",
     "[tracking]") {
-  const BentKnees b;
-  CAPTURE(b.knee_degrees);
-  REQUIRE(b.knee_degrees > 25);
-  const BodyModel model = BodyModel::fromSkeleton(b.pose);
-  const auto voxels = test::modelVoxels(model, b.pose);
+  // The walk's frame with the most bent knee, and the same body facing the other way.
+  double knee_degrees = 0;
+  const Skeleton pose = test::mostBentKnee(builtinMotion("walk", 60, 60).frames, &knee_degrees);
+  const Skeleton turned_pose = mirrored(pose);
+  CAPTURE(knee_degrees);
+  REQUIRE(knee_degrees > 25);
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  const auto voxels = test::modelVoxels(model, pose);
   const DistanceField field(voxels, test::gridOf(voxels));
   ArticulatedFitOptions o;
   // Every other term sees the same geometry.
-  const double own = articulatedCost(voxels, field, model, b.pose, o);
-  const double turned = articulatedCost(voxels, field, model, b.turned, o);
+  const double own = articulatedCost(voxels, field, model, pose, o);
+  const double turned = articulatedCost(voxels, field, model, turned_pose, o);
   CAPTURE(own, turned);
   CHECK(turned == Approx(own).epsilon(0.02));
   // Knees bend one way: turned round, the bent knee points forwards, and that costs.
   o.hinge_weight = 1e-3;
-  const double own_hinged = articulatedCost(voxels, field, model, b.pose, o);
-  const double turned_hinged = articulatedCost(voxels, field, model, b.turned, o);
+  const double own_hinged = articulatedCost(voxels, field, model, pose, o);
+  const double turned_hinged = articulatedCost(voxels, field, model, turned_pose, o);
   CAPTURE(own_hinged, turned_hinged);
   CHECK(own_hinged == Approx(own).epsilon(1e-9));  // the true pose bends every hinge its own way
   CHECK(turned_hinged > own_hinged + 1e-4);

@@ -6,6 +6,7 @@
 
 #include <unordered_set>
 
+#include "poses.h"
 #include "scene.h"
 #include "voxcap/core/voxel_index.h"
 #include "voxcap/fitting/distance_field.h"
@@ -457,20 +458,10 @@ TEST_CASE("a limb with no voxels near its predicted place is reported missing", 
 TEST_CASE("a body tracked facing the wrong way is turned round once its knee bends", "[tracking]") {
   // The walk's frame with the most bent knee, and the tracker started on the same body facing the
   // other way (each left joint where its right one is): every voxel explained as well either way.
-  const Motion walk = builtinMotion("walk", 60, 60);
-  Skeleton pose;
   double most = 0;
-  for (const Skeleton& s : walk.frames)
-    for (const auto& [hip, knee, ankle] :
-         {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-          std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-      const double degrees = angleBetween(s[knee] - s[hip], s[ankle] - s[knee]);
-      if (degrees > most) most = degrees, pose = s;
-    }
+  const Skeleton pose = test::mostBentKnee(builtinMotion("walk", 60, 60).frames, &most);
   REQUIRE(most > 25);
-  Skeleton turned = pose;
-  for (int j = 0; j < kNumJoints; ++j)
-    turned.position[j] = pose.position[idx(jointMirror(static_cast<Joint>(j)))];
+  const Skeleton turned = mirrored(pose);
   const BodyModel model = BodyModel::fromSkeleton(pose);
   const LabelledCloud whole = modelCloud(model, pose);
   auto track = [&](bool facing_start) {

@@ -85,4 +85,19 @@ Skeleton squat(Skeleton s, double drop) {
   return s;
 }
 
+Skeleton mostBentKnee(const std::vector<Skeleton>& frames, double* degrees) {
+  Skeleton best;
+  double most = -1;
+  for (const Skeleton& s : frames)
+    for (const auto& [hip, knee, ankle] :
+         {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+          std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+      const double cosine = (s[knee] - s[hip]).normalized().dot((s[ankle] - s[knee]).normalized());
+      const double bend = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI;
+      if (bend > most) most = bend, best = s;
+    }
+  if (degrees) *degrees = most;
+  return best;
+}
+
 }  // namespace voxcap::test

@@ -3,6 +3,8 @@
 // lengths kept, for the detection and the detection start: arms hanging at the sides, feet
 // together, a squat.
 
+#include <vector>
+
 #include "voxcap/core/skeleton.h"
 
 namespace voxcap::test {
@@ -16,5 +18,7 @@ Skeleton feetTogether(Skeleton s, double apart);
 // out in front. (Hands hanging against the knees join them in the hull: no detection from the
 // volume alone can tell them apart there.)
 Skeleton squat(Skeleton s, double drop);
+// Of `frames`, the one with the most bent knee; `degrees`: that knee's bend.
+Skeleton mostBentKnee(const std::vector<Skeleton>& frames, double* degrees = nullptr);
 
 }  // namespace voxcap::test

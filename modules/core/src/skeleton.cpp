@@ -65,6 +65,16 @@ Eigen::Vector3d torsoForward(const Skeleton& pose) {
   return torsoLeft(pose).cross((pose[Joint::Neck] - pose[Joint::Pelvis]).normalized());
 }
 
+Skeleton mirrored(const Skeleton& pose) {
+  Skeleton out = pose;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int m = idx(jointMirror(static_cast<Joint>(j)));
+    out.position[j] = pose.position[m];
+    out.valid[j] = pose.valid[m];
+  }
+  return out;
+}
+
 double Skeleton::boneLength(Joint j) const {
   const Joint p = jointParent(j);
   if (p == j || !has(j) || !has(p)) return 0.0;

@@ -364,12 +364,10 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     });
     pose = starts[std::min_element(costs.begin(), costs.end()) - costs.begin()];
     // The same body facing the other way: its left and right swapped, the geometry kept. Only
-    // the cost's asymmetric terms (knees bent forwards) tell the two apart.
+    // the cost's hinge term (knees and elbows bent the wrong way) tells the two apart.
     Eigen::Vector3d limits_left = left_;
     if (options_.facing_start) {
-      Skeleton turned = pose;
-      for (int j = 0; j < kNumJoints; ++j)
-        turned.position[j] = pose.position[idx(jointMirror(static_cast<Joint>(j)))];
+      const Skeleton turned = mirrored(pose);
       if (articulatedCost(body, field, model_, turned, fit_options, rays) <
           articulatedCost(body, field, model_, pose, fit_options, rays)) {
         pose = turned;

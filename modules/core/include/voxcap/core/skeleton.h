@@ -64,6 +64,9 @@ struct Skeleton {
 Eigen::Vector3d torsoLeft(const Skeleton& pose);
 // The way the body faces: its left crossed with the torso's axis (pelvis to neck), unit length.
 Eigen::Vector3d torsoForward(const Skeleton& pose);
+// The same joint positions with left and right swapped (each left joint where its right one was):
+// the same body facing the other way.
+Skeleton mirrored(const Skeleton& pose);
 
 // Bone lengths indexed by the bone's distal joint (Skeleton::boneLength; the pelvis's is unused).
 using BoneLengths = std::array<double, kNumJoints>;
