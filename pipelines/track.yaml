@@ -15,7 +15,8 @@
 - type: track.hierarchical
   reinit_start: detection
   # Knees and elbows bend one way: that, in the fit's cost, tells the body from the same body
-  # facing the other way, and each frame's pose is also scored turned round (docs/method.md).
+  # facing the other way, and each frame's pose is also scored turned round, the difference
+  # summed over the frames (docs/method.md).
   hinge_weight: 0.001
   facing_start: true
   # The subject's dimensions fitted on every 4th frame at first, then ever more rarely.

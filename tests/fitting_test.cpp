@@ -478,4 +478,11 @@ TEST_CASE(
   CAPTURE(own_hinged, turned_hinged);
   CHECK(own_hinged == Approx(own).epsilon(1e-9));  // the true pose bends every hinge its own way
   CHECK(turned_hinged > own_hinged + 1e-4);
+  // ... and that is all of the difference: hingeCost, by which the tracker turns a body round, is
+  // the cost's own hinge term (on a model mirrored with the pose, every other term is the same).
+  CHECK(hingeCost(pose, o) == 0.0);
+  const double rest_turned =
+      articulatedCost(voxels, field, model.mirrored(), turned_pose, o) - hingeCost(turned_pose, o);
+  CHECK(hingeCost(turned_pose, o) > 1e-4);
+  CHECK(rest_turned == Approx(own_hinged).epsilon(1e-6));
 }

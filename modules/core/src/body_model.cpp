@@ -1,5 +1,6 @@
 #include "voxcap/core/body_model.h"
 
+#include <utility>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -56,6 +57,23 @@ BodyModel BodyModel::fromSkeleton(const Skeleton& skeleton) {
     c.length = (skeleton[s.distal] - skeleton[s.proximal]).norm();
   }
   return model;
+}
+
+BodyModel BodyModel::mirrored() const {
+  BodyModel out = *this;
+  for (const auto& [l, r] : {std::make_pair(BodyPart::LUpperArm, BodyPart::RUpperArm),
+                             std::make_pair(BodyPart::LLowerArm, BodyPart::RLowerArm),
+                             std::make_pair(BodyPart::LUpperLeg, BodyPart::RUpperLeg),
+                             std::make_pair(BodyPart::LLowerLeg, BodyPart::RLowerLeg)})
+    for (const auto& [to, from] : {std::make_pair(l, r), std::make_pair(r, l)}) {
+      Cylinder& c = out.cylinder(to);
+      const Cylinder& source = cylinder(from);
+      c.radius = source.radius;
+      c.length = source.length;
+      c.distal_extension = source.distal_extension;
+      c.proximal_inset = source.proximal_inset;
+    }
+  return out;
 }
 
 void BodyModel::updateLengths(const Skeleton& skeleton) {

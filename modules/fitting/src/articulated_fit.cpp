@@ -203,6 +203,37 @@ struct SurfaceSample {
   double t, c, s;
 };
 
+// The hinge rows (ArticulatedFitOptions::hinge_weight), four of them, written from `out` on:
+// knees bent forwards and hanging elbows bent backwards. The shin's share ahead of the thigh's
+// line, "ahead" being thigh x left whatever way the thigh points, and the forearm's share behind
+// the upper arm's line, weighed by how far the upper arm hangs down (joint_limits.h). Returns the
+// row after the last.
+double* hingeResiduals(const Skeleton& pose, const Eigen::Vector3d& left,
+                       const ArticulatedFitOptions& o, double* out) {
+  const double w = std::sqrt(o.hinge_weight);
+  auto share = [](const Eigen::Vector3d& bone, const Eigen::Vector3d& direction) {
+    const double norms = bone.norm() * direction.norm();
+    return norms > 1e-12 ? bone.dot(direction) / norms : 0.0;
+  };
+  for (const auto& [hip, knee, ankle] :
+       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d ahead = (pose[knee] - pose[hip]).cross(left);
+    *out++ = w * std::max(0.0, share(pose[ankle] - pose[knee], ahead) - o.hinge_margin);
+  }
+  const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  const Eigen::Vector3d forward = left.cross(up);
+  for (const auto& [shoulder, elbow, wrist] :
+       {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+        std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+    const Eigen::Vector3d upper = (pose[elbow] - pose[shoulder]).normalized();
+    const double hanging = std::max(0.0, -upper.dot(up));
+    const Eigen::Vector3d ahead = forward - forward.dot(upper) * upper;
+    *out++ = w * hanging * std::max(0.0, -share(pose[wrist] - pose[elbow], ahead) - o.hinge_margin);
+  }
+  return out;
+}
+
 class Problem {
  public:
   Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
@@ -513,35 +544,7 @@ class Problem {
     };
     *out++ = wc * crossing(Joint::LKnee, Joint::RKnee);
     *out++ = wc * crossing(Joint::LAnkle, Joint::RAnkle);
-    // Knees bent forwards and elbows bent backwards: the shin's share ahead of the thigh's line,
-    // "ahead" being thigh x left whatever way the thigh points, and the forearm's share behind the
-    // upper arm's line, weighed by how far the upper arm hangs down (joint_limits.h).
-    if (o_.hinge_weight > 0) {
-      const double wk = std::sqrt(o_.hinge_weight);
-      auto share = [](const Eigen::Vector3d& bone, const Eigen::Vector3d& direction) {
-        const double norms = bone.norm() * direction.norm();
-        return norms > 1e-12 ? bone.dot(direction) / norms : 0.0;
-      };
-      for (const auto& [hip, knee, ankle] :
-           {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-            std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-        const Eigen::Vector3d ahead = (moved_pose[knee] - moved_pose[hip]).cross(left);
-        *out++ = wk * std::max(0.0, share(moved_pose[ankle] - moved_pose[knee], ahead) -
-                                        o_.hinge_margin);
-      }
-      const Eigen::Vector3d up = (moved_pose[Joint::Neck] - moved_pose[Joint::Pelvis]).normalized();
-      const Eigen::Vector3d forward = left.cross(up);
-      for (const auto& [shoulder, elbow, wrist] :
-           {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
-            std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
-        const Eigen::Vector3d upper = (moved_pose[elbow] - moved_pose[shoulder]).normalized();
-        const double hanging = std::max(0.0, -upper.dot(up));
-        const Eigen::Vector3d ahead = forward - forward.dot(upper) * upper;
-        *out++ =
-            wk * hanging *
-            std::max(0.0, -share(moved_pose[wrist] - moved_pose[elbow], ahead) - o_.hinge_margin);
-      }
-    }
+    if (o_.hinge_weight > 0) out = hingeResiduals(moved_pose, left, o_, out);
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs
     // follow any turn of the hips, so left free it drifts.
     *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
@@ -657,6 +660,15 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
     if (!accepted) break;
   }
   return out;
+}
+
+double hingeCost(const Skeleton& pose, const ArticulatedFitOptions& options) {
+  if (!(options.hinge_weight > 0) || !pose.complete()) return 0.0;
+  std::array<double, 4> rows{};
+  hingeResiduals(pose, (pose[Joint::LHip] - pose[Joint::RHip]).normalized(), options, rows.data());
+  double sum = 0;
+  for (double r : rows) sum += r * r;
+  return sum;
 }
 
 double articulatedCost(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,

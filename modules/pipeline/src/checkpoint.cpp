@@ -11,6 +11,9 @@
 namespace voxcap {
 namespace {
 
+// The layout of the stages' saved states; a checkpoint of another version is refused.
+constexpr int kCheckpointVersion = 3;
+
 void putBlock(std::ostringstream& out, const std::string& name, const std::string& text) {
   out << name << ' ' << text.size() << '\n' << text << '\n';
 }
@@ -31,8 +34,8 @@ std::string getBlock(std::istream& in, const std::string& name, const std::strin
 
 void writeCheckpoint(const std::string& path, const Checkpoint& c) {
   std::ostringstream out;
-  out << "voxcap-checkpoint 2\nfirst " << c.first << "\nend " << c.end << "\nlast " << c.last_frame
-      << '\n';
+  out << "voxcap-checkpoint " << kCheckpointVersion << "\nfirst " << c.first << "\nend " << c.end
+      << "\nlast " << c.last_frame << '\n';
   putBlock(out, "dataset", c.dataset);
   putBlock(out, "pipeline", c.pipeline);
   out << "states " << c.states.size() << '\n';
@@ -48,9 +51,9 @@ std::optional<Checkpoint> readCheckpoint(const std::string& path) {
   std::string magic, key;
   int version = 0;
   std::size_t states = 0;
-  if (!(in >> magic >> version) || magic != "voxcap-checkpoint" || version != 2)
-    throw fileError(path,
-                    "is not a voxcap checkpoint of this version (2): run again without --resume");
+  if (!(in >> magic >> version) || magic != "voxcap-checkpoint" || version != kCheckpointVersion)
+    throw fileError(path, "is not a voxcap checkpoint of this version (" +
+                              std::to_string(kCheckpointVersion) + "): run again without --resume");
   if (!(in >> key >> c.first) || key != "first" || !(in >> key >> c.end) || key != "end" ||
       !(in >> key >> c.last_frame) || key != "last")
     throw fileError(path, "malformed checkpoint header");

@@ -49,7 +49,8 @@ void TrackStage::declareOptions(Options& o) {
       &t.articulated.hinge_weight, d.articulated.hinge_weight);
   o.add("facing_start",
         "also score each frame's pose with its left and right swapped (the body facing the other "
-        "way); the lower cost wins",
+        "way): the hinge cost's difference, summed over the frames, turns the body round when it "
+        "falls below 0 (docs/method.md)",
         &t.facing_start, d.facing_start);
   o.add("seed_coarsen",
         "the seeds' detection on voxels this many times the grid's size (2: 8 times fewer voxels, "

@@ -92,6 +92,7 @@ void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model, bo
   head_to_neck_ = (pose[Joint::Head] - pose[Joint::Neck]).norm();
   torso_length_ = (pose[Joint::Pelvis] - pose[Joint::Neck]).norm();
   left_ = torsoLeft(pose);
+  facing_evidence_ = 0;
   initialised_ = true;
   consecutive_faults_ = 0;
   recent_counts_.clear();
@@ -363,14 +364,18 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
       costs[k] = f.cost_after;
     });
     pose = starts[std::min_element(costs.begin(), costs.end()) - costs.begin()];
-    // The same body facing the other way: its left and right swapped, the geometry kept. Only
-    // the cost's hinge term (knees and elbows bent the wrong way) tells the two apart.
+    // The same body facing the other way: its left and right swapped, with the model's, so that
+    // only the cost's hinge term (knees and elbows bent the wrong way) tells the two apart. Its
+    // difference is summed over the frames: a faint wrong reading on one frame cannot outweigh
+    // what the bent joints of earlier frames showed.
     Eigen::Vector3d limits_left = left_;
     if (options_.facing_start) {
       const Skeleton turned = mirrored(pose);
-      if (articulatedCost(body, field, model_, turned, fit_options, rays) <
-          articulatedCost(body, field, model_, pose, fit_options, rays)) {
+      facing_evidence_ += hingeCost(turned, fit_options) - hingeCost(pose, fit_options);
+      if (facing_evidence_ < 0) {
+        facing_evidence_ = -facing_evidence_;
         pose = turned;
+        model_ = model_.mirrored();
         limits_left = torsoLeft(pose);
         r.note += std::string(r.note.empty() ? "" : "; ") + "turned round (left and right swapped)";
       }
@@ -478,7 +483,7 @@ void HierarchicalTracker::save(StateWriter& out) const {
   out.integer(consecutive_faults_).integer(static_cast<long long>(recent_counts_.size()));
   for (int n : recent_counts_) out.integer(n);
   subject_.save(out);
-  out.integer(subject_counter_);
+  out.integer(subject_counter_).real(facing_evidence_);
 }
 
 void HierarchicalTracker::restore(StateReader& in) {
@@ -496,6 +501,7 @@ void HierarchicalTracker::restore(StateReader& in) {
   subject_ = SubjectModel(options_.subject);
   subject_.restore(in);
   subject_counter_ = static_cast<int>(in.integer());
+  facing_evidence_ = in.real();
 }
 
 }  // namespace voxcap

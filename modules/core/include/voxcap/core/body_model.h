@@ -100,6 +100,9 @@ class BodyModel {
 
   // Cylinder lengths from the bone lengths of `skeleton` (radii kept).
   void updateLengths(const Skeleton& skeleton);
+  // The same model with each left part's dimensions on the right one and back: with a mirrored
+  // pose (skeleton.h), the same body facing the other way.
+  BodyModel mirrored() const;
 
   const Cylinder& cylinder(BodyPart p) const { return cylinders_[idx(p) - 1]; }
   Cylinder& cylinder(BodyPart p) { return cylinders_[idx(p) - 1]; }

@@ -101,6 +101,10 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
                               const ArticulatedFitOptions& options = {},
                               const std::vector<Ray>& rays = {});
 
+// The hinge term of E at `pose` (hinge_weight; 0 when it is off): it alone differs between a pose
+// and the same pose mirrored (core/skeleton.h) on a model mirrored with it.
+double hingeCost(const Skeleton& pose, const ArticulatedFitOptions& options);
+
 // E at `pose`, unchanged: what fitArticulated's cost_after would read there.
 double articulatedCost(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
                        const BodyModel& model, const Skeleton& pose,

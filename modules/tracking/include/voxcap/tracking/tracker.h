@@ -44,8 +44,9 @@ struct TrackerOptions {
   // More starts for that refinement: the limbs reaching for the frame's detected extremities
   // (detection_seeds.h).
   bool detection_seeds = true;
-  // Each frame's winning pose is also scored with its left and right swapped (the same geometry
-  // facing the other way); only the cost's asymmetric terms (knee_weight) can prefer it.
+  // Each frame's winning pose is also scored with its left and right swapped (the same body facing
+  // the other way): the hinge cost's difference (articulated_fit.h), summed over the frames
+  // tracked, turns the body round when it falls below 0.
   bool facing_start = false;
   int seed_coarsen = 1;     // the seeds' detection on voxels this many times the grid's size
   bool global_fit = false;  // Eq. (6); see track_stage.cpp for why it is off by default
@@ -128,6 +129,9 @@ class HierarchicalTracker {
   std::deque<int> recent_counts_;  // voxel counts of the last accepted frames
   int consecutive_faults_ = 0;
   SubjectModel subject_;
+  // The hinge cost of the turned-round poses less the poses' own, summed over the frames tracked
+  // (facing_start): the facing turns when it falls below 0.
+  double facing_evidence_ = 0;
   int subject_counter_ = 0;  // frames eligible for the subject model since the last observed
 };
 
