@@ -1,9 +1,9 @@
 #include "voxcap/core/body_model.h"
 
-#include <utility>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace voxcap {
 namespace {
