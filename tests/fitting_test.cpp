@@ -486,3 +486,32 @@ TEST_CASE(
   CHECK(hingeCost(turned_pose, o) > 1e-4);
   CHECK(rest_turned == Approx(own_hinged).epsilon(1e-6));
 }
+
+TEST_CASE("the knee-plane term costs a knee bent across the hips' forward plane, not along it",
+          "[tracking]") {
+  // The walk's frame with the most bent knee: its knees bend in the hips' forward plane. The same
+  // pose with only the hips' line turned 30 degrees about the torso's axis: each knee then bends
+  // partly sideways.
+  double knee_degrees = 0;
+  const Skeleton pose = test::mostBentKnee(builtinMotion("walk", 60, 60).frames, &knee_degrees);
+  REQUIRE(knee_degrees > 25);
+  const Eigen::Vector3d axis = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(30.0 * M_PI / 180.0, axis).toRotationMatrix();
+  Skeleton hips_turned = pose;
+  for (Joint j : {Joint::LHip, Joint::RHip})
+    hips_turned.set(j, pose[Joint::Pelvis] + turn * (pose[j] - pose[Joint::Pelvis]));
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  const auto voxels = test::modelVoxels(model, pose);
+  const DistanceField field(voxels, test::gridOf(voxels));
+  ArticulatedFitOptions o;
+  auto termOf = [&](const Skeleton& s) {
+    ArticulatedFitOptions with = o;
+    with.knee_plane_weight = 1.0;
+    return articulatedCost(voxels, field, model, s, with) -
+           articulatedCost(voxels, field, model, s, o);
+  };
+  CAPTURE(termOf(pose), termOf(hips_turned));
+  CHECK(termOf(pose) < 2 * 0.03 * 0.03);  // a share under 0.03 on each knee
+  // sin(30 degrees) of the bent shin's share square to its thigh, on at least one knee.
+  CHECK(termOf(hips_turned) > 0.25 * std::pow(std::sin(knee_degrees * M_PI / 180.0) * 0.5, 2));
+}

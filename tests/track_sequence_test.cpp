@@ -2,6 +2,7 @@
 // leaves.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -409,4 +410,43 @@ TEST_CASE("a run gives the same poses on one thread and on two", "[track_sequenc
   REQUIRE(rows.size() == 40);
   CHECK_FALSE(rows[39].pose.empty());
   CHECK(one == two);
+}
+
+TEST_CASE("a body tracked turned about its own axis turns back sooner where its knees bend",
+          "[track_sequence]") {
+  // The procedural body's walk, carved through four cameras, and the tracker started on its first
+  // frame turned 30 degrees about the torso's axis. The model's torso is round: only the torso's
+  // flattened outline and the legs' hips, a few centimetres off, tell the turn, and slowly. The
+  // knees, bending in the hips' forward plane, tell it more.
+  const Motion motion = builtinMotion("walk", 40, 60);
+  const Skeleton& first = motion.frames[0];
+  const Eigen::Vector3d axis = (first[Joint::Neck] - first[Joint::Pelvis]).normalized();
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(30.0 * M_PI / 180.0, axis).toRotationMatrix();
+  Skeleton start = first;
+  for (int j = 0; j < kNumJoints; ++j)
+    start.position[j] = first[Joint::Pelvis] + turn * (first.position[j] - first[Joint::Pelvis]);
+  const test::CarvedBody capture(rigPreset("he4"));
+  // The hips' line against the truth's, degrees about the vertical, after five frames.
+  auto hipsOff = [](const Skeleton& s, const Skeleton& truth) {
+    Eigen::Vector3d a = s[Joint::LHip] - s[Joint::RHip],
+                    b = truth[Joint::LHip] - truth[Joint::RHip];
+    a.z() = b.z() = 0;
+    return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180.0 / M_PI;
+  };
+  auto track = [&](double knee_plane_weight) {
+    TrackerOptions o;
+    o.articulated.knee_plane_weight = knee_plane_weight;
+    HierarchicalTracker tracker(o);
+    tracker.reset(start, BodyModel::fromSkeleton(first));
+    constexpr int kFrames = 5;
+    for (int f = 1; f <= kFrames; ++f) {
+      const LabelledCloud cloud = capture.carve(motion.frames[f]);
+      REQUIRE(tracker.track(cloud, test::gridOf(cloud)).ok);
+    }
+    return hipsOff(tracker.pose(), motion.frames[kFrames]);
+  };
+  const double kept = track(0.0), turned_back = track(0.01);
+  CAPTURE(kept, turned_back);
+  CHECK(kept > 8);
+  CHECK(turned_back < 5);
 }

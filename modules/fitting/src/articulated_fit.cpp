@@ -234,6 +234,23 @@ double* hingeResiduals(const Skeleton& pose, const Eigen::Vector3d& left,
   return out;
 }
 
+// The knee-plane rows (ArticulatedFitOptions::knee_plane_weight), two: each shin's share along
+// `left` made square to its thigh. Returns the row after the last.
+double* kneePlaneResiduals(const Skeleton& pose, const Eigen::Vector3d& left,
+                           const ArticulatedFitOptions& o, double* out) {
+  const double w = std::sqrt(o.knee_plane_weight);
+  for (const auto& [hip, knee, ankle] :
+       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
+        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
+    const Eigen::Vector3d thigh = (pose[knee] - pose[hip]).normalized();
+    const Eigen::Vector3d across = left - left.dot(thigh) * thigh;
+    const Eigen::Vector3d shin = pose[ankle] - pose[knee];
+    const double norms = across.norm() * shin.norm();
+    *out++ = norms > 1e-12 ? w * shin.dot(across) / norms : 0.0;
+  }
+  return out;
+}
+
 class Problem {
  public:
   Problem(const std::vector<Eigen::Vector3f>& voxels, const DistanceField& field,
@@ -503,7 +520,9 @@ class Problem {
 
  private:
   // The hinge rows only with their weight set: the other rows' sums then stay as they were.
-  std::size_t tailSize() const { return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0); }
+  std::size_t tailSize() const {
+    return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0) + (o_.knee_plane_weight > 0 ? 2 : 0);
+  }
 
   // The turns each part follows at pose_, for the analytic rows (RowBlocks); held limbs' left out.
   void setTurns() {
@@ -545,6 +564,7 @@ class Problem {
     *out++ = wc * crossing(Joint::LKnee, Joint::RKnee);
     *out++ = wc * crossing(Joint::LAnkle, Joint::RAnkle);
     if (o_.hinge_weight > 0) out = hingeResiduals(moved_pose, left, o_, out);
+    if (o_.knee_plane_weight > 0) out = kneePlaneResiduals(moved_pose, left, o_, out);
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs
     // follow any turn of the hips, so left free it drifts.
     *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));

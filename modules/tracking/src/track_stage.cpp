@@ -47,6 +47,11 @@ void TrackStage::declareOptions(Options& o) {
       "backwards (the sine past 0.05); it tells the body from the same body facing the other way, "
       "which facing_start tries each frame (docs/method.md); 0: off",
       &t.articulated.hinge_weight, d.articulated.hinge_weight);
+  o.add("knee_plane_weight",
+        "the articulated fit's cost per unit^2 of a shin's share sideways, along the hips' "
+        "left-right square to its thigh: knees bend in the hips' forward plane, which tells a "
+        "round torso's turn about its axis (docs/method.md); 0: off",
+        &t.articulated.knee_plane_weight, d.articulated.knee_plane_weight);
   o.add("facing_start",
         "also score each frame's pose with its left and right swapped (the body facing the other "
         "way): the hinge cost's difference, summed over the frames, turns the body round when it "
@@ -139,6 +144,7 @@ void TrackStage::checkOptions() const {
   requirePositive("head_search", t.head.search_radius);
   requirePositive("torso_delta", t.torso.delta);
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
+  requireNonNegative("knee_plane_weight", t.articulated.knee_plane_weight);
   if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
   if (t.subject_settle < 0) throw optionError("subject_settle", "must be 0 or more");
   if (t.subject.warmup < 1) throw optionError("subject_warmup", "must be at least 1");
@@ -176,7 +182,10 @@ void TrackStage::prepare(const StageContext& context) {
   o.limb.estimator = parseLimbEstimator(limb_estimator_);
   o.articulated.volume = captureVolume(context.rig);
   tracker_ = std::make_unique<HierarchicalTracker>(o);
-  attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
+  // A re-initialisation from the detection fits its hypotheses with the tracker's knee-plane term.
+  InitAttemptOptions attempt = attempt_options_;
+  attempt.knee_plane_weight = o.articulated.knee_plane_weight;
+  attempt_ = std::make_unique<InitAttempt>(context, attempt);
   reinit_kind_ = parseInitStart(reinit_start_);
   lost_ = false;
 }

@@ -60,6 +60,12 @@ struct ArticulatedFitOptions {
   // other term rates the same.
   double hinge_weight = 0.0;
   double hinge_margin = 0.05;  // the sine allowed
+  // Knees bend in the plane of the hips' forward direction: cost per unit^2 of a shin's share
+  // sideways, along the hips' left-right (square to its thigh). The hip's own turn lets a knee bend
+  // a little sideways, so there is no margin but a small weight; a round torso turned about its
+  // axis does not change the voxel terms, and this is what then turns it back to where its knees
+  // bend.
+  double knee_plane_weight = 0.0;
   double silhouette_weight =
       3.0;  // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
   double silhouette_reach =

@@ -27,6 +27,8 @@ struct InitAttemptOptions {
   double torso_threshold =
       Skeleton2dOptions{}.torso_threshold;  // the paper's Step 1 (skeleton2d.h)
   bool fit_body = true;                     // fit the paper's pose to the voxels, then check it
+  // The detection start's fits: knees bend in the hips' forward plane (articulated_fit.h).
+  double knee_plane_weight = 0.0;
   InitCheckLimits limits;
 };
 
