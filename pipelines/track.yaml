@@ -12,9 +12,6 @@
   interior_depth: 2
 - type: init.silhouette
   start: detection
-  # Knees bend in the hips' forward plane: that tells the body's turn about its own axis, which
-  # the round torso does not (docs/method.md, "The turn about the body's axis").
-  knee_plane_weight: 0.01
 - type: track.hierarchical
   reinit_start: detection
   # Knees and elbows bend one way: that, in the fit's cost, tells the body from the same body
@@ -22,7 +19,8 @@
   # summed over the frames (docs/method.md).
   hinge_weight: 0.001
   facing_start: true
-  # The same knee-plane term as the initialisation's, in every frame's fit (and re-initialisation).
+  # Knees bend in the hips' forward plane: that tells the body's turn about its own axis, which
+  # the round torso does not (docs/method.md, "The turn about the body's axis").
   knee_plane_weight: 0.01
   # The subject's dimensions fitted on every 4th frame at first, then ever more rarely.
   subject_settle: 8

@@ -38,6 +38,8 @@ for row in rows:
     assert len(joints) == 15, joints.keys()
     for name, xyz in joints.items():
         for axis, v in zip("xyz", xyz):
-            assert abs(float(row[f"{name}_{axis}"]) - v) <= 0.0005, (row["frame"], name, axis)
+            # Printed to 3 decimals, written to 6: each rounding is half its last digit.
+            assert abs(float(row[f"{name}_{axis}"]) - v) <= 0.0005 + 0.0000005 + 1e-9, \
+                (row["frame"], name, axis, row[f"{name}_{axis}"], v)
 print("install test: the example built against the install printed the run's joints")
 PY

@@ -79,7 +79,6 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
     o.max_voxels = max_voxels;
     o.volume = options.volume;
     o.floor = true;
-    o.knee_plane_weight = options.knee_plane_weight;
     const ArticulatedFit f = fitArticulated(voxels.boundary, field, model, pose, o, rays);
     return f.cost_after;
   };

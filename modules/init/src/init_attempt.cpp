@@ -109,7 +109,7 @@ InitOutcome InitAttempt::fromDetection(const CloudPayload& cloud, const Silhouet
   DetectionInitOptions o;
   o.height = context_.rig.subject_height.value_or(0.0);
   o.volume = volume_;
-  o.knee_plane_weight = options_.knee_plane_weight;
+  o.headings = options_.headings;
   const DetectionInit d = initFromDetection(*cloud.cloud, cloud.grid, o, *rays);
   if (!d.ok) {
     out.refusal = {InitCheck::Detection, d.reason};

@@ -21,11 +21,10 @@ void InitStage::declareOptions(Options& options) {
               &start_, std::string("paper"));
   options.add("fit_body", "fit the initial pose to the frame's voxels (ours, body_fit.h)",
               &a.fit_body, true);
-  options.add("knee_plane_weight",
-              "with start: detection, the hypotheses' fits cost this per unit^2 of a shin's share "
-              "sideways, along the hips' left-right (articulated_fit.h): knees bend in the hips' "
-              "forward plane, which tells the body's turn about its axis; 0: off",
-              &a.knee_plane_weight, InitAttemptOptions{}.knee_plane_weight);
+  options.add(
+      "headings",
+      "with start: detection, the facings tried, evenly round the circle (detection_init.h)",
+      &a.headings, InitAttemptOptions{}.headings);
   options.add("template_after",
               "after this many unusable frames, initialise from a standing template fitted to the "
               "voxels (ours, template_init.h; 0: never)",
@@ -42,7 +41,7 @@ void InitStage::checkOptions() const {
   const double t = attempt_options_.torso_threshold;
   if (!(t > 0 && t < 1)) throw optionError("torso_threshold", "must be between 0 and 1");
   if (max_tries_ < 1) throw optionError("max_tries", "must be at least 1");
-  requireNonNegative("knee_plane_weight", attempt_options_.knee_plane_weight);
+  if (attempt_options_.headings < 1) throw optionError("headings", "must be at least 1");
   if (template_after_ < 0) throw optionError("template_after", "must be 0 (never) or more");
   InitStart start;
   try {

@@ -182,10 +182,7 @@ void TrackStage::prepare(const StageContext& context) {
   o.limb.estimator = parseLimbEstimator(limb_estimator_);
   o.articulated.volume = captureVolume(context.rig);
   tracker_ = std::make_unique<HierarchicalTracker>(o);
-  // A re-initialisation from the detection fits its hypotheses with the tracker's knee-plane term.
-  InitAttemptOptions attempt = attempt_options_;
-  attempt.knee_plane_weight = o.articulated.knee_plane_weight;
-  attempt_ = std::make_unique<InitAttempt>(context, attempt);
+  attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
   reinit_kind_ = parseInitStart(reinit_start_);
   lost_ = false;
 }

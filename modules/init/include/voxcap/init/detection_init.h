@@ -26,12 +26,12 @@ struct DetectionInit {
 };
 
 struct DetectionInitOptions {
-  int headings = 8;     // facings tried, evenly round the circle
+  // Facings tried, evenly round the circle. The fit hardly turns a round torso about its axis, so
+  // a start keeps about the heading it was tried at: 16 leave it within 11 degrees.
+  int headings = 16;
   int refined = 4;      // hypotheses, the lowest-cost at the start, fitted to the end
   int iterations = 20;  // of each refined fit
   double height = 0.0;  // the subject's, if known (0: from the detection)
-  // The hypotheses' fits: knees bend in the hips' forward plane (articulated_fit.h); 0: off.
-  double knee_plane_weight = 0.0;
   Box3d volume;         // the carved volume, if known (articulated_fit.h)
 };
 

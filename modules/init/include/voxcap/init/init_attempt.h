@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "voxcap/init/detection_init.h"
 #include "voxcap/init/init_checks.h"
 #include "voxcap/init/initializer.h"
 #include "voxcap/pipeline/stage.h"
@@ -27,8 +28,7 @@ struct InitAttemptOptions {
   double torso_threshold =
       Skeleton2dOptions{}.torso_threshold;  // the paper's Step 1 (skeleton2d.h)
   bool fit_body = true;                     // fit the paper's pose to the voxels, then check it
-  // The detection start's fits: knees bend in the hips' forward plane (articulated_fit.h).
-  double knee_plane_weight = 0.0;
+  int headings = DetectionInitOptions{}.headings;  // the detection start's facings tried
   InitCheckLimits limits;
 };
 
