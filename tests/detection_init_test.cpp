@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
+#include <cmath>
+
 #include "builtin_stages.h"
 #include "carved_body.h"
 #include "poses.h"
@@ -77,4 +80,46 @@ TEST_CASE("init.silhouette and track.hierarchical name the start options' valid 
     CHECK_THROWS_WITH(stage->validate(),
                       Catch::Contains(option) && Catch::Contains("must be paper or detection"));
   }
+}
+
+TEST_CASE("the detection start finds a body turned between two of eight headings",
+          "[init][detection]") {
+  // The procedural body standing with its arms at its sides, turned about the vertical to halfway
+  // between two of eight evenly spaced headings. The round torso's fit hardly turns a start, so
+  // with eight the start stays about 22 degrees off; sixteen include the body's own turn, though
+  // the fit's cost, nearly flat in the turn, does not always prefer it (at 22.5 degrees here).
+  const Rig rig = rigPreset("he4");
+  const test::CarvedBody carver(rig);
+  const Skeleton standing = test::armsAtSides(builtinMotion("combo", 120, 60).frames[0], 12);
+  auto yawOf = [](const Skeleton& s) {
+    const Eigen::Vector3d a = s[Joint::LHip] - s[Joint::RHip];
+    return std::atan2(a.y(), a.x()) * 180.0 / M_PI;
+  };
+  int sixteen_near = 0, eight_near = 0;
+  for (double degrees : {22.5, 67.5, 112.5}) {
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(degrees * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    Skeleton pose = standing;
+    for (int j = 0; j < kNumJoints; ++j)
+      pose.position[j] =
+          standing[Joint::Pelvis] + turn * (standing.position[j] - standing[Joint::Pelvis]);
+    const std::vector<cv::Mat> masks = carver.silhouettes(pose);
+    auto yawError = [&](int headings) {
+      DetectionInitOptions options;
+      options.volume = captureVolume(rig);
+      options.headings = headings;
+      const DetectionInit start = initFromDetection(carver.carve(pose), carver.grid(), options,
+                                                    silhouetteRays(rig.cameras, masks));
+      REQUIRE(start.ok);
+      return std::abs(std::remainder(yawOf(start.pose) - yawOf(pose), 360.0));
+    };
+    const double sixteen = yawError(DetectionInitOptions{}.headings), eight = yawError(8);
+    CAPTURE(degrees, sixteen, eight);
+    CHECK(eight > 15);  // the blind spot: the start keeps its heading
+    sixteen_near += sixteen < 5;
+    eight_near += eight < 5;
+  }
+  CHECK(DetectionInitOptions{}.headings == 16);
+  CHECK(sixteen_near >= 2);
+  CHECK(eight_near == 0);
 }
