@@ -519,7 +519,8 @@ class Problem {
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
 
  private:
-  // The hinge rows only with their weight set: the other rows' sums then stay as they were.
+  // The hinge and knee-plane rows only with their weights set: the other rows' sums then stay as
+  // they were.
   std::size_t tailSize() const {
     return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0) + (o_.knee_plane_weight > 0 ? 2 : 0);
   }

@@ -27,7 +27,8 @@ struct DetectionInit {
 
 struct DetectionInitOptions {
   // Facings tried, evenly round the circle. The fit hardly turns a round torso about its axis, so
-  // a start keeps about the heading it was tried at: 16 leave it within 11 degrees.
+  // a start keeps about the heading it was tried at (docs/method.md, "The turn about the body's
+  // axis").
   int headings = 16;
   int refined = 4;      // hypotheses, the lowest-cost at the start, fitted to the end
   int iterations = 20;  // of each refined fit
