@@ -1,6 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <Eigen/Geometry>
 #include <cmath>
 
 #include "builtin_stages.h"
@@ -97,12 +96,7 @@ TEST_CASE("the detection start finds a body turned between two of eight headings
   };
   int sixteen_near = 0, eight_near = 0;
   for (double degrees : {22.5, 67.5, 112.5}) {
-    const Eigen::Matrix3d turn =
-        Eigen::AngleAxisd(degrees * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    Skeleton pose = standing;
-    for (int j = 0; j < kNumJoints; ++j)
-      pose.position[j] =
-          standing[Joint::Pelvis] + turn * (standing.position[j] - standing[Joint::Pelvis]);
+    const Skeleton pose = test::turnedAbout(standing, Eigen::Vector3d::UnitZ(), degrees);
     const std::vector<cv::Mat> masks = carver.silhouettes(pose);
     auto yawError = [&](int headings) {
       DetectionInitOptions options;

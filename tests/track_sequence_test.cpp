@@ -2,7 +2,6 @@
 // leaves.
 #include <catch2/catch.hpp>
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include "builtin_stages.h"
 #include "captured_log.h"
 #include "carved_body.h"
+#include "poses.h"
 #include "scene.h"
 #include "voxcap/core/parallel.h"
 #include "voxcap/eval/pose_error.h"
@@ -420,11 +420,8 @@ TEST_CASE("a body tracked turned about its own axis turns back sooner where its 
   // knees, bending in the hips' forward plane, tell it more.
   const Motion motion = builtinMotion("walk", 40, 60);
   const Skeleton& first = motion.frames[0];
-  const Eigen::Vector3d axis = (first[Joint::Neck] - first[Joint::Pelvis]).normalized();
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(30.0 * M_PI / 180.0, axis).toRotationMatrix();
-  Skeleton start = first;
-  for (int j = 0; j < kNumJoints; ++j)
-    start.position[j] = first[Joint::Pelvis] + turn * (first.position[j] - first[Joint::Pelvis]);
+  const Skeleton start =
+      test::turnedAbout(first, (first[Joint::Neck] - first[Joint::Pelvis]).normalized(), 30.0);
   const test::CarvedBody capture(rigPreset("he4"));
   // The hips' line against the truth's, degrees about the vertical, after five frames.
   auto hipsOff = [](const Skeleton& s, const Skeleton& truth) {

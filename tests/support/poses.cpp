@@ -1,8 +1,11 @@
 #include "poses.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <tuple>
+
+#include "voxcap/core/body_model.h"
 
 namespace voxcap::test {
 namespace {
@@ -85,14 +88,21 @@ Skeleton squat(Skeleton s, double drop) {
   return s;
 }
 
+Skeleton turnedAbout(const Skeleton& s, const Eigen::Vector3d& axis, double degrees) {
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(degrees * M_PI / 180.0, axis).toRotationMatrix();
+  Skeleton out = s;
+  for (int j = 0; j < kNumJoints; ++j)
+    out.position[j] = s[Joint::Pelvis] + turn * (s.position[j] - s[Joint::Pelvis]);
+  return out;
+}
+
 Skeleton mostBentKnee(const std::vector<Skeleton>& frames, double* degrees) {
   Skeleton best;
   double most = -1;
   for (const Skeleton& s : frames)
-    for (const auto& [hip, knee, ankle] :
-         {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-          std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-      const double cosine = (s[knee] - s[hip]).normalized().dot((s[ankle] - s[knee]).normalized());
+    for (const LimbChain& leg : {kLimbChains[2], kLimbChains[3]}) {
+      const double cosine =
+          (s[leg.b] - s[leg.a]).normalized().dot((s[leg.c] - s[leg.b]).normalized());
       const double bend = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI;
       if (bend > most) most = bend, best = s;
     }

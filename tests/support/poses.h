@@ -3,6 +3,7 @@
 // lengths kept, for the detection and the detection start: arms hanging at the sides, feet
 // together, a squat.
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "voxcap/core/skeleton.h"
@@ -18,6 +19,8 @@ Skeleton feetTogether(Skeleton s, double apart);
 // out in front. (Hands hanging against the knees join them in the hull: no detection from the
 // volume alone can tell them apart there.)
 Skeleton squat(Skeleton s, double drop);
+// The whole body turned `degrees` about `axis` (unit) through its pelvis.
+Skeleton turnedAbout(const Skeleton& s, const Eigen::Vector3d& axis, double degrees);
 // Of `frames`, the one with the most bent knee; `degrees`: that knee's bend.
 Skeleton mostBentKnee(const std::vector<Skeleton>& frames, double* degrees = nullptr);
 

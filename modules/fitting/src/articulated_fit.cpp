@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <tuple>
 
 namespace voxcap {
 namespace {
@@ -203,6 +202,16 @@ struct SurfaceSample {
   double t, c, s;
 };
 
+// The cosine between a bone and a direction: the bone's share along it (0 for a null one).
+double share(const Eigen::Vector3d& bone, const Eigen::Vector3d& direction) {
+  const double norms = bone.norm() * direction.norm();
+  return norms > 1e-12 ? bone.dot(direction) / norms : 0.0;
+}
+
+// kLimbChains' arms and legs.
+const LimbChain* const kArms = kLimbChains;
+const LimbChain* const kLegs = kLimbChains + 2;
+
 // The hinge rows (ArticulatedFitOptions::hinge_weight), four of them, written from `out` on:
 // knees bent forwards and hanging elbows bent backwards. The shin's share ahead of the thigh's
 // line, "ahead" being thigh x left whatever way the thigh points, and the forearm's share behind
@@ -211,25 +220,19 @@ struct SurfaceSample {
 double* hingeResiduals(const Skeleton& pose, const Eigen::Vector3d& left,
                        const ArticulatedFitOptions& o, double* out) {
   const double w = std::sqrt(o.hinge_weight);
-  auto share = [](const Eigen::Vector3d& bone, const Eigen::Vector3d& direction) {
-    const double norms = bone.norm() * direction.norm();
-    return norms > 1e-12 ? bone.dot(direction) / norms : 0.0;
-  };
-  for (const auto& [hip, knee, ankle] :
-       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-    const Eigen::Vector3d ahead = (pose[knee] - pose[hip]).cross(left);
-    *out++ = w * std::max(0.0, share(pose[ankle] - pose[knee], ahead) - o.hinge_margin);
+  for (int i = 0; i < 2; ++i) {
+    const LimbChain& leg = kLegs[i];
+    const Eigen::Vector3d ahead = (pose[leg.b] - pose[leg.a]).cross(left);
+    *out++ = w * std::max(0.0, share(pose[leg.c] - pose[leg.b], ahead) - o.hinge_margin);
   }
   const Eigen::Vector3d up = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   const Eigen::Vector3d forward = left.cross(up);
-  for (const auto& [shoulder, elbow, wrist] :
-       {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
-        std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
-    const Eigen::Vector3d upper = (pose[elbow] - pose[shoulder]).normalized();
+  for (int i = 0; i < 2; ++i) {
+    const LimbChain& arm = kArms[i];
+    const Eigen::Vector3d upper = (pose[arm.b] - pose[arm.a]).normalized();
     const double hanging = std::max(0.0, -upper.dot(up));
     const Eigen::Vector3d ahead = forward - forward.dot(upper) * upper;
-    *out++ = w * hanging * std::max(0.0, -share(pose[wrist] - pose[elbow], ahead) - o.hinge_margin);
+    *out++ = w * hanging * std::max(0.0, -share(pose[arm.c] - pose[arm.b], ahead) - o.hinge_margin);
   }
   return out;
 }
@@ -239,13 +242,13 @@ double* hingeResiduals(const Skeleton& pose, const Eigen::Vector3d& left,
 double* kneePlaneResiduals(const Skeleton& pose, const Eigen::Vector3d& left,
                            const ArticulatedFitOptions& o, double* out) {
   const double w = std::sqrt(o.knee_plane_weight);
-  for (const auto& [hip, knee, ankle] :
-       {std::make_tuple(Joint::LHip, Joint::LKnee, Joint::LAnkle),
-        std::make_tuple(Joint::RHip, Joint::RKnee, Joint::RAnkle)}) {
-    const Eigen::Vector3d thigh = (pose[knee] - pose[hip]).normalized();
+  for (int i = 0; i < 2; ++i) {
+    const LimbChain& leg = kLegs[i];
+    const Eigen::Vector3d thigh = (pose[leg.b] - pose[leg.a]).normalized();
     const Eigen::Vector3d across = left - left.dot(thigh) * thigh;
-    const Eigen::Vector3d shin = pose[ankle] - pose[knee];
+    const Eigen::Vector3d shin = pose[leg.c] - pose[leg.b];
     const double norms = across.norm() * shin.norm();
+    // share(shin, across) in all but the rounding: the weight goes in before the division.
     *out++ = norms > 1e-12 ? w * shin.dot(across) / norms : 0.0;
   }
   return out;
