@@ -1,5 +1,6 @@
 # The default pipeline for recordings without masks: silhouettes extracted from the colour frames
-# (silhouette.extract: background.png or a median of frames), then as track.yaml: labelled
+# (silhouette.extract: background.png, else a background estimated from the capture when the rig
+# has a volume, its undecided pixels decided by each frame's colours), then as track.yaml: labelled
 # shape-from-silhouette, voxel classes, initialisation (paper Sec. 3), hierarchical tracking (Sec. 4),
 # the joints moved to a motion-capture skeleton's joint centres.
 # The other cameras decide the shadows that no texture confirms (docs/method.md, "silhouettes from
@@ -10,8 +11,21 @@
   voxel_size: 0.02
 - type: voxels.classify
   interior_depth: 2
+# The paper's start (Sec. 3), not the detection: from extracted masks the detection start can
+# choose a body facing backwards that the tracking does not turn round (docs/method.md, "Tracking
+# from extracted masks"). The tracking's options are track.yaml's.
 - type: init.silhouette
 - type: track.hierarchical
+  # Knees and elbows bend one way: that, in the fit's cost, tells the body from the same body
+  # facing the other way, and each frame's pose is also scored turned round, the difference
+  # summed over the frames (docs/method.md).
+  hinge_weight: 0.001
+  facing_start: true
+  # Knees bend in the hips' forward plane: that tells the body's turn about its own axis, which
+  # the round torso does not (docs/method.md, "The turn about the body's axis").
+  knee_plane_weight: 0.01
+  # The subject's dimensions fitted on every 4th frame at first, then ever more rarely.
+  subject_settle: 8
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the tune half of scripts/bench_wide.sh
 # (docs/method.md, "joint offsets"). Another skeleton convention needs its own; apply: false turns

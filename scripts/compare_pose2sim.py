@@ -63,15 +63,23 @@ def main():
         for j in JOINTS:
             per_joint[j].append(math.dist(tracked[k][j], peer[k][j]))
     mean = {j: (sum(v) / len(v) if v else float("nan")) for j, v in per_joint.items()}
+    per_frame = {k: sum(math.dist(tracked[k][j], peer[k][j]) for j in JOINTS) / len(JOINTS)
+                 for k in posed}
     every = [d for v in per_joint.values() for d in v]
     overall = sum(every) / len(every) if every else float("nan")
     print(f"frames with a pose: {len(posed)} of {len(frames)}")
     print(f"mean distance to Pose2Sim over 15 joints: {1000 * overall:.1f} mm")
+    if per_frame:
+        ordered = sorted(per_frame.values())
+        print(f"per frame: median {1000 * ordered[len(ordered) // 2]:.1f} mm; "
+              f"{sum(d < 0.06 for d in ordered)} frames under 60 mm, "
+              f"{sum(d < 0.1 for d in ordered)} under 100 mm")
     print("per joint (mm): " + ", ".join(f"{j} {1000 * mean[j]:.0f}" for j in JOINTS))
     if "--json" in sys.argv:
         out = sys.argv[sys.argv.index("--json") + 1]
         json.dump({"frames": len(frames), "posed": len(posed), "mean_mm": 1000 * overall,
-                   "per_joint_mm": {j: 1000 * m for j, m in mean.items()}}, open(out, "w"),
+                   "per_joint_mm": {j: 1000 * m for j, m in mean.items()},
+                   "per_frame_mm": {str(k): 1000 * d for k, d in per_frame.items()}}, open(out, "w"),
                   indent=2)
 
 

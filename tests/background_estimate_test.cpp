@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,6 +11,7 @@
 #include "scene.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/silhouette/background_estimate.h"
+#include "voxcap/silhouette/colour_decision.h"
 #include "voxcap/silhouette/mask_score.h"
 #include "voxcap/silhouette/view_consistency.h"
 #include "voxcap/synth/generator.h"
@@ -160,4 +162,79 @@ TEST_CASE(
     for (int c = 0; c < 3; ++c)
       CHECK(cv::countNonZero(masks[c] & truth[c]) > 0.95 * cv::countNonZero(truth[c]));
   }
+}
+
+TEST_CASE(
+    "a subject who stands still gets his outline back from the frames' colours, not the covers' "
+    "convex blob",
+    "[silhouette]") {
+  // Torso, head and legs stand still while two hands and two feet circle round them. Every
+  // sample's cover spans the still body between the moving parts, so the body and the wall beside
+  // it stay undecided in every view: the other cameras can only give them all to the subject, the
+  // frame's colours tell the body from the wall.
+  const Rig rig = test::ringRig(4, 4.0, 1.6, 480, 360);
+  const Box3d volume = volumeAround(1.2, 2.0);
+  const int n = 4, count = 16;
+  cv::RNG rng(7);
+  std::vector<cv::Mat> walls(n);
+  for (int c = 0; c < n; ++c) {
+    // A pale wall of the skin's hue, panelled, over a dark floor band.
+    walls[c] =
+        cv::Mat(rig.cameras[c].height, rig.cameras[c].width, CV_8UC3, cv::Scalar(205, 215, 235));
+    for (int x = 0; x < walls[c].cols; x += 40)
+      cv::line(walls[c], {x, 0}, {x, walls[c].rows}, cv::Scalar(185, 195, 215), 2);
+    walls[c].rowRange(walls[c].rows * 3 / 4, walls[c].rows).setTo(cv::Scalar(60, 55, 50));
+  }
+  std::vector<std::vector<cv::Mat>> samples(n), truth(n);
+  for (int k = 0; k < count; ++k) {
+    const double a = 2 * M_PI * k / count;
+    auto round = [&](double phase, double radius, double z) {
+      return Eigen::Vector3d(radius * std::cos(a + phase), radius * std::sin(a + phase), z);
+    };
+    test::Scene body = {
+        std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(0, 0), 0.16, 0.8, 1.45),
+        std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(0.09, 0), 0.07, 0.15, 0.8),
+        std::make_shared<test::VerticalCylinder>(Eigen::Vector2d(-0.09, 0), 0.07, 0.15, 0.8),
+        std::make_shared<test::Sphere>(Eigen::Vector3d(0, 0, 1.58), 0.11),
+        std::make_shared<test::Sphere>(round(0, 0.45, 1.35), 0.1),
+        std::make_shared<test::Sphere>(round(M_PI, 0.45, 1.35), 0.1),
+        std::make_shared<test::Sphere>(round(M_PI / 2, 0.3, 0.1), 0.1),
+        std::make_shared<test::Sphere>(round(-M_PI / 2, 0.3, 0.1), 0.1)};
+    for (int c = 0; c < n; ++c) {
+      truth[c].push_back(test::renderMask(rig.cameras[c], body));
+      cv::Mat frame = walls[c].clone();
+      frame.setTo(cv::Scalar(120, 150, 200), truth[c].back());  // skin
+      cv::Mat noise(frame.size(), CV_8UC3);
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 6);
+      samples[c].push_back(frame + noise);
+    }
+  }
+  ExtractorOptions extract;
+  const std::vector<EstimatedBackground> est =
+      estimateBackgrounds(rig, volume, samples, extract, 0.04);
+  std::vector<cv::Mat> undecided(n);
+  for (int c = 0; c < n; ++c) {
+    undecided[c] = est[c].undecided;
+    REQUIRE(est[c].undecided_fraction > 0.01);
+  }
+  double iou_colours = 0, iou_cameras = 0;
+  for (int k = 0; k < count; ++k) {
+    std::vector<cv::Mat> by_cameras(n), by_colours(n), doubts(n);
+    for (int c = 0; c < n; ++c) {
+      SilhouetteExtractor extractor(extract, est[c].image);
+      cv::Mat raw = extractor.extractRaw(samples[c][k], nullptr);
+      raw.setTo(0, undecided[c]);
+      by_cameras[c] = raw.clone();
+      by_colours[c] = raw | decideByColour(samples[c][k], raw, undecided[c]);
+    }
+    ViewConsistencyOptions o;
+    resolveDoubts(rig, volume, by_cameras, doubts, o, undecided);
+    for (int c = 0; c < n; ++c) {
+      iou_colours += maskIoU(by_colours[c], truth[c][k]) / (n * count);
+      iou_cameras += maskIoU(by_cameras[c], truth[c][k]) / (n * count);
+    }
+  }
+  INFO("mask IoU: the frames' colours " << iou_colours << ", the other cameras " << iou_cameras);
+  CHECK(iou_colours > 0.9);
+  CHECK(iou_colours > iou_cameras + 0.1);
 }

@@ -11,6 +11,7 @@
 #include "voxcap/core/voxel_grid.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/silhouette/background_estimate.h"
+#include "voxcap/silhouette/colour_decision.h"
 #include "voxcap/silhouette/view_consistency.h"
 
 namespace fs = std::filesystem;
@@ -31,6 +32,11 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         &estimate_frames_, 25);
   o.add("estimate_cell", "estimate: metres, the cells of the coarse hull that covers the subject",
         &estimate_cell_, 0.04);
+  o.add("undecided_colour",
+        "estimate: the pixels no frame showed uncovered are decided in each frame by its colours "
+        "(GrabCut: the subject's from its certain pixels, the background's from around them); "
+        "false: by the other cameras, or the subject's without consistency",
+        &undecided_colour_, true);
   o.add("threshold", "colour distance (0..441) above which a pixel is foreground (static)",
         &threshold_, 30.0);
   o.add("shadows", "suppress cast shadows (chromaticity test)", &shadows_, true);
@@ -216,7 +222,9 @@ void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
           "silhouette.extract: camera {}: background estimated from {} frames; {:.1f}% of pixels "
           "undecided (no frame shows them uncovered: {})",
           context.rig.cameras[c].name, count, 100.0 * estimated[c].undecided_fraction,
-          consistency_ ? "the other cameras decide them" : "counted as the subject's");
+          undecided_colour_ ? "each frame's colours decide them"
+          : consistency_    ? "the other cameras decide them"
+                            : "counted as the subject's");
     }
     return;
   }
@@ -278,16 +286,23 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
     if (img.empty()) return;
     out.masks[c] = extractors_[c].extractRaw(img, consistency_ ? &doubts[c] : nullptr);
     // Where the background estimate is undecided, its colour is no evidence either way (it may
-    // be the subject's): the other views decide, or, without them, the pixel is the subject's.
+    // be the subject's): the frame's own colours decide (colour_decision.h), or the other views,
+    // or, without either, the pixel is the subject's.
     if (undecided_[c].empty()) return;
-    out.masks[c].setTo(consistency_ ? 0 : 255, undecided_[c]);
     if (consistency_ && !doubts[c].empty()) doubts[c].setTo(0, undecided_[c]);
+    if (undecided_colour_) {
+      out.masks[c].setTo(0, undecided_[c]);
+      out.masks[c] |= decideByColour(img, out.masks[c], undecided_[c]);
+      return;
+    }
+    out.masks[c].setTo(consistency_ ? 0 : 255, undecided_[c]);
   });
   if (consistency_) {
     ViewConsistencyOptions o;
     o.step = consistency_step_;
     o.floor_clearance = consistency_floor_;
-    resolveDoubts(rig_, volume_, out.masks, doubts, o, undecided_);
+    resolveDoubts(rig_, volume_, out.masks, doubts, o,
+                  undecided_colour_ ? std::vector<cv::Mat>() : undecided_);
   }
   parallelFor(frames.cameraCount(), [&](int c) {
     if (!out.masks[c].empty())

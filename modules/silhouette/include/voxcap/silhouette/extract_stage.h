@@ -43,6 +43,7 @@ class SilhouetteExtractStage : public Stage {
   int median_stride_ = 10;
   int estimate_frames_ = 25;
   double estimate_cell_ = 0.04;
+  bool undecided_colour_ = true;
   double threshold_ = 30.0;
   bool shadows_ = true;
   double shadow_min_ = 0.35, shadow_max_ = 0.92, shadow_chroma_ = 0.035;
