@@ -1,8 +1,9 @@
 # The default pipeline for recordings without masks: silhouettes extracted from the colour frames
 # (silhouette.extract: background.png, else a background estimated from the capture when the rig
-# has a volume, its undecided pixels decided by each frame's colours), then as track.yaml: labelled
-# shape-from-silhouette, voxel classes, initialisation (paper Sec. 3), hierarchical tracking (Sec. 4),
-# the joints moved to a motion-capture skeleton's joint centres.
+# has a volume, its undecided pixels decided by each frame's colours), then every stage as
+# track.yaml has it, with its options (a test keeps them equal): labelled shape-from-silhouette,
+# voxel classes, the detection start, hierarchical tracking (Sec. 4), the joints moved to a
+# motion-capture skeleton's joint centres.
 # The other cameras decide the shadows that no texture confirms (docs/method.md, "silhouettes from
 # colour frames": IoU 0.69 -> 0.80 over the seven cases of scripts/bench_silhouettes.sh).
 - type: silhouette.extract
@@ -11,11 +12,10 @@
   voxel_size: 0.02
 - type: voxels.classify
   interior_depth: 2
-# The paper's start (Sec. 3), not the detection: from extracted masks the detection start can
-# choose a body facing backwards that the tracking does not turn round (docs/method.md, "Tracking
-# from extracted masks"). The tracking's options are track.yaml's.
 - type: init.silhouette
+  start: detection
 - type: track.hierarchical
+  reinit_start: detection
   # Knees and elbows bend one way: that, in the fit's cost, tells the body from the same body
   # facing the other way, and each frame's pose is also scored turned round, the difference
   # summed over the frames (docs/method.md).

@@ -198,7 +198,9 @@ TEST_CASE("a HumanEva-layout subject folder imports into a dataset that matches 
         CHECK(iou > maskIoU(mine, previous));  // where the subject moved
     }
     INFO("camera " << c);
-    CHECK(sum / 24 > 0.95);  // through MJPG compression
+    // Through MJPG compression, whose colour fringe round the person the extraction's hysteresis
+    // partly takes (ForegroundOptions::weak_threshold).
+    CHECK(sum / 24 > 0.93);
   }
   const std::string json = [&] {
     std::ifstream in(dir.file("imported/import.json"));

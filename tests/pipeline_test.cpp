@@ -1,8 +1,6 @@
 #include <catch2/catch.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include <map>
-#include <set>
 #include <string>
 
 #include "builtin_stages.h"
@@ -182,26 +180,16 @@ TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeli
 }
 
 TEST_CASE("the pipeline from colour frames tracks as the default pipeline does", "[pipeline]") {
-  // Only the silhouettes' source and the start differ: every later stage is the default
-  // pipeline's, with its options, so that a change to the default reaches recordings without
-  // masks too. The starts are left to each pipeline (docs/method.md, "Tracking from extracted
-  // masks").
-  const std::set<std::string> own_keys = {"start", "reinit_start"};
+  // Only the silhouettes' source differs: every later stage is the default pipeline's, with its
+  // options, so that a change to the default reaches recordings without masks too.
   const std::string src = test::sourceDir();
   const YAML::Node masks = YAML::LoadFile(src + "/pipelines/track.yaml");
   const YAML::Node images = YAML::LoadFile(src + "/pipelines/track_from_images.yaml");
   REQUIRE(masks.size() == images.size());
   CHECK(masks[0]["type"].as<std::string>() == "silhouette.load");
   CHECK(images[0]["type"].as<std::string>() == "silhouette.extract");
-  auto shared = [&](const YAML::Node& stage) {
-    std::map<std::string, std::string> out;
-    for (const auto& kv : stage)
-      if (!own_keys.count(kv.first.as<std::string>()))
-        out[kv.first.as<std::string>()] = YAML::Dump(kv.second);
-    return out;
-  };
   for (std::size_t i = 1; i < masks.size(); ++i) {
     INFO("stage " << i << ": " << masks[i]["type"].as<std::string>());
-    CHECK(shared(images[i]) == shared(masks[i]));
+    CHECK(YAML::Dump(images[i]) == YAML::Dump(masks[i]));
   }
 }

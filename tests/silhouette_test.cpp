@@ -140,6 +140,33 @@ TEST_CASE("a cast shadow is told from the person by its chromaticity", "[silhoue
                     Catch::Contains("one size"));
 }
 
+TEST_CASE(
+    "a forearm of the wall's brightness is kept through its hand; a faint shadow and a brighter "
+    "exposure beside it are not",
+    "[silhouette]") {
+  const cv::Scalar wall(200, 205, 210);  // BGR
+  const cv::Mat bg(60, 100, CV_8UC3, wall);
+  cv::Mat img = bg.clone();
+  const cv::Rect hand(10, 20, 10, 10), forearm(20, 22, 30, 6), apart(70, 22, 20, 6),
+      faint(10, 30, 10, 20), brighter(10, 5, 10, 15);
+  cv::rectangle(img, hand, cv::Scalar(120, 150, 200), cv::FILLED);
+  // Under the threshold's distance (28 of 30) but of another hue than the wall.
+  cv::rectangle(img, forearm, cv::Scalar(180, 205, 230), cv::FILLED);
+  cv::rectangle(img, apart, cv::Scalar(180, 205, 230), cv::FILLED);
+  img(faint) *= 0.93;     // dimmed less than a shadow is, its hue kept
+  img(brighter) *= 1.08;  // the exposure's drift, its hue kept
+  ForegroundOptions o;
+  REQUIRE(o.weak_threshold > 0);
+  const cv::Mat fg = subtractBackground(img, bg, o);
+  CHECK(cv::countNonZero(fg(hand)) == hand.area());
+  CHECK(cv::countNonZero(fg(forearm)) == forearm.area());
+  CHECK(cv::countNonZero(fg(apart)) == 0);  // touches no pixel over the threshold
+  CHECK(cv::countNonZero(fg(faint)) == 0);
+  CHECK(cv::countNonZero(fg(brighter)) == 0);
+  o.weak_threshold = 0;
+  CHECK(cv::countNonZero(subtractBackground(img, bg, o)(forearm)) == 0);
+}
+
 TEST_CASE("a grey shirt against a grey wall that differs only in texture is kept, its shadow not",
           "[silhouette]") {
   // A grey wall with vertical panels (a texture), a flat grey shirt of the wall's own colour at

@@ -41,7 +41,7 @@ std::vector<int> medianFrameIndices(int frame_count, int count, int stride) {
 namespace {
 
 // What the colour tests say of a pixel.
-enum : uchar { kBackground = 0, kShadowByColour = 1, kPerson = 2 };
+enum : uchar { kBackground = 0, kShadowByColour = 1, kPerson = 2, kWeak = 3 };
 
 // A window with fewer shadows by colour than this has too few to compare textures over.
 constexpr double kMinTexturePixels = 6;
@@ -90,6 +90,26 @@ class WindowCorrelation {
   int r_;
 };
 
+// `strong` extended by the pixels of `weak` that reach it through `weak` (8-connected).
+void keepTouching(cv::Mat& strong, const cv::Mat& weak) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(strong | weak, labels, 8, CV_32S);
+  std::vector<uchar> touches(n, 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uchar* s = strong.ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (s[x]) touches[l[x]] = 1;
+  }
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uchar* w = weak.ptr<uchar>(y);
+    uchar* s = strong.ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (w[x] && touches[l[x]]) s[x] = 255;
+  }
+}
+
 }  // namespace
 
 cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
@@ -101,6 +121,9 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
   // The colour tests first: distance, then a shadow's brightness ratio and chromaticity.
   cv::Mat kind(image.size(), CV_8UC1, cv::Scalar(kBackground));
   const double t2 = o.threshold * o.threshold;
+  const double weak2 = o.weak_threshold > 0 && o.weak_threshold < o.threshold
+                           ? o.weak_threshold * o.weak_threshold
+                           : t2;
   for (int y = 0; y < image.rows; ++y) {
     const cv::Vec3b* in = image.ptr<cv::Vec3b>(y);
     const cv::Vec3b* bg = background.ptr<cv::Vec3b>(y);
@@ -115,19 +138,28 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
         is += i;
         bs += b;
       }
-      if (d2 <= t2) continue;
-      out[x] = kPerson;
-      if (o.suppress_shadows && bb > 0 && is > 0) {
-        const double brightness =
-            ib / bb;  // the scale that best maps the background onto the pixel
-        double chroma2 = 0;
-        for (int k = 0; k < 3; ++k) {
-          const double c = in[x][k] / is - bg[x][k] / bs;
-          chroma2 += c * c;
-        }
-        if (brightness >= o.shadow_min_brightness && brightness <= o.shadow_max_brightness &&
-            chroma2 <= o.shadow_max_chroma * o.shadow_max_chroma)
-          out[x] = kShadowByColour;
+      if (d2 <= weak2) continue;
+      out[x] = d2 > t2 ? kPerson : kWeak;
+      const bool weak = out[x] == kWeak;
+      if ((!o.suppress_shadows && !weak) || bb <= 0 || is <= 0) {
+        if (weak) out[x] = kBackground;  // no chromaticity to tell a change of colour by
+        continue;
+      }
+      const double brightness = ib / bb;  // the scale that best maps the background onto the pixel
+      double chroma2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double c = in[x][k] / is - bg[x][k] / bs;
+        chroma2 += c * c;
+      }
+      const bool same_chroma = chroma2 <= o.shadow_max_chroma * o.shadow_max_chroma;
+      if (weak) {
+        // A weak difference that keeps the background's chromaticity is the background dimmed or
+        // brightened (a shadow's faint edge, the exposure's drift): only a change of colour makes
+        // it the person's.
+        if (same_chroma) out[x] = kBackground;
+      } else if (brightness >= o.shadow_min_brightness && brightness <= o.shadow_max_brightness &&
+                 same_chroma) {
+        out[x] = kShadowByColour;
       }
     }
   }
@@ -143,7 +175,7 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
     const uchar* k = kind.ptr<uchar>(y);
     uchar* out = fg.ptr<uchar>(y);
     for (int x = 0; x < image.cols; ++x) {
-      if (k[x] == kBackground) continue;
+      if (k[x] == kBackground || k[x] == kWeak) continue;
       bool shadow = k[x] == kShadowByColour, confirmed = false;
       if (shadow && texture) {
         double ncc = 0, contrast = 0;
@@ -159,6 +191,9 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
       }
     }
   }
+  // Not opened first: the rim of weak pixels round the person (its edge's blend with the
+  // background) is what a thin limb needs most (docs/method.md).
+  if (weak2 < t2) keepTouching(fg, kind == kWeak);
   return fg;
 }
 

@@ -39,6 +39,11 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         &undecided_colour_, true);
   o.add("threshold", "colour distance (0..441) above which a pixel is foreground (static)",
         &threshold_, 30.0);
+  o.add("weak_threshold",
+        "colour distance above which a pixel of another chromaticity than the background's is "
+        "foreground too when it touches, through such pixels, one over threshold (hysteresis; "
+        "0: off)",
+        &weak_threshold_, 10.0);
   o.add("shadows", "suppress cast shadows (chromaticity test)", &shadows_, true);
   o.add("shadow_min_brightness",
         "a shadow keeps at least this fraction of the background's brightness", &shadow_min_, 0.35);
@@ -100,6 +105,8 @@ void SilhouetteExtractStage::checkOptions() const {
   if (median_frames_ < 1) throw optionError("median_frames", "must be at least 1");
   if (median_stride_ < 1) throw optionError("median_stride", "must be at least 1");
   if (!(threshold_ > 0 && threshold_ < 442)) throw optionError("threshold", "must be in (0, 442)");
+  if (!(weak_threshold_ >= 0 && weak_threshold_ < threshold_))
+    throw optionError("weak_threshold", "must be in [0, threshold)");
   if (!(shadow_min_ >= 0 && shadow_min_ < shadow_max_ && shadow_max_ <= 1))
     throw optionError("shadow_min_brightness",
                       "needs 0 <= shadow_min_brightness < shadow_max_brightness <= 1");
@@ -126,6 +133,7 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   ExtractorOptions e;
   e.method = parseExtractMethod(method_);
   e.foreground.threshold = threshold_;
+  e.foreground.weak_threshold = weak_threshold_;
   e.foreground.suppress_shadows = shadows_;
   e.foreground.shadow_min_brightness = shadow_min_;
   e.foreground.shadow_max_brightness = shadow_max_;

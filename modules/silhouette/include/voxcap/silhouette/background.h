@@ -14,6 +14,10 @@ namespace voxcap {
 
 struct ForegroundOptions {
   double threshold = 30.0;  // BGR distance (0..441) above which a pixel differs from the background
+  // Hysteresis: a pixel whose distance lies between this and `threshold`, and whose chromaticity
+  // differs from the background's, is the person's too when it touches, through such pixels, one
+  // over `threshold` (a forearm of the wall's brightness joined to its hand); 0: off.
+  double weak_threshold = 10.0;
   bool suppress_shadows = true;
   double shadow_min_brightness =
       0.35;  // a shadow keeps this much of the background's brightness, at least...

@@ -45,6 +45,7 @@ class SilhouetteExtractStage : public Stage {
   double estimate_cell_ = 0.04;
   bool undecided_colour_ = true;
   double threshold_ = 30.0;
+  double weak_threshold_ = 10.0;
   bool shadows_ = true;
   double shadow_min_ = 0.35, shadow_max_ = 0.92, shadow_chroma_ = 0.035;
   bool shadow_texture_ = true;
