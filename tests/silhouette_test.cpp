@@ -404,5 +404,11 @@ TEST_CASE("silhouette.extract leaves out a camera without a colour frame and nam
   stage->options().set("estimate_cell", "-1");
   CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("estimate_cell"));
   stage->options().set("estimate_cell", "0.04");
+  // A threshold under the weak one's default names the weak one, and how to turn it off.
+  stage->options().set("threshold", "8");
+  CHECK_THROWS_WITH(stage->initialize(ctx), Catch::Contains("weak_threshold") &&
+                                                Catch::Contains("threshold is 8") &&
+                                                Catch::Contains("0 turns it off"));
+  stage->options().set("threshold", "30");
   CHECK_THROWS_WITH(stage->options().set("treshold", "3"), Catch::Contains("threshold"));
 }

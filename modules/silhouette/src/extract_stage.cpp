@@ -106,7 +106,9 @@ void SilhouetteExtractStage::checkOptions() const {
   if (median_stride_ < 1) throw optionError("median_stride", "must be at least 1");
   if (!(threshold_ > 0 && threshold_ < 442)) throw optionError("threshold", "must be in (0, 442)");
   if (!(weak_threshold_ >= 0 && weak_threshold_ < threshold_))
-    throw optionError("weak_threshold", "must be in [0, threshold)");
+    throw optionError("weak_threshold", fmt::format("must be in [0, threshold) (threshold is "
+                                                    "{:g}; 0 turns it off)",
+                                                    threshold_));
   if (!(shadow_min_ >= 0 && shadow_min_ < shadow_max_ && shadow_max_ <= 1))
     throw optionError("shadow_min_brightness",
                       "needs 0 <= shadow_min_brightness < shadow_max_brightness <= 1");

@@ -40,8 +40,9 @@ cv::Mat medianBackground(const std::vector<cv::Mat>& frames);
 // `frame_count` (fewer when the sequence is short).
 std::vector<int> medianFrameIndices(int frame_count, int count, int stride);
 
-// The raw foreground (CV_8UC1, 255 person) of a CV_8UC3 frame against its background; pixels that
-// pass the distance test but look like a shadow go to `shadows` (if given) instead. `doubted` (if
+// The raw foreground (CV_8UC1, 255 person) of a CV_8UC3 frame against its background, with the
+// weak differences that touch it (ForegroundOptions::weak_threshold); pixels that pass the
+// distance test but look like a shadow go to `shadows` (if given) instead. `doubted` (if
 // given): the shadows that only the colour tests decided, the background having no texture there
 // to confirm them (view_consistency.h lets the other cameras decide those).
 cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,

@@ -9,7 +9,8 @@
 //      ghost hides between a head and legs that move;
 //   3. per pixel, the median of the samples that the covers leave it free in.
 // A pixel that every sample covers is undecided, not background: no frame shows what lies behind
-// it. silhouette.extract lets the other views decide it frame by frame (view_consistency.h).
+// it. silhouette.extract lets each frame's colours decide it (colour_decision.h), or the other
+// views (view_consistency.h).
 
 #include <opencv2/core.hpp>
 #include <vector>

@@ -2,7 +2,8 @@
 // Stage `silhouette.extract`: silhouettes from the dataset's colour frames (frame set -> silhouette
 // set), for recordings that come without masks. Background per camera: the dataset's
 // background.png, else one estimated from the capture (background_estimate.h; needs the rig's
-// volume), else the per-pixel median of frames spread over the sequence. A camera without a
+// volume; the pixels it leaves undecided decided by each frame's colours, colour_decision.h), else
+// the per-pixel median of frames spread over the sequence. A camera without a
 // colour frame for a frame is left out of that frame (and said so); a dark camera is left out as
 // in `silhouette.load` (camera_gate.h). With `dump: true` the backgrounds used (and an estimate's
 // undecided pixels) are written to the dump folder.
