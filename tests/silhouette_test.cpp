@@ -292,6 +292,32 @@ TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large
   CHECK(maskIoU(raw, cv::Mat(200, 200, CV_8UC1, cv::Scalar(0))) == 0.0);
 }
 
+TEST_CASE("clean-up fills only holes closed all round, at the image's border and its box's too",
+          "[silhouette]") {
+  cv::Mat raw(120, 160, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(raw, cv::Rect(0, 30, 70, 80), cv::Scalar(255), cv::FILLED);  // at the left border
+  cv::rectangle(raw, cv::Rect(30, 60, 4, 4), cv::Scalar(0), cv::FILLED);     // closed all round
+  cv::rectangle(raw, cv::Rect(40, 30, 4, 6), cv::Scalar(0), cv::FILLED);  // open at the box's top
+  cv::rectangle(raw, cv::Rect(0, 80, 4, 4), cv::Scalar(0), cv::FILLED);   // open at the image's
+  CleanupOptions o;
+  o.open_radius_px = 0;
+  o.close_radius_px = 0;
+  o.max_hole_fraction = 0.01;
+  const cv::Mat clean = cleanMask(raw, o);
+  CHECK(cv::countNonZero(clean(cv::Rect(30, 60, 4, 4))) == 16);
+  CHECK(cv::countNonZero(clean(cv::Rect(40, 30, 4, 6))) == 0);
+  CHECK(cv::countNonZero(clean(cv::Rect(0, 80, 4, 4))) == 0);
+  CHECK(cv::countNonZero(clean) == 70 * 80 - 24 - 16);
+  // A closing of radius 3 fills the notch at the box's top below its mouth (no disk of 7 pixels
+  // fits between its walls 4 apart) and grows nothing beyond the person.
+  CleanupOptions closing = o;
+  closing.close_radius_px = 3;
+  const cv::Mat closed = cleanMask(raw, closing);
+  CHECK(cv::countNonZero(closed(cv::Rect(40, 32, 4, 4))) == 16);
+  CHECK(cv::countNonZero(closed(cv::Rect(70, 30, 10, 80))) == 0);
+  CHECK(cv::countNonZero(cleanMask(cv::Mat(50, 50, CV_8UC1, cv::Scalar(0)), closing)) == 0);
+}
+
 TEST_CASE("silhouette.extract recovers the rendered masks from synthetic colour frames",
           "[silhouette][synth]") {
   test::TempDir dir;

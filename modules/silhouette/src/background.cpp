@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
@@ -40,16 +41,38 @@ std::vector<int> medianFrameIndices(int frame_count, int count, int stride) {
 
 namespace {
 
-// What the colour tests say of a pixel.
-enum : uchar { kBackground = 0, kShadowByColour = 1, kPerson = 2, kWeak = 3 };
+// What the tests say of a pixel: the distance test's verdict first (background, weak, over the
+// threshold), then the colour and texture tests'.
+enum : uchar {
+  kBackground = 0,
+  kWeakByDistance = 1,  // between the weak threshold and the threshold, not yet asked its colour
+  kOverThreshold = 2,
+  kShadowByColour = 3,
+  kPerson = 4,
+  kWeak = 5,  // weak, of another chromaticity than the background's
+};
 
 // A window with fewer shadows by colour than this has too few to compare textures over.
-constexpr double kMinTexturePixels = 6;
+constexpr int kMinTexturePixels = 6;
+
+// Integer sums of grey levels over a set of pixels (exact).
+struct GreySums {
+  std::int64_t n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  void add(const GreySums& o, int sign) {
+    n += sign * o.n;
+    sa += sign * o.sa;
+    sb += sign * o.sb;
+    saa += sign * o.saa;
+    sbb += sign * o.sbb;
+    sab += sign * o.sab;
+  }
+};
 
 // The normalised cross-correlation of a frame's and its background's grey levels over a window,
 // taken over the window's shadows by colour alone (`use` non-zero): a window at a shadow's edge or
 // beside the person sees only the shadow; one on a shirt that the colour tests take for shadow sees
-// only the shirt. Summed directly per pixel asked: the shadows by colour are few.
+// only the shirt. The window's sums are kept from one pixel asked to its right-hand neighbour (a
+// column leaves, one enters), as the shadows are asked in raster order.
 class WindowCorrelation {
  public:
   WindowCorrelation(const cv::Mat& image, const cv::Mat& background, const cv::Mat& use, int radius)
@@ -59,54 +82,118 @@ class WindowCorrelation {
   }
   // The correlation over the window at (x, y) (clipped to the image), and the background's
   // standard deviation there.
-  void at(int x, int y, double& ncc, double& background_std) const {
-    double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-    for (int v = std::max(0, y - r_); v <= std::min(a_.rows - 1, y + r_); ++v) {
-      const uchar* a = a_.ptr<uchar>(v);
-      const uchar* b = b_.ptr<uchar>(v);
-      const uchar* m = use_.ptr<uchar>(v);
-      for (int u = std::max(0, x - r_); u <= std::min(a_.cols - 1, x + r_); ++u) {
-        if (!m[u]) continue;
-        const double i = a[u], j = b[u];
-        n += 1;
-        sa += i;
-        sb += j;
-        saa += i * i;
-        sbb += j * j;
-        sab += i * j;
-      }
+  void at(int x, int y, double& ncc, double& background_std) {
+    if (y == y_ && x == x_ + 1) {
+      if (x - r_ - 1 >= 0) sums_.add(column(x - r_ - 1, y), -1);
+      if (x + r_ < a_.cols) sums_.add(column(x + r_, y), 1);
+    } else {
+      sums_ = GreySums();
+      for (int u = std::max(0, x - r_); u <= std::min(a_.cols - 1, x + r_); ++u)
+        sums_.add(column(u, y), 1);
     }
-    if (n < kMinTexturePixels) {
+    x_ = x;
+    y_ = y;
+    const GreySums& s = sums_;
+    if (s.n < kMinTexturePixels) {
       ncc = background_std = 0.0;
       return;
     }
-    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
+    const double n = static_cast<double>(s.n);
+    const double va = s.saa - s.sa * static_cast<double>(s.sa) / n;
+    const double vb = s.sbb - s.sb * static_cast<double>(s.sb) / n;
+    const double cab = s.sab - s.sa * static_cast<double>(s.sb) / n;
     background_std = std::sqrt(std::max(0.0, vb) / n);
     ncc = va > 0 && vb > 0 ? cab / std::sqrt(va * vb) : 0.0;
   }
 
  private:
+  // The sums over column u of the window's rows at row y.
+  GreySums column(int u, int y) const {
+    GreySums s;
+    for (int v = std::max(0, y - r_); v <= std::min(a_.rows - 1, y + r_); ++v) {
+      if (!use_.ptr<uchar>(v)[u]) continue;
+      const int i = a_.ptr<uchar>(v)[u], j = b_.ptr<uchar>(v)[u];
+      s.n += 1;
+      s.sa += i;
+      s.sb += j;
+      s.saa += i * i;
+      s.sbb += j * j;
+      s.sab += i * j;
+    }
+    return s;
+  }
+
   cv::Mat a_, b_, use_;
   int r_;
+  int x_ = -2, y_ = -2;  // the pixel last asked, whose window `sums_` holds
+  GreySums sums_;
 };
 
-// `strong` extended by the pixels of `weak` that reach it through `weak` (8-connected).
-void keepTouching(cv::Mat& strong, const cv::Mat& weak) {
-  cv::Mat labels;
-  const int n = cv::connectedComponents(strong | weak, labels, 8, CV_32S);
-  std::vector<uchar> touches(n, 0);
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const uchar* s = strong.ptr<uchar>(y);
-    for (int x = 0; x < labels.cols; ++x)
-      if (s[x]) touches[l[x]] = 1;
+// The colour tests on one pixel and its background. Divisions are multiplied out: a ratio test
+// `p / q <= r` becomes `p <= r * q` with q > 0, exact in integers where it can be.
+struct ColourTest {
+  explicit ColourTest(const ForegroundOptions& o)
+      : chroma2(o.shadow_max_chroma * o.shadow_max_chroma),
+        min_brightness(o.shadow_min_brightness),
+        max_brightness(o.shadow_max_brightness) {}
+
+  // Whether the pixel's normalised rgb lies within the shadow's chromaticity of the background's
+  // (false where either is black: no chromaticity to compare).
+  bool sameChroma(const cv::Vec3b& in, const cv::Vec3b& bg) const {
+    const int is = in[0] + in[1] + in[2], bs = bg[0] + bg[1] + bg[2];
+    if (is <= 0 || bs <= 0) return false;
+    // The difference of normalised rgb, squared, times (is * bs)^2.
+    std::int64_t c2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t c = std::int64_t{in[k]} * bs - std::int64_t{bg[k]} * is;
+      c2 += c * c;
+    }
+    const double scale = static_cast<double>(is) * bs;
+    return static_cast<double>(c2) <= chroma2 * scale * scale;
   }
-  for (int y = 0; y < labels.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const uchar* w = weak.ptr<uchar>(y);
-    uchar* s = strong.ptr<uchar>(y);
-    for (int x = 0; x < labels.cols; ++x)
-      if (w[x] && touches[l[x]]) s[x] = 255;
+  // A pixel over the threshold: a shadow when the background, dimmed by a bounded ratio (the scale
+  // that best maps it onto the pixel, ib / bb), keeps its chromaticity.
+  bool shadow(const cv::Vec3b& in, const cv::Vec3b& bg) const {
+    int ib = 0, bb = 0;
+    for (int k = 0; k < 3; ++k) {
+      ib += in[k] * bg[k];
+      bb += bg[k] * bg[k];
+    }
+    return bb > 0 && ib >= min_brightness * bb && ib <= max_brightness * bb && sameChroma(in, bg);
+  }
+  // A weak pixel is the person's only by a change of colour: one that keeps the background's
+  // chromaticity is the background dimmed or brightened (a shadow's faint edge, the exposure's
+  // drift). One without chromaticity (either black) is not.
+  bool changesColour(const cv::Vec3b& in, const cv::Vec3b& bg) const {
+    const int is = in[0] + in[1] + in[2], bs = bg[0] + bg[1] + bg[2];
+    return is > 0 && bs > 0 && !sameChroma(in, bg);
+  }
+
+  double chroma2, min_brightness, max_brightness;
+};
+
+// `fg` extended by the weak pixels (`kind` kWeakByDistance) that change colour and reach one of
+// `seeds` (its pixels) through such pixels, 8-connected: a flood from the strong pixels, so its
+// cost follows the person's size, and the colour test runs only on the weak pixels it reaches, not
+// on every speck of noise over the weak threshold.
+void keepTouching(cv::Mat& fg, cv::Mat& kind, const cv::Mat& image, const cv::Mat& background,
+                  const ColourTest& test, std::vector<cv::Point>& seeds) {
+  const int w = fg.cols, h = fg.rows;
+  while (!seeds.empty()) {
+    const cv::Point p = seeds.back();
+    seeds.pop_back();
+    for (int y = std::max(0, p.y - 1); y <= std::min(h - 1, p.y + 1); ++y) {
+      uchar* k = kind.ptr<uchar>(y);
+      for (int x = std::max(0, p.x - 1); x <= std::min(w - 1, p.x + 1); ++x) {
+        if (k[x] != kWeakByDistance) continue;
+        const bool person =
+            test.changesColour(image.ptr<cv::Vec3b>(y)[x], background.ptr<cv::Vec3b>(y)[x]);
+        k[x] = person ? kWeak : kBackground;
+        if (!person) continue;
+        fg.ptr<uchar>(y)[x] = 255;
+        seeds.emplace_back(x, y);
+      }
+    }
   }
 }
 
@@ -118,82 +205,66 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
     throw Error(
         "background subtraction: the frame and its background must be 8-bit colour images of one "
         "size");
-  // The colour tests first: distance, then a shadow's brightness ratio and chromaticity.
-  cv::Mat kind(image.size(), CV_8UC1, cv::Scalar(kBackground));
-  const double t2 = o.threshold * o.threshold;
-  const double weak2 = o.weak_threshold > 0 && o.weak_threshold < o.threshold
-                           ? o.weak_threshold * o.weak_threshold
-                           : t2;
+  // The distance test first, on every pixel without a branch; the pixels over the threshold are
+  // few, and only they are tested further here.
+  const int t2 = static_cast<int>(std::floor(o.threshold * o.threshold));
+  const bool hysteresis = o.weak_threshold > 0 && o.weak_threshold < o.threshold;
+  const int weak2 =
+      hysteresis ? static_cast<int>(std::floor(o.weak_threshold * o.weak_threshold)) : t2;
+  cv::Mat kind(image.size(), CV_8UC1);
+  std::vector<cv::Point> strong;
   for (int y = 0; y < image.rows; ++y) {
-    const cv::Vec3b* in = image.ptr<cv::Vec3b>(y);
-    const cv::Vec3b* bg = background.ptr<cv::Vec3b>(y);
+    const uchar* in = image.ptr<uchar>(y);
+    const uchar* bg = background.ptr<uchar>(y);
     uchar* out = kind.ptr<uchar>(y);
     for (int x = 0; x < image.cols; ++x) {
-      double d2 = 0, ib = 0, bb = 0, is = 0, bs = 0;
+      int d2 = 0;
       for (int k = 0; k < 3; ++k) {
-        const double i = in[x][k], b = bg[x][k];
-        d2 += (i - b) * (i - b);
-        ib += i * b;
-        bb += b * b;
-        is += i;
-        bs += b;
+        const int d = in[3 * x + k] - bg[3 * x + k];
+        d2 += d * d;
       }
-      if (d2 <= weak2) continue;
-      out[x] = d2 > t2 ? kPerson : kWeak;
-      const bool weak = out[x] == kWeak;
-      if ((!o.suppress_shadows && !weak) || bb <= 0 || is <= 0) {
-        if (weak) out[x] = kBackground;  // no chromaticity to tell a change of colour by
-        continue;
-      }
-      const double brightness = ib / bb;  // the scale that best maps the background onto the pixel
-      double chroma2 = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double c = in[x][k] / is - bg[x][k] / bs;
-        chroma2 += c * c;
-      }
-      const bool same_chroma = chroma2 <= o.shadow_max_chroma * o.shadow_max_chroma;
-      if (weak) {
-        // A weak difference that keeps the background's chromaticity is the background dimmed or
-        // brightened (a shadow's faint edge, the exposure's drift): only a change of colour makes
-        // it the person's.
-        if (same_chroma) out[x] = kBackground;
-      } else if (brightness >= o.shadow_min_brightness && brightness <= o.shadow_max_brightness &&
-                 same_chroma) {
-        out[x] = kShadowByColour;
-      }
+      out[x] = static_cast<uchar>((d2 > weak2) + (d2 > t2));
     }
+    for (int x = 0; x < image.cols; ++x)
+      if (out[x] == kOverThreshold) strong.emplace_back(x, y);
   }
+  // Then a shadow's brightness ratio and chromaticity on the pixels over the threshold.
+  const ColourTest test(o);
+  bool any_shadow = false;
+  if (o.suppress_shadows)
+    for (const cv::Point& p : strong) {
+      const bool shadow = test.shadow(image.at<cv::Vec3b>(p), background.at<cv::Vec3b>(p));
+      kind.at<uchar>(p) = shadow ? kShadowByColour : kPerson;
+      any_shadow = any_shadow || shadow;
+    }
   // Then the texture test on the shadows by colour.
   std::unique_ptr<WindowCorrelation> texture;
-  if (o.suppress_shadows && o.shadow_texture)
+  if (o.shadow_texture && any_shadow)
     texture = std::make_unique<WindowCorrelation>(image, background, kind == kShadowByColour,
                                                   o.shadow_window_px);
   cv::Mat fg(image.size(), CV_8UC1, cv::Scalar(0));
   if (shadows) shadows->create(image.size(), CV_8UC1), shadows->setTo(0);
   if (doubted) doubted->create(image.size(), CV_8UC1), doubted->setTo(0);
-  for (int y = 0; y < image.rows; ++y) {
-    const uchar* k = kind.ptr<uchar>(y);
-    uchar* out = fg.ptr<uchar>(y);
-    for (int x = 0; x < image.cols; ++x) {
-      if (k[x] == kBackground || k[x] == kWeak) continue;
-      bool shadow = k[x] == kShadowByColour, confirmed = false;
-      if (shadow && texture) {
-        double ncc = 0, contrast = 0;
-        texture->at(x, y, ncc, contrast);
-        confirmed = contrast >= o.shadow_min_contrast && ncc >= o.shadow_min_ncc;
-        shadow = contrast < o.shadow_min_contrast || confirmed;
-      }
-      if (shadow && !confirmed && doubted) doubted->at<uchar>(y, x) = 255;
-      if (shadow) {
-        if (shadows) shadows->at<uchar>(y, x) = 255;
-      } else {
-        out[x] = 255;
-      }
+  std::vector<cv::Point> seeds;
+  for (const cv::Point& p : strong) {
+    bool shadow = kind.at<uchar>(p) == kShadowByColour, confirmed = false;
+    if (shadow && texture) {
+      double ncc = 0, contrast = 0;
+      texture->at(p.x, p.y, ncc, contrast);
+      confirmed = contrast >= o.shadow_min_contrast && ncc >= o.shadow_min_ncc;
+      shadow = contrast < o.shadow_min_contrast || confirmed;
+    }
+    if (shadow && !confirmed && doubted) doubted->at<uchar>(p) = 255;
+    if (shadow) {
+      if (shadows) shadows->at<uchar>(p) = 255;
+    } else {
+      fg.at<uchar>(p) = 255;
+      seeds.push_back(p);
     }
   }
   // Not opened first: the rim of weak pixels round the person (its edge's blend with the
   // background) is what a thin limb needs most (docs/method.md).
-  if (weak2 < t2) keepTouching(fg, kind == kWeak);
+  if (hysteresis) keepTouching(fg, kind, image, background, test, seeds);
   return fg;
 }
 

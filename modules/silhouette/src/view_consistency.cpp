@@ -8,17 +8,6 @@
 namespace voxcap {
 namespace {
 
-// Whether any pixel of `m` in `r` is set: a plain loop, as it runs for every block of every view
-// (a ROI header per block cost more than the test).
-bool anySet(const cv::Mat& m, const cv::Rect& r) {
-  for (int y = r.y; y < r.y + r.height; ++y) {
-    const uchar* row = m.ptr<uchar>(y);
-    for (int x = r.x; x < r.x + r.width; ++x)
-      if (row[x]) return true;
-  }
-  return false;
-}
-
 // The ray's stretch inside the box, [t0, t1] (false when it misses it).
 bool clipToBox(const Ray& ray, const Box3d& box, double& t0, double& t1) {
   t0 = 0.0;
@@ -43,64 +32,92 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
                    const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& o,
                    const std::vector<cv::Mat>& unknown) {
   const int n = static_cast<int>(rig.cameras.size());
-  // The others' views are read as they were before any camera's doubts were resolved.
-  const std::vector<cv::Mat> certain = [&] {
-    std::vector<cv::Mat> out(masks.size());
-    for (std::size_t c = 0; c < masks.size(); ++c) out[c] = masks[c].clone();
-    return out;
-  }();
-  auto has = [](const std::vector<cv::Mat>& m, int k, const Eigen::Vector2i& q) {
-    return k < static_cast<int>(m.size()) && !m[k].empty() && m[k].at<uchar>(q.y(), q.x());
-  };
   // What camera k says of a world point: the person, doubted, no evidence, or neither (or out of
-  // its view).
-  enum Say { kNo, kDoubt, kUnknown, kPerson };
-  auto says = [&](int k, const Eigen::Vector3d& x) {
-    const auto p = rig.cameras[k].project(x);
-    if (!p || !rig.cameras[k].inImage(*p)) return kNo;
-    const Eigen::Vector2i q = Camera::pixelOf(*p);
-    if (certain[k].at<uchar>(q.y(), q.x())) return kPerson;
-    if (has(unknown, k, q)) return kUnknown;
-    if (has(doubts, k, q)) return kDoubt;
-    return kNo;
+  // its view). Read from one image of verdicts per camera, as its masks were before any camera's
+  // doubts were resolved.
+  enum Say : uchar { kNo, kDoubt, kUnknown, kPerson };
+  auto given = [](const std::vector<cv::Mat>& m, int k) {
+    return k < static_cast<int>(m.size()) && !m[k].empty();
+  };
+  std::vector<cv::Mat> verdicts(n);
+  for (int k = 0; k < n; ++k) {
+    if (masks[k].empty()) continue;
+    verdicts[k] = cv::Mat(masks[k].size(), CV_8UC1, cv::Scalar(kNo));
+    if (given(doubts, k)) verdicts[k].setTo(kDoubt, doubts[k]);
+    if (given(unknown, k)) verdicts[k].setTo(kUnknown, unknown[k]);
+    verdicts[k].setTo(kPerson, masks[k]);
+  }
+  std::vector<char> distorted(n);
+  for (int k = 0; k < n; ++k) distorted[k] = rig.cameras[k].hasDistortion();
+  // What camera k says of a point given in its own coordinates (Camera::project's steps).
+  auto says = [&](int k, const Eigen::Vector3d& x_cam) {
+    const Camera& cam = rig.cameras[k];
+    if (x_cam.z() <= 0.0) return kNo;
+    Eigen::Vector2d xn = x_cam.head<2>() / x_cam.z();
+    if (distorted[k]) xn = cam.distortNormalized(xn);
+    const Eigen::Vector2d p(cam.K(0, 0) * xn.x() + cam.K(0, 1) * xn.y() + cam.K(0, 2),
+                            cam.K(1, 1) * xn.y() + cam.K(1, 2));
+    if (!cam.inImage(p)) return kNo;
+    const Eigen::Vector2i q = Camera::pixelOf(p);
+    return static_cast<Say>(verdicts[k].at<uchar>(q.y(), q.x()));
   };
   std::vector<long> turned(n, 0);
+  std::vector<std::vector<int>> others(n);
+  std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> along(
+      n, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>(n));
+  for (int c = 0; c < n; ++c)
+    for (int k = 0; k < n; ++k)
+      if (k != c && !verdicts[k].empty()) others[c].push_back(k);
   parallelFor(n, [&](int c) {
     if (masks[c].empty()) return;
     // The pixels this camera doubts: its shadows without texture and its unknown pixels.
     cv::Mat doubted;
-    if (!doubts[c].empty()) doubted = doubts[c].clone();
-    if (c < static_cast<int>(unknown.size()) && !unknown[c].empty())
-      doubted = doubted.empty() ? unknown[c].clone() : (doubted | unknown[c]);
+    if (given(doubts, c)) doubted = doubts[c];
+    if (given(unknown, c)) doubted = doubted.empty() ? unknown[c] : (doubted | unknown[c]);
     if (doubted.empty()) return;
     const Camera& cam = rig.cameras[c];
     const int s = std::max(1, o.stride);
-    for (int y = 0; y < doubted.rows; y += s)
-      for (int x = 0; x < doubted.cols; x += s) {
-        const cv::Rect block = cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubted.cols, doubted.rows);
-        if (!anySet(doubted, block)) continue;
-        const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
-        double t0 = 0, t1 = 0;
-        if (!clipToBox(ray, volume, t0, t1)) continue;
-        bool person = false;
-        for (double t = t0; t <= t1 && !person; t += o.step) {
-          const Eigen::Vector3d point = ray.origin + t * ray.direction;
-          if (point.z() < o.floor_clearance) continue;
-          bool all = true, sure = false, blind = true;
-          for (int k = 0; k < n && all; ++k) {
-            if (k == c || certain[k].empty()) continue;
-            const Say v = says(k, point);
-            all = v != kNo;
-            sure = sure || v == kPerson;
-            blind = blind && v == kUnknown;
-          }
-          person = all && (sure || blind);
-        }
-        if (!person) continue;
-        cv::Mat target = masks[c](block);
-        target.setTo(255, doubted(block));
-        turned[c] += cv::countNonZero(doubted(block));
+    // The blocks of s x s pixels that hold a doubted pixel, each once.
+    std::vector<cv::Point> pixels;
+    cv::findNonZero(doubted, pixels);
+    const int blocks_x = (doubted.cols + s - 1) / s;
+    std::vector<uchar> seen(static_cast<std::size_t>(blocks_x) * ((doubted.rows + s - 1) / s), 0);
+    for (const cv::Point& pixel : pixels) {
+      uchar& once = seen[static_cast<std::size_t>(pixel.y / s) * blocks_x + pixel.x / s];
+      if (once) continue;
+      once = 1;
+      const int x = pixel.x / s * s, y = pixel.y / s * s;
+      const cv::Rect block = cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubted.cols, doubted.rows);
+      const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
+      double t0 = 0, t1 = 0;
+      if (!clipToBox(ray, volume, t0, t1)) continue;
+      // The other cameras, the last to see no person first: along a ray it is often the next
+      // point's too, and one camera that sees none decides the point.
+      std::vector<int>& order = others[c];
+      // The ray in each camera's coordinates: origin and direction, the point at t is a + t b.
+      for (int k : order) {
+        along[c][k].first = rig.cameras[k].toCamera(ray.origin);
+        along[c][k].second = rig.cameras[k].cam_from_world.rotation * ray.direction;
       }
+      bool person = false;
+      for (double t = t0; t <= t1 && !person; t += o.step) {
+        if (ray.origin.z() + t * ray.direction.z() < o.floor_clearance) continue;
+        bool all = true, sure = false, blind = true;
+        for (std::size_t i = 0; i < order.size() && all; ++i) {
+          const auto& [a, b] = along[c][order[i]];
+          const Say v = says(order[i], a + t * b);
+          all = v != kNo;
+          sure = sure || v == kPerson;
+          blind = blind && v == kUnknown;
+          if (!all) std::rotate(order.begin(), order.begin() + i, order.begin() + i + 1);
+        }
+        person = all && (sure || blind);
+      }
+      if (!person) continue;
+      cv::Mat target = masks[c](block);
+      target.setTo(255, doubted(block));
+      turned[c] += cv::countNonZero(doubted(block));
+    }
   });
   long total = 0;
   for (long t : turned) total += t;
