@@ -7,7 +7,8 @@
 # the same from one view (no consistency) and with the shadow model's colour tests alone (the
 # baselines, in the same run), and the
 # tracking error from the extracted masks (pipelines/track_from_images.yaml, one core, with its
-# speed) against the error from the true masks (pipelines/track.yaml). Then the same capture
+# speed, and its speed on the same capture written as JPEG frames, on one core and two threads)
+# against the error from the true masks (pipelines/track.yaml). Then the same capture
 # without its background.png: the masks from the background estimated from the capture
 # (background: auto) against the median of frames, and the tracking error from them. Writes
 # docs/benchmarks-silhouettes.md.
@@ -50,6 +51,10 @@ for c in "${cases[@]}"; do
   echo "[bench_silhouettes] case $i: $(basename "$motion") $rig $scene ${b%%:*}"
   "$voxcap" synth --motion "$motion" --rig "$rig" --body "$b" --body-assets "$shared/data/body" \
     --images --scene "$scene" --frames "$frames" --seed "$i" --out "$ds" --quiet >/dev/null
+  # The same capture with JPEG frames, as cameras and video deliver them, for the speed alone.
+  "$voxcap" synth --motion "$motion" --rig "$rig" --body "$b" --body-assets "$shared/data/body" \
+    --images --scene "$scene" --frames "$frames" --seed "$i" --image-format jpg --out "$ds.jpg" \
+    --quiet >/dev/null
   score() {  # masks extracted from dataset $1 with extra options $2...: the masks' figures
     local data="$1"
     shift
@@ -76,16 +81,24 @@ for c in "${cases[@]}"; do
   one_core "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$ds" --out "$work/img$i" \
     >"$work/img$i.log" 2>&1 || true
   "$voxcap" run "$root/pipelines/track.yaml" --dataset "$ds" --out "$work/true$i" --quiet >/dev/null 2>&1 || true
+  one_core "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$ds.jpg" \
+    --out "$work/jpg$i" >"$work/jpg$i.log" 2>&1 || true
+  "$voxcap" run "$root/pipelines/track_from_images.yaml" --dataset "$ds.jpg" --threads 2 \
+    --out "$work/jpg2_$i" >"$work/jpg2_$i.log" 2>&1 || true
   err() { "$voxcap" eval --truth "$ds/joints.csv" --estimate "$1/joints.csv" 2>/dev/null |
             sed -n 's/.*mean error \([0-9.]*\) mm.*/\1/p'; }
   e_img="$(err "$work/img$i")"
   e_true="$(err "$work/true$i")"
   e_np="$(err "$work/np$i")"
-  fps="$(sed -n 's/.* at \([0-9.]*\) fps end to end.*/\1/p' "$work/img$i.log" | tail -1)"
+  rate() { sed -n 's/.* at \([0-9.]*\) fps end to end.*/\1/p' "$1" | tail -1; }
+  fps="$(rate "$work/img$i.log")"
+  fps_jpg="$(rate "$work/jpg$i.log")"
+  fps_jpg2="$(rate "$work/jpg2_$i.log")"
   python3 - "$ours" "$one" "$base" "${e_img:-}" "${e_true:-}" "${fps:-}" "$(basename "$motion")" "$rig" \
-    "$scene" "$b" "$est" "$med" "${e_np:-}" >>"$rows" <<'EOF'
+    "$scene" "$b" "$est" "$med" "${e_np:-}" "${fps_jpg:-}" "${fps_jpg2:-}" >>"$rows" <<'EOF'
 import re, sys
-ours, one, base, e_img, e_true, fps, motion, rig, scene, body, est, med, e_np = sys.argv[1:]
+(ours, one, base, e_img, e_true, fps, motion, rig, scene, body, est, med, e_np, fps_jpg,
+ fps_jpg2) = sys.argv[1:]
 def figures(text):
     m = re.search(r"IoU mean ([\d.]+), 10th percentile ([\d.]+); person missed ([\d.]+)%, "
                   r"false positive ([\d.]+)%", text)
@@ -98,7 +111,7 @@ body = body.replace("makehuman:", "MH ").replace("procedural", "proc.")
 print(f"| {motion} | {rig} | `{scene}` | {body} | {f(o[0])} | {f(o[1])} | {f(o[2], '%.1f%%')} | "
       f"{f(o[3], '%.1f%%')} | {f(v[0])} | {f(v[1])} | {f(v[2], '%.1f%%')} | {f(v[3], '%.1f%%')} | "
       f"{f(b[0])} | {f(b[1])} | {e_img or '-'} | {e_true or '-'} | {ratio} | "
-      f"{fps or '-'} | {f(e[0])} | {f(e[1])} | {f(m[0])} | {f(m[1])} | {e_np or '-'} |")
+      f"{fps or '-'} | {fps_jpg or '-'} | {fps_jpg2 or '-'} | {f(e[0])} | {f(e[1])} | {f(m[0])} | {f(m[1])} | {e_np or '-'} |")
 EOF
   tail -1 "$rows"
 done
@@ -119,13 +132,16 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo "the same with \`consistency: false\`; \`colour only\`: also \`shadow_texture: false\`; all in the"
   echo "same run. Errors: Eq. (7), mm, from"
   echo "\`pipelines/track_from_images.yaml\` (extracted masks) and \`pipelines/track.yaml\` (true"
-  echo "masks); \`fps\`: the extracted-mask run end to end on one core, 656x490 frames."
+  echo "masks); \`fps\`: the extracted-mask run end to end on one core, 656x490 frames (PNG: decoding"
+  echo "them takes about 7 ms per camera, sensor noise leaving little to compress); \`fps, JPEG\`: the"
+  echo "same capture written as JPEG (quality 95, 1.3 ms per camera to decode), on one core and with"
+  echo "\`--threads 2\`."
   echo "\`no plate\`: the same capture without background.png, masks from the background estimated"
   echo "from the capture (\`background: auto\`, docs/method.md) and from the median of frames, and the"
   echo "tracking error from the estimated one's."
   echo
-  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | fps, JPEG | fps, JPEG, 2 threads | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   cat "$rows"
 } >"$doc"
 cat "$doc"

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 #include "scene.h"
@@ -86,4 +87,33 @@ TEST_CASE("the room: its plate is the empty room, the subject's skin and shirt a
        << wall << ", bright " << bright);
   CHECK(wall > 0.25);
   CHECK(bright < 0.1);
+}
+
+TEST_CASE("the colour frames can be written as JPEG, the same frames as the PNGs within its loss",
+          "[synth]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 2;
+  o.images = true;
+  o.scene = "room";
+  o.out = dir.file("png");
+  generateDataset(o);
+  o.image_format = "jpg";
+  o.out = dir.file("jpg");
+  generateDataset(o);
+  CHECK(std::filesystem::exists(dir.file("jpg") + "/C1/image/000001.jpg"));
+  CHECK_FALSE(std::filesystem::exists(dir.file("jpg") + "/C1/image/000001.png"));
+  std::string problem;
+  const cv::Mat png = Dataset::open(dir.file("png"))->loadImage(0, 1, problem);
+  const cv::Mat jpg = Dataset::open(dir.file("jpg"))->loadImage(0, 1, problem);
+  REQUIRE(jpg.size() == png.size());
+  cv::Mat diff;
+  cv::absdiff(png, jpg, diff);
+  const double mean = cv::mean(diff.reshape(1))[0];
+  INFO("mean absolute difference " << mean << " grey levels");
+  CHECK(mean > 0.0);  // lossy
+  CHECK(mean < 4.0);
+  o.image_format = "bmp";
+  CHECK_THROWS_WITH(generateDataset(o), Catch::Contains("png or jpg"));
 }

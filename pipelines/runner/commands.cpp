@@ -225,6 +225,7 @@ int synthCommand(const SynthArgs& args) {
   o.fps = args.fps;
   o.images = args.images;
   o.scene = args.scene;
+  o.image_format = args.image_format;
   o.body_assets = args.body_assets;
   o.out = args.out;
 #ifdef __GLIBC__

@@ -28,7 +28,7 @@ int validateCommand(const std::string& pipeline, const std::vector<std::string>&
 
 struct SynthArgs {
   std::string motion = "builtin:combo", body = "procedural", rig = "he4", noise = "clean", out,
-              body_assets, scene = "plain";
+              body_assets, scene = "plain", image_format = "png";
   int frames = 300;
   unsigned seed = 1;
   double fps = 0;

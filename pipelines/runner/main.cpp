@@ -125,6 +125,11 @@ int main(int argc, char** argv) {
                    "bright,shadow=0|1,noise=N,drift=D] (a textured room, a lamp's soft shadow, "
                    "white balance, exposure drift, sensor noise)")
       ->capture_default_str();
+  synth
+      ->add_option("--image-format", synth_args.image_format,
+                   "png (lossless) or jpg (quality 95, as cameras and video deliver them) for the "
+                   "colour frames")
+      ->capture_default_str();
   synth->add_option("--body-assets", synth_args.body_assets,
                     "MakeHuman asset folder (default ../shared/data/body)");
   synth->add_option("--out", synth_args.out, "dataset folder to write")->required();

@@ -73,9 +73,10 @@ std::string readTextFile(const std::string& path, const std::string& problem) {
 
 void writeImageFile(const std::string& path, const cv::Mat& image) {
   AtomicFile file(path);
-  const bool png = fs::path(path).extension() == ".png";
-  const std::vector<int> params =
-      png ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1} : std::vector<int>{};
+  const std::string ext = fs::path(path).extension().string();
+  std::vector<int> params;
+  if (ext == ".png") params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+  if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, kJpegQuality};
   if (!cv::imwrite(file.tempPath(), image, params)) throw fileError(path, "cannot be written");
   file.commit();
 }

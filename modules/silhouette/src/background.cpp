@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "voxcap/core/error.h"
@@ -75,14 +76,21 @@ struct GreySums {
 // column leaves, one enters), as the shadows are asked in raster order.
 class WindowCorrelation {
  public:
+  // Over the box of the pixels of `use` (grown by the window): there are none outside it.
   WindowCorrelation(const cv::Mat& image, const cv::Mat& background, const cv::Mat& use, int radius)
-      : use_(use), r_(radius) {
-    cv::cvtColor(image, a_, cv::COLOR_BGR2GRAY);
-    cv::cvtColor(background, b_, cv::COLOR_BGR2GRAY);
+      : r_(radius) {
+    const cv::Rect box = cv::boundingRect(use);
+    box_ = cv::Rect(box.x - r_, box.y - r_, box.width + 2 * r_, box.height + 2 * r_) &
+           cv::Rect(0, 0, use.cols, use.rows);
+    use_ = use(box_);
+    cv::cvtColor(image(box_), a_, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(background(box_), b_, cv::COLOR_BGR2GRAY);
   }
-  // The correlation over the window at (x, y) (clipped to the image), and the background's
-  // standard deviation there.
+  // The correlation over the window at image pixel (x, y) (clipped to the image), and the
+  // background's standard deviation there.
   void at(int x, int y, double& ncc, double& background_std) {
+    x -= box_.x;
+    y -= box_.y;
     if (y == y_ && x == x_ + 1) {
       if (x - r_ - 1 >= 0) sums_.add(column(x - r_ - 1, y), -1);
       if (x + r_ < a_.cols) sums_.add(column(x + r_, y), 1);
@@ -123,7 +131,8 @@ class WindowCorrelation {
     return s;
   }
 
-  cv::Mat a_, b_, use_;
+  cv::Rect box_;
+  cv::Mat a_, b_, use_;  // over box_
   int r_;
   int x_ = -2, y_ = -2;  // the pixel last asked, whose window `sums_` holds
   GreySums sums_;
@@ -197,6 +206,42 @@ void keepTouching(cv::Mat& fg, cv::Mat& kind, const cv::Mat& image, const cv::Ma
   }
 }
 
+// The distance test's verdict (kBackground, kWeakByDistance or kOverThreshold) for the first
+// pixels of a row of BGR pixels, in vector registers; returns how many it did (the rest are left
+// to the caller). The squared distance saturates at 65535, so thresholds from there on are left
+// to the caller too.
+int distanceLevels(const uchar* in, const uchar* bg, int width, int weak2, int t2, uchar* out) {
+#if CV_SIMD
+  if (t2 >= 65535) return 0;
+  const int lanes = cv::v_uint8::nlanes;
+  const cv::v_uint16 weak = cv::vx_setall_u16(static_cast<ushort>(weak2));
+  const cv::v_uint16 over = cv::vx_setall_u16(static_cast<ushort>(t2));
+  const cv::v_uint16 one = cv::vx_setall_u16(1);
+  int x = 0;
+  for (; x + lanes <= width; x += lanes) {
+    cv::v_uint8 i0, i1, i2, b0, b1, b2;
+    cv::v_load_deinterleave(in + 3 * x, i0, i1, i2);
+    cv::v_load_deinterleave(bg + 3 * x, b0, b1, b2);
+    cv::v_uint16 lo[3], hi[3];
+    cv::v_expand(cv::v_absdiff(i0, b0), lo[0], hi[0]);
+    cv::v_expand(cv::v_absdiff(i1, b1), lo[1], hi[1]);
+    cv::v_expand(cv::v_absdiff(i2, b2), lo[2], hi[2]);
+    cv::v_uint16 d_lo = cv::v_mul_wrap(lo[0], lo[0]), d_hi = cv::v_mul_wrap(hi[0], hi[0]);
+    for (int k = 1; k < 3; ++k) {  // saturating sums
+      d_lo = d_lo + cv::v_mul_wrap(lo[k], lo[k]);
+      d_hi = d_hi + cv::v_mul_wrap(hi[k], hi[k]);
+    }
+    const cv::v_uint16 level_lo = ((d_lo > weak) & one) + ((d_lo > over) & one);
+    const cv::v_uint16 level_hi = ((d_hi > weak) & one) + ((d_hi > over) & one);
+    cv::v_store(out + x, cv::v_pack(level_lo, level_hi));
+  }
+  return x;
+#else
+  (void)in, (void)bg, (void)width, (void)weak2, (void)t2, (void)out;
+  return 0;
+#endif
+}
+
 }  // namespace
 
 cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
@@ -217,7 +262,8 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
     const uchar* in = image.ptr<uchar>(y);
     const uchar* bg = background.ptr<uchar>(y);
     uchar* out = kind.ptr<uchar>(y);
-    for (int x = 0; x < image.cols; ++x) {
+    const int done = distanceLevels(in, bg, image.cols, weak2, t2, out);
+    for (int x = done; x < image.cols; ++x) {
       int d2 = 0;
       for (int k = 0; k < 3; ++k) {
         const int d = in[3 * x + k] - bg[3 * x + k];

@@ -62,6 +62,8 @@ SynthSummary generateDataset(const SynthOptions& opt,
                              const std::function<void(int, int)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.out.empty()) throw Error("no output folder given (--out DIR)");
+  if (opt.image_format != "png" && opt.image_format != "jpg")
+    throw Error("--image-format must be png or jpg, not '" + opt.image_format + "'");
   const NoisePreset noise = parseNoisePreset(opt.noise);
   Rig rig = rigPreset(opt.rig);
   if (opt.fps > 0) rig.fps = opt.fps;
@@ -115,7 +117,10 @@ SynthSummary generateDataset(const SynthOptions& opt,
         cv::Mat img = scene.compose(c, f, mask, part_labels, shade, lamp_mask, pose[Joint::Pelvis],
                                     image_rng);
         applyImageNoise(noise, img, mask, hints, image_rng);
-        writeImageFile((fs::path(opt.out) / cam.name / "image" / frameFileName(f)).string(), img);
+        writeImageFile(
+            (fs::path(opt.out) / cam.name / "image" / frameFileName(f, "." + opt.image_format))
+                .string(),
+            img);
       }
       if (!applyNoise(noise, mask, hints, static_cast<int>(c) == chunk_camera, rng)) {
         ++summary.camera_frames_dropped;

@@ -37,11 +37,13 @@ void createOutputFolder(const std::string& path, const std::string& what = "--ou
 void writeTextFile(const std::string& path, const std::string& text);
 // And read back whole; throws voxcap::Error("<path>: <problem>") when the file cannot be opened.
 std::string readTextFile(const std::string& path, const std::string& problem = "cannot be opened");
+// The JPEG quality of the colour frames written: about what a camera's or a video's frames keep.
+constexpr int kJpegQuality = 95;
 // An image written atomically with cv::imwrite (the format from the extension); throws
 // voxcap::Error naming the file when it cannot be written. PNGs at zlib level 1 with libpng's
 // own filters: a 656x490 mask then decodes in a fifth of the time OpenCV's default (RLE, Sub
 // filter) takes, about 0.3 ms against 1.5, for a file a fifth larger; every frame of a run
-// decodes one per camera.
+// decodes one per camera. JPEGs at kJpegQuality.
 void writeImageFile(const std::string& path, const cv::Mat& image);
 
 }  // namespace voxcap

@@ -20,7 +20,9 @@ struct SynthOptions {
   double fps = 0;               // 0: the rig's rate (60 for the presets)
   bool images = false;          // also colour frames and background.png
   std::string scene = "plain";  // their look: plain | room[:...] (scene.h)
-  std::string body_assets;      // MakeHuman folder (for the makehuman body)
+  std::string image_format =
+      "png";                // their files: png (lossless) or jpg (quality 95, as a camera's)
+  std::string body_assets;  // MakeHuman folder (for the makehuman body)
   std::string out;
 };
 
