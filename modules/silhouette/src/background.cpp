@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -70,19 +71,20 @@ struct GreySums {
 };
 
 // The normalised cross-correlation of a frame's and its background's grey levels over a window,
-// taken over the window's shadows by colour alone (`use` non-zero): a window at a shadow's edge or
+// taken over the window's shadows by colour alone: a window at a shadow's edge or
 // beside the person sees only the shadow; one on a shirt that the colour tests take for shadow sees
 // only the shirt. The window's sums are kept from one pixel asked to its right-hand neighbour (a
 // column leaves, one enters), as the shadows are asked in raster order.
 class WindowCorrelation {
  public:
-  // Over the box of the pixels of `use` (grown by the window): there are none outside it.
-  WindowCorrelation(const cv::Mat& image, const cv::Mat& background, const cv::Mat& use, int radius)
+  // Over `box`, the box of the shadows by colour in `kind`, grown by the window: there are none
+  // outside it.
+  WindowCorrelation(const cv::Mat& image, const cv::Mat& background, const cv::Mat& kind,
+                    const cv::Rect& box, int radius)
       : r_(radius) {
-    const cv::Rect box = cv::boundingRect(use);
     box_ = cv::Rect(box.x - r_, box.y - r_, box.width + 2 * r_, box.height + 2 * r_) &
-           cv::Rect(0, 0, use.cols, use.rows);
-    use_ = use(box_);
+           cv::Rect(0, 0, kind.cols, kind.rows);
+    kind_ = kind(box_);
     cv::cvtColor(image(box_), a_, cv::COLOR_BGR2GRAY);
     cv::cvtColor(background(box_), b_, cv::COLOR_BGR2GRAY);
   }
@@ -119,7 +121,7 @@ class WindowCorrelation {
   GreySums column(int u, int y) const {
     GreySums s;
     for (int v = std::max(0, y - r_); v <= std::min(a_.rows - 1, y + r_); ++v) {
-      if (!use_.ptr<uchar>(v)[u]) continue;
+      if (kind_.ptr<uchar>(v)[u] != kShadowByColour) continue;
       const int i = a_.ptr<uchar>(v)[u], j = b_.ptr<uchar>(v)[u];
       s.n += 1;
       s.sa += i;
@@ -132,7 +134,7 @@ class WindowCorrelation {
   }
 
   cv::Rect box_;
-  cv::Mat a_, b_, use_;  // over box_
+  cv::Mat a_, b_, kind_;  // over box_
   int r_;
   int x_ = -2, y_ = -2;  // the pixel last asked, whose window `sums_` holds
   GreySums sums_;
@@ -271,23 +273,27 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
       }
       out[x] = static_cast<uchar>((d2 > weak2) + (d2 > t2));
     }
-    for (int x = 0; x < image.cols; ++x)
-      if (out[x] == kOverThreshold) strong.emplace_back(x, y);
+    // The few over the threshold found by memchr, which scans many bytes at a time.
+    for (const uchar* p = out;
+         (p = static_cast<const uchar*>(std::memchr(p, kOverThreshold, out + image.cols - p))); ++p)
+      strong.emplace_back(static_cast<int>(p - out), y);
   }
   // Then a shadow's brightness ratio and chromaticity on the pixels over the threshold.
   const ColourTest test(o);
-  bool any_shadow = false;
+  cv::Point lo(image.cols, image.rows), hi(-1, -1);  // the shadows' box
   if (o.suppress_shadows)
     for (const cv::Point& p : strong) {
       const bool shadow = test.shadow(image.at<cv::Vec3b>(p), background.at<cv::Vec3b>(p));
       kind.at<uchar>(p) = shadow ? kShadowByColour : kPerson;
-      any_shadow = any_shadow || shadow;
+      if (!shadow) continue;
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
     }
   // Then the texture test on the shadows by colour.
   std::unique_ptr<WindowCorrelation> texture;
-  if (o.shadow_texture && any_shadow)
-    texture = std::make_unique<WindowCorrelation>(image, background, kind == kShadowByColour,
-                                                  o.shadow_window_px);
+  if (o.shadow_texture && hi.x >= 0)
+    texture = std::make_unique<WindowCorrelation>(
+        image, background, kind, cv::Rect(lo, hi + cv::Point(1, 1)), o.shadow_window_px);
   cv::Mat fg(image.size(), CV_8UC1, cv::Scalar(0));
   if (shadows) shadows->create(image.size(), CV_8UC1), shadows->setTo(0);
   if (doubted) doubted->create(image.size(), CV_8UC1), doubted->setTo(0);

@@ -49,17 +49,24 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
   }
   std::vector<char> distorted(n);
   for (int k = 0; k < n; ++k) distorted[k] = rig.cameras[k].hasDistortion();
-  // What camera k says of a point given in its own coordinates (Camera::project's steps).
-  auto says = [&](int k, const Eigen::Vector3d& x_cam) {
+  // What camera k says of a point given in its own coordinates (Camera::project's steps), or,
+  // for a camera without distortion, in its homogeneous pixel coordinates (K x_cam).
+  auto says = [&](int k, const Eigen::Vector3d& x) {
     const Camera& cam = rig.cameras[k];
-    if (x_cam.z() <= 0.0) return kNo;
-    Eigen::Vector2d xn = x_cam.head<2>() / x_cam.z();
-    if (distorted[k]) xn = cam.distortNormalized(xn);
-    const Eigen::Vector2d p(cam.K(0, 0) * xn.x() + cam.K(0, 1) * xn.y() + cam.K(0, 2),
-                            cam.K(1, 1) * xn.y() + cam.K(1, 2));
+    if (x.z() <= 0.0) return kNo;
+    Eigen::Vector2d p;
+    if (distorted[k]) {
+      const Eigen::Vector2d xn = cam.distortNormalized(x.head<2>() / x.z());
+      p = {cam.K(0, 0) * xn.x() + cam.K(0, 1) * xn.y() + cam.K(0, 2),
+           cam.K(1, 1) * xn.y() + cam.K(1, 2)};
+    } else {
+      const double w = 1.0 / x.z();
+      p = {x.x() * w, x.y() * w};
+    }
     if (!cam.inImage(p)) return kNo;
-    const Eigen::Vector2i q = Camera::pixelOf(p);
-    return static_cast<Say>(verdicts[k].at<uchar>(q.y(), q.x()));
+    // In the image, p + 0.5 is positive: the cast floors it (Camera::pixelOf).
+    const int u = static_cast<int>(p.x() + 0.5), v = static_cast<int>(p.y() + 0.5);
+    return static_cast<Say>(verdicts[k].ptr<uchar>(v)[u]);
   };
   std::vector<long> turned(n, 0);
   std::vector<std::vector<int>> others(n);
@@ -94,10 +101,14 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
       // The other cameras, the last to see no person first: along a ray it is often the next
       // point's too, and one camera that sees none decides the point.
       std::vector<int>& order = others[c];
-      // The ray in each camera's coordinates: origin and direction, the point at t is a + t b.
+      // The ray in each camera's coordinates (homogeneous pixels without distortion): origin and
+      // direction, the point at t is a + t b.
       for (int k : order) {
-        along[c][k].first = rig.cameras[k].toCamera(ray.origin);
-        along[c][k].second = rig.cameras[k].cam_from_world.rotation * ray.direction;
+        const Camera& cam = rig.cameras[k];
+        Eigen::Vector3d a = cam.toCamera(ray.origin);
+        Eigen::Vector3d b = cam.cam_from_world.rotation * ray.direction;
+        if (!distorted[k]) a = cam.K * a, b = cam.K * b;
+        along[c][k] = {a, b};
       }
       bool person = false;
       for (double t = t0; t <= t1 && !person; t += o.step) {
