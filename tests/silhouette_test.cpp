@@ -318,6 +318,27 @@ TEST_CASE("clean-up fills only holes closed all round, at the image's border and
   CHECK(cv::countNonZero(cleanMask(cv::Mat(50, 50, CV_8UC1, cv::Scalar(0)), closing)) == 0);
 }
 
+TEST_CASE("closing first keeps a torso the tests left in fragments; specks still go",
+          "[silhouette]") {
+  cv::Mat raw(120, 120, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(raw, cv::Rect(40, 10, 20, 20), cv::Scalar(255), cv::FILLED);  // the head
+  // The torso as a checkerboard of pixels: no pixel has a neighbour above, below or beside it.
+  for (int y = 30; y < 90; ++y)
+    for (int x = 35; x < 65; ++x)
+      if ((x + y) % 2 == 0) raw.at<uchar>(y, x) = 255;
+  raw.at<uchar>(100, 100) = 255;  // a speck
+  CleanupOptions o;
+  o.max_components = 0;
+  const cv::Rect torso(36, 32, 28, 56);
+  const cv::Mat opened_first = cleanMask(raw, o);
+  CHECK(cv::countNonZero(opened_first(torso)) == 0);  // the opening erases the lattice
+  o.close_first = true;
+  const cv::Mat closed_first = cleanMask(raw, o);
+  CHECK(cv::countNonZero(closed_first(torso)) > 0.95 * torso.area());
+  CHECK(closed_first.at<uchar>(100, 100) == 0);
+  CHECK(cv::countNonZero(closed_first(cv::Rect(40, 10, 20, 20))) >= 396);  // corners rounded
+}
+
 TEST_CASE("silhouette.extract recovers the rendered masks from synthetic colour frames",
           "[silhouette][synth]") {
   test::TempDir dir;

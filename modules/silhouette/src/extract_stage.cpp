@@ -75,6 +75,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         &consistency_floor_, 0.1);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
+  o.add("close_first",
+        "close before opening: fragments a pixel apart (a shirt the tests half took for the wall) "
+        "join and survive the opening, which still removes isolated specks",
+        &close_first_, false);
   o.add("max_components", "keep at most this many connected components (0: all)", &max_components_,
         1);
   o.add("min_component_fraction",
@@ -146,6 +150,7 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   e.foreground.shadow_min_contrast = shadow_contrast_;
   e.cleanup.open_radius_px = open_px_;
   e.cleanup.close_radius_px = close_px_;
+  e.cleanup.close_first = close_first_;
   e.cleanup.max_components = max_components_;
   e.cleanup.min_component_fraction = min_component_fraction_;
   e.cleanup.max_hole_fraction = max_hole_fraction_;

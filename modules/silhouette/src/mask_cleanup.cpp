@@ -75,9 +75,20 @@ void fillSmallHoles(cv::Mat& mask, double max_fraction) {
 cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& o) {
   cv::Mat mask;
   cv::threshold(raw, mask, 0, 255, cv::THRESH_BINARY);
-  if (o.open_radius_px > 0) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, disk(o.open_radius_px));
-  // The rest works on the opened mask's bounding box, with room for the closing: nothing outside
-  // it changes, and the person is a small part of the image.
+  auto open = [&] {
+    if (o.open_radius_px > 0) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, disk(o.open_radius_px));
+  };
+  auto close = [&](cv::Mat& m) {
+    if (o.close_radius_px <= 0) return;
+    cv::Mat closed;
+    cv::morphologyEx(m, closed, cv::MORPH_CLOSE, disk(o.close_radius_px), cv::Point(-1, -1), 1,
+                     cv::BORDER_CONSTANT, cv::Scalar(0));
+    closed.copyTo(m);
+  };
+  if (o.close_first) close(mask);
+  open();
+  // The rest works on the mask's bounding box, with room for a closing: nothing outside it
+  // changes, and the person is a small part of the image.
   const cv::Rect box = cv::boundingRect(mask);
   if (box.empty()) return mask;
   const int pad = 2 * std::max(0, o.close_radius_px) + 2;
@@ -85,12 +96,7 @@ cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& o) {
       cv::Rect(box.x - pad, box.y - pad, box.width + 2 * pad, box.height + 2 * pad) &
       cv::Rect(0, 0, mask.cols, mask.rows);
   cv::Mat part = mask(roi);  // a view: what is done to it is done to the mask
-  if (o.close_radius_px > 0) {
-    cv::Mat closed;
-    cv::morphologyEx(part, closed, cv::MORPH_CLOSE, disk(o.close_radius_px), cv::Point(-1, -1), 1,
-                     cv::BORDER_CONSTANT, cv::Scalar(0));
-    closed.copyTo(part);
-  }
+  if (!o.close_first) close(part);
   keepLargestComponents(part, o.max_components, o.min_component_fraction);
   // A hole reaching the box's border reaches the background round the person.
   if (o.max_hole_fraction > 0) fillSmallHoles(part, o.max_hole_fraction);

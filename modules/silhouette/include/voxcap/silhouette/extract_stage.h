@@ -57,6 +57,7 @@ class SilhouetteExtractStage : public Stage {
   int history_ = 300;
   double background_rate_ = 0.0;
   bool consistency_ = false;
+  bool close_first_ = false;
   double consistency_step_ = 0.03, consistency_floor_ = 0.1;
   Rig rig_;
   Box3d volume_;

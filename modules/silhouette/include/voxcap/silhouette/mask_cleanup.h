@@ -10,8 +10,11 @@
 namespace voxcap {
 
 struct CleanupOptions {
-  int open_radius_px = 1;               // 0: no opening
-  int close_radius_px = 1;              // 0: no closing
+  int open_radius_px = 1;   // 0: no opening
+  int close_radius_px = 1;  // 0: no closing
+  // Close before opening: fragments a pixel apart (a shirt the tests half took for the wall) join
+  // and survive the opening, which still removes isolated specks.
+  bool close_first = false;
   int max_components = 1;               // keep at most this many connected components (0: all)
   double min_component_fraction = 0.1;  // ...each at least this fraction of the largest
   double max_hole_fraction =
