@@ -318,6 +318,35 @@ TEST_CASE("clean-up fills only holes closed all round, at the image's border and
   CHECK(cv::countNonZero(cleanMask(cv::Mat(50, 50, CV_8UC1, cv::Scalar(0)), closing)) == 0);
 }
 
+TEST_CASE("the distance test calls every pixel by its colour distance, whatever the row's width",
+          "[silhouette]") {
+  // Widths that do and do not fill the vector registers, thresholds under and over 256 (whose
+  // square no 16-bit sum holds).
+  for (int width : {16, 37, 101}) {
+    cv::Mat image(9, width, CV_8UC3), background(9, width, CV_8UC3);
+    cv::RNG rng(width);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(background, cv::RNG::UNIFORM, 0, 256);
+    for (double threshold : {30.0, 200.0, 300.0}) {
+      ForegroundOptions o;
+      o.threshold = threshold;
+      o.weak_threshold = 0;
+      o.suppress_shadows = false;
+      const cv::Mat fg = subtractBackground(image, background, o);
+      int wrong = 0;
+      for (int y = 0; y < image.rows; ++y)
+        for (int x = 0; x < width; ++x) {
+          const cv::Vec3b a = image.at<cv::Vec3b>(y, x), b = background.at<cv::Vec3b>(y, x);
+          double d2 = 0;
+          for (int k = 0; k < 3; ++k) d2 += (a[k] - b[k]) * (a[k] - b[k]);
+          wrong += (fg.at<uchar>(y, x) != 0) != (d2 > threshold * threshold);
+        }
+      INFO("width " << width << ", threshold " << threshold);
+      CHECK(wrong == 0);
+    }
+  }
+}
+
 TEST_CASE("closing first keeps a torso the tests left in fragments; specks still go",
           "[silhouette]") {
   cv::Mat raw(120, 120, CV_8UC1, cv::Scalar(0));
