@@ -23,6 +23,19 @@ cv::Mat ballMask(const Camera& cam, const Eigen::Vector3d& centre, double radius
   return m;
 }
 
+// Camera c's pixels whose rays meet the floor (z = 0) within `radius` of `centre`.
+cv::Mat floorDiscMask(const Camera& cam, const Eigen::Vector3d& centre, double radius) {
+  cv::Mat m(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Ray r = cam.ray({static_cast<double>(x), static_cast<double>(y)});
+      if (r.direction.z() >= 0) continue;
+      const Eigen::Vector3d floor = r.origin - r.origin.z() / r.direction.z() * r.direction;
+      if ((floor - centre).norm() < radius) m.at<uchar>(y, x) = 255;
+    }
+  return m;
+}
+
 }  // namespace
 
 TEST_CASE("a doubted pixel is the person where the other views see the person there",
@@ -63,5 +76,52 @@ TEST_CASE("a doubted pixel is the person where the other views see the person th
     d2[1] = ballMask(rig.cameras[1], torso, 0.2);
     resolveDoubts(rig, volume, m2, d2, o);
     CHECK(cv::countNonZero(m2[1]) > 0.95 * cv::countNonZero(d2[1]));
+  }
+}
+
+TEST_CASE(
+    "a shadow on the floor by the feet stays a shadow when every camera sees the floor "
+    "shadowed there",
+    "[silhouette]") {
+  const Rig rig = test::ringRig(4, 4.0, 2.0, 160, 120);
+  Box3d volume;
+  volume.min = {-1.5, -1.5, 0.0};
+  volume.max = {1.5, 1.5, 2.2};
+  // A shin every camera sees, and its cast shadow on the floor beside it, which every camera
+  // calls shadow and camera 0 doubts (no texture to confirm it).
+  const Eigen::Vector3d shin(0.0, 0.0, 0.2), shadow(-0.35, -0.1, 0.0);
+  std::vector<cv::Mat> masks, doubts, shadows;
+  for (const Camera& cam : rig.cameras) {
+    masks.push_back(ballMask(cam, shin, 0.12));
+    shadows.push_back(floorDiscMask(cam, shadow, 0.3) & ~masks.back());
+    doubts.push_back(cv::Mat::zeros(masks.back().size(), CV_8UC1));
+  }
+  doubts[0] = shadows[0].clone();
+  ViewConsistencyOptions o;
+  o.stride = 1;
+  o.floor_clearance = 0.1;
+  std::vector<cv::Mat> plain = masks;
+  for (cv::Mat& m : plain) m = m.clone();
+  const long turned_plain = resolveDoubts(rig, volume, plain, doubts, o, {}, shadows);
+  INFO("doubted " << cv::countNonZero(doubts[0]) << ", turned without the floor rule "
+                  << turned_plain);
+  CHECK(turned_plain > 0);  // the shin's hull reaches over part of its shadow
+  o.floor_shadows = true;
+  std::vector<cv::Mat> ruled = masks;
+  for (cv::Mat& m : ruled) m = m.clone();
+  CHECK(resolveDoubts(rig, volume, ruled, doubts, o, {}, shadows) == 0);
+
+  SECTION("a doubted torso in front of floor no camera calls shadow is still the person's") {
+    const Eigen::Vector3d torso(0.0, 0.0, 1.0);
+    std::vector<cv::Mat> m, d;
+    for (const Camera& cam : rig.cameras) m.push_back(ballMask(cam, torso, 0.2));
+    for (const Camera& cam : rig.cameras)
+      d.push_back(cv::Mat::zeros(cam.height, cam.width, CV_8UC1));
+    d[0] = m[0].clone();
+    const int torso0 = cv::countNonZero(m[0]);
+    m[0].setTo(0);
+    std::vector<cv::Mat> none(rig.cameras.size());
+    for (std::size_t c = 0; c < none.size(); ++c) none[c] = cv::Mat::zeros(m[c].size(), CV_8UC1);
+    CHECK(resolveDoubts(rig, volume, m, d, o, {}, none) > 0.95 * torso0);
   }
 }

@@ -73,6 +73,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         "metres above the floor below which no point is tried (a cast shadow lies on the floor, "
         "by the feet the other views see)",
         &consistency_floor_, 0.1);
+  o.add("consistency_floor_shadows",
+        "a shadow lies on a surface: a doubted pixel whose ray meets the floor where every other "
+        "camera that sees the spot calls it shadow stays a shadow",
+        &consistency_floor_shadows_, false);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
   o.add("close_first",
@@ -295,11 +299,12 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
   // Each camera on its own thread when the run has several: each reads its own frame slot and
   // writes its own mask. With consistency the cameras decide the doubts together before each mask
   // is cleaned.
-  std::vector<cv::Mat> doubts(frames.cameraCount());
+  std::vector<cv::Mat> doubts(frames.cameraCount()), shadows(frames.cameraCount());
   parallelFor(frames.cameraCount(), [&](int c) {
     const cv::Mat& img = frames.image(c);
     if (img.empty()) return;
-    out.masks[c] = extractors_[c].extractRaw(img, consistency_ ? &doubts[c] : nullptr);
+    out.masks[c] = extractors_[c].extractRaw(img, consistency_ ? &doubts[c] : nullptr,
+                                             consistency_floor_shadows_ ? &shadows[c] : nullptr);
     // Where the background estimate is undecided, its colour is no evidence either way (it may
     // be the subject's): the frame's own colours decide (colour_decision.h), or the other views,
     // or, without either, the pixel is the subject's.
@@ -316,8 +321,9 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
     ViewConsistencyOptions o;
     o.step = consistency_step_;
     o.floor_clearance = consistency_floor_;
+    o.floor_shadows = consistency_floor_shadows_;
     resolveDoubts(rig_, volume_, out.masks, doubts, o,
-                  undecided_colour_ ? std::vector<cv::Mat>() : undecided_);
+                  undecided_colour_ ? std::vector<cv::Mat>() : undecided_, shadows);
   }
   parallelFor(frames.cameraCount(), [&](int c) {
     if (!out.masks[c].empty())

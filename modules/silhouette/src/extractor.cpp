@@ -60,8 +60,10 @@ cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
   return cleanMask(extractRaw(frame, nullptr), options_.cleanup);
 }
 
-cv::Mat SilhouetteExtractor::extractRaw(const cv::Mat& frame, cv::Mat* doubted) {
+cv::Mat SilhouetteExtractor::extractRaw(const cv::Mat& frame, cv::Mat* doubted,
+                                        cv::Mat* shadows_out) {
   if (doubted) doubted->release();
+  if (shadows_out) shadows_out->release();
   const cv::Mat bgr = bgrOrThrow(frame);
   cv::Mat raw;
   if (adaptive_) {
@@ -80,6 +82,7 @@ cv::Mat SilhouetteExtractor::extractRaw(const cv::Mat& frame, cv::Mat* doubted) 
       cv::accumulateWeighted(bgr, background_f_, options_.background_rate, (raw | shadows) == 0);
       background_f_.convertTo(background_, CV_8UC3);
     }
+    if (shadows_out) *shadows_out = shadows;
   }
   return raw;
 }

@@ -30,7 +30,7 @@ bool clipToBox(const Ray& ray, const Box3d& box, double& t0, double& t1) {
 
 long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
                    const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& o,
-                   const std::vector<cv::Mat>& unknown) {
+                   const std::vector<cv::Mat>& unknown, const std::vector<cv::Mat>& shadows) {
   const int n = static_cast<int>(rig.cameras.size());
   // What camera k says of a world point: the person, doubted, no evidence, or neither (or out of
   // its view). Read from one image of verdicts per camera, as its masks were before any camera's
@@ -68,6 +68,25 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     const int u = static_cast<int>(p.x() + 0.5), v = static_cast<int>(p.y() + 0.5);
     return static_cast<Say>(verdicts[k].ptr<uchar>(v)[u]);
   };
+  // Whether camera c's ray meets the floor inside the volume where every other camera that sees
+  // the spot calls it shadow (and at least one sees it).
+  auto onShadowedFloor = [&](int c, const Ray& ray) {
+    if (ray.direction.z() >= 0) return false;
+    const Eigen::Vector3d floor = ray.origin - ray.origin.z() / ray.direction.z() * ray.direction;
+    if (floor.x() < volume.min.x() || floor.y() < volume.min.y() || floor.x() > volume.max.x() ||
+        floor.y() > volume.max.y())
+      return false;
+    int seen = 0;
+    for (int k = 0; k < n; ++k) {
+      if (k == c || !given(shadows, k)) continue;
+      const auto p = rig.cameras[k].project(floor);
+      if (!p || !rig.cameras[k].inImage(*p)) continue;
+      const Eigen::Vector2i q = Camera::pixelOf(*p);
+      if (!shadows[k].at<uchar>(q.y(), q.x())) return false;
+      ++seen;
+    }
+    return seen > 0;
+  };
   std::vector<long> turned(n, 0);
   std::vector<std::vector<int>> others(n);
   std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> along(
@@ -98,6 +117,7 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
       const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
       double t0 = 0, t1 = 0;
       if (!clipToBox(ray, volume, t0, t1)) continue;
+      if (o.floor_shadows && onShadowedFloor(c, ray)) continue;
       // The other cameras, the last to see no person first: along a ray it is often the next
       // point's too, and one camera that sees none decides the point.
       std::vector<int>& order = others[c];

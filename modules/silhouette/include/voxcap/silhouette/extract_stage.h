@@ -58,6 +58,7 @@ class SilhouetteExtractStage : public Stage {
   double background_rate_ = 0.0;
   bool consistency_ = false;
   bool close_first_ = false;
+  bool consistency_floor_shadows_ = false;
   double consistency_step_ = 0.03, consistency_floor_ = 0.1;
   Rig rig_;
   Box3d volume_;

@@ -42,9 +42,9 @@ class SilhouetteExtractor {
   // The cleaned silhouette (CV_8UC1 0/255) of a frame (8-bit BGR, grey or BGRA) of this camera.
   // MOG2 / KNN learn from every frame given, so frames must come in order.
   cv::Mat extract(const cv::Mat& frame);
-  // The same before the clean-up, and the pixels it doubts (background.h; the static model only,
-  // else left empty).
-  cv::Mat extractRaw(const cv::Mat& frame, cv::Mat* doubted);
+  // The same before the clean-up, and the pixels it doubts and all it calls shadow (background.h;
+  // the static model only, else left empty).
+  cv::Mat extractRaw(const cv::Mat& frame, cv::Mat* doubted, cv::Mat* shadows = nullptr);
   const ExtractorOptions& options() const { return options_; }
 
  private:

@@ -24,6 +24,10 @@ struct ViewConsistencyOptions {
   // Points lower than this (metres) are not tried: a cast shadow lies on the floor, and a ray
   // through it passes by the feet, which the other views see, just above it.
   double floor_clearance = 0.0;
+  // A shadow lies on a surface: a doubted pixel whose ray meets the floor (z = 0) where every
+  // other camera that sees that spot calls it shadow is a shadow cast on the floor, whatever the
+  // points above it say (needs each camera's shadows).
+  bool floor_shadows = false;
 };
 
 // `masks`: each camera's certain person pixels (CV_8UC1, non-zero; an empty Mat: a camera left
@@ -31,8 +35,11 @@ struct ViewConsistencyOptions {
 // doubted pixels (empty: none). Returns the doubted pixels turned into the person, over all
 // cameras.
 // `unknown` (empty, or empty Mats: none): each camera's pixels without evidence, doubted too.
+// `shadows` (for ViewConsistencyOptions::floor_shadows): each camera's shadow pixels, the doubted
+// ones and those the texture confirmed.
 long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
                    const std::vector<cv::Mat>& doubts, const ViewConsistencyOptions& options,
-                   const std::vector<cv::Mat>& unknown = {});
+                   const std::vector<cv::Mat>& unknown = {},
+                   const std::vector<cv::Mat>& shadows = {});
 
 }  // namespace voxcap
