@@ -9,8 +9,9 @@
 - type: silhouette.extract
   consistency: true
   # A shadow lies on a surface: a doubted pixel whose ray meets the floor where the other cameras
-  # see shadow stays a shadow; and the clean-up closes before it opens, joining the fragments a
-  # shirt of the room's colour leaves (docs/method.md, "A shirt of the wall's colour").
+  # see shadow stays a shadow; and, against background.png, the clean-up closes before it opens,
+  # joining the fragments a shirt of the room's colour leaves (docs/method.md, "A shirt of the
+  # wall's colour").
   consistency_floor_shadows: true
   close_first: true
 - type: carve.sfs

@@ -426,6 +426,11 @@ TEST_CASE("without background.png, the median of frames spread over the sequence
   const IoUFigures fig = extractAndCompare(dir.file("ds"), dir.file("ds"), 150,
                                            {{"background", "median"}, {"median_stride", "6"}});
   CHECK(fig.mean > 0.95);
+  // Closing first is for masks against a plate: against the median it is left out.
+  const IoUFigures closing_first = extractAndCompare(
+      dir.file("ds"), dir.file("ds"), 150,
+      {{"background", "median"}, {"median_stride", "6"}, {"close_first", "true"}});
+  CHECK(closing_first.mean == fig.mean);
   WARN("silhouette.extract, median background of 25 frames: mean IoU " << fig.mean << ", worst "
                                                                        << fig.min);
   // The estimate from the capture (what auto takes with the rig's volume) serves as well here.

@@ -80,8 +80,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
   o.add("close_first",
-        "close before opening: fragments a pixel apart (a shirt the tests half took for the wall) "
-        "join and survive the opening, which still removes isolated specks",
+        "close before opening, on the cameras with background.png: fragments a pixel apart (a "
+        "shirt the tests half took for the wall) join and survive the opening, which still "
+        "removes isolated specks (against a background estimated from the frames it joins the "
+        "estimate's errors to the person)",
         &close_first_, false);
   o.add("max_components", "keep at most this many connected components (0: all)", &max_components_,
         1);
@@ -194,10 +196,12 @@ void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
   const bool has_volume = context.rig.volume && context.rig.volume->valid();
   backgrounds.assign(n, cv::Mat());
   undecided_.assign(n, cv::Mat());
+  plate_.assign(n, false);
   std::vector<int> missing;
   for (int c = 0; c < n; ++c) {
     if (background_ == "auto" || background_ == "file") backgrounds[c] = dataset->background(c);
-    if (backgrounds[c].empty()) missing.push_back(c);
+    plate_[c] = !backgrounds[c].empty();
+    if (!plate_[c]) missing.push_back(c);
   }
   if (missing.empty()) return;
   const std::string& first = context.rig.cameras[missing[0]].name;
@@ -232,8 +236,10 @@ void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
       if (!any) throw noFrames(c);
     }
     // Cameras with a plate keep it, and their frames still help the others' covers.
+    ExtractorOptions for_estimate = extractorOptions();
+    for_estimate.cleanup.close_first = false;  // against no plate (close_first's help)
     const std::vector<EstimatedBackground> estimated = estimateBackgrounds(
-        context.rig, *context.rig.volume, samples, extractorOptions(), estimate_cell_);
+        context.rig, *context.rig.volume, samples, for_estimate, estimate_cell_);
     for (int c : missing) {
       backgrounds[c] = estimated[c].image;
       undecided_[c] = estimated[c].undecided;
@@ -326,8 +332,10 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
                   undecided_colour_ ? std::vector<cv::Mat>() : undecided_, shadows);
   }
   parallelFor(frames.cameraCount(), [&](int c) {
-    if (!out.masks[c].empty())
-      out.masks[c] = cleanMask(out.masks[c], extractors_[c].options().cleanup);
+    if (out.masks[c].empty()) return;
+    CleanupOptions cleanup = extractors_[c].options().cleanup;
+    cleanup.close_first = cleanup.close_first && plate_[c];
+    out.masks[c] = cleanMask(out.masks[c], cleanup);
   });
   for (int c = 0; c < frames.cameraCount(); ++c)
     if (frames.image(c).empty())

@@ -64,6 +64,7 @@ class SilhouetteExtractStage : public Stage {
   Box3d volume_;
 
   std::vector<SilhouetteExtractor> extractors_;  // per camera
+  std::vector<bool> plate_;         // per camera: whether its background is its background.png
   std::vector<cv::Mat> undecided_;  // per camera: an estimate's undecided pixels, added to the mask
   std::vector<std::string> names_;
   CameraGate cameras_;  // min_cameras, dark_fraction
