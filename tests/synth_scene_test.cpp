@@ -24,6 +24,15 @@ double meanGrey(const cv::Mat& img, const cv::Mat& mask, bool inside) {
   return cv::mean(grey, inside ? mask > 0 : mask == 0)[0];
 }
 
+// Two frames of the built-in walk with colour frames.
+SynthOptions twoWalkFrames() {
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 2;
+  o.images = true;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("scene specs are parsed, and a bad one names the valid looks and keys", "[synth]") {
@@ -42,10 +51,7 @@ TEST_CASE("scene specs are parsed, and a bad one names the valid looks and keys"
 TEST_CASE("the room: its plate is the empty room, the subject's skin and shirt as asked",
           "[synth]") {
   test::TempDir dir;
-  SynthOptions o;
-  o.motion = "builtin:walk";
-  o.frames = 2;
-  o.images = true;
+  SynthOptions o = twoWalkFrames();
   auto render = [&](const std::string& scene, const std::string& name) {
     o.scene = scene;
     o.out = dir.file(name);
@@ -92,10 +98,7 @@ TEST_CASE("the room: its plate is the empty room, the subject's skin and shirt a
 TEST_CASE("the colour frames can be written as JPEG, the same frames as the PNGs within its loss",
           "[synth]") {
   test::TempDir dir;
-  SynthOptions o;
-  o.motion = "builtin:walk";
-  o.frames = 2;
-  o.images = true;
+  SynthOptions o = twoWalkFrames();
   o.scene = "room";
   o.out = dir.file("png");
   generateDataset(o);

@@ -29,8 +29,7 @@ Eigen::Vector2d Camera::distortNormalized(const Eigen::Vector2d& xn) const {
   return {xd, yd};
 }
 
-std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& x_world) const {
-  const Eigen::Vector3d x_cam = toCamera(x_world);
+std::optional<Eigen::Vector2d> Camera::projectFromCamera(const Eigen::Vector3d& x_cam) const {
   if (x_cam.z() <= 0.0) return std::nullopt;
   const Eigen::Vector2d xd = distortNormalized(x_cam.head<2>() / x_cam.z());
   return Eigen::Vector2d(K(0, 0) * xd.x() + K(0, 1) * xd.y() + K(0, 2), K(1, 1) * xd.y() + K(1, 2));

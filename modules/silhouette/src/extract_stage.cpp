@@ -189,19 +189,20 @@ void SilhouetteExtractStage::checkContext(const StageContext& context) const {
 }
 
 void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
-                                                std::vector<cv::Mat>& backgrounds) {
+                                                std::vector<cv::Mat>& backgrounds,
+                                                std::vector<bool>& plates) {
   const std::shared_ptr<Dataset> dataset = Dataset::open(context.dataset_dir);
   const int n = static_cast<int>(context.rig.cameras.size());
   const bool is_static = parseExtractMethod(method_) == ExtractMethod::Static;
   const bool has_volume = context.rig.volume && context.rig.volume->valid();
   backgrounds.assign(n, cv::Mat());
   undecided_.assign(n, cv::Mat());
-  plate_.assign(n, false);
+  plates.assign(n, false);
   std::vector<int> missing;
   for (int c = 0; c < n; ++c) {
     if (background_ == "auto" || background_ == "file") backgrounds[c] = dataset->background(c);
-    plate_[c] = !backgrounds[c].empty();
-    if (!plate_[c]) missing.push_back(c);
+    plates[c] = !backgrounds[c].empty();
+    if (!plates[c]) missing.push_back(c);
   }
   if (missing.empty()) return;
   const std::string& first = context.rig.cameras[missing[0]].name;
@@ -270,7 +271,8 @@ void SilhouetteExtractStage::prepareBackgrounds(const StageContext& context,
 void SilhouetteExtractStage::prepare(const StageContext& context) {
   const ExtractorOptions options = extractorOptions();
   std::vector<cv::Mat> backgrounds;
-  prepareBackgrounds(context, backgrounds);
+  std::vector<bool> plates;
+  prepareBackgrounds(context, backgrounds, plates);
   extractors_.clear();
   names_.clear();
   for (int c = 0; c < static_cast<int>(context.rig.cameras.size()); ++c) {
@@ -282,7 +284,10 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
       if (!undecided_[c].empty())
         cv::imwrite((fs::path(dumpDir()) / (name + "_undecided.png")).string(), undecided_[c]);
     }
-    extractors_.emplace_back(options, backgrounds[c]);
+    // Closing first only against a plate (close_first's help).
+    ExtractorOptions own = options;
+    own.cleanup.close_first = options.cleanup.close_first && plates[c];
+    extractors_.emplace_back(own, backgrounds[c]);
   }
   cameras_.prepare(context.rig, "silhouette.extract");
   rig_ = context.rig;
@@ -332,10 +337,8 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
                   undecided_colour_ ? std::vector<cv::Mat>() : undecided_, shadows);
   }
   parallelFor(frames.cameraCount(), [&](int c) {
-    if (out.masks[c].empty()) return;
-    CleanupOptions cleanup = extractors_[c].options().cleanup;
-    cleanup.close_first = cleanup.close_first && plate_[c];
-    out.masks[c] = cleanMask(out.masks[c], cleanup);
+    if (!out.masks[c].empty())
+      out.masks[c] = cleanMask(out.masks[c], extractors_[c].options().cleanup);
   });
   for (int c = 0; c < frames.cameraCount(); ++c)
     if (frames.image(c).empty())

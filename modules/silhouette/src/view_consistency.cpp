@@ -54,15 +54,9 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
   auto says = [&](int k, const Eigen::Vector3d& x) {
     const Camera& cam = rig.cameras[k];
     if (x.z() <= 0.0) return kNo;
-    Eigen::Vector2d p;
-    if (distorted[k]) {
-      const Eigen::Vector2d xn = cam.distortNormalized(x.head<2>() / x.z());
-      p = {cam.K(0, 0) * xn.x() + cam.K(0, 1) * xn.y() + cam.K(0, 2),
-           cam.K(1, 1) * xn.y() + cam.K(1, 2)};
-    } else {
-      const double w = 1.0 / x.z();
-      p = {x.x() * w, x.y() * w};
-    }
+    const double w = 1.0 / x.z();
+    const Eigen::Vector2d p =
+        distorted[k] ? *cam.projectFromCamera(x) : Eigen::Vector2d(x.x() * w, x.y() * w);
     if (!cam.inImage(p)) return kNo;
     // In the image, p + 0.5 is positive: the cast floors it (Camera::pixelOf).
     const int u = static_cast<int>(p.x() + 0.5), v = static_cast<int>(p.y() + 0.5);
@@ -88,12 +82,6 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     return seen > 0;
   };
   std::vector<long> turned(n, 0);
-  std::vector<std::vector<int>> others(n);
-  std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> along(
-      n, std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>(n));
-  for (int c = 0; c < n; ++c)
-    for (int k = 0; k < n; ++k)
-      if (k != c && !verdicts[k].empty()) others[c].push_back(k);
   parallelFor(n, [&](int c) {
     if (masks[c].empty()) return;
     // The pixels this camera doubts: its shadows without texture and its unknown pixels.
@@ -103,6 +91,14 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     if (doubted.empty()) return;
     const Camera& cam = rig.cameras[c];
     const int s = std::max(1, o.stride);
+    // The other cameras, the last to see no person first: along a ray it is often the next
+    // point's too, and one camera that sees none decides the point.
+    std::vector<int> order;
+    for (int k = 0; k < n; ++k)
+      if (k != c && !verdicts[k].empty()) order.push_back(k);
+    // Each ray in each camera's coordinates (homogeneous pixels without distortion): origin and
+    // direction, the point at t is a + t b.
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> along(n);
     // The blocks of s x s pixels that hold a doubted pixel, each once.
     std::vector<cv::Point> pixels;
     cv::findNonZero(doubted, pixels);
@@ -118,24 +114,19 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
       double t0 = 0, t1 = 0;
       if (!clipToBox(ray, volume, t0, t1)) continue;
       if (o.floor_shadows && onShadowedFloor(c, ray)) continue;
-      // The other cameras, the last to see no person first: along a ray it is often the next
-      // point's too, and one camera that sees none decides the point.
-      std::vector<int>& order = others[c];
-      // The ray in each camera's coordinates (homogeneous pixels without distortion): origin and
-      // direction, the point at t is a + t b.
       for (int k : order) {
-        const Camera& cam = rig.cameras[k];
-        Eigen::Vector3d a = cam.toCamera(ray.origin);
-        Eigen::Vector3d b = cam.cam_from_world.rotation * ray.direction;
-        if (!distorted[k]) a = cam.K * a, b = cam.K * b;
-        along[c][k] = {a, b};
+        const Camera& other = rig.cameras[k];
+        Eigen::Vector3d a = other.toCamera(ray.origin);
+        Eigen::Vector3d b = other.cam_from_world.rotation * ray.direction;
+        if (!distorted[k]) a = other.K * a, b = other.K * b;
+        along[k] = {a, b};
       }
       bool person = false;
       for (double t = t0; t <= t1 && !person; t += o.step) {
         if (ray.origin.z() + t * ray.direction.z() < o.floor_clearance) continue;
         bool all = true, sure = false, blind = true;
         for (std::size_t i = 0; i < order.size() && all; ++i) {
-          const auto& [a, b] = along[c][order[i]];
+          const auto& [a, b] = along[order[i]];
           const Say v = says(order[i], a + t * b);
           all = v != kNo;
           sure = sure || v == kPerson;

@@ -49,7 +49,11 @@ struct Camera {
     return cam_from_world * x_world;
   }
   // Pixel (with distortion) of a world point; std::nullopt when it lies behind the camera (z <= 0).
-  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const;
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& x_world) const {
+    return projectFromCamera(toCamera(x_world));
+  }
+  // The same for a point given in camera coordinates.
+  std::optional<Eigen::Vector2d> projectFromCamera(const Eigen::Vector3d& x_cam) const;
   // Apply lens distortion to normalised image coordinates (x/z, y/z).
   Eigen::Vector2d distortNormalized(const Eigen::Vector2d& xn) const;
   // Invert distortion (iterative, as cv::undistortPoints) for a pixel: normalised coordinates.

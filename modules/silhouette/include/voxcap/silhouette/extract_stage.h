@@ -32,8 +32,10 @@ class SilhouetteExtractStage : public Stage {
 
  private:
   ExtractorOptions extractorOptions() const;
-  // Every camera's background (and undecided pixels) as the `background` option says.
-  void prepareBackgrounds(const StageContext& context, std::vector<cv::Mat>& backgrounds);
+  // Every camera's background (and undecided pixels) as the `background` option says, and
+  // whether it is the camera's background.png (`plates`).
+  void prepareBackgrounds(const StageContext& context, std::vector<cv::Mat>& backgrounds,
+                          std::vector<bool>& plates);
   // Whether the background is estimated from the frames: `estimate`, or `auto` with the static
   // model, a capture volume and a camera without background.png.
   bool estimatesBackground(const StageContext& context) const;
@@ -64,7 +66,6 @@ class SilhouetteExtractStage : public Stage {
   Box3d volume_;
 
   std::vector<SilhouetteExtractor> extractors_;  // per camera
-  std::vector<bool> plate_;         // per camera: whether its background is its background.png
   std::vector<cv::Mat> undecided_;  // per camera: an estimate's undecided pixels, added to the mask
   std::vector<std::string> names_;
   CameraGate cameras_;  // min_cameras, dark_fraction
