@@ -7,4 +7,6 @@
   # wall's colour").
   consistency_floor_shadows: true
   close_first: true
+  # consistency_components stays off here: it lowers the masks' IoU a little on both halves, for
+  # the tracking's sake (track_from_images.yaml; docs/method.md, "Components the other views keep").
   dump: true

@@ -14,6 +14,10 @@
   # wall's colour").
   consistency_floor_shadows: true
   close_first: true
+  # Against background.png, the parts of a mask the clean-up would drop (a leg a gap cut off) are
+  # kept where the other cameras see the subject along their rays (docs/method.md, "Components
+  # the other views keep").
+  consistency_components: true
 - type: carve.sfs
   voxel_size: 0.02
 - type: voxels.classify

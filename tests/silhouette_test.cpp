@@ -292,6 +292,85 @@ TEST_CASE("clean-up drops specks and small blobs, fills small holes, keeps large
   CHECK(maskIoU(raw, cv::Mat(200, 200, CV_8UC1, cv::Scalar(0))) == 0.0);
 }
 
+TEST_CASE("the components the clean-up would drop are taken out of the mask whole",
+          "[silhouette]") {
+  cv::Mat mask(120, 160, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(mask, cv::Rect(10, 10, 40, 90), cv::Scalar(255), cv::FILLED);   // the body
+  cv::rectangle(mask, cv::Rect(70, 20, 10, 10), cv::Scalar(255), cv::FILLED);   // a hand, 3%
+  cv::rectangle(mask, cv::Rect(100, 60, 30, 40), cv::Scalar(255), cv::FILLED);  // a blob, 33%
+  CleanupOptions o;  // one component, at least a tenth of the largest
+  cv::Mat kept = mask.clone();
+  const cv::Mat rest = takeSmallerComponents(kept, o);
+  CHECK(cv::countNonZero(kept) == 40 * 90);
+  CHECK(cv::countNonZero(rest) == 10 * 10 + 30 * 40);
+  CHECK(cv::countNonZero(rest(cv::Rect(10, 10, 40, 90))) == 0);
+  // Two components kept: the blob stays, and the hand, under a tenth of the body, still goes.
+  o.max_components = 2;
+  kept = mask.clone();
+  CHECK(cv::countNonZero(takeSmallerComponents(kept, o)) == 10 * 10);
+  CHECK(cv::countNonZero(kept) == 40 * 90 + 30 * 40);
+  // All components kept: nothing to take.
+  o.max_components = 0;
+  kept = mask.clone();
+  CHECK(cv::countNonZero(takeSmallerComponents(kept, o)) == 0);
+  CHECK(cv::countNonZero(kept) == cv::countNonZero(mask));
+}
+
+TEST_CASE(
+    "with consistency_components the other views keep the legs a gap cut off in one camera and "
+    "drop a blob that only one camera sees",
+    "[silhouette][synth]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 3;
+  o.images = true;
+  o.out = dir.file("walk");
+  generateDataset(o);
+  auto dataset = Dataset::open(o.out);
+  const int frame = 1;
+  std::string problem;
+  cv::Mat image = dataset->loadImage(0, frame, problem);
+  const cv::Mat truth = dataset->loadSilhouette(0, frame, problem);
+  const cv::Mat plate = dataset->background(0);
+  REQUIRE_FALSE(image.empty());
+  // A band of the plate painted across the person at two thirds of his height (the thighs) cuts
+  // his legs off in camera 0's frame; a red square far from him is a blob only camera 0 sees.
+  const cv::Rect person = cv::boundingRect(truth);
+  const int cut = person.y + 2 * person.height / 3;
+  const cv::Rect band(0, cut, image.cols, 4);
+  plate(band).copyTo(image(band));
+  const cv::Rect below(0, cut + 4, image.cols, image.rows - cut - 4);
+  const cv::Mat legs = truth & 0;
+  truth(below).copyTo(legs(below));
+  const cv::Rect blob(person.x > image.cols / 2 ? 10 : image.cols - 40, 10, 30, 30);
+  image(blob).setTo(cv::Scalar(0, 0, 255));
+  REQUIRE(cv::imwrite(dataset->imagePath(0, frame), image));
+
+  auto camera0 = [&](const std::string& decide, const std::string& consistency = "true") {
+    auto stage = builtinStages().create("silhouette.extract");
+    stage->options().set("consistency", consistency);
+    stage->options().set("consistency_components", decide);
+    StageContext ctx;
+    ctx.rig = dataset->rig();
+    ctx.dataset_dir = o.out;
+    stage->initialize(ctx);
+    FrameContext f(Dataset::open(o.out)->frame(frame));
+    return std::get<SilhouetteSet>(stage->process(f.frames, f)).masks[0];
+  };
+  const double leg_pixels = cv::countNonZero(legs);
+  REQUIRE(leg_pixels > 200);
+  const cv::Mat dropped = camera0("false"), decided = camera0("true");
+  INFO("leg pixels " << leg_pixels);
+  // The clean-up alone keeps the largest component, the torso: the legs go with the blob.
+  CHECK(cv::countNonZero(dropped & legs) < 0.05 * leg_pixels);
+  CHECK(cv::countNonZero(decided & legs) > 0.8 * leg_pixels);
+  CHECK(cv::countNonZero(dropped(blob)) == 0);
+  CHECK(cv::countNonZero(decided(blob)) < 0.05 * blob.area());
+  // Without consistency there are no other views to ask: the option changes nothing.
+  CHECK(cv::countNonZero(camera0("true", "false") != camera0("false", "false")) == 0);
+}
+
 TEST_CASE("clean-up fills only holes closed all round, at the image's border and its box's too",
           "[silhouette]") {
   cv::Mat raw(120, 160, CV_8UC1, cv::Scalar(0));

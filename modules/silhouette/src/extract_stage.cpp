@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -77,6 +78,14 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         "a shadow lies on a surface: a doubted pixel whose ray meets the floor where every other "
         "camera that sees the spot calls it shadow stays a shadow",
         &consistency_floor_shadows_, false);
+  o.add("consistency_components",
+        "with consistency (ignored without), on the cameras with background.png: the parts of a "
+        "mask beyond "
+        "max_components (a hand the clean-up cut off, a blob elsewhere) are doubted instead of "
+        "dropped, kept where the other cameras see the subject along their rays (against a "
+        "background estimated from the frames, the estimate's ghosts confirm each other: they "
+        "are the subject of other instants)",
+        &consistency_components_, false);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);
   o.add("close_first",
@@ -275,6 +284,7 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
   prepareBackgrounds(context, backgrounds, plates);
   extractors_.clear();
   names_.clear();
+  decide_components_.assign(context.rig.cameras.size(), false);
   for (int c = 0; c < static_cast<int>(context.rig.cameras.size()); ++c) {
     const std::string& name = context.rig.cameras[c].name;
     names_.push_back(name);
@@ -287,6 +297,7 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
     // Closing first only against a plate (close_first's help).
     ExtractorOptions own = options;
     own.cleanup.close_first = options.cleanup.close_first && plates[c];
+    decide_components_[c] = consistency_ && consistency_components_ && plates[c];
     extractors_.emplace_back(own, backgrounds[c]);
   }
   cameras_.prepare(context.rig, "silhouette.extract");
@@ -300,6 +311,14 @@ void SilhouetteExtractStage::prepare(const StageContext& context) {
 
 void SilhouetteExtractStage::prefetchInput(const FrameSet& frames) const {
   for (int c = 0; c < frames.cameraCount(); ++c) frames.image(c);
+}
+
+ViewConsistencyOptions SilhouetteExtractStage::consistencyOptions() const {
+  ViewConsistencyOptions o;
+  o.step = consistency_step_;
+  o.floor_clearance = consistency_floor_;
+  o.floor_shadows = consistency_floor_shadows_;
+  return o;
 }
 
 Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
@@ -329,17 +348,25 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
     out.masks[c].setTo(consistency_ ? 0 : 255, undecided_[c]);
   });
   if (consistency_) {
-    ViewConsistencyOptions o;
-    o.step = consistency_step_;
-    o.floor_clearance = consistency_floor_;
-    o.floor_shadows = consistency_floor_shadows_;
-    resolveDoubts(rig_, volume_, out.masks, doubts, o,
+    resolveDoubts(rig_, volume_, out.masks, doubts, consistencyOptions(),
                   undecided_colour_ ? std::vector<cv::Mat>() : undecided_, shadows);
   }
   parallelFor(frames.cameraCount(), [&](int c) {
-    if (!out.masks[c].empty())
-      out.masks[c] = cleanMask(out.masks[c], extractors_[c].options().cleanup);
+    if (out.masks[c].empty()) return;
+    CleanupOptions cleanup = extractors_[c].options().cleanup;
+    if (decide_components_[c]) cleanup.max_components = 0, cleanup.min_component_fraction = 0;
+    out.masks[c] = cleanMask(out.masks[c], cleanup);
   });
+  // The components the clean-up would drop, decided by the other views: each camera's largest
+  // components are certain, the rest doubted.
+  std::vector<cv::Mat> smaller(frames.cameraCount());
+  bool any = false;
+  for (int c = 0; c < frames.cameraCount(); ++c)
+    if (decide_components_[c] && !out.masks[c].empty()) {
+      smaller[c] = takeSmallerComponents(out.masks[c], extractors_[c].options().cleanup);
+      any = any || cv::countNonZero(smaller[c]) > 0;
+    }
+  if (any) resolveDoubts(rig_, volume_, out.masks, smaller, consistencyOptions(), {}, shadows);
   for (int c = 0; c < frames.cameraCount(); ++c)
     if (frames.image(c).empty())
       spdlog::warn("silhouette.extract: frame {}: camera {}: {}", frames.frame(), names_[c],

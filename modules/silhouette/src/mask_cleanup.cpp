@@ -103,4 +103,15 @@ cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& o) {
   return mask;
 }
 
+cv::Mat takeSmallerComponents(cv::Mat& mask, const CleanupOptions& o) {
+  cv::Mat rest = cv::Mat::zeros(mask.size(), CV_8UC1);
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.empty() || o.max_components == 0) return rest;
+  cv::Mat part = mask(box);
+  const cv::Mat all = part.clone();
+  keepLargestComponents(part, o.max_components, o.min_component_fraction);
+  rest(box).setTo(255, all & ~part);
+  return rest;
+}
+
 }  // namespace voxcap

@@ -14,6 +14,7 @@
 #include "voxcap/pipeline/stage.h"
 #include "voxcap/silhouette/camera_gate.h"
 #include "voxcap/silhouette/extractor.h"
+#include "voxcap/silhouette/view_consistency.h"
 
 namespace voxcap {
 
@@ -32,6 +33,7 @@ class SilhouetteExtractStage : public Stage {
 
  private:
   ExtractorOptions extractorOptions() const;
+  ViewConsistencyOptions consistencyOptions() const;
   // Every camera's background (and undecided pixels) as the `background` option says, and
   // whether it is the camera's background.png (`plates`).
   void prepareBackgrounds(const StageContext& context, std::vector<cv::Mat>& backgrounds,
@@ -61,6 +63,10 @@ class SilhouetteExtractStage : public Stage {
   bool consistency_ = false;
   bool close_first_ = false;
   bool consistency_floor_shadows_ = false;
+  bool consistency_components_ = false;
+  // Per camera: its smaller components are decided by the other views (consistency_components,
+  // on the cameras with a plate).
+  std::vector<bool> decide_components_;
   double consistency_step_ = 0.03, consistency_floor_ = 0.1;
   Rig rig_;
   Box3d volume_;

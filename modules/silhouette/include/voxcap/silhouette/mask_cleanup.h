@@ -24,4 +24,9 @@ struct CleanupOptions {
 // CV_8UC1 in (>0 foreground), CV_8UC1 0/255 out.
 cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& options);
 
+// The components of a clean `mask` (CV_8UC1, 0/255) that CleanupOptions::max_components and
+// min_component_fraction would drop, taken out of `mask` and returned (CV_8UC1, 0/255), so that
+// another test can decide them.
+cv::Mat takeSmallerComponents(cv::Mat& mask, const CleanupOptions& options);
+
 }  // namespace voxcap
