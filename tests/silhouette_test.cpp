@@ -309,8 +309,12 @@ TEST_CASE("the components the clean-up would drop are taken out of the mask whol
   kept = mask.clone();
   CHECK(cv::countNonZero(takeSmallerComponents(kept, o)) == 10 * 10);
   CHECK(cv::countNonZero(kept) == 40 * 90 + 30 * 40);
-  // All components kept: nothing to take.
+  // Any number of components: the hand, under a tenth of the body, still goes.
   o.max_components = 0;
+  kept = mask.clone();
+  CHECK(cv::countNonZero(takeSmallerComponents(kept, o)) == 10 * 10);
+  // All components kept: nothing to take.
+  o.min_component_fraction = 0;
   kept = mask.clone();
   CHECK(cv::countNonZero(takeSmallerComponents(kept, o)) == 0);
   CHECK(cv::countNonZero(kept) == cv::countNonZero(mask));

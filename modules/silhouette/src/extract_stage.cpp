@@ -80,11 +80,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         &consistency_floor_shadows_, false);
   o.add("consistency_components",
         "with consistency (ignored without), on the cameras with background.png: the parts of a "
-        "mask beyond "
-        "max_components (a hand the clean-up cut off, a blob elsewhere) are doubted instead of "
-        "dropped, kept where the other cameras see the subject along their rays (against a "
-        "background estimated from the frames, the estimate's ghosts confirm each other: they "
-        "are the subject of other instants)",
+        "mask beyond max_components (a hand the clean-up cut off, a blob elsewhere) are doubted "
+        "instead of dropped, kept where the other cameras see the subject along their rays "
+        "(against a background estimated from the frames, the estimate's ghosts confirm each "
+        "other: they are the subject of other instants)",
         &consistency_components_, false);
   o.add("open_px", "radius of the morphological opening (specks), pixels; 0: none", &open_px_, 1);
   o.add("close_px", "radius of the morphological closing (cracks), pixels; 0: none", &close_px_, 1);

@@ -36,6 +36,7 @@ void paint(cv::Mat& mask, const cv::Mat& labels, const std::vector<uchar>& value
 }
 
 void keepLargestComponents(cv::Mat& mask, int max_components, double min_fraction) {
+  if (max_components == 0 && min_fraction <= 0) return;  // every component kept: no labels needed
   cv::Mat labels;
   std::vector<int> areas;
   const int n = labelAreas(mask, 8, labels, areas);
@@ -106,7 +107,7 @@ cv::Mat cleanMask(const cv::Mat& raw, const CleanupOptions& o) {
 cv::Mat takeSmallerComponents(cv::Mat& mask, const CleanupOptions& o) {
   cv::Mat rest = cv::Mat::zeros(mask.size(), CV_8UC1);
   const cv::Rect box = cv::boundingRect(mask);
-  if (box.empty() || o.max_components == 0) return rest;
+  if (box.empty()) return rest;
   cv::Mat part = mask(box);
   const cv::Mat all = part.clone();
   keepLargestComponents(part, o.max_components, o.min_component_fraction);
