@@ -40,7 +40,13 @@ cv::Mat floorDiscMask(const Camera& cam, const Eigen::Vector3d& centre, double r
 
 TEST_CASE("a doubted pixel is the person where the other views see the person there",
           "[silhouette]") {
-  const Rig rig = test::ringRig(4, 4.0, 2.0, 160, 120);
+  // Pinhole cameras, and cameras whose lenses bend lines (each ray then crosses the others'
+  // images along curves, where a pinhole's cross them along straight lines).
+  Rig rig = test::ringRig(4, 4.0, 2.0, 160, 120);
+  const double k1 = GENERATE(0.0, -0.25, 0.2);
+  CAPTURE(k1);
+  if (k1 != 0.0)
+    for (Camera& cam : rig.cameras) cam.dist = {k1, 0.05, 0.002, -0.001, 0.0};
   Box3d volume;
   volume.min = {-1.5, -1.5, 0.0};
   volume.max = {1.5, 1.5, 2.2};

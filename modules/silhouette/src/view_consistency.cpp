@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
 
 #include "voxcap/core/parallel.h"
 
@@ -26,6 +29,72 @@ bool clipToBox(const Ray& ray, const Box3d& box, double& t0, double& t1) {
   return t0 <= t1;
 }
 
+// Where camera k says anything but "no": a rectangle in its normalised coordinates (x/z, y/z)
+// that holds every such pixel. A point outside it is "no" to camera k, so no point of a ray
+// outside it need be tried.
+struct Window {
+  double x0 = 0, x1 = -1, y0 = 0, y1 = -1;  // empty when x1 < x0
+};
+
+// The pixels drawn along the bounding rectangle's border, for a lens whose distortion bends it.
+constexpr int kWindowBorderSamples = 16;
+
+Window windowOf(const Camera& cam, const cv::Mat& verdicts) {
+  Window w;
+  const cv::Rect r = cv::boundingRect(verdicts);  // the non-zero ("no" is 0) pixels
+  if (r.empty()) return w;
+  // The rectangle's outer edges, a pixel beyond them for the rounding of a projection.
+  const double u0 = r.x - 1.0, u1 = r.x + r.width, v0 = r.y - 1.0, v1 = r.y + r.height;
+  w.x0 = w.y0 = std::numeric_limits<double>::max();
+  w.x1 = w.y1 = std::numeric_limits<double>::lowest();
+  auto take = [&](double u, double v) {
+    const Eigen::Vector2d n = cam.undistortPixel({u, v});
+    w.x0 = std::min(w.x0, n.x()), w.x1 = std::max(w.x1, n.x());
+    w.y0 = std::min(w.y0, n.y()), w.y1 = std::max(w.y1, n.y());
+  };
+  // Without distortion the corners bound it; with it, the border's image does (a lens maps the
+  // rectangle's inside inside its border's image), sampled and padded by another pixel.
+  const int k = cam.hasDistortion() ? kWindowBorderSamples : 1;
+  for (int i = 0; i <= k; ++i) {
+    const double a = static_cast<double>(i) / k;
+    take(u0 + a * (u1 - u0), v0), take(u0 + a * (u1 - u0), v1);
+    take(u0, v0 + a * (v1 - v0)), take(u1, v0 + a * (v1 - v0));
+  }
+  if (cam.hasDistortion()) {
+    const double px = 1.0 / cam.K(0, 0), py = 1.0 / cam.K(1, 1);
+    w.x0 -= px, w.x1 += px, w.y0 -= py, w.y1 += py;
+  }
+  return w;
+}
+
+// [lo, hi] narrowed to where p + t q >= 0.
+void keepNonNegative(double p, double q, double& lo, double& hi) {
+  if (std::abs(q) < 1e-12) {
+    if (p < 0) hi = lo - 1;
+    return;
+  }
+  if (q > 0)
+    lo = std::max(lo, -p / q);
+  else
+    hi = std::min(hi, -p / q);
+}
+
+// [lo, hi] narrowed to where the point a + t b (camera coordinates) lies in front of the camera
+// and inside its window.
+void clipToWindow(const Window& w, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double& lo,
+                  double& hi) {
+  if (w.x1 < w.x0) {
+    hi = lo - 1;
+    return;
+  }
+  keepNonNegative(a.z(), b.z(), lo, hi);
+  // With z > 0, x / z >= x0 is x - x0 z >= 0, and so on.
+  keepNonNegative(a.x() - w.x0 * a.z(), b.x() - w.x0 * b.z(), lo, hi);
+  keepNonNegative(w.x1 * a.z() - a.x(), w.x1 * b.z() - b.x(), lo, hi);
+  keepNonNegative(a.y() - w.y0 * a.z(), b.y() - w.y0 * b.z(), lo, hi);
+  keepNonNegative(w.y1 * a.z() - a.y(), w.y1 * b.z() - b.y(), lo, hi);
+}
+
 }  // namespace
 
 long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& masks,
@@ -47,6 +116,10 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     if (given(unknown, k)) verdicts[k].setTo(kUnknown, unknown[k]);
     verdicts[k].setTo(kPerson, masks[k]);
   }
+  std::vector<Window> windows(n);
+  parallelFor(n, [&](int k) {
+    if (!verdicts[k].empty()) windows[k] = windowOf(rig.cameras[k], verdicts[k]);
+  });
   std::vector<char> distorted(n);
   for (int k = 0; k < n; ++k) distorted[k] = rig.cameras[k].hasDistortion();
   // What camera k says of a point given in its own coordinates (Camera::project's steps), or,
@@ -114,15 +187,22 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
       double t0 = 0, t1 = 0;
       if (!clipToBox(ray, volume, t0, t1)) continue;
       if (o.floor_shadows && onShadowedFloor(c, ray)) continue;
+      // The stretch that every other camera's window holds, above the floor clearance.
+      double lo = t0, hi = t1;
+      keepNonNegative(ray.origin.z() - o.floor_clearance, ray.direction.z(), lo, hi);
       for (int k : order) {
         const Camera& other = rig.cameras[k];
         Eigen::Vector3d a = other.toCamera(ray.origin);
         Eigen::Vector3d b = other.cam_from_world.rotation * ray.direction;
+        clipToWindow(windows[k], a, b, lo, hi);
         if (!distorted[k]) a = other.K * a, b = other.K * b;
         along[k] = {a, b};
       }
+      if (hi < lo) continue;
       bool person = false;
-      for (double t = t0; t <= t1 && !person; t += o.step) {
+      // The points tried are those of the whole stretch [t0, t1], step apart, that fall in it.
+      const double first = t0 + std::ceil((lo - t0) / o.step) * o.step;
+      for (double t = first; t <= hi && !person; t += o.step) {
         if (ray.origin.z() + t * ray.direction.z() < o.floor_clearance) continue;
         bool all = true, sure = false, blind = true;
         for (std::size_t i = 0; i < order.size() && all; ++i) {
