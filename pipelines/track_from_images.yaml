@@ -36,23 +36,27 @@
   knee_plane_weight: 0.01
   # The subject's dimensions fitted on every 4th frame at first, then ever more rarely.
   subject_settle: 8
+  # The torso's solid reaches 12 cm below the pelvis joint, as buttocks and hips do: forearms
+  # hanging beside them are no longer fitted into them (docs/method.md, "The torso below the
+  # pelvis").
+  torso_extension: 0.12
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
-# bodies carry them): offsets learned by `voxcap offsets` on the tune half of scripts/bench_wide.sh
-# (docs/method.md, "joint offsets"). Another skeleton convention needs its own; apply: false turns
-# it off.
+# bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
+# scripts/bench_wide.sh, on MakeHuman bodies (docs/method.md, "joint offsets" and "The torso below
+# the pelvis"). Another skeleton convention needs its own; apply: false turns it off.
 - type: pose.joint_offsets
-  head: "0.0449 0.0009 0.0149"
-  neck: "0.1088 -0.0042 0.0160"
-  pelvis: "-0.0275 0.0004 0.0414"
-  l_shoulder: "-0.0070 0.0047 0.0074"
-  r_shoulder: "-0.0258 -0.0101 0.0022"
-  l_elbow: "-0.0954 0.0361 -0.0355"
-  r_elbow: "-0.0760 -0.0354 -0.0320"
-  l_wrist: "-0.1248 0.0551 -0.0055"
-  r_wrist: "-0.1094 -0.0550 -0.0082"
-  l_hip: "-0.0272 0.0399 0.0396"
-  r_hip: "-0.0247 -0.0388 0.0458"
-  l_knee: "0.0136 0.0084 0.0289"
-  r_knee: "0.0127 -0.0071 0.0406"
-  l_ankle: "-0.0437 -0.0049 -0.0573"
-  r_ankle: "-0.0510 0.0066 -0.0602"
+  head: "0.0444 0.0014 0.0174"
+  neck: "0.1035 -0.0055 0.0201"
+  pelvis: "-0.0570 -0.0003 0.0563"
+  l_shoulder: "-0.0203 0.0087 -0.0089"
+  r_shoulder: "-0.0425 -0.0139 0.0010"
+  l_elbow: "-0.1070 0.0418 -0.0419"
+  r_elbow: "-0.0764 -0.0403 -0.0349"
+  l_wrist: "-0.1278 0.0581 -0.0044"
+  r_wrist: "-0.1091 -0.0603 -0.0092"
+  l_hip: "-0.0581 0.0339 0.0499"
+  r_hip: "-0.0541 -0.0356 0.0655"
+  l_knee: "0.0335 0.0111 0.0336"
+  r_knee: "0.0277 -0.0011 0.0472"
+  l_ankle: "-0.0465 -0.0082 -0.0595"
+  r_ankle: "-0.0606 0.0028 -0.0607"

@@ -114,6 +114,33 @@ TEST_CASE("the articulated fit brings a displaced model back onto its voxels, bo
             Approx(truth.boneLength(static_cast<Joint>(j))).epsilon(1e-6));
 }
 
+TEST_CASE("a torso that reaches below the pelvis explains the buttocks' voxels: the body stays up",
+          "[tracking]") {
+  // The subject's buttocks and hips reach below the pelvis joint: its voxels are the model's with
+  // the torso 12 cm longer there. Fitted from the true pose, a torso that ends at the pelvis is
+  // pulled down towards those voxels, the whole body with it; one that reaches them is not.
+  const Skeleton truth = test::armsAtSides(walkFrame(0), 8);
+  BodyModel subject = BodyModel::fromSkeleton(truth);
+  subject.cylinder(BodyPart::Torso).distal_extension = 0.12;
+  const auto voxels = test::modelVoxels(subject, truth);
+  const DistanceField field(voxels, test::gridOf(voxels));
+  ArticulatedFitOptions o;
+  o.iterations = 8;
+  // How far the fit moves the pelvis and the wrists from the truth.
+  auto drift = [&](const BodyModel& model, Joint j) {
+    Skeleton pose = truth;
+    fitArticulated(voxels, field, model, pose, o);
+    return (pose[j] - truth[j]).norm();
+  };
+  BodyModel paper = subject;
+  paper.cylinder(BodyPart::Torso).distal_extension = 0.0;
+  const double with = drift(subject, Joint::Pelvis), without = drift(paper, Joint::Pelvis);
+  CAPTURE(with, without);
+  CHECK(with < 0.003);
+  CHECK(without > 2 * with + 0.002);
+  CHECK(drift(subject, Joint::LWrist) < drift(paper, Joint::LWrist));
+}
+
 TEST_CASE("the articulated fit keeps a forearm out of the torso", "[tracking]") {
   // The fit starts with the right forearm folded into the torso, where the two-sided terms alone
   // are content (inside voxels; the forearm's own voxels beyond their reach). The penetration term

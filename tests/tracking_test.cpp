@@ -489,6 +489,33 @@ TEST_CASE("a body tracked facing the wrong way is turned round once its knee ben
   CHECK((turned_back.pose[Joint::LShoulder] - pose[Joint::LShoulder]).norm() < 0.04);
 }
 
+TEST_CASE("torso_extension gives the tracker's torso the voxels below the pelvis", "[tracking]") {
+  // A body whose torso reaches 12 cm below the pelvis joint, its arms by its sides, tracked from
+  // its true pose and a model whose torso ends at the pelvis (as the initialisation gives it).
+  const Skeleton pose = test::armsAtSides(builtinMotion("walk", 60, 60).frames[0], 8);
+  BodyModel subject = BodyModel::fromSkeleton(pose);
+  subject.cylinder(BodyPart::Torso).distal_extension = 0.12;
+  const LabelledCloud whole = modelCloud(subject, pose);
+  BodyModel start = subject;
+  start.cylinder(BodyPart::Torso).distal_extension = 0.0;
+  auto pelvisDrift = [&](double extension) {
+    TrackerOptions o;
+    o.torso_extension = extension;
+    o.subject_model = false;
+    HierarchicalTracker tracker(o);
+    tracker.reset(pose, start);
+    CHECK(tracker.model().cylinder(BodyPart::Torso).distal_extension == extension);
+    TrackResult r;
+    for (int f = 0; f < 3; ++f) r = tracker.track(whole, test::gridOf(whole));
+    REQUIRE(r.ok);
+    return (r.pose[Joint::Pelvis] - pose[Joint::Pelvis]).norm();
+  };
+  const double with = pelvisDrift(0.12), without = pelvisDrift(0.0);
+  CAPTURE(with, without);
+  CHECK(with < 0.01);
+  CHECK(without > with + 0.003);
+}
+
 TEST_CASE("with subject_settle the subject model observes ever fewer frames", "[tracking]") {
   // The same body for 40 frames, every frame eligible: observed on every frame, or, with the
   // interval doubling after every 4 observations, on frames 1-4, 6-12 (every 2nd), 16-28 (4th), 36.

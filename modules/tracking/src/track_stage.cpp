@@ -108,6 +108,11 @@ void TrackStage::declareOptions(Options& o) {
         "input faults) or detection (the head, hands and feet found in the voxels, any pose; "
         "init/detection_init.h)",
         &reinit_start_, std::string("paper"));
+  o.add(
+      "torso_extension",
+      "metres below the pelvis joint that the torso's solid reaches (the buttocks and hips, "
+      "which the thighs' cylinders leave unexplained); 0: the paper's torso, ending at the pelvis",
+      &t.torso_extension, d.torso_extension);
   o.add("subject_model",
         "fit the subject's bone lengths and limb radii over the tracked frames "
         "(fitting/subject_model.h) instead of keeping the initialisation's",
@@ -145,6 +150,7 @@ void TrackStage::checkOptions() const {
   requirePositive("torso_delta", t.torso.delta);
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
   requireNonNegative("knee_plane_weight", t.articulated.knee_plane_weight);
+  requireNonNegative("torso_extension", t.torso_extension);
   if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
   if (t.subject_settle < 0) throw optionError("subject_settle", "must be 0 or more");
   if (t.subject.warmup < 1) throw optionError("subject_warmup", "must be at least 1");

@@ -85,6 +85,7 @@ LabelledCloud::Ptr partPoints(const BodyModel& model, const Skeleton& pose, Body
 void HierarchicalTracker::reset(const Skeleton& pose, const BodyModel& model, bool same_subject) {
   pose_ = previous_ = pose;
   model_ = model;
+  model_.cylinder(BodyPart::Torso).distal_extension = options_.torso_extension;
   if (!same_subject || !subject_.started()) {
     subject_ = SubjectModel(options_.subject);
     subject_counter_ = 0;

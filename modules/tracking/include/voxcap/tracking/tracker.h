@@ -53,6 +53,10 @@ struct TrackerOptions {
   bool surface_for_limbs =
       true;  // track limbs on middle + surface voxels (thin limbs are mostly surface)
   double explained_distance = 0.03;  // a voxel this close to the model counts as explained, metres
+  // How far below the pelvis joint the torso's solid reaches, metres (ours): the buttocks and the
+  // hips' width, which the thighs' cylinders leave unexplained and a hanging forearm beside them
+  // would otherwise be fitted into. 0: the paper's torso, which ends at the pelvis.
+  double torso_extension = 0.0;
   int search_samples = 120;  // directions per limb segment in the direction-set search (0: off)
   double fault_ratio = 0.6;  // a frame with under 0.6x or over 1/0.6x the recent median voxel count
                              // is an input fault,
