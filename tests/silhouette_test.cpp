@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -30,6 +31,18 @@ cv::Mat texturedBackground(int w, int h) {
   return bg;
 }
 
+// A silhouette.extract stage with `options`, initialised on the dataset in `dir`.
+std::unique_ptr<Stage> extractStage(
+    const std::string& dir, const std::vector<std::pair<std::string, std::string>>& options) {
+  auto stage = builtinStages().create("silhouette.extract");
+  for (const auto& [k, v] : options) stage->options().set(k, v);
+  StageContext ctx;
+  ctx.rig = Dataset::open(dir)->rig();
+  ctx.dataset_dir = dir;
+  stage->initialize(ctx);
+  return stage;
+}
+
 // Mean IoU of the stage's silhouettes against the rendered masks of `truth_dir`, over `frames`.
 struct IoUFigures {
   double mean = 0, min = 1;
@@ -38,14 +51,9 @@ struct IoUFigures {
 IoUFigures extractAndCompare(const std::string& images_dir, const std::string& truth_dir,
                              int frames,
                              const std::vector<std::pair<std::string, std::string>>& options) {
-  auto stage = builtinStages().create("silhouette.extract");
-  for (const auto& [k, v] : options) stage->options().set(k, v);
+  auto stage = extractStage(images_dir, options);
   auto dataset = Dataset::open(images_dir);
   auto truth = Dataset::open(truth_dir);
-  StageContext ctx;
-  ctx.rig = dataset->rig();
-  ctx.dataset_dir = images_dir;
-  stage->initialize(ctx);
   IoUFigures fig;
   double sum = 0;
   for (int f = 0; f < frames; ++f) {
@@ -71,13 +79,8 @@ IoUFigures extractAndCompare(const std::string& images_dir, const std::string& t
 // [from, frames); a camera the stage leaves out counts as a missing mask.
 MaskScoreSummary scoreExtraction(const std::string& dir, int from, int frames,
                                  const std::vector<std::pair<std::string, std::string>>& options) {
-  auto stage = builtinStages().create("silhouette.extract");
-  for (const auto& [k, v] : options) stage->options().set(k, v);
+  auto stage = extractStage(dir, options);
   auto dataset = Dataset::open(dir);
-  StageContext ctx;
-  ctx.rig = dataset->rig();
-  ctx.dataset_dir = dir;
-  stage->initialize(ctx);
   std::vector<MaskScoreRow> rows;
   int left_out = 0;
   for (int f = 0; f < frames; ++f) {
@@ -352,13 +355,8 @@ TEST_CASE(
   REQUIRE(cv::imwrite(dataset->imagePath(0, frame), image));
 
   auto camera0 = [&](const std::string& decide, const std::string& consistency = "true") {
-    auto stage = builtinStages().create("silhouette.extract");
-    stage->options().set("consistency", consistency);
-    stage->options().set("consistency_components", decide);
-    StageContext ctx;
-    ctx.rig = dataset->rig();
-    ctx.dataset_dir = o.out;
-    stage->initialize(ctx);
+    auto stage =
+        extractStage(o.out, {{"consistency", consistency}, {"consistency_components", decide}});
     FrameContext f(Dataset::open(o.out)->frame(frame));
     return std::get<SilhouetteSet>(stage->process(f.frames, f)).masks[0];
   };
