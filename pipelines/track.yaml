@@ -30,21 +30,22 @@
   torso_extension: 0.12
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
-# scripts/bench_wide.sh, on MakeHuman bodies (docs/method.md, "joint offsets" and "The torso below
-# the pelvis"). Another skeleton convention needs its own; apply: false turns it off.
+# scripts/bench_wide.sh, on MakeHuman bodies, with the articulated fit's default voxel weight
+# (docs/method.md, "joint offsets" and "The voxels' weight"). Another skeleton convention needs its
+# own; apply: false turns it off.
 - type: pose.joint_offsets
-  head: "0.0444 0.0014 0.0174"
-  neck: "0.1035 -0.0055 0.0201"
-  pelvis: "-0.0570 -0.0003 0.0563"
-  l_shoulder: "-0.0203 0.0087 -0.0089"
-  r_shoulder: "-0.0425 -0.0139 0.0010"
-  l_elbow: "-0.1070 0.0418 -0.0419"
-  r_elbow: "-0.0764 -0.0403 -0.0349"
-  l_wrist: "-0.1278 0.0581 -0.0044"
-  r_wrist: "-0.1091 -0.0603 -0.0092"
-  l_hip: "-0.0581 0.0339 0.0499"
-  r_hip: "-0.0541 -0.0356 0.0655"
-  l_knee: "0.0335 0.0111 0.0336"
-  r_knee: "0.0277 -0.0011 0.0472"
-  l_ankle: "-0.0465 -0.0082 -0.0595"
-  r_ankle: "-0.0606 0.0028 -0.0607"
+  head: "0.0586 0.0020 0.0160"
+  neck: "0.1101 -0.0053 0.0229"
+  pelvis: "-0.0678 -0.0020 0.0554"
+  l_shoulder: "-0.0170 0.0088 -0.0089"
+  r_shoulder: "-0.0388 -0.0145 0.0039"
+  l_elbow: "-0.0952 0.0394 -0.0390"
+  r_elbow: "-0.0676 -0.0373 -0.0349"
+  l_wrist: "-0.1170 0.0534 -0.0048"
+  r_wrist: "-0.1003 -0.0525 -0.0080"
+  l_hip: "-0.0706 0.0324 0.0490"
+  r_hip: "-0.0653 -0.0354 0.0636"
+  l_knee: "0.0408 0.0094 0.0444"
+  r_knee: "0.0347 0.0006 0.0524"
+  l_ankle: "-0.0527 -0.0092 -0.0606"
+  r_ankle: "-0.0658 0.0071 -0.0640"

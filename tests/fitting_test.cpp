@@ -118,7 +118,8 @@ TEST_CASE("a torso that reaches below the pelvis explains the buttocks' voxels: 
           "[tracking]") {
   // The subject's buttocks and hips reach below the pelvis joint: its voxels are the model's with
   // the torso 12 cm longer there. Fitted from the true pose, a torso that ends at the pelvis is
-  // pulled down towards those voxels, the whole body with it; one that reaches them is not.
+  // pulled down towards those voxels, the whole body with it; one that reaches them is not. The
+  // pull is the voxel term's, so it is measured at that term's full weight.
   const Skeleton truth = test::armsAtSides(walkFrame(0), 8);
   BodyModel subject = BodyModel::fromSkeleton(truth);
   subject.cylinder(BodyPart::Torso).distal_extension = 0.12;
@@ -126,6 +127,7 @@ TEST_CASE("a torso that reaches below the pelvis explains the buttocks' voxels: 
   const DistanceField field(voxels, test::gridOf(voxels));
   ArticulatedFitOptions o;
   o.iterations = 8;
+  o.voxel_weight = 1.0;
   // How far the fit moves the pelvis and the wrists from the truth.
   auto drift = [&](const BodyModel& model, Joint j) {
     Skeleton pose = truth;
@@ -265,50 +267,93 @@ TEST_CASE(
   for (int c : {0, 1, 3}) CHECK(per_camera[c] > 100);
 }
 
-TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the voxel terms prefer",
-          "[tracking]") {
-  // A visual hull from few cameras has phantom volume beside the body. Here: the true body's voxels
-  // plus a phantom blob, thicker than a forearm, where the right forearm would be bent 50 degrees
-  // forward. The voxel terms rate the bent forearm better (it explains the blob and lies in
-  // voxels); the silhouettes (the true voxels' projections) are covered only by the straight one.
-  const Skeleton truth = walkFrame(0);
-  const BodyModel model = BodyModel::fromSkeleton(truth);
+namespace {
+
+// A visual hull from few cameras has phantom volume beside the body. Here: the true body's voxels
+// plus a phantom blob, `thickness` forearm radii thick, where the right forearm would be bent 50
+// degrees forward. The silhouettes are the true voxels' projections in a ring of 4 cameras.
+struct PhantomForearm {
+  Skeleton truth, bent;
+  BodyModel model;
+  std::vector<Eigen::Vector3f> voxels;
+  std::vector<Ray> rays;
+};
+
+PhantomForearm phantomForearm(double thickness) {
+  PhantomForearm s;
+  s.truth = walkFrame(0);
+  s.model = BodyModel::fromSkeleton(s.truth);
+  const Skeleton& truth = s.truth;
   const Eigen::Vector3d up = (truth[Joint::Neck] - truth[Joint::Pelvis]).normalized();
   const Eigen::Vector3d upper = truth[Joint::RElbow] - truth[Joint::RShoulder];
   const Eigen::Vector3d axis = upper.cross(up).normalized();  // bends the forearm ahead of the body
-  Skeleton bent = truth;
-  bent.set(Joint::RWrist, truth[Joint::RElbow] + Eigen::AngleAxisd(50 * M_PI / 180, axis) *
-                                                     (truth[Joint::RWrist] - truth[Joint::RElbow]));
-  auto voxels = test::modelVoxels(model, truth);
+  s.bent = truth;
+  s.bent.set(Joint::RWrist,
+             truth[Joint::RElbow] + Eigen::AngleAxisd(50 * M_PI / 180, axis) *
+                                        (truth[Joint::RWrist] - truth[Joint::RElbow]));
+  s.voxels = test::modelVoxels(s.model, truth);
   const Rig rig = test::ringRig(4);
-  const std::vector<cv::Mat> masks = voxelMasks(rig, voxels);
-  const double r = model.cylinder(BodyPart::RLowerArm).radius;
+  const std::vector<cv::Mat> masks = voxelMasks(rig, s.voxels);
+  const double r = s.model.cylinder(BodyPart::RLowerArm).radius;
   std::unordered_set<std::int64_t> seen;
-  for (const auto& v : voxels) seen.insert(test::cellKey(v));
-  for (const auto& p : solidCylinder(bent[Joint::RElbow], bent[Joint::RWrist], 1.6 * r, 0.02))
-    if (seen.insert(test::cellKey(p)).second) voxels.push_back(p);
-  const DistanceField field(voxels, test::gridOf(voxels));
-  const std::vector<Ray> rays = silhouetteRays(rig.cameras, masks);
-  REQUIRE(rays.size() > 500);
+  for (const auto& v : s.voxels) seen.insert(test::cellKey(v));
+  for (const auto& p :
+       solidCylinder(s.bent[Joint::RElbow], s.bent[Joint::RWrist], thickness * r, 0.02))
+    if (seen.insert(test::cellKey(p)).second) s.voxels.push_back(p);
+  s.rays = silhouetteRays(rig.cameras, masks);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the silhouette term takes a forearm out of phantom voxels that the voxel terms prefer",
+          "[tracking]") {
+  // The voxel terms rate the bent forearm better (it explains the blob and lies in voxels); the
+  // silhouettes are covered only by the straight one.
+  const PhantomForearm s = phantomForearm(1.6);
+  const DistanceField field(s.voxels, test::gridOf(s.voxels));
+  REQUIRE(s.rays.size() > 500);
   auto cost = [&](Skeleton pose, const std::vector<Ray>& with) {
     ArticulatedFitOptions o;
     o.iterations = 1;
-    return fitArticulated(voxels, field, model, pose, o, with).cost_before;
+    o.voxel_weight = 1.0;
+    return fitArticulated(s.voxels, field, s.model, pose, o, with).cost_before;
   };
-  CAPTURE(cost(truth, {}), cost(bent, {}), cost(truth, rays), cost(bent, rays));
-  REQUIRE(cost(bent, {}) < cost(truth, {}));  // the premise: voxels alone prefer the phantom
-  CHECK(cost(truth, rays) < cost(bent, rays));
-  auto wristError = [&](const Skeleton& s) {
-    return (s[Joint::RWrist] - truth[Joint::RWrist]).norm();
+  CAPTURE(cost(s.truth, {}), cost(s.bent, {}), cost(s.truth, s.rays), cost(s.bent, s.rays));
+  REQUIRE(cost(s.bent, {}) < cost(s.truth, {}));  // the premise: voxels alone prefer the phantom
+  CHECK(cost(s.truth, s.rays) < cost(s.bent, s.rays));
+  auto wristError = [&](const Skeleton& p) {
+    return (p[Joint::RWrist] - s.truth[Joint::RWrist]).norm();
   };
   ArticulatedFitOptions o;
   o.iterations = 25;
-  Skeleton with_rays = bent, without = bent;
-  fitArticulated(voxels, field, model, with_rays, o, rays);
-  fitArticulated(voxels, field, model, without, o);
-  CAPTURE(wristError(bent), wristError(with_rays), wristError(without));
+  Skeleton with_rays = s.bent, without = s.bent;
+  fitArticulated(s.voxels, field, s.model, with_rays, o, s.rays);
+  fitArticulated(s.voxels, field, s.model, without, o);
+  CAPTURE(wristError(s.bent), wristError(with_rays), wristError(without));
   CHECK(wristError(with_rays) < 0.03);
   CHECK(wristError(without) > 0.10);
+}
+
+TEST_CASE("at the default voxel weight a forearm leaves a phantom blob that holds it at weight 1",
+          "[tracking]") {
+  // A blob 2.5-3 forearm radii thick: every voxel explained is worth so much at weight 1 that the
+  // fit started in it stays there, though the silhouettes rate the straight forearm better.
+  const PhantomForearm s = phantomForearm(GENERATE(2.5, 3.0));
+  const DistanceField field(s.voxels, test::gridOf(s.voxels));
+  auto fittedWristError = [&](double voxel_weight) {
+    ArticulatedFitOptions o;
+    o.iterations = 25;
+    o.voxel_weight = voxel_weight;
+    Skeleton pose = s.bent;
+    fitArticulated(s.voxels, field, s.model, pose, o, s.rays);
+    return (pose[Joint::RWrist] - s.truth[Joint::RWrist]).norm();
+  };
+  const double at_default = fittedWristError(ArticulatedFitOptions().voxel_weight);
+  const double at_one = fittedWristError(1.0);
+  CAPTURE(at_default, at_one);
+  CHECK(at_one > 0.15);
+  CHECK(at_default < 0.03);
 }
 
 TEST_CASE("model points outside the carved volume are not asked to lie near voxels", "[tracking]") {

@@ -614,7 +614,8 @@ TEST_CASE(
   // Legs apart, seen by the he4 rig's four diagonal cameras: the visual hull holds two phantom legs
   // at knee height, in front of and behind the gap between the real ones, which no silhouette can
   // rule out. Started from the truth, the fit's short voxel reach leaves the knees where they are;
-  // tracking's 10 cm reach pulls them in towards the phantoms.
+  // tracking's 10 cm reach pulls them in towards the phantoms (less since the voxel term weighs
+  // 0.3 of the rest: articulated_fit.h).
   const Skeleton truth = builtinMotion("gestures", 120, 60).frames[0];
   const LabelledCloud cloud = test::CarvedBody(rigPreset("he4")).carve(truth);
   auto kneesIn = [&](double reach) {
@@ -627,9 +628,10 @@ TEST_CASE(
   };
   const BodyFitOptions defaults;
   CAPTURE(kneesIn(defaults.voxel_reach), kneesIn(0.10));
-  // Measured: 0.4 cm closer together at the default reach, 2.9 cm at 10 cm.
-  CHECK(std::abs(kneesIn(defaults.voxel_reach)) < 0.01);
-  CHECK(kneesIn(0.10) > 0.02);
+  // Measured: 0.4 cm closer together at the default reach, 1.0 cm at 10 cm (2.9 cm with the voxel
+  // term at weight 1).
+  CHECK(std::abs(kneesIn(defaults.voxel_reach)) < 0.006);
+  CHECK(kneesIn(0.10) > std::abs(kneesIn(defaults.voxel_reach)) + 0.004);
 }
 
 TEST_CASE("given the height, the body fit measures the arms from the hands' tips", "[init]") {

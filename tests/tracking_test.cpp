@@ -491,7 +491,8 @@ TEST_CASE("a body tracked facing the wrong way is turned round once its knee ben
 
 TEST_CASE("torso_extension gives the tracker's torso the voxels below the pelvis", "[tracking]") {
   // A body whose torso reaches 12 cm below the pelvis joint, its arms by its sides, tracked from
-  // its true pose and a model whose torso ends at the pelvis (as the initialisation gives it).
+  // its true pose and a model whose torso ends at the pelvis (as the initialisation gives it). The
+  // pull down is the voxel term's, so it is measured at that term's full weight.
   const Skeleton pose = test::armsAtSides(builtinMotion("walk", 60, 60).frames[0], 8);
   BodyModel subject = BodyModel::fromSkeleton(pose);
   subject.cylinder(BodyPart::Torso).distal_extension = 0.12;
@@ -502,6 +503,7 @@ TEST_CASE("torso_extension gives the tracker's torso the voxels below the pelvis
     TrackerOptions o;
     o.torso_extension = extension;
     o.subject_model = false;
+    o.articulated.voxel_weight = 1.0;
     HierarchicalTracker tracker(o);
     tracker.reset(pose, start);
     CHECK(tracker.model().cylinder(BodyPart::Torso).distal_extension == extension);

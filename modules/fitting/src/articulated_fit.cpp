@@ -297,7 +297,7 @@ class Problem {
         axis_.push_back({idx(part) - 1, upper ? 0.4 + 0.12 * i : 0.2 * i, 0, 0});
     }
     ws_ = std::sqrt(o_.silhouette_weight / std::max<std::size_t>(1, rays_.size()));
-    wv_ = std::sqrt(1.0 / std::max<std::size_t>(1, voxels_.size()));
+    wv_ = std::sqrt(o_.voxel_weight / std::max<std::size_t>(1, voxels_.size()));
     wm_ = std::sqrt(o_.model_weight / std::max<std::size_t>(1, samples_.size()));
     wp_ = std::sqrt(o_.penetration_weight / std::max<std::size_t>(1, axis_.size()));
     setTurns();

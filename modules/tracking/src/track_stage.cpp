@@ -47,6 +47,11 @@ void TrackStage::declareOptions(Options& o) {
       "backwards (the sine past 0.05); it tells the body from the same body facing the other way, "
       "which facing_start tries each frame (docs/method.md); 0: off",
       &t.articulated.hinge_weight, d.articulated.hinge_weight);
+  o.add("voxel_weight",
+        "the articulated fit's weight on explaining every voxel, against the silhouettes' and the "
+        "model-in-voxels terms; the phantom volume of few cameras pulls limbs at 1 "
+        "(docs/method.md, \"The voxels' weight\")",
+        &t.articulated.voxel_weight, d.articulated.voxel_weight);
   o.add("knee_plane_weight",
         "the articulated fit's cost per unit^2 of a shin's share sideways, along the hips' "
         "left-right square to its thigh: knees bend in the hips' forward plane, which tells a "

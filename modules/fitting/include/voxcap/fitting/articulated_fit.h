@@ -2,7 +2,7 @@
 // Whole-body articulated refinement (ours, beyond paper Sec. 4.3): after the hierarchical steps,
 // every limb segment, the head and the whole body are adjusted together so that the cylinder model
 // and the voxels agree both ways:
-//   E(theta) = 1/N_v sum_v min(d_model(v), a)^2 + w / N_m sum_m min(d_voxels(m), b)^2
+//   E(theta) = u/N_v sum_v min(d_model(v), a)^2 + w / N_m sum_m min(d_voxels(m), b)^2
 // d_model(v): distance from voxel v to the nearest cylinder of the model (0 inside one);
 // d_voxels(m): distance from a point m on a cylinder's surface to the nearest voxel (0 on the
 // subject), from a DistanceField. The first term pulls the model over unexplained voxels, the
@@ -41,6 +41,11 @@ namespace voxcap {
 struct ArticulatedFitOptions {
   int iterations = 4;
   int max_voxels = 800;  // voxels in the first term (an even subsample beyond that)
+  // u: the first term's weight. Few cameras carve phantom volume beside the body, which the first
+  // term asks the model to explain as much as the body itself: at 1 a limb folds into a phantom
+  // wedge in front of the chest that the silhouettes do not need (docs/method.md, "The voxels'
+  // weight").
+  double voxel_weight = 0.3;
   double voxel_reach =
       0.10;  // a, metres (shorter: a forearm lost from its voxels costs too little)
   double model_reach = 0.10;  // b, metres
