@@ -166,6 +166,10 @@ TEST_CASE(
                                    {parseOverride("--track.hierarchical.limb_estimator=gauss")}),
                     Catch::Contains("limb_estimator") && Catch::Contains("svd or lm") &&
                         Catch::Contains("gauss"));
+  // A negative weight would make the fit's cost rows NaN.
+  CHECK_THROWS_WITH(Pipeline::load(path, builtinStages(),
+                                   {parseOverride("--track.hierarchical.voxel_weight=-0.3")}),
+                    Catch::Contains("track.hierarchical") && Catch::Contains("voxel_weight"));
 }
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {

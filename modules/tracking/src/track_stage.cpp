@@ -154,6 +154,7 @@ void TrackStage::checkOptions() const {
   requirePositive("head_search", t.head.search_radius);
   requirePositive("torso_delta", t.torso.delta);
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
+  requireNonNegative("voxel_weight", t.articulated.voxel_weight);
   requireNonNegative("knee_plane_weight", t.articulated.knee_plane_weight);
   requireNonNegative("torso_extension", t.torso_extension);
   if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
