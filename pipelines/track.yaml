@@ -28,24 +28,29 @@
   # hanging beside them are no longer fitted into them (docs/method.md, "The torso below the
   # pelvis").
   torso_extension: 0.12
+  # The floor holds the legs up, as in the initial fit: below it there can be no voxels, and a
+  # leg sunk through it to explain a foot or a floor shadow cost nothing. With it the voxels weigh
+  # half the fit's default (docs/method.md, "The floor in tracking").
+  floor: true
+  voxel_weight: 0.15
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
-# scripts/bench_wide.sh, on MakeHuman bodies, with the articulated fit's default voxel weight
-# (docs/method.md, "joint offsets" and "The voxels' weight"). Another skeleton convention needs its
+# scripts/bench_wide.sh, on MakeHuman bodies, with the tracking settings above (docs/method.md,
+# "joint offsets" and "The floor in tracking"). Another skeleton convention needs its
 # own; apply: false turns it off.
 - type: pose.joint_offsets
-  head: "0.0586 0.0020 0.0160"
-  neck: "0.1101 -0.0053 0.0229"
-  pelvis: "-0.0678 -0.0020 0.0554"
-  l_shoulder: "-0.0170 0.0088 -0.0089"
-  r_shoulder: "-0.0388 -0.0145 0.0039"
-  l_elbow: "-0.0952 0.0394 -0.0390"
-  r_elbow: "-0.0676 -0.0373 -0.0349"
-  l_wrist: "-0.1170 0.0534 -0.0048"
-  r_wrist: "-0.1003 -0.0525 -0.0080"
-  l_hip: "-0.0706 0.0324 0.0490"
-  r_hip: "-0.0653 -0.0354 0.0636"
-  l_knee: "0.0408 0.0094 0.0444"
-  r_knee: "0.0347 0.0006 0.0524"
-  l_ankle: "-0.0527 -0.0092 -0.0606"
-  r_ankle: "-0.0658 0.0071 -0.0640"
+  head: "0.0703 0.0020 0.0154"
+  neck: "0.1136 -0.0068 0.0254"
+  pelvis: "-0.0699 -0.0018 0.0545"
+  l_shoulder: "-0.0115 0.0056 -0.0080"
+  r_shoulder: "-0.0385 -0.0151 0.0067"
+  l_elbow: "-0.0987 0.0390 -0.0396"
+  r_elbow: "-0.0666 -0.0349 -0.0346"
+  l_wrist: "-0.1166 0.0504 -0.0044"
+  r_wrist: "-0.0987 -0.0462 -0.0079"
+  l_hip: "-0.0716 0.0323 0.0483"
+  r_hip: "-0.0676 -0.0349 0.0623"
+  l_knee: "0.0486 0.0075 0.0480"
+  r_knee: "0.0394 0.0009 0.0543"
+  l_ankle: "-0.0408 -0.0085 -0.0637"
+  r_ankle: "-0.0551 0.0085 -0.0663"

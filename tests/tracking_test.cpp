@@ -536,3 +536,35 @@ TEST_CASE("with subject_settle the subject model observes ever fewer frames", "[
   CHECK(observed(0) == 40);
   CHECK(observed(4) == 13);
 }
+
+TEST_CASE("with the floor set, a body tracked from a sunk start rises; without, it sinks on",
+          "[tracking]") {
+  // The model's own voxels, but for the head's, standing on the floor (the volume's bottom, at
+  // the lowest voxels), tracked one frame from the same pose sunk 5 cm: its shins' ends below the
+  // floor, where there can be no voxels. Without the floor nothing holds the legs up there; with
+  // it, the shins' points below the floor ask for voxels too.
+  const Skeleton pose = test::armsAtSides(builtinMotion("walk", 60, 60).frames[0], 8);
+  const BodyModel model = BodyModel::fromSkeleton(pose);
+  const LabelledCloud voxels = modelCloud(model, pose, {BodyPart::Head});
+  float floor_z = voxels.front().z;
+  for (const VoxelPoint& v : voxels) floor_z = std::min(floor_z, v.z);
+  const double kSink = 0.05;
+  Skeleton sunk = pose;
+  for (int j = 0; j < kNumJoints; ++j) sunk.position[j].z() -= kSink;
+  auto drop = [&](bool floor) {
+    TrackerOptions o;
+    o.subject_model = false;
+    o.articulated.floor = floor;
+    o.articulated.volume.min = Eigen::Vector3d(-3, -3, floor_z - 0.01);
+    o.articulated.volume.max = Eigen::Vector3d(3, 3, 2.5);
+    HierarchicalTracker tracker(o);
+    tracker.reset(sunk, model);
+    const TrackResult r = tracker.track(voxels, test::gridOf(voxels));
+    REQUIRE(r.ok);
+    return pose[Joint::Pelvis].z() - r.pose[Joint::Pelvis].z();
+  };
+  const double held = drop(true), free = drop(false);
+  CAPTURE(held, free);
+  CHECK(held < kSink - 0.015);
+  CHECK(free > kSink);
+}

@@ -52,6 +52,11 @@ void TrackStage::declareOptions(Options& o) {
         "model-in-voxels terms; the phantom volume of few cameras pulls limbs at 1 "
         "(docs/method.md, \"The voxels' weight\")",
         &t.articulated.voxel_weight, d.articulated.voxel_weight);
+  o.add(
+      "floor",
+      "the articulated fit asks model points below the capture volume's floor to lie near voxels, "
+      "as the initial fit does, so that a leg cannot sink through the floor (docs/method.md)",
+      &t.articulated.floor, d.articulated.floor);
   o.add("knee_plane_weight",
         "the articulated fit's cost per unit^2 of a shin's share sideways, along the hips' "
         "left-right square to its thigh: knees bend in the hips' forward plane, which tells a "

@@ -80,8 +80,8 @@ struct ArticulatedFitOptions {
   Box3d volume;
   // The floor (the volume's bottom) is no edge of what the cameras see but a known empty half
   // space: with this set, model points below it are asked to lie near voxels like any other, so a
-  // leg cannot sink through it (the initial fit, body_fit.h). Tracking leaves it off: there it did
-  // worse (docs/method.md).
+  // leg cannot sink through it to explain a foot or a floor shadow (the initial fit, body_fit.h;
+  // tracking's track.hierarchical.floor, docs/method.md).
   bool floor = false;
   // The Jacobian: analytic (the voxel, model-sample and ray rows from their points' gradients), or
   // by forward differences (every column recomputed; kept to check the analytic one against).
