@@ -48,8 +48,8 @@
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
 # scripts/bench_wide.sh, on MakeHuman bodies, with the tracking settings above (docs/method.md,
-# "joint offsets" and "The floor in tracking"). Another skeleton convention needs its
-# own; apply: false turns it off.
+# "joint offsets" and "The floor in tracking"). Another skeleton convention needs its own; apply:
+# false turns it off.
 - type: pose.joint_offsets
   head: "0.0703 0.0020 0.0154"
   neck: "0.1136 -0.0068 0.0254"
