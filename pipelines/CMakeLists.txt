@@ -9,6 +9,6 @@ target_link_libraries(voxcap_builtin_stages PUBLIC voxcap::pipeline PRIVATE voxc
 
 add_executable(voxcap runner/main.cpp runner/commands.cpp runner/import_commands.cpp runner/calibrate_commands.cpp runner/rig_commands.cpp runner/batch_commands.cpp)
 target_compile_options(voxcap PRIVATE ${VOXCAP_WARNINGS})
-target_link_libraries(voxcap PRIVATE voxcap_builtin_stages voxcap::eval voxcap::silhouette voxcap::smoothing voxcap::joint_map voxcap::report voxcap::synth voxcap::importers voxcap::rig_formats voxcap::calib voxcap::batch CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(voxcap PRIVATE voxcap_builtin_stages voxcap::eval voxcap::silhouette voxcap::smoothing voxcap::joint_map voxcap::fitting voxcap::report voxcap::synth voxcap::importers voxcap::rig_formats voxcap::calib voxcap::batch CLI11::CLI11 spdlog::spdlog)
 set_target_properties(voxcap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS voxcap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

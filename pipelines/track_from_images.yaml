@@ -45,6 +45,12 @@
   # half the fit's default (docs/method.md, "The floor in tracking").
   floor: true
   voxel_weight: 0.15
+  # Arms held near the body fit the hull's phantom volume beside the chest as well as their own
+  # voxels: the cost then takes each arm's distance to the nearest arm pose of real motion (the
+  # bench's tune clips only; scripts/build_arm_prior.sh), capped so that an unseen pose is not
+  # pulled (docs/method.md, "The arms' pose prior").
+  arm_prior: arm_poses.csv
+  arm_prior_weight: 3.0e-4
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
 # scripts/bench_wide.sh, on MakeHuman bodies, with the tracking settings above (docs/method.md,

@@ -33,9 +33,11 @@ print(f"Written by `scripts/bench_wide.sh` on {datetime.date.today()} ({platform
       "on a MakeHuman body drawn per clip (gender, weight, muscle, height) and on the procedural body, through "
       "the he4, ring8 and tri3 rigs, with clean, noisy and hard masks. Errors are the paper's Eq. (7) in mm. "
       "The clips are split once, by clip, into a **tune** half (the eight clips tuned on before, and ten "
-      "more) and a **check** half (the split is in the script); designs are chosen on the tune half only. "
-      "`default` is `pipelines/track.yaml`; `paper init` is `pipelines/init_only.yaml`, the paper's Sec. 3 "
-      "initialisation on every frame, its mean over the frames it initialised.\n")
+      "more) and a **check** half (`scripts/bench_split.sh`); designs are chosen on the tune half only. "
+      "`default` is `pipelines/track.yaml`; its arm pose prior (`pipelines/arm_poses.csv`) is learned from the "
+      "tune clips' motion, so the tune half's default figures are in-sample. `paper init` is "
+      "`pipelines/init_only.yaml`, the paper's Sec. 3 initialisation on every frame, its mean over the frames "
+      "it initialised.\n")
 if conditions:
     print(f"Cases per clip (rig:masks:body): `{conditions}`.\n")
 if track_args:

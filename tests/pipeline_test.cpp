@@ -1,11 +1,13 @@
 #include <catch2/catch.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <fstream>
 #include <string>
 
 #include "builtin_stages.h"
 #include "scene.h"
 #include "voxcap/core/error.h"
+#include "voxcap/fitting/arm_prior.h"
 #include "voxcap/pipeline/pipeline.h"
 
 using namespace voxcap;
@@ -170,6 +172,36 @@ TEST_CASE(
   CHECK_THROWS_WITH(Pipeline::load(path, builtinStages(),
                                    {parseOverride("--track.hierarchical.voxel_weight=-0.3")}),
                     Catch::Contains("track.hierarchical") && Catch::Contains("voxel_weight"));
+}
+
+TEST_CASE("the tracker's arm prior is read relative to the pipeline's folder, a bad one named",
+          "[pipeline]") {
+  const test::TempDir dir("arm_prior_option");
+  std::ofstream(dir.file("arms.csv"))
+      << "upper_left,upper_forward,upper_up,fore_left,fore_forward,fore_up\n0,0,-1,0,0,-1\n";
+  std::ofstream(dir.file("bad.csv")) << "upper_left,upper_forward\n";
+  StageContext context;
+  context.rig = test::ringRig(4, 3.5, 2.0, 160, 120);
+  auto stageWith = [&](const std::string& prior) {
+    auto stage = builtinStages().create("track.hierarchical");
+    stage->options().set("arm_prior", prior);
+    return stage;
+  };
+  context.pipeline_dir = dir.path();
+  CHECK_NOTHROW(stageWith("arms.csv")->initialize(context));
+  CHECK_THROWS_WITH(stageWith("bad.csv")->initialize(context),
+                    Catch::Contains("arm_prior") && Catch::Contains(dir.file("bad.csv")) &&
+                        Catch::Contains("header"));
+  // From another folder the same relative name is not found, and the message says where it looked.
+  context.pipeline_dir = dir.path() + "/elsewhere";
+  CHECK_THROWS_WITH(stageWith("arms.csv")->initialize(context),
+                    Catch::Contains("arm_prior") && Catch::Contains("elsewhere/arms.csv") &&
+                        Catch::Contains("cannot open"));
+  // The shipped pipelines name theirs relative to pipelines/: found from any working folder.
+  const Pipeline shipped =
+      Pipeline::load(test::sourceDir() + "/pipelines/track.yaml", builtinStages());
+  CHECK(shipped.describe().find("arm_prior=arm_poses.csv") != std::string::npos);
+  CHECK_NOTHROW(ArmPosePrior::read(test::sourceDir() + "/pipelines/arm_poses.csv"));
 }
 
 TEST_CASE("the shipped pipelines validate against the built-in stages", "[pipeline]") {

@@ -12,6 +12,7 @@
 #include "voxcap/core/parallel.h"
 #include "voxcap/eval/pose_error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/fitting/arm_prior.h"
 #include "voxcap/joint_map/joint_offsets.h"
 #include "voxcap/smoothing/pose_smoother.h"
 #include "voxcap/pipeline/runner.h"
@@ -170,6 +171,19 @@ int offsetsCommand(const OffsetsArgs& args) {
     std::fputs(step.c_str(), stdout);
   else
     writeTextFile(args.out, step);
+  return 0;
+}
+
+int armPriorCommand(const ArmPriorArgs& args) {
+  if (!(args.spacing >= 0)) throw Error("arm-prior: --spacing must be 0 or more");
+  std::vector<Skeleton> poses;
+  for (const std::string& path : args.joints)
+    for (const PoseRow& row : readJointsCsv(path)) poses.push_back(row.pose);
+  const ArmPosePrior prior = ArmPosePrior::fromPoses(poses, args.spacing);
+  if (prior.size() == 0) throw Error("arm-prior: the files hold no pose with both arms");
+  prior.write(args.out);
+  std::fprintf(stderr, "arm-prior: %zu arm poses from %zu frames of %zu files -> %s\n",
+               prior.size(), poses.size(), args.joints.size(), args.out.c_str());
   return 0;
 }
 

@@ -58,6 +58,13 @@ struct OffsetsArgs {
 };
 int offsetsCommand(const OffsetsArgs& args);
 
+struct ArmPriorArgs {
+  std::vector<std::string> joints;  // joints.csv files of real motion
+  std::string out;
+  double spacing = 0.05;
+};
+int armPriorCommand(const ArmPriorArgs& args);
+
 int synthCommand(const struct SynthArgs& args);
 
 struct ImportArgs {

@@ -98,6 +98,17 @@ int main(int argc, char** argv) {
       ->required();
   offsets->add_option("--out", offsets_args.out, "write the step here (default: print it)");
 
+  ArmPriorArgs arm_prior_args;
+  CLI::App* arm_prior = app.add_subcommand(
+      "arm-prior", "build the tracker's arm pose prior (track.hierarchical.arm_prior) from poses");
+  arm_prior->add_option("--joints", arm_prior_args.joints, "joints.csv files of real motion")
+      ->required();
+  arm_prior->add_option("--out", arm_prior_args.out, "the prior's CSV to write")->required();
+  arm_prior
+      ->add_option("--spacing", arm_prior_args.spacing,
+                   "keep no two arm poses closer than this (two unit directions' distance)")
+      ->capture_default_str();
+
   SynthArgs synth_args;
   CLI::App* synth = app.add_subcommand(
       "synth", "generate a synthetic multi-view dataset with exact ground truth");
@@ -294,6 +305,7 @@ int main(int argc, char** argv) {
     if (*masks) return masksCommand(masks_args);
     if (*smooth) return smoothCommand(smooth_args);
     if (*offsets) return offsetsCommand(offsets_args);
+    if (*arm_prior) return armPriorCommand(arm_prior_args);
     if (*synth) return synthCommand(synth_args);
     if (*import_video) return importVideoCommand(import_args);
     if (*cal_check) return calibrateCheckCommand(cal_args);

@@ -522,10 +522,39 @@ class Problem {
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
 
  private:
-  // The hinge and knee-plane rows only with their weights set: the other rows' sums then stay as
-  // they were.
+  // The hinge, knee-plane and arm prior rows only with their weights set: the other rows' sums
+  // then stay as they were.
   std::size_t tailSize() const {
-    return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0) + (o_.knee_plane_weight > 0 ? 2 : 0);
+    return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0) + (o_.knee_plane_weight > 0 ? 2 : 0) +
+           (priorOn() ? 2 : 0);
+  }
+
+  bool priorOn() const { return o_.arm_prior && o_.arm_prior_weight > 0; }
+
+  // The prior's rows, one per arm: its distance to the nearest held arm pose, capped. Most
+  // forward-difference columns leave an arm's feature as it was, so recent answers are kept.
+  double* priorResiduals(const Skeleton& pose, double* out) const {
+    const double w = std::sqrt(o_.arm_prior_weight);
+    const std::array<ArmFeature, 2> f = armFeatures(pose);
+    for (int i = 0; i < 2; ++i) {
+      double d = o_.arm_prior_reach;
+      if (f[i].allFinite()) {
+        PriorCache& cache = prior_cache_[i];
+        int hit = -1;
+        for (int k = 0; k < PriorCache::kSize; ++k)
+          if (cache.valid[k] && cache.feature[k] == f[i]) hit = k;
+        if (hit < 0) {
+          hit = cache.next;
+          cache.next = (cache.next + 1) % PriorCache::kSize;
+          cache.feature[hit] = f[i];
+          cache.distance[hit] = o_.arm_prior->distance(f[i]);
+          cache.valid[hit] = true;
+        }
+        d = std::min(d, cache.distance[hit]);
+      }
+      *out++ = w * d;
+    }
+    return out;
   }
 
   // The turns each part follows at pose_, for the analytic rows (RowBlocks); held limbs' left out.
@@ -543,7 +572,7 @@ class Problem {
   }
 
   // The rows after the rays, at the increment p (its moved pose and capsules given):
-  // penetration, crossed legs, knees and elbows bent the wrong way, and twist.
+  // penetration, crossed legs, knees and elbows bent the wrong way, the arms' prior, and twist.
   void tailResiduals(const Params& p, const Skeleton& moved_pose,
                      const std::array<PartSolid, kNumParts>& capsules, double* out) const {
     // Penetration: an arm's axis closer to the torso's axis than `penetration` torso radii.
@@ -569,6 +598,7 @@ class Problem {
     *out++ = wc * crossing(Joint::LAnkle, Joint::RAnkle);
     if (o_.hinge_weight > 0) out = hingeResiduals(moved_pose, left, o_, out);
     if (o_.knee_plane_weight > 0) out = kneePlaneResiduals(moved_pose, left, o_, out);
+    if (priorOn()) out = priorResiduals(moved_pose, out);
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs
     // follow any turn of the hips, so left free it drifts.
     *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
@@ -589,6 +619,14 @@ class Problem {
   std::vector<double> dist_, ray_dist_;
   Candidates voxel_candidates_, ray_candidates_;
   const std::vector<Ray>& rays_;  // the caller's, or none with the term off
+  struct PriorCache {
+    static constexpr int kSize = 4;
+    std::array<ArmFeature, kSize> feature;
+    std::array<double, kSize> distance{};
+    std::array<bool, kSize> valid{};
+    int next = 0;
+  };
+  mutable std::array<PriorCache, 2> prior_cache_;
   double wv_ = 1, wm_ = 1, wp_ = 1, ws_ = 1, twist_ = 0;
   Eigen::Vector3d torso_axis_ = Eigen::Vector3d::UnitZ();
   Skeleton pose_;

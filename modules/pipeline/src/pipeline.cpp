@@ -2,11 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <set>
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
 #include "voxcap/io/yaml_text.h"
+
+namespace fs = std::filesystem;
 
 namespace voxcap {
 
@@ -34,8 +37,10 @@ void setDump(PipelineStep& step, const std::string& value) {
 
 Pipeline Pipeline::load(const std::string& path, const StageRegistry& registry,
                         const std::vector<Override>& overrides) {
-  return parse(readTextFile(path, "pipeline file not found or unreadable"), path, registry,
-               overrides);
+  Pipeline p =
+      parse(readTextFile(path, "pipeline file not found or unreadable"), path, registry, overrides);
+  p.dir_ = fs::path(path).parent_path().string();
+  return p;
 }
 
 Pipeline Pipeline::parse(const std::string& text, const std::string& name,
@@ -149,7 +154,9 @@ PayloadType Pipeline::outputType() const {
   return steps_.empty() ? PayloadType::FrameSet : steps_.back().stage->outputType();
 }
 
-void Pipeline::initialize(const StageContext& context) {
+void Pipeline::initialize(const StageContext& given) {
+  StageContext context = given;
+  if (context.pipeline_dir.empty()) context.pipeline_dir = dir_;
   // Every stage's options and sizes first, so a bad value is named before any stage does work.
   for (PipelineStep& step : steps_) {
     try {

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "voxcap/fitting/arm_prior.h"
 #include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/io/cloud_io.h"
 #include "voxcap/pipeline/dump_writer.h"
@@ -62,6 +63,19 @@ void TrackStage::declareOptions(Options& o) {
         "left-right square to its thigh: knees bend in the hips' forward plane, which tells a "
         "round torso's turn about its axis (docs/method.md); 0: off",
         &t.articulated.knee_plane_weight, d.articulated.knee_plane_weight);
+  o.add("arm_prior",
+        "a CSV of arm poses (fitting/arm_prior.h, written by voxcap arm-prior), relative to the "
+        "pipeline file's folder: the articulated fit's cost takes each arm's distance to the "
+        "nearest, so that an arm the voxels leave ambiguous takes a pose people take; empty: off",
+        &arm_prior_, std::string());
+  o.add("arm_prior_weight",
+        "the articulated fit's cost per unit^2 of an arm's distance to the arm prior's nearest "
+        "pose (two unit directions, upper arm and forearm, in the torso's frame)",
+        &t.articulated.arm_prior_weight, d.articulated.arm_prior_weight);
+  o.add("arm_prior_reach",
+        "the arm prior's distance is capped here: a pose farther than this from every held pose "
+        "costs the same, so that a motion the prior has not seen is not pulled towards it",
+        &t.articulated.arm_prior_reach, d.articulated.arm_prior_reach);
   o.add("facing_start",
         "also score each frame's pose with its left and right swapped (the body facing the other "
         "way): the hinge cost's difference, summed over the frames, turns the body round when it "
@@ -161,6 +175,8 @@ void TrackStage::checkOptions() const {
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
   requireNonNegative("voxel_weight", t.articulated.voxel_weight);
   requireNonNegative("knee_plane_weight", t.articulated.knee_plane_weight);
+  requireNonNegative("arm_prior_weight", t.articulated.arm_prior_weight);
+  requirePositive("arm_prior_reach", t.articulated.arm_prior_reach);
   requireNonNegative("torso_extension", t.torso_extension);
   if (t.subject_every < 1) throw optionError("subject_every", "must be at least 1");
   if (t.subject_settle < 0) throw optionError("subject_settle", "must be 0 or more");
@@ -198,6 +214,14 @@ void TrackStage::prepare(const StageContext& context) {
   o.limb.max_distance = static_cast<float>(max_pair_distance_);
   o.limb.estimator = parseLimbEstimator(limb_estimator_);
   o.articulated.volume = captureVolume(context.rig);
+  if (!arm_prior_.empty()) {
+    const fs::path path = fs::path(context.pipeline_dir) / arm_prior_;
+    try {
+      o.articulated.arm_prior = std::make_shared<ArmPosePrior>(ArmPosePrior::read(path.string()));
+    } catch (const Error& e) {
+      throw optionError("arm_prior", e.what());
+    }
+  }
   tracker_ = std::make_unique<HierarchicalTracker>(o);
   attempt_ = std::make_unique<InitAttempt>(context, attempt_options_);
   reinit_kind_ = parseInitStart(reinit_start_);

@@ -18,6 +18,8 @@
 //   + s / N_r sum_r min(d_model(r), c)^2
 // d_model(r): how far the viewing ray r of a silhouette pixel passes outside the model's nearest
 // capsule (0 when it crosses one); silhouette_rays.h says why voxels alone are not enough.
+// An eighth, given a database of arm poses (arm_prior.h), costs each arm's distance to the nearest
+// held pose, capped: where the data rate two arm poses alike, the one people take wins.
 // Model points outside the carved volume, where there can be no voxels, are exempt from the
 // second term (below the floor too, unless `floor` is set).
 // theta: 33 parameters, increments of the root translation, the whole-body rotation about the
@@ -29,10 +31,12 @@
 // nearest part the parameter could change (exact; articulated_fit.cpp).
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/voxel_point.h"
+#include "voxcap/fitting/arm_prior.h"
 #include "voxcap/fitting/distance_field.h"
 #include "voxcap/fitting/silhouette_rays.h"
 
@@ -71,6 +75,13 @@ struct ArticulatedFitOptions {
   // axis does not change the voxel terms, and this is what then turns it back to where its knees
   // bend.
   double knee_plane_weight = 0.0;
+  // The arms' pose prior (arm_prior.h): cost per unit^2 of each arm's distance to the nearest pose
+  // the prior holds, the distance capped at `arm_prior_reach`. Among poses the voxels and
+  // silhouettes rate alike (an arm beside the chest or in the phantom volume before it) the
+  // likelier wins; a pose beyond the reach of every held one is not pulled. Null or 0: off.
+  std::shared_ptr<const ArmPosePrior> arm_prior;
+  double arm_prior_weight = 0.0;
+  double arm_prior_reach = 0.3;
   double silhouette_weight =
       3.0;  // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
   double silhouette_reach =

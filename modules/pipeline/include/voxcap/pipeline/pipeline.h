@@ -46,13 +46,15 @@ class Pipeline {
   std::vector<PipelineStep>& steps() { return steps_; }
   const std::vector<PipelineStep>& steps() const { return steps_; }
   PayloadType outputType() const;
-  // Checks options and prepares every stage for the rig (throws on the first bad one).
+  // Checks options and prepares every stage for the rig (throws on the first bad one). A context
+  // without a pipeline_dir gets the folder of the file load() read.
   void initialize(const StageContext& context);
   // A text listing of the stages with their option values, for logs and run.json.
   std::string describe() const;
 
  private:
   std::string name_;
+  std::string dir_;  // the file's folder (load), else empty
   std::vector<PipelineStep> steps_;
 };
 

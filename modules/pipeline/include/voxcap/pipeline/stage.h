@@ -19,6 +19,9 @@ struct StageContext {
   Rig rig;
   std::string dataset_dir;
   std::string cache_dir;  // for tables computed once per rig (may be empty: no caching)
+  // The pipeline file's folder: options that name a file (a prior) are read relative to it.
+  // Empty for a pipeline parsed from text: relative to the working folder.
+  std::string pipeline_dir;
 };
 
 // What a stage may read of the frame beyond its input: the frame's files, and the last payload of

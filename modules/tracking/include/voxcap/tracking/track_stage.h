@@ -49,6 +49,7 @@ class TrackStage : public Stage {
   double max_pair_distance_ = 0;
   int reinit_after_faults_ = 0, reinit_retry_frames_ = 0, refine_passes_ = 0;
   std::string reinit_start_;  // paper | detection (parseInitStart)
+  std::string arm_prior_;     // the arm pose prior's CSV, relative to the pipeline's folder
   InitStart reinit_kind_ = InitStart::Paper;
   double reinit_fitness_ = 0;
   StageContext context_;
