@@ -119,6 +119,33 @@ TEST_CASE("voxcap offsets learns a pose.joint_offsets step that a pipeline takes
   CHECK_THAT(mismatch.output, Catch::Contains("2 --truth files against 1 --estimate"));
 }
 
+TEST_CASE("voxcap arm-prior builds a prior the tracker reads; a bad file is named", "[cli]") {
+  test::TempDir dir;
+  REQUIRE(
+      run("synth --motion builtin:gestures --rig tri3 --frames 30 --quiet --out " + dir.file("ds"))
+          .code == 0);
+  const Result r =
+      run("arm-prior --joints " + dir.file("ds/joints.csv") + " --out " + dir.file("arms.csv"));
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.output, Catch::Contains("from 30 frames of 1 files"));
+  // A run that names it by an absolute path reads it; one that names a missing file stops before
+  // any frame, naming the option and the file.
+  const std::string track = test::sourceDir() + "/pipelines/track.yaml --quiet --frames 0:3 ";
+  const Result ok =
+      run("run " + track + "--dataset " + dir.file("ds") + " --out " + dir.file("out") +
+          " --track.hierarchical.arm_prior=" + dir.file("arms.csv"));
+  CHECK(ok.code == 0);
+  const Result missing =
+      run("run " + track + "--dataset " + dir.file("ds") + " --out " + dir.file("out2") +
+          " --track.hierarchical.arm_prior=" + dir.file("none.csv"));
+  CHECK(missing.code != 0);
+  CHECK_THAT(missing.output, Catch::Contains("arm_prior") && Catch::Contains(dir.file("none.csv")));
+  const Result no_file =
+      run("arm-prior --joints " + dir.file("none.csv") + " --out " + dir.file("x.csv"));
+  CHECK(no_file.code == 1);
+  CHECK_THAT(no_file.output, Catch::Contains(dir.file("none.csv")));
+}
+
 TEST_CASE("voxcap eval reports Eq. (7) and writes its files", "[cli]") {
   test::TempDir dir;
   {
