@@ -13,15 +13,17 @@ namespace voxcap {
 namespace {
 
 constexpr const char* kHeader = "upper_left,upper_forward,upper_up,fore_left,fore_forward,fore_up";
-// How far from unit length a direction read from a file may be (written with 6 digits).
+// How far from unit length a direction read from a file may be (written with 4 digits).
 constexpr double kUnitTolerance = 1e-3;
 // Points per leaf of the FLANN k-d tree: exact search over a few thousand 6-D points.
 constexpr int kLeafSize = 10;
 
 }  // namespace
 
+// The features and the k-d tree over them; the tree reads the features' floats in place (an
+// ArmFeature is six packed floats).
 struct ArmPosePrior::Index {
-  std::vector<float> data;
+  std::vector<ArmFeature> samples;
   std::unique_ptr<flann::Index<flann::L2<float>>> tree;
 };
 
@@ -47,18 +49,20 @@ std::array<ArmFeature, 2> armFeatures(const Skeleton& pose) {
   return out;
 }
 
-ArmPosePrior::ArmPosePrior(std::vector<ArmFeature> samples) : samples_(std::move(samples)) {
-  if (samples_.empty()) return;
+ArmPosePrior::ArmPosePrior(std::vector<ArmFeature> samples) {
+  static_assert(sizeof(ArmFeature) == 6 * sizeof(float),
+                "the tree reads features as packed floats");
+  if (samples.empty()) return;
   auto index = std::make_shared<Index>();
-  index->data.reserve(samples_.size() * 6);
-  for (const ArmFeature& f : samples_)
-    for (int k = 0; k < 6; ++k) index->data.push_back(f[k]);
-  flann::Matrix<float> m(index->data.data(), samples_.size(), 6);
+  index->samples = std::move(samples);
+  flann::Matrix<float> m(index->samples.front().data(), index->samples.size(), 6);
   index->tree = std::make_unique<flann::Index<flann::L2<float>>>(
       m, flann::KDTreeSingleIndexParams(kLeafSize));
   index->tree->buildIndex();
   index_ = std::move(index);
 }
+
+std::size_t ArmPosePrior::size() const { return index_ ? index_->samples.size() : 0; }
 
 ArmPosePrior ArmPosePrior::fromPoses(const std::vector<Skeleton>& poses, double spacing) {
   std::vector<ArmFeature> kept;
@@ -117,21 +121,24 @@ void ArmPosePrior::write(const std::string& path) const {
   if (!out) throw fileError(path, "cannot write the arm pose prior");
   out << kHeader << '\n';
   out.precision(4);
-  for (const ArmFeature& f : samples_)
-    out << f[0] << ',' << f[1] << ',' << f[2] << ',' << f[3] << ',' << f[4] << ',' << f[5] << '\n';
+  if (index_)
+    for (const ArmFeature& f : index_->samples)
+      out << f[0] << ',' << f[1] << ',' << f[2] << ',' << f[3] << ',' << f[4] << ',' << f[5]
+          << '\n';
   if (!out) throw fileError(path, "writing failed");
 }
 
 double ArmPosePrior::distance(const ArmFeature& f) const {
   if (!index_) return std::numeric_limits<double>::infinity();
   ArmFeature query = f;
-  int nearest = -1;
-  float d2 = 0;
+  std::size_t nearest = 0;
+  float d2 = std::numeric_limits<float>::infinity();
   flann::Matrix<float> q(query.data(), 1, 6);
-  flann::Matrix<int> indices(&nearest, 1, 1);
+  flann::Matrix<std::size_t> indices(&nearest, 1, 1);
   flann::Matrix<float> dists(&d2, 1, 1);
-  index_->tree->knnSearch(q, indices, dists, 1, flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED));
-  return nearest < 0 ? std::numeric_limits<double>::infinity() : std::sqrt(double(d2));
+  const int found = index_->tree->knnSearch(q, indices, dists, 1,
+                                            flann::SearchParams(flann::FLANN_CHECKS_UNLIMITED));
+  return found < 1 ? std::numeric_limits<double>::infinity() : std::sqrt(double(d2));
 }
 
 }  // namespace voxcap

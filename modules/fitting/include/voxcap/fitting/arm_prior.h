@@ -35,15 +35,14 @@ class ArmPosePrior {
   static ArmPosePrior read(const std::string& path);
   void write(const std::string& path) const;
 
-  std::size_t size() const { return samples_.size(); }
+  std::size_t size() const;
   // The distance from `f` to the nearest feature held (infinite for an empty prior).
   double distance(const ArmFeature& f) const;
 
  private:
   explicit ArmPosePrior(std::vector<ArmFeature> samples);
   struct Index;
-  std::vector<ArmFeature> samples_;
-  std::shared_ptr<const Index> index_;
+  std::shared_ptr<const Index> index_;  // null for an empty prior
 };
 
 }  // namespace voxcap
