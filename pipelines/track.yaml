@@ -39,6 +39,10 @@
   # pulled (docs/method.md, "The arms' pose prior").
   arm_prior: arm_poses.csv
   arm_prior_weight: 3.0e-4
+  # One more start with both arms hanging along the torso: arms held against the body leave no
+  # hands to detect, and the seeds then reach for other bumps of the trunk or nothing
+  # (docs/method.md, "Hanging arms").
+  hanging_start: true
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
 # scripts/bench_wide.sh, on MakeHuman bodies, with the tracking settings above (docs/method.md,

@@ -117,3 +117,36 @@ TEST_CASE("the detection start finds a body turned between two of eight headings
   CHECK(sixteen_near >= 2);
   CHECK(eight_near == 0);
 }
+
+TEST_CASE("the detection start keeps hanging arms when the trunk's bumps are taken for hands",
+          "[init][detection]") {
+  // Arms hanging against the procedural body's sides join the trunk in the hull, and shoulders
+  // raised above the neck (as a CMU skeleton's sit) stick out of it: the detection takes them for
+  // the hands. Reaching for them would fold the arms up; the start scores the template's hanging
+  // arms too. Each elbow and wrist is scored against the generator's joints.
+  const Rig rig = rigPreset("he4");
+  const test::CarvedBody carver(rig);
+  const Skeleton standing = builtinMotion("combo", 120, 60).frames[0];
+  DetectionInitOptions options;
+  options.volume = captureVolume(rig);
+  for (double raised : {0.08, 0.09}) {
+    Skeleton shrugged = standing;
+    for (Joint j : {Joint::LShoulder, Joint::RShoulder})
+      shrugged.set(j, shrugged[j] + raised * Eigen::Vector3d::UnitZ());
+    const Skeleton pose = test::armsAtSides(shrugged, 6);
+    const std::vector<cv::Mat> masks = carver.silhouettes(pose);
+    const DetectionInit start = initFromDetection(carver.carve(pose), carver.grid(), options,
+                                                  silhouetteRays(rig.cameras, masks));
+    CAPTURE(raised, start.reason);
+    REQUIRE(start.ok);
+    // The case this is about: a "hand" found level with the shoulders.
+    const Extremity* hand = start.detection.first(ExtremityKind::Hand);
+    REQUIRE(hand);
+    CHECK(hand->joint.z() > pose[Joint::LElbow].z());
+    for (Joint j : {Joint::LWrist, Joint::RWrist, Joint::LElbow, Joint::RElbow}) {
+      CAPTURE(jointName(j));
+      CHECK((start.pose[j] - pose[j]).norm() < 0.08);
+    }
+    CHECK(poseErrorMm(pose, start.pose) < 60.0);
+  }
+}

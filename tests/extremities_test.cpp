@@ -1,11 +1,14 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <tuple>
 
 #include "carved_body.h"
 #include "poses.h"
 #include "scene.h"
+#include "voxcap/detection/detection_csv.h"
 #include "voxcap/detection/extremities.h"
 #include "voxcap/init/initializer.h"
 #include "voxcap/motion/procedural_motion.h"
@@ -95,4 +98,34 @@ TEST_CASE("too small a volume is no body", "[detection]") {
   const BodyDetection d = detectExtremities(blob, test::gridOf(blob));
   CHECK_FALSE(d.ok);
   CHECK_THAT(d.reason, Catch::Contains("125 voxels"));
+}
+
+TEST_CASE("a detection written as CSV holds each extremity and the core, and a bad path is named",
+          "[detection]") {
+  BodyDetection d;
+  d.ok = true;
+  d.core = Eigen::Vector3d(0.1, 0.2, 0.9);
+  d.up = Eigen::Vector3d(0, 0, 1);
+  Extremity head;
+  head.kind = ExtremityKind::Head;
+  head.joint = Eigen::Vector3d(0.1, 0.2, 1.6);
+  head.tip = Eigen::Vector3d(0.1, 0.2, 1.7);
+  head.geodesic = 0.8;
+  Extremity foot = head;
+  foot.kind = ExtremityKind::Foot;
+  foot.joint = Eigen::Vector3d(0.3, 0.2, 0.05);
+  d.extremities = {head, foot};
+  test::TempDir dir;
+  const std::string path = dir.file("d.csv");
+  writeDetectionCsv(d, path);
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == "kind,x,y,z,tip_x,tip_y,tip_z,geodesic");
+  CHECK(lines[1] == "head,0.1,0.2,1.6,0.1,0.2,1.7,0.8");
+  CHECK(lines[2].rfind("foot,0.3,0.2,0.05,", 0) == 0);
+  CHECK(lines[3] == "core,0.1,0.2,0.9,0,0,1,0");
+  CHECK_THROWS_WITH(writeDetectionCsv(d, dir.file("no/such/folder/d.csv")),
+                    Catch::Contains("no/such/folder/d.csv"));
 }

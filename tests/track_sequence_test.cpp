@@ -18,6 +18,7 @@
 #include "scene.h"
 #include "voxcap/core/parallel.h"
 #include "voxcap/eval/pose_error.h"
+#include "voxcap/fitting/silhouette_rays.h"
 #include "voxcap/io/dataset.h"
 #include "voxcap/pipeline/runner.h"
 #include "voxcap/synth/generator.h"
@@ -446,4 +447,37 @@ TEST_CASE("a body tracked turned about its own axis turns back sooner where its 
   CAPTURE(kept, turned_back);
   CHECK(kept > 8);
   CHECK(turned_back < 5);
+}
+
+TEST_CASE("arms tracked folded up come back down with the hanging start", "[track_sequence]") {
+  // The procedural body standing with its arms hanging against its sides, carved through four
+  // cameras: the hull joins them to the trunk, so the detection finds no hands to seed them. The
+  // tracker starts with both forearms folded up beside the upper arms. The other starts keep them
+  // there; the hanging start gives the fit the arms' own place.
+  const Skeleton truth = test::armsAtSides(builtinMotion("combo", 120, 60).frames[0], 4);
+  const Eigen::Vector3d up = (truth[Joint::Neck] - truth[Joint::Pelvis]).normalized();
+  Skeleton folded = truth;
+  for (const auto& [elbow, wrist] : {std::make_pair(Joint::LElbow, Joint::LWrist),
+                                     std::make_pair(Joint::RElbow, Joint::RWrist)}) {
+    const Eigen::Vector3d forward = torsoForward(truth);
+    folded.set(wrist, folded[elbow] + truth.boneLength(wrist) * (up + 0.4 * forward).normalized());
+  }
+  const Rig rig = rigPreset("he4");
+  const test::CarvedBody capture(rig);
+  const LabelledCloud cloud = capture.carve(truth);
+  const std::vector<Ray> rays = silhouetteRays(rig.cameras, capture.silhouettes(truth));
+  auto wristsOff = [&](bool hanging_start) {
+    TrackerOptions o;
+    o.hanging_start = hanging_start;
+    HierarchicalTracker tracker(o);
+    tracker.reset(folded, BodyModel::fromSkeleton(truth));
+    for (int f = 0; f < 3; ++f) REQUIRE(tracker.track(cloud, test::gridOf(cloud), rays).ok);
+    const Skeleton& s = tracker.pose();
+    return std::max((s[Joint::LWrist] - truth[Joint::LWrist]).norm(),
+                    (s[Joint::RWrist] - truth[Joint::RWrist]).norm());
+  };
+  const double without = wristsOff(false), with = wristsOff(true);
+  CAPTURE(without, with);
+  CHECK(without > 0.2);
+  CHECK(with < 0.08);
 }

@@ -11,6 +11,7 @@
 #include "voxcap/core/voxel_index.h"
 #include "voxcap/fitting/distance_field.h"
 #include "voxcap/motion/procedural_motion.h"
+#include "voxcap/tracking/detection_seeds.h"
 #include "voxcap/tracking/global_fit.h"
 #include "voxcap/tracking/head_tracker.h"
 #include "voxcap/tracking/joint_limits.h"
@@ -567,4 +568,26 @@ TEST_CASE("with the floor set, a body tracked from a sunk start rises; without, 
   CAPTURE(held, free);
   CHECK(held < kSink - 0.015);
   CHECK(free > kSink);
+}
+
+TEST_CASE("the hanging start hangs the free arms along the torso, each bone's length kept",
+          "[tracking]") {
+  // A pose with both arms raised, the left one held (bit 0 of the held chains).
+  Skeleton pose = builtinMotion("combo", 120, 60).frames[0];
+  const Eigen::Vector3d down = (pose[Joint::Pelvis] - pose[Joint::Neck]).normalized();
+  for (const auto& [sh, el, wr] :
+       {std::make_tuple(Joint::LShoulder, Joint::LElbow, Joint::LWrist),
+        std::make_tuple(Joint::RShoulder, Joint::RElbow, Joint::RWrist)}) {
+    pose.set(el, pose[sh] - 0.3 * down);
+    pose.set(wr, pose[el] - 0.25 * down);
+  }
+  const Skeleton hung = hangingArms(pose, 0b01);
+  CHECK((hung[Joint::LWrist] - pose[Joint::LWrist]).norm() < 1e-12);
+  CHECK((hung[Joint::LElbow] - pose[Joint::LElbow]).norm() < 1e-12);
+  CHECK(angleBetween(hung[Joint::RElbow] - hung[Joint::RShoulder], down) < 1e-6);
+  CHECK(angleBetween(hung[Joint::RWrist] - hung[Joint::RElbow], down) < 1e-6);
+  CHECK(hung.boneLength(Joint::RElbow) == Approx(0.3));
+  CHECK(hung.boneLength(Joint::RWrist) == Approx(0.25));
+  for (Joint j : {Joint::Head, Joint::Neck, Joint::Pelvis, Joint::LKnee, Joint::RShoulder})
+    CHECK((hung[j] - pose[j]).norm() < 1e-12);
 }

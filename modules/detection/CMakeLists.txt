@@ -1,3 +1,3 @@
 voxcap_add_module(detection
-  SOURCES src/voxel_graph.cpp src/extremities.cpp
+  SOURCES src/voxel_graph.cpp src/extremities.cpp src/detection_csv.cpp
   DEPS voxcap::core voxcap::carving)

@@ -43,7 +43,8 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
   DetectionInit out;
   ExtremityOptions detect;
   detect.volume = options.volume;
-  const BodyDetection d = detectExtremities(cloud, grid, detect);
+  out.detection = detectExtremities(cloud, grid, detect);
+  const BodyDetection& d = out.detection;
   if (!d.ok) {
     out.reason = "no whole body detected: " + d.reason;
     return out;
@@ -87,10 +88,13 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
 
   // Every heading, hand and foot assignment: the template leaning along the torso's axis, its
   // pelvis at the core, each limb reaching for its detected joint (elbows bending back and down,
-  // knees forwards). Each is screened by its cost after one step.
+  // knees forwards). Each is screened by its cost after one step. A third hand assignment keeps
+  // the template's hanging arms: arms held against the body leave no hand to find, and what is
+  // found then is another bump of the trunk (a shoulder, an elbow).
+  const int hand_assignments = hands.empty() ? 1 : 3;
   std::vector<Hypothesis> screened;
   for (int h = 0; h < options.headings; ++h)
-    for (int hand = 0; hand < (hands.empty() ? 1 : 2); ++hand)
+    for (int hand = 0; hand < hand_assignments; ++hand)
       for (int foot = 0; foot < 2; ++foot) {
         KinematicPose kp;
         kp.heading = 2 * M_PI * h / options.headings;
@@ -102,7 +106,7 @@ DetectionInit initFromDetection(const LabelledCloud& cloud, const VoxelGrid& gri
         Skeleton pose = forwardKinematics(dims, kp);
         const Eigen::Vector3d elbow_bend = -forward - up, knee_bend = forward;
         // A hand the detection did not find keeps the template's arm.
-        for (std::size_t k = 0; k < hands.size(); ++k)
+        for (std::size_t k = 0; k < hands.size() && hand < 2; ++k)
           reachFor(pose, kLimbChains[(k + hand) % 2], hands[k], elbow_bend);
         reachFor(pose, kLimbChains[2], feet[foot], knee_bend);
         reachFor(pose, kLimbChains[3], feet[1 - foot], knee_bend);

@@ -111,6 +111,7 @@ InitOutcome InitAttempt::fromDetection(const CloudPayload& cloud, const Silhouet
   o.volume = volume_;
   o.headings = options_.headings;
   const DetectionInit d = initFromDetection(*cloud.cloud, cloud.grid, o, *rays);
+  out.detection = d.detection;
   if (!d.ok) {
     out.refusal = {InitCheck::Detection, d.reason};
     return out;

@@ -2,10 +2,16 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+
 #include "voxcap/core/state_codec.h"
+#include "voxcap/detection/detection_csv.h"
+#include "voxcap/io/dataset.h"
 #include "voxcap/io/joints_csv.h"
 
 namespace voxcap {
+
+namespace fs = std::filesystem;
 
 void InitStage::declareOptions(Options& options) {
   InitAttemptOptions& a = attempt_options_;
@@ -86,7 +92,12 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
   }
   const InitOutcome r = attempt_->attempt(start_kind_, cloud, sil, nullptr, nullptr,
                                           fit_from_.empty() ? nullptr : &start);
-  if (!dumpDir().empty() && !r.from_detection) Initializer::dump(r.paper, cloud.frame, dumpDir());
+  if (!dumpDir().empty()) {
+    if (r.from_detection)
+      dumpDetection(r.detection, cloud.frame);
+    else
+      Initializer::dump(r.paper, cloud.frame, dumpDir());
+  }
   if (!r.ok()) return refused(cloud, sil, r.refusal);
   if (!done_) {
     if (r.from_detection)
@@ -97,6 +108,12 @@ Payload InitStage::run(const Payload& input, FrameContext& frame) {
                    attempt_->context().rig.cameras[r.paper.view].name);
   }
   return initialised(cloud.frame, r.pose, r.model);
+}
+
+void InitStage::dumpDetection(const BodyDetection& detection, int frame) const {
+  fs::create_directories(dumpDir());
+  writeDetectionCsv(detection,
+                    (fs::path(dumpDir()) / frameFileName(frame, "_extremities.csv")).string());
 }
 
 PosePayload InitStage::refused(const CloudPayload& cloud, const SilhouetteSet& sil,

@@ -71,4 +71,17 @@ std::vector<Skeleton> detectionSeeds(const BodyDetection& detection, const Skele
   return seeds;
 }
 
+Skeleton hangingArms(const Skeleton& pose, unsigned held) {
+  Skeleton s = pose;
+  const Eigen::Vector3d down = (pose[Joint::Pelvis] - pose[Joint::Neck]).normalized();
+  for (int k = 0; k < 2; ++k) {
+    if (held >> k & 1u) continue;
+    const LimbChain& ch = kLimbChains[k];
+    const double upper = pose.boneLength(ch.b), fore = pose.boneLength(ch.c);
+    s.set(ch.b, s[ch.a] + upper * down);
+    s.set(ch.c, s[ch.b] + fore * down);
+  }
+  return s;
+}
+
 }  // namespace voxcap

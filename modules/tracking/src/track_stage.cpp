@@ -42,6 +42,10 @@ void TrackStage::declareOptions(Options& o) {
         "also start the articulated fit from the limbs reaching for the hands and feet detected in "
         "the frame (tracking/detection_seeds.h); the lowest cost wins",
         &t.detection_seeds, d.detection_seeds);
+  o.add("hanging_start",
+        "also start the articulated fit with both arms hanging along the torso: arms held against "
+        "the body leave no hands to detect (docs/method.md); the lowest cost wins",
+        &t.hanging_start, d.hanging_start);
   o.add(
       "hinge_weight",
       "the articulated fit's cost per unit^2 of a knee bent forwards or a hanging elbow bent "

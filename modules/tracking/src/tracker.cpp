@@ -359,6 +359,7 @@ TrackResult HierarchicalTracker::track(const LabelledCloud& cloud, const VoxelGr
     detect.wait();
     for (const Skeleton& s : detectionSeeds(detection, pose, fit_options.held_chains))
       starts.push_back(s);
+    if (options_.hanging_start) starts.push_back(hangingArms(pose, fit_options.held_chains));
     std::vector<double> costs(starts.size());
     parallelFor(static_cast<int>(starts.size()), [&](int k) {
       const ArticulatedFit f = fitArticulated(body, field, model_, starts[k], fit_options, rays);

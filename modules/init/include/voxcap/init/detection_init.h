@@ -12,6 +12,7 @@
 #include "voxcap/core/body_model.h"
 #include "voxcap/core/camera.h"
 #include "voxcap/core/voxel_grid.h"
+#include "voxcap/detection/extremities.h"
 
 namespace voxcap {
 
@@ -20,9 +21,10 @@ struct DetectionInit {
   std::string reason;  // why not, when !ok
   Skeleton pose;
   BodyModel model;
-  double height = 0.0;  // the subject's, as given or as measured along the body
-  double cost = 0.0;    // the kept hypothesis' fit cost (articulated_fit.h)
-  int hypotheses = 0;   // fitted in all
+  double height = 0.0;      // the subject's, as given or as measured along the body
+  double cost = 0.0;        // the kept hypothesis' fit cost (articulated_fit.h)
+  int hypotheses = 0;       // fitted in all
+  BodyDetection detection;  // what the hypotheses were built from
 };
 
 struct DetectionInitOptions {

@@ -53,7 +53,8 @@ struct InitOutcome {
   BodyModel model;
   bool from_template = false;
   bool from_detection = false;
-  std::string note;  // the template's facing, when from_template
+  std::string note;         // the template's facing, when from_template
+  BodyDetection detection;  // the extremities the pose was built from, when from_detection
   InitResult
       paper;  // the paper's steps as run (for dumps and the chosen view); empty for a template
 };

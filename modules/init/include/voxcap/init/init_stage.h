@@ -41,6 +41,8 @@ class InitStage : public Stage {
   // after template_after such frames the standing template is tried; after max_tries, an error.
   PosePayload refused(const CloudPayload& cloud, const SilhouetteSet& silhouettes,
                       const Refusal& refusal);
+  // With dump: true, the frame's detected extremities as <frame>_extremities.csv.
+  void dumpDetection(const BodyDetection& detection, int frame) const;
 
   InitAttemptOptions attempt_options_;
   std::string fit_from_;

@@ -20,4 +20,9 @@ namespace voxcap {
 std::vector<Skeleton> detectionSeeds(const BodyDetection& detection, const Skeleton& pose,
                                      unsigned held = 0);
 
+// `pose` (complete) with both arms, but those in `held`, hanging straight along the torso's axis
+// from their shoulders: an arm held against the body leaves no hand for the detection to find,
+// and hanging is the pose such an arm most often takes.
+Skeleton hangingArms(const Skeleton& pose, unsigned held = 0);
+
 }  // namespace voxcap

@@ -44,6 +44,8 @@ struct TrackerOptions {
   // More starts for that refinement: the limbs reaching for the frame's detected extremities
   // (detection_seeds.h).
   bool detection_seeds = true;
+  // One more start: the arms hanging along the torso (detection_seeds.h, hangingArms).
+  bool hanging_start = false;
   // Each frame's winning pose is also scored with its left and right swapped (the same body facing
   // the other way): the hinge cost's difference (articulated_fit.h), summed over the frames
   // tracked, turns the body round when it falls below 0.
