@@ -55,6 +55,10 @@
   # hands to detect, and the seeds then reach for other bumps of the trunk or nothing
   # (docs/method.md, "Hanging arms").
   hanging_start: true
+  # A raised arm lifts its shoulder (the clavicle and scapula turn with it); the model's shoulders
+  # slide along the torso against a spring towards their rest (docs/method.md, "The shoulder's
+  # rise").
+  shoulder_slide_weight: 0.01
 # The model's joints moved to the joint centres of the CMU skeletons (as the bench's MakeHuman
 # bodies carry them): offsets learned by `voxcap offsets` on the 18 tune clips of
 # scripts/bench_wide.sh, on MakeHuman bodies, with the tracking settings above (docs/method.md,

@@ -488,9 +488,13 @@ TEST_CASE("one step with the analytic Jacobian moves the model as the forward-di
   swing(Joint::RElbow, {Joint::RWrist}, 100, Eigen::Vector3d::UnitZ());  // towards the torso
   swing(Joint::RHip, {Joint::RKnee, Joint::RAnkle}, 20, Eigen::Vector3d::UnitX());
   swing(Joint::Neck, {Joint::Head}, 15, Eigen::Vector3d::UnitX());
+  // Once with the shoulders fixed, once sliding (their columns too).
+  const double slide = GENERATE(0.0, 0.01);
+  CAPTURE(slide);
   ArticulatedFitOptions analytic;
   analytic.iterations = 1;
   analytic.held_chains = 1u << 3;  // the right leg
+  analytic.shoulder_slide_weight = slide;
   ArticulatedFitOptions numeric = analytic;
   numeric.analytic_jacobian = false;
   Skeleton a = start, n = start;
@@ -586,4 +590,47 @@ TEST_CASE("the knee-plane term costs a knee bent across the hips' forward plane,
   CHECK(termOf(pose) < 2 * 0.03 * 0.03);  // a share under 0.03 on each knee
   // sin(30 degrees) of the bent shin's share square to its thigh, on at least one knee.
   CHECK(termOf(hips_turned) > 0.25 * std::pow(std::sin(knee_degrees * M_PI / 180.0) * 0.5, 2));
+}
+
+TEST_CASE("a shoulder raised with its arm is followed by the fit only where the shoulders slide",
+          "[tracking]") {
+  // The truth: the left arm held out sideways, its shoulder raised 5 cm above where the
+  // template's shoulders rest (as a clavicle lifts with the arm). The start: the same pose with
+  // that shoulder and arm at rest. Voxels from the model at the truth, and its silhouettes in a
+  // ring of four cameras.
+  Skeleton truth = walkFrame(20);
+  const Eigen::Vector3d up = (truth[Joint::Neck] - truth[Joint::Pelvis]).normalized();
+  const Eigen::Vector3d out = torsoLeft(truth);
+  truth.set(Joint::LElbow, truth[Joint::LShoulder] + truth.boneLength(Joint::LElbow) * out);
+  truth.set(Joint::LWrist, truth[Joint::LElbow] + truth.boneLength(Joint::LWrist) * out);
+  Skeleton start = truth;
+  constexpr double kRaise = 0.05;
+  for (Joint j : {Joint::LShoulder, Joint::LElbow, Joint::LWrist})
+    truth.set(j, truth[j] + kRaise * up);
+  const BodyModel model = BodyModel::fromSkeleton(truth);
+  const auto voxels = test::modelVoxels(model, truth);
+  const DistanceField field(voxels, test::gridOf(voxels));
+  const Rig rig = test::ringRig(4);
+  const std::vector<Ray> rays = silhouetteRays(rig.cameras, voxelMasks(rig, voxels));
+  auto shoulderOff = [&](double slide) {
+    ArticulatedFitOptions o;
+    o.iterations = 10;
+    o.shoulder_slide_weight = slide;
+    Skeleton pose = start;
+    REQUIRE(fitArticulated(voxels, field, model, pose, o, rays).applied);
+    for (Joint j : {Joint::LElbow, Joint::LWrist, Joint::RElbow, Joint::Neck})
+      CHECK(pose.boneLength(j) == Approx(truth.boneLength(j)).epsilon(1e-6));
+    // The shoulder's height over the neck along the torso, against the truth's.
+    auto height = [](const Skeleton& s) {
+      const Eigen::Vector3d axis = (s[Joint::Neck] - s[Joint::Pelvis]).normalized();
+      return (s[Joint::LShoulder] - s[Joint::Neck]).dot(axis);
+    };
+    return std::abs(height(pose) - height(truth));
+  };
+  const double fixed = shoulderOff(0.0), sliding = shoulderOff(0.01);
+  CAPTURE(fixed, sliding);
+  CHECK(fixed == Approx(kRaise).margin(1e-6));  // rigid on the torso
+  // Up a third of the way or more: the spring (0.01 per m^2, the tracker's default) holds back
+  // the rest, as it holds a shoulder the voxels do not lift.
+  CHECK(sliding < 0.67 * kRaise);
 }

@@ -10,7 +10,10 @@
 namespace voxcap {
 namespace {
 
-constexpr int kParams = 33;
+// Blocks of three: root translation, whole-body turn, head, the eight limb segments' turns, and
+// each shoulder's slide (used along the torso's axis only; shoulder_slide_weight).
+constexpr int kParams = 39;
+constexpr int kSlideColumn = 33;  // the left shoulder's slide; the right one's follows
 using Params = Eigen::Matrix<double, kParams, 1>;
 
 struct Rigid {
@@ -31,7 +34,7 @@ Rigid about(const Eigen::Vector3d& w, const Eigen::Vector3d& pivot) {
 }
 
 // The part whose motion a joint follows: the one it ends (the elbow ends the upper arm); the torso
-// carries the neck, pelvis, shoulders and hips.
+// carries the neck, pelvis, shoulders (each then shifted by its slide) and hips.
 BodyPart carrier(Joint j) {
   switch (j) {
     case Joint::Head:
@@ -57,7 +60,18 @@ BodyPart carrier(Joint j) {
   }
 }
 
-using Motions = std::array<Rigid, kNumParts>;  // index: part id - 1
+// Each part's motion (index: part id - 1), and each shoulder's slide after the whole body's motion.
+struct Motions {
+  std::array<Rigid, kNumParts> part;
+  std::array<Eigen::Vector3d, 2> shoulder_shift{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Rigid& operator[](std::size_t i) { return part[i]; }
+  const Rigid& operator[](std::size_t i) const { return part[i]; }
+};
+
+// An arm's slide: its block's share along the torso's axis (unit).
+Eigen::Vector3d slideOf(const Params& p, int arm, const Eigen::Vector3d& axis) {
+  return p.segment<3>(kSlideColumn + 3 * arm).dot(axis) * axis;
+}
 
 Motions partMotions(const Params& p, const Skeleton& pose) {
   Motions m;
@@ -65,9 +79,15 @@ Motions partMotions(const Params& p, const Skeleton& pose) {
   global.t += p.segment<3>(0);
   m[idx(BodyPart::Torso) - 1] = global;
   m[idx(BodyPart::Head) - 1] = global.after(about(p.segment<3>(6), pose[Joint::Neck]));
+  const Eigen::Vector3d axis = (pose[Joint::Neck] - pose[Joint::Pelvis]).normalized();
   for (int i = 0; i < 4; ++i) {
     const LimbChain& c = kLimbChains[i];
-    const Rigid upper = global.after(about(p.segment<3>(9 + 6 * i), pose[c.a]));
+    Rigid slide;
+    if (i < 2) {
+      slide.t = slideOf(p, i, axis);
+      m.shoulder_shift[i] = global.R * slide.t;
+    }
+    const Rigid upper = global.after(slide.after(about(p.segment<3>(9 + 6 * i), pose[c.a])));
     m[idx(c.upper) - 1] = upper;
     m[idx(c.lower) - 1] = upper.after(about(p.segment<3>(12 + 6 * i), pose[c.b]));
   }
@@ -78,6 +98,8 @@ Skeleton movedPose(const Skeleton& pose, const Motions& m) {
   Skeleton out = pose;
   for (int j = 0; j < kNumJoints; ++j)
     out.position[j] = m[idx(carrier(static_cast<Joint>(j))) - 1](pose.position[j]);
+  out.position[idx(Joint::LShoulder)] += m.shoulder_shift[0];
+  out.position[idx(Joint::RShoulder)] += m.shoulder_shift[1];
   return out;
 }
 
@@ -88,6 +110,10 @@ unsigned movedParts(int k) {
   const int block = k / 3;
   if (block < 2) return kAllParts;
   if (block == 2) return 1u << (idx(BodyPart::Head) - 1);
+  if (k >= kSlideColumn) {
+    const LimbChain& arm = kLimbChains[(k - kSlideColumn) / 3];
+    return 1u << (idx(arm.upper) - 1) | 1u << (idx(arm.lower) - 1);
+  }
   const LimbChain& c = kLimbChains[(block - 3) / 2];
   const unsigned lower = 1u << (idx(c.lower) - 1);
   return (block - 3) % 2 == 0 ? (lower | 1u << (idx(c.upper) - 1)) : lower;
@@ -99,6 +125,11 @@ const std::vector<Ray> kNoRays;
 // point of a part it moves: a turn of kStep about a joint moves a point L metres away by kStep * L,
 // and no part reaches 2.5 m from the joint it turns about.
 constexpr double kStep = 1e-3;
+// A shoulder slides no more than this per iteration, metres.
+constexpr double kMaxSlideStep = 0.02;
+// Where a shoulder rests below the neck along the torso's axis, in spine lengths: the standing
+// template's (BodyDimensions::fromHeight, procedural_motion.h: 0.015 and 0.285 of the height).
+constexpr double kShoulderDropPerSpine = 0.015 / 0.285;
 constexpr double kJacobianReach = kStep * 2.5;
 
 // How far a ray passes outside a part's capsule (0 when it crosses it).
@@ -191,8 +222,8 @@ class Candidates {
 // translation, whole-body turn, and the head's or the limb segments' turns.
 struct RowBlocks {
   int count = 0;
-  std::array<int, 4> column{};
-  std::array<Eigen::Vector3d, 4> value;
+  std::array<int, 5> column{};
+  std::array<Eigen::Vector3d, 5> value;
 };
 
 // A model surface point: its part, where along the part's axis (0..1), and its direction around it
@@ -463,6 +494,10 @@ class Problem {
         row.column[row.count] = turn.column;
         row.value[row.count++] = (x - turn.pivot).cross(gradient);
       }
+      if (slides_[part] >= 0) {  // a translation along the torso's axis only
+        row.column[row.count] = slides_[part];
+        row.value[row.count++] = torso_axis_.dot(gradient) * torso_axis_;
+      }
       for (int a = 0; a < row.count; ++a) {
         g.segment<3>(row.column[a]) += residual * row.value[a];
         for (int b = a; b < row.count; ++b)
@@ -504,6 +539,8 @@ class Problem {
     }
     for (int i = 0; i < 4; ++i)
       if (o_.held_chains >> i & 1u) Jt.middleCols<6>(9 + 6 * i).setZero();
+    for (int i = 0; i < 2; ++i)
+      if (!slides(i)) Jt.middleCols<3>(kSlideColumn + 3 * i).setZero();
     A.noalias() += Jt.transpose() * Jt;
     g.noalias() += Jt.transpose() * t0;
     // Mirror the upper triangle (blocks were added above the diagonal only).
@@ -526,7 +563,21 @@ class Problem {
   // then stay as they were.
   std::size_t tailSize() const {
     return axis_.size() + 3 + (o_.hinge_weight > 0 ? 4 : 0) + (o_.knee_plane_weight > 0 ? 2 : 0) +
-           (priorOn() ? 2 : 0);
+           (priorOn() ? 2 : 0) + (o_.shoulder_slide_weight > 0 ? 2 : 0);
+  }
+
+  // Each shoulder's height along the torso's axis from where the template's shoulders sit below
+  // the neck (BodyDimensions: the drop in spine lengths), as a spring: a raised arm lifts its
+  // shoulder a few centimetres, and without the spring nothing holds the shoulder on the trunk.
+  double* slideResiduals(const Skeleton& pose, double* out) const {
+    const Eigen::Vector3d spine = pose[Joint::Neck] - pose[Joint::Pelvis];
+    const double length = spine.norm();
+    const Eigen::Vector3d axis = spine / std::max(1e-12, length);
+    const double rest = -kShoulderDropPerSpine * length;
+    const double w = std::sqrt(o_.shoulder_slide_weight);
+    for (Joint sh : {Joint::LShoulder, Joint::RShoulder})
+      *out++ = w * ((pose[sh] - pose[Joint::Neck]).dot(axis) - rest);
+    return out;
   }
 
   bool priorOn() const { return o_.arm_prior && o_.arm_prior_weight > 0; }
@@ -558,7 +609,17 @@ class Problem {
   }
 
   // The turns each part follows at pose_, for the analytic rows (RowBlocks); held limbs' left out.
+  // Whether arm i's shoulder may slide this fit.
+  bool slides(int arm) const {
+    return o_.shoulder_slide_weight > 0 && !(o_.held_chains >> arm & 1u);
+  }
+
   void setTurns() {
+    slides_.fill(-1);
+    for (int i = 0; i < 2; ++i)
+      if (slides(i))
+        for (BodyPart part : {kLimbChains[i].upper, kLimbChains[i].lower})
+          slides_[idx(part) - 1] = kSlideColumn + 3 * i;
     for (int q = 0; q < kNumParts; ++q) turns_[q].clear();
     for (int q = 0; q < kNumParts; ++q) turns_[q].push_back({3, pose_[Joint::Pelvis]});
     turns_[idx(BodyPart::Head) - 1].push_back({6, pose_[Joint::Neck]});
@@ -599,6 +660,7 @@ class Problem {
     if (o_.hinge_weight > 0) out = hingeResiduals(moved_pose, left, o_, out);
     if (o_.knee_plane_weight > 0) out = kneePlaneResiduals(moved_pose, left, o_, out);
     if (priorOn()) out = priorResiduals(moved_pose, out);
+    if (o_.shoulder_slide_weight > 0) out = slideResiduals(moved_pose, out);
     // The whole body's turn about the torso axis: a round torso hardly tells it, and the legs
     // follow any turn of the hips, so left free it drifts.
     *out = std::sqrt(o_.twist_weight) * (twist_ + twistOf(p));
@@ -616,6 +678,7 @@ class Problem {
   std::vector<SurfaceSample> samples_, axis_;
   std::array<Eigen::Vector3d, kNumParts> v_, w_;
   std::array<std::vector<Turn>, kNumParts> turns_;
+  std::array<int, kNumParts> slides_{};  // the slide's first column moving each part, or -1
   std::vector<double> dist_, ray_dist_;
   Candidates voxel_candidates_, ray_candidates_;
   const std::vector<Ray>& rays_;  // the caller's, or none with the term off
@@ -673,8 +736,12 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
       cost0 = r0.squaredNorm();
       J.resize(problem.size(), kParams);
       for (int k = 0; k < kParams; ++k) {
-        if (k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u)) {
-          J.col(k).setZero();  // a held limb: no step
+        const bool held = k >= kSlideColumn
+                              ? !(options.shoulder_slide_weight > 0) ||
+                                    (options.held_chains >> ((k - kSlideColumn) / 3) & 1u)
+                              : k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u);
+        if (held) {
+          J.col(k).setZero();  // a held limb, or a shoulder that does not slide: no step
           continue;
         }
         Params p = Params::Zero();
@@ -692,10 +759,20 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
       Eigen::Matrix<double, kParams, kParams> H = A;
       H.diagonal() += lambda * A.diagonal() + Params::Constant(1e-9);
-      Params step = -H.ldlt().solve(g);
+      // Without the shoulders' slides their columns are zero: the solve leaves them out, so that
+      // the other 33 come out as without those columns at all.
+      Params step = Params::Zero();
+      if (options.shoulder_slide_weight > 0)
+        step = -H.ldlt().solve(g);
+      else
+        step.head<kSlideColumn>() =
+            -H.topLeftCorner<kSlideColumn, kSlideColumn>().ldlt().solve(g.head<kSlideColumn>());
       // No segment turns more than ~17 degrees, nor the body moves more than 5 cm, per iteration.
       for (int b = 0; b < kParams / 3; ++b) {
-        const double norm = step.segment<3>(3 * b).norm(), cap = b == 0 ? 0.05 : 0.3;
+        const double norm = step.segment<3>(3 * b).norm(), cap = b == 0 ? 0.05
+                                                                 : 3 * b >= kSlideColumn
+                                                                     ? kMaxSlideStep
+                                                                     : 0.3;
         if (norm > cap) step.segment<3>(3 * b) *= cap / norm;
       }
       if (!step.allFinite()) break;

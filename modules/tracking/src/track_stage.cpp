@@ -80,6 +80,11 @@ void TrackStage::declareOptions(Options& o) {
         "the arm prior's distance is capped here: a pose farther than this from every held pose "
         "costs the same, so that a motion the prior has not seen is not pulled towards it",
         &t.articulated.arm_prior_reach, d.articulated.arm_prior_reach);
+  o.add("shoulder_slide_weight",
+        "the articulated fit lets each shoulder slide along the torso, as a raised arm lifts it, "
+        "against a spring towards its resting height: cost per metre^2 (docs/method.md, \"The "
+        "shoulder's rise\"); 0: the shoulders stay fixed on the torso",
+        &t.articulated.shoulder_slide_weight, d.articulated.shoulder_slide_weight);
   o.add("facing_start",
         "also score each frame's pose with its left and right swapped (the body facing the other "
         "way): the hinge cost's difference, summed over the frames, turns the body round when it "
@@ -178,6 +183,7 @@ void TrackStage::checkOptions() const {
   requirePositive("torso_delta", t.torso.delta);
   if (t.seed_coarsen < 1) throw optionError("seed_coarsen", "must be at least 1");
   requireNonNegative("voxel_weight", t.articulated.voxel_weight);
+  requireNonNegative("shoulder_slide_weight", t.articulated.shoulder_slide_weight);
   requireNonNegative("knee_plane_weight", t.articulated.knee_plane_weight);
   requireNonNegative("arm_prior_weight", t.articulated.arm_prior_weight);
   requirePositive("arm_prior_reach", t.articulated.arm_prior_reach);

@@ -22,13 +22,14 @@
 // held pose, capped: where the data rate two arm poses alike, the one people take wins.
 // Model points outside the carved volume, where there can be no voxels, are exempt from the
 // second term (below the floor too, unless `floor` is set).
-// theta: 33 parameters, increments of the root translation, the whole-body rotation about the
-// pelvis, the head about the neck, and each upper and lower limb segment about its proximal joint
-// (bone lengths never change). Solved by Levenberg-Marquardt. The Jacobian is analytic for the
-// voxel, model-sample and ray rows (each a point on one part, moved by the turns above it) and by
-// forward differences for the few others; a forward-difference Jacobian of every row is kept as an
-// option (analytic_jacobian = false), in which a column recomputes only the voxels and rays whose
-// nearest part the parameter could change (exact; articulated_fit.cpp).
+// theta: 39 parameters, increments of the root translation, the whole-body rotation about the
+// pelvis, the head about the neck, each upper and lower limb segment about its proximal joint
+// (bone lengths never change), and each shoulder's slide along the torso (shoulder_slide_weight).
+// Solved by Levenberg-Marquardt. The Jacobian is analytic for the voxel, model-sample and ray rows
+// (each a point on one part, moved by the turns above it) and by forward differences for the few
+// others; a forward-difference Jacobian of every row is kept as an option (analytic_jacobian =
+// false), in which a column recomputes only the voxels and rays whose nearest part the parameter
+// could change (exact; articulated_fit.cpp).
 
 #include <Eigen/Core>
 #include <memory>
@@ -82,6 +83,10 @@ struct ArticulatedFitOptions {
   std::shared_ptr<const ArmPosePrior> arm_prior;
   double arm_prior_weight = 0.0;
   double arm_prior_reach = 0.3;
+  // Each shoulder may slide along the torso's axis, as a raised arm lifts it (the clavicle and
+  // scapula turning with the arm), against a spring towards its resting height below the neck:
+  // cost per metre^2 of that height's change. 0: the shoulders stay fixed on the torso.
+  double shoulder_slide_weight = 0.0;
   double silhouette_weight =
       3.0;  // s (1 and 5 measured worse, docs/method.md); 0 or no rays: the term is off
   double silhouette_reach =
