@@ -218,8 +218,9 @@ class Candidates {
 // part, through its gradient g with respect to x. Every parameter moves x by a translation or by a
 // turn w about a pivot c (x -> x + w x (x - c) to first order: the part and all its ancestors turn
 // about their own joints), so the row holds g in the translation's three columns and
-// (x - c) x g in each turn's (d/dw of g . (w x (x - c))). At most four blocks of three columns:
-// translation, whole-body turn, and the head's or the limb segments' turns.
+// (x - c) x g in each turn's (d/dw of g . (w x (x - c))). At most five blocks of three columns:
+// translation, whole-body turn, the head's or the limb segments' turns, and an arm's shoulder
+// slide (g's share along the torso's axis, the only way a slide moves).
 struct RowBlocks {
   int count = 0;
   std::array<int, 5> column{};
@@ -608,12 +609,13 @@ class Problem {
     return out;
   }
 
-  // The turns each part follows at pose_, for the analytic rows (RowBlocks); held limbs' left out.
   // Whether arm i's shoulder may slide this fit.
   bool slides(int arm) const {
     return o_.shoulder_slide_weight > 0 && !(o_.held_chains >> arm & 1u);
   }
 
+  // The turns and slides each part follows at pose_, for the analytic rows (RowBlocks); held
+  // limbs' left out.
   void setTurns() {
     slides_.fill(-1);
     for (int i = 0; i < 2; ++i)
