@@ -559,6 +559,11 @@ class Problem {
 
   Skeleton apply(const Params& p) const { return movedPose(pose_, partMotions(p, pose_)); }
 
+  // Whether arm i's shoulder may slide this fit.
+  bool slides(int arm) const {
+    return o_.shoulder_slide_weight > 0 && !(o_.held_chains >> arm & 1u);
+  }
+
  private:
   // The hinge, knee-plane and arm prior rows only with their weights set: the other rows' sums
   // then stay as they were.
@@ -607,11 +612,6 @@ class Problem {
       *out++ = w * d;
     }
     return out;
-  }
-
-  // Whether arm i's shoulder may slide this fit.
-  bool slides(int arm) const {
-    return o_.shoulder_slide_weight > 0 && !(o_.held_chains >> arm & 1u);
   }
 
   // The turns and slides each part follows at pose_, for the analytic rows (RowBlocks); held
@@ -738,10 +738,8 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
       cost0 = r0.squaredNorm();
       J.resize(problem.size(), kParams);
       for (int k = 0; k < kParams; ++k) {
-        const bool held = k >= kSlideColumn
-                              ? !(options.shoulder_slide_weight > 0) ||
-                                    (options.held_chains >> ((k - kSlideColumn) / 3) & 1u)
-                              : k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u);
+        const bool held = k >= kSlideColumn ? !problem.slides((k - kSlideColumn) / 3)
+                                            : k >= 9 && (options.held_chains >> ((k - 9) / 6) & 1u);
         if (held) {
           J.col(k).setZero();  // a held limb, or a shoulder that does not slide: no step
           continue;
