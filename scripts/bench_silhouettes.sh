@@ -104,14 +104,20 @@ def figures(text):
                   r"false positive ([\d.]+)%", text)
     return [float(v) for v in m.groups()] if m else [None] * 4
 o, v, b = figures(ours), figures(one), figures(base)
+# The same masks over the frames with every true joint inside the rig's volume.
+inside = re.search(r"inside the capture volume \((\d+) frames.*IoU mean ([\d.]+), 10th percentile "
+                   r"([\d.]+)", ours)
+inside = inside.groups() if inside else ("-", None, None)
 e, m = figures(est), figures(med)
 f = lambda v, p="%.3f": "-" if v is None else p % v
 ratio = "-" if not (e_img and e_true) else "%.2f" % (float(e_img) / float(e_true))
 body = body.replace("makehuman:", "MH ").replace("procedural", "proc.")
-print(f"| {motion} | {rig} | `{scene}` | {body} | {f(o[0])} | {f(o[1])} | {f(o[2], '%.1f%%')} | "
-      f"{f(o[3], '%.1f%%')} | {f(v[0])} | {f(v[1])} | {f(v[2], '%.1f%%')} | {f(v[3], '%.1f%%')} | "
-      f"{f(b[0])} | {f(b[1])} | {e_img or '-'} | {e_true or '-'} | {ratio} | "
-      f"{fps or '-'} | {fps_jpg or '-'} | {fps_jpg2 or '-'} | {f(e[0])} | {f(e[1])} | {f(m[0])} | {f(m[1])} | {e_np or '-'} |")
+cells = [motion, rig, f"`{scene}`", body, f(o[0]), f(o[1]), f(o[2], "%.1f%%"), f(o[3], "%.1f%%"),
+         inside[0], f(inside[1] and float(inside[1])), f(inside[2] and float(inside[2])),
+         f(v[0]), f(v[1]), f(v[2], "%.1f%%"), f(v[3], "%.1f%%"), f(b[0]), f(b[1]),
+         e_img or "-", e_true or "-", ratio, fps or "-", fps_jpg or "-", fps_jpg2 or "-",
+         f(e[0]), f(e[1]), f(m[0]), f(m[1]), e_np or "-"]
+print("| " + " | ".join(cells) + " |")
 EOF
   tail -1 "$rows"
 done
@@ -129,7 +135,9 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo
   echo "Masks: \`silhouette.extract\` on background.png as the pipelines run it (texture test, and the"
   echo "other cameras deciding the shadows no texture confirms, a shadow on the floor kept a shadow, the"
-  echo "clean-up closing before it opens), scored by \`voxcap masks\`; \`one view\`:"
+  echo "clean-up closing before it opens), scored by \`voxcap masks\`; \`inside\`: the same masks over the"
+  echo "frames whose every true joint lies inside the rig's capture volume (outside it the cameras do not"
+  echo "decide together, and nothing is carved or tracked); \`one view\`:"
   echo "the same with \`consistency: false\`; \`colour only\`: also \`shadow_texture: false\`; all in the"
   echo "same run. Errors: Eq. (7), mm, from"
   echo "\`pipelines/track_from_images.yaml\` (extracted masks) and \`pipelines/track.yaml\` (true"
@@ -141,8 +149,8 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo "from the capture (\`background: auto\`, docs/method.md) and from the median of frames, and the"
   echo "tracking error from the estimated one's."
   echo
-  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | fps, JPEG | fps, JPEG, 2 threads | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | inside: frames | IoU mean | p10 | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | fps, JPEG | fps, JPEG, 2 threads | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   cat "$rows"
 } >"$doc"
 cat "$doc"

@@ -186,6 +186,9 @@ TEST_CASE(
                        dir.file("out/dumps/silhouette.extract") + " --out " + dir.file("s.csv"));
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Catch::Contains("12 masks (0 missing): IoU mean 0.9"));
+  // The walk stays inside the rig's volume: the same masks again, over all 3 frames.
+  CHECK_THAT(r.output, Catch::Contains("inside the capture volume (3 frames") &&
+                           Catch::Contains("12 masks: IoU mean 0.9"));
   std::ifstream csv(dir.file("s.csv"));
   std::string header;
   std::getline(csv, header);

@@ -77,3 +77,31 @@ TEST_CASE("a dataset's true masks scored against dumped masks, by frame and came
   CHECK_THROWS_WITH(scoreDatasetMasks(o.out, dir.file("empty"), &missing),
                     Catch::Contains("_cam<i>.png"));
 }
+
+TEST_CASE("the frames inside the capture volume are those whose every true joint lies in it",
+          "[silhouette]") {
+  test::TempDir dir;
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = 4;
+  o.out = dir.file("ds");
+  generateDataset(o);
+  const auto dataset = Dataset::open(o.out);
+  REQUIRE(dataset->rig().volume);
+  const Box3d volume = *dataset->rig().volume;
+  std::vector<PoseRow> truth = dataset->truth();
+  REQUIRE(truth.size() == 4);
+  CHECK(framesInsideVolume(o.out) == std::set<int>{0, 1, 2, 3});
+  // Frame 1's left wrist beyond the volume's +x side, frame 2's head above its top.
+  truth[1].pose.set(Joint::LWrist, {volume.max.x() + 0.05, 0.0, 1.0});
+  truth[2].pose.set(Joint::Head, {0.0, 0.0, volume.max.z() + 0.01});
+  {
+    JointsCsvWriter out(o.out + "/joints.csv");
+    for (const PoseRow& row : truth) out.write(row.frame, row.pose);
+    out.close();
+  }
+  CHECK(framesInsideVolume(o.out) == std::set<int>{0, 3});
+  // No truth: nothing to tell.
+  std::filesystem::remove(o.out + "/joints.csv");
+  CHECK(framesInsideVolume(o.out).empty());
+}

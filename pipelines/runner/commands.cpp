@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "builtin_stages.h"
 #include "voxcap/core/error.h"
@@ -208,6 +209,20 @@ int masksCommand(const MasksArgs& args) {
       "%d masks (%d missing): IoU mean %.3f, 10th percentile %.3f; person missed %.1f%%, false "
       "positive %.1f%%\n",
       s.masks, s.missing, s.iou_mean, s.iou_p10, 100 * s.missed_mean, 100 * s.false_positive_mean);
+  // The same over the frames with the subject inside the capture volume, where the cameras decide
+  // together (a subject outside it is neither carved nor tracked).
+  const std::set<int> inside = framesInsideVolume(args.truth);
+  std::vector<MaskScoreRow> kept;
+  for (const MaskScoreRow& r : rows)
+    if (inside.count(r.frame)) kept.push_back(r);
+  if (!inside.empty() && !kept.empty()) {
+    const MaskScoreSummary k = summariseMaskScores(kept, 0);
+    std::printf(
+        "inside the capture volume (%zu frames, every true joint within rig.yaml's volume): %d "
+        "masks: IoU mean %.3f, 10th percentile %.3f; person missed %.1f%%, false positive %.1f%%\n",
+        inside.size(), k.masks, k.iou_mean, k.iou_p10, 100 * k.missed_mean,
+        100 * k.false_positive_mean);
+  }
   if (!args.out.empty()) {
     std::string csv = "frame,camera,iou,missed,false_positive\n";
     for (const MaskScoreRow& r : rows)

@@ -84,4 +84,21 @@ std::vector<MaskScoreRow> scoreDatasetMasks(const std::string& dataset_dir,
   return rows;
 }
 
+std::set<int> framesInsideVolume(const std::string& dataset_dir) {
+  const std::shared_ptr<Dataset> dataset = Dataset::open(dataset_dir);
+  std::set<int> out;
+  const std::optional<Box3d>& volume = dataset->rig().volume;
+  if (!dataset->hasTruth() || !volume || !volume->valid()) return out;
+  for (const PoseRow& row : dataset->truth()) {
+    bool inside = !row.pose.empty();
+    for (int j = 0; j < kNumJoints && inside; ++j) {
+      const Eigen::Vector3d& x = row.pose.position[j];
+      inside = !row.pose.valid[j] || ((x.array() >= volume->min.array()).all() &&
+                                      (x.array() <= volume->max.array()).all());
+    }
+    if (inside) out.insert(row.frame);
+  }
+  return out;
+}
+
 }  // namespace voxcap

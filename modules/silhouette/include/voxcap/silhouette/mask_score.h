@@ -4,6 +4,7 @@
 // dataset (`voxcap masks`).
 
 #include <opencv2/core.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,11 @@ MaskScoreSummary summariseMaskScores(const std::vector<MaskScoreRow>& rows, int 
 // rig.yaml). Throws voxcap::Error naming the folder when it holds no mask at all.
 std::vector<MaskScoreRow> scoreDatasetMasks(const std::string& dataset_dir,
                                             const std::string& estimate_dir, int* missing);
+
+// The frames of the dataset at `dataset_dir` in which every true joint (joints.csv) lies inside the
+// rig's capture volume: the subject as far as the cameras decide together (view_consistency.h
+// tries no point outside the volume) and as far as carving goes. Empty when the dataset has no
+// truth or its rig no volume.
+std::set<int> framesInsideVolume(const std::string& dataset_dir);
 
 }  // namespace voxcap
