@@ -15,6 +15,16 @@
 
 using namespace voxcap;
 
+// A synthetic dataset of the built-in walk, `frames` long, in `dir`/ds: its path.
+static std::string walkDataset(const test::TempDir& dir, int frames) {
+  SynthOptions o;
+  o.motion = "builtin:walk";
+  o.frames = frames;
+  o.out = dir.file("ds");
+  generateDataset(o);
+  return o.out;
+}
+
 TEST_CASE("a mask's IoU, missed and false-positive fractions count the pixels", "[silhouette]") {
   cv::Mat truth(20, 40, CV_8UC1, cv::Scalar(0)), estimate = truth.clone();
   truth(cv::Rect(0, 0, 10, 10)).setTo(255);     // 100 pixels
@@ -44,12 +54,8 @@ TEST_CASE("a mask's IoU, missed and false-positive fractions count the pixels", 
 TEST_CASE("a dataset's true masks scored against dumped masks, by frame and camera index",
           "[silhouette]") {
   test::TempDir dir;
-  SynthOptions o;
-  o.motion = "builtin:walk";
-  o.frames = 3;
-  o.out = dir.file("ds");
-  generateDataset(o);
-  auto dataset = Dataset::open(o.out);
+  const std::string ds = walkDataset(dir, 3);
+  auto dataset = Dataset::open(ds);
   const std::string dumps = dir.file("dumps");
   std::filesystem::create_directories(dumps);
   std::string problem;
@@ -64,44 +70,40 @@ TEST_CASE("a dataset's true masks scored against dumped masks, by frame and came
     cv::imwrite(dumps + "/" + frameFileName(f, "") + "_cam1.png", shifted);
   }
   int missing = 0;
-  const std::vector<MaskScoreRow> rows = scoreDatasetMasks(o.out, dumps, &missing);
+  const std::vector<MaskScoreRow> rows = scoreDatasetMasks(ds, dumps, &missing);
   REQUIRE(rows.size() == 6);
   CHECK(missing == 3 * (static_cast<int>(dataset->rig().cameras.size()) - 2));
   for (const MaskScoreRow& r : rows) {
     if (r.camera == dataset->rig().cameras[0].name) CHECK(r.score.iou == 1.0);
     if (r.camera == dataset->rig().cameras[1].name) CHECK(r.score.iou < 0.9);
   }
-  CHECK_THROWS_WITH(scoreDatasetMasks(o.out, dir.file("nowhere"), &missing),
+  CHECK_THROWS_WITH(scoreDatasetMasks(ds, dir.file("nowhere"), &missing),
                     Catch::Contains("nowhere") && Catch::Contains("not a folder"));
   std::filesystem::create_directories(dir.file("empty"));
-  CHECK_THROWS_WITH(scoreDatasetMasks(o.out, dir.file("empty"), &missing),
+  CHECK_THROWS_WITH(scoreDatasetMasks(ds, dir.file("empty"), &missing),
                     Catch::Contains("_cam<i>.png"));
 }
 
 TEST_CASE("the frames inside the capture volume are those whose every true joint lies in it",
           "[silhouette]") {
   test::TempDir dir;
-  SynthOptions o;
-  o.motion = "builtin:walk";
-  o.frames = 4;
-  o.out = dir.file("ds");
-  generateDataset(o);
-  const auto dataset = Dataset::open(o.out);
+  const std::string ds = walkDataset(dir, 4);
+  const auto dataset = Dataset::open(ds);
   REQUIRE(dataset->rig().volume);
   const Box3d volume = *dataset->rig().volume;
   std::vector<PoseRow> truth = dataset->truth();
   REQUIRE(truth.size() == 4);
-  CHECK(framesInsideVolume(o.out) == std::set<int>{0, 1, 2, 3});
+  CHECK(framesInsideVolume(ds) == std::set<int>{0, 1, 2, 3});
   // Frame 1's left wrist beyond the volume's +x side, frame 2's head above its top.
   truth[1].pose.set(Joint::LWrist, {volume.max.x() + 0.05, 0.0, 1.0});
   truth[2].pose.set(Joint::Head, {0.0, 0.0, volume.max.z() + 0.01});
   {
-    JointsCsvWriter out(o.out + "/joints.csv");
+    JointsCsvWriter out(ds + "/joints.csv");
     for (const PoseRow& row : truth) out.write(row.frame, row.pose);
     out.close();
   }
-  CHECK(framesInsideVolume(o.out) == std::set<int>{0, 3});
+  CHECK(framesInsideVolume(ds) == std::set<int>{0, 3});
   // No truth: nothing to tell.
-  std::filesystem::remove(o.out + "/joints.csv");
-  CHECK(framesInsideVolume(o.out).empty());
+  std::filesystem::remove(ds + "/joints.csv");
+  CHECK(framesInsideVolume(ds).empty());
 }
