@@ -132,6 +132,13 @@ constexpr double kMaxSlideStep = 0.02;
 constexpr double kShoulderDropPerSpine = 0.015 / 0.285;
 constexpr double kJacobianReach = kStep * 2.5;
 
+// The most one iteration may move parameter block b: the root 5 cm, a shoulder's slide
+// kMaxSlideStep, a turn 0.3 rad (about 17 degrees).
+double stepCap(int block) {
+  if (block == 0) return 0.05;
+  return 3 * block >= kSlideColumn ? kMaxSlideStep : 0.3;
+}
+
 // How far a ray passes outside a part's capsule (0 when it crosses it).
 double rayGap(const PartSolid& capsule, const Ray& ray) {
   return std::max(
@@ -769,10 +776,7 @@ ArticulatedFit fitArticulated(const std::vector<Eigen::Vector3f>& voxels,
             -H.topLeftCorner<kSlideColumn, kSlideColumn>().ldlt().solve(g.head<kSlideColumn>());
       // No segment turns more than ~17 degrees, nor the body moves more than 5 cm, per iteration.
       for (int b = 0; b < kParams / 3; ++b) {
-        const double norm = step.segment<3>(3 * b).norm(), cap = b == 0 ? 0.05
-                                                                 : 3 * b >= kSlideColumn
-                                                                     ? kMaxSlideStep
-                                                                     : 0.3;
+        const double norm = step.segment<3>(3 * b).norm(), cap = stepCap(b);
         if (norm > cap) step.segment<3>(3 * b) *= cap / norm;
       }
       if (!step.allFinite()) break;
