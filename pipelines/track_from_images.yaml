@@ -80,3 +80,7 @@
   r_knee: "0.0394 0.0009 0.0543"
   l_ankle: "-0.0408 -0.0085 -0.0637"
   r_ankle: "-0.0551 0.0085 -0.0663"
+  # Then offsets that follow the pose (a raised arm lifts the shoulder, a bent trunk moves the
+  # neck), learned on the same tune clips by scripts/learn_joint_regressor.sh (docs/method.md,
+  # "Offsets that follow the pose"); empty: none.
+  regressor: joint_regressor.csv

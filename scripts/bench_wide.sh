@@ -18,7 +18,7 @@
 #                 --init.silhouette.start=paper); the doc is then benchmarks-wide-$BENCH_LABEL.md
 #   BENCH_LABEL   that doc's name (default variant)
 #   BENCH_KEEP    a folder that keeps each case's true and tracked joints.csv (for
-#                 scripts/fit_joint_offsets.py)
+#                 voxcap offsets; scripts/learn_joint_regressor.sh)
 #   BENCH_CONDITIONS  the cases per clip, RIG:MASKS:BODY with BODY mh or proc (default: he4 with
 #                 clean, noisy and hard masks on the MakeHuman body, ring8 and tri3 clean, and he4
 #                 clean on the procedural body)

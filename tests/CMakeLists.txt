@@ -27,7 +27,7 @@ voxcap_add_test(pose_error DEPS voxcap::eval)
 voxcap_add_test(options DEPS voxcap::pipeline)
 voxcap_add_test(pipeline DEPS voxcap_builtin_stages voxcap::fitting yaml-cpp)
 voxcap_add_test(runner DEPS voxcap_builtin_stages)
-voxcap_add_test(cli)
+voxcap_add_test(cli DEPS voxcap::joint_map)
 add_dependencies(test_cli voxcap)
 target_compile_definitions(test_cli PRIVATE VOXCAP_BIN="$<TARGET_FILE:voxcap>")
 voxcap_add_test(carving DEPS voxcap::carving voxcap_builtin_stages opencv_calib3d)
@@ -79,6 +79,7 @@ voxcap_add_test(importers DEPS voxcap::importers voxcap::synth opencv_imgcodecs 
 voxcap_add_test(rig_formats DEPS voxcap::rig_formats opencv_calib3d)
 voxcap_add_test(calib DEPS voxcap::calib voxcap::synth opencv_imgcodecs)
 voxcap_add_test(joint_offsets DEPS voxcap::joint_map voxcap::motion voxcap_builtin_stages)
+voxcap_add_test(joint_regressor DEPS voxcap::joint_map voxcap::motion voxcap_builtin_stages)
 
 # The library as another program uses it: installed, found with find_package(voxcap), the example
 # built and run against the install alone.

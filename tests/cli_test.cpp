@@ -8,6 +8,7 @@
 #include "scene.h"
 #include "voxcap/io/joints_csv.h"
 #include "voxcap/io/rig_io.h"
+#include "voxcap/joint_map/joint_regressor.h"
 
 using namespace voxcap;
 
@@ -85,7 +86,7 @@ TEST_CASE("voxcap smooth low-passes a joints.csv and names a bad cut-off", "[cli
 
 TEST_CASE("voxcap offsets learns a pose.joint_offsets step that a pipeline takes", "[cli]") {
   test::TempDir dir;
-  REQUIRE(run("synth --motion builtin:walk --rig tri3 --frames 30 --quiet --out " + dir.file("ds"))
+  REQUIRE(run("synth --motion builtin:walk --rig tri3 --frames 60 --quiet --out " + dir.file("ds"))
               .code == 0);
   // The estimate: the truth 5 cm too low everywhere.
   {
@@ -117,6 +118,27 @@ TEST_CASE("voxcap offsets learns a pose.joint_offsets step that a pipeline takes
                               dir.file("ds/joints.csv") + " --estimate " + dir.file("est.csv"));
   CHECK(mismatch.code == 1);
   CHECK_THAT(mismatch.output, Catch::Contains("2 --truth files against 1 --estimate"));
+  // --regressor: the same estimates' error learned as offsets that follow the pose, written as
+  // the CSV that pose.joint_offsets.regressor reads.
+  const Result reg = run("offsets --truth " + dir.file("ds/joints.csv") + " --estimate " +
+                         dir.file("est.csv") + " --regressor " + dir.file("reg.csv"));
+  REQUIRE(reg.code == 0);
+  REQUIRE(std::sscanf(reg.output.substr(reg.output.find("on them")).c_str(), "on them %lf -> %lf",
+                      &before, &after) == 2);
+  CHECK(before == Approx(50.0).margin(0.1));
+  CHECK(after < 1.0);
+  const JointRegressor learned = JointRegressor::read(dir.file("reg.csv"));
+  CHECK(learned.weights.cwiseAbs().maxCoeff() > 0.01);
+  const Result ridge =
+      run("offsets --truth " + dir.file("ds/joints.csv") + " --estimate " + dir.file("est.csv") +
+          " --regressor " + dir.file("r2.csv") + " --ridge -1");
+  CHECK(ridge.code == 1);
+  CHECK_THAT(ridge.output, Catch::Contains("--ridge"));
+  const Result joints =
+      run("offsets --truth " + dir.file("ds/joints.csv") + " --estimate " + dir.file("est.csv") +
+          " --regressor " + dir.file("r3.csv") + " --joints neck,l_elbo");
+  CHECK(joints.code == 1);
+  CHECK_THAT(joints.output, Catch::Contains("l_elbo") && Catch::Contains("valid: head, neck"));
 }
 
 TEST_CASE("voxcap arm-prior builds a prior the tracker reads; a bad file is named", "[cli]") {

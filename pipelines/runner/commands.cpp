@@ -145,6 +145,49 @@ int smoothCommand(const SmoothArgs& args) {
   return 0;
 }
 
+namespace {
+
+// Mean Eq. (7) error over the pairs, before and after `move`: a fit's own figure, not a test.
+template <typename Move>
+std::pair<double, double> errorBeforeAfter(const std::vector<PosePair>& pairs, Move move) {
+  double before = 0, after = 0;
+  int n = 0;
+  for (const PosePair& p : pairs) {
+    const double e = poseErrorMm(p.truth, p.estimate);
+    if (std::isnan(e)) continue;  // no joint in both
+    before += e;
+    after += poseErrorMm(p.truth, move(p.estimate));
+    ++n;
+  }
+  return {before / std::max(n, 1), after / std::max(n, 1)};
+}
+
+int regressorCommand(const OffsetsArgs& args, const std::vector<PosePair>& pairs) {
+  if (!(args.ridge >= 0)) throw Error("offsets: --ridge must be 0 or more");
+  std::vector<Joint> moved;
+  for (const std::string& name : args.joints) {
+    const auto j = jointFromName(name);
+    if (!j) {
+      std::string valid;
+      for (int k = 0; k < kNumJoints; ++k)
+        valid += std::string(k ? ", " : "") + jointName(static_cast<Joint>(k));
+      throw Error("offsets: --joints: no joint '" + name + "' (valid: " + valid + ")");
+    }
+    moved.push_back(*j);
+  }
+  const JointRegressor regressor = fitJointRegressor(pairs, args.ridge, moved);
+  const auto [before, after] =
+      errorBeforeAfter(pairs, [&](const Skeleton& pose) { return regressor.apply(pose); });
+  std::fprintf(stderr,
+               "offsets: regressor from %zu frames of %zu files; mean joint error on them %.1f -> "
+               "%.1f mm\n",
+               pairs.size(), args.truth.size(), before, after);
+  regressor.write(args.regressor);
+  return 0;
+}
+
+}  // namespace
+
 int offsetsCommand(const OffsetsArgs& args) {
   if (args.truth.size() != args.estimate.size())
     throw Error("offsets: " + std::to_string(args.truth.size()) + " --truth files against " +
@@ -153,20 +196,13 @@ int offsetsCommand(const OffsetsArgs& args) {
   for (std::size_t i = 0; i < args.truth.size(); ++i)
     pairByFrame(readJointsCsv(args.estimate[i]), readJointsCsv(args.truth[i]), pairs);
   if (pairs.empty()) throw Error("offsets: the files share no frame with a pose");
+  if (!args.regressor.empty()) return regressorCommand(args, pairs);
   const JointOffsets offsets = fitJointOffsets(pairs);
-  // Eq. (7) on the same pairs, before and after: a fit's own figure, not a test.
-  double before = 0, after = 0;
-  int n = 0;
-  for (const PosePair& p : pairs) {
-    const double e = poseErrorMm(p.truth, p.estimate);
-    if (std::isnan(e)) continue;  // no joint in both
-    before += e;
-    after += poseErrorMm(p.truth, applyJointOffsets(p.estimate, offsets));
-    ++n;
-  }
+  const auto [before, after] = errorBeforeAfter(
+      pairs, [&](const Skeleton& pose) { return applyJointOffsets(pose, offsets); });
   std::fprintf(stderr,
                "offsets: %zu frames from %zu files; mean joint error on them %.1f -> %.1f mm\n",
-               pairs.size(), args.truth.size(), before / std::max(n, 1), after / std::max(n, 1));
+               pairs.size(), args.truth.size(), before, after);
   const std::string step = jointOffsetsStep(offsets);
   if (args.out.empty())
     std::fputs(step.c_str(), stdout);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "voxcap/joint_map/joint_regressor.h"
+
 namespace voxcap::cli {
 
 // "<what>: done/total frames" on stderr, every 10 frames, when it is a terminal and not `quiet`.
@@ -55,6 +57,11 @@ int smoothCommand(const SmoothArgs& args);
 struct OffsetsArgs {
   std::vector<std::string> truth, estimate;  // paired in order
   std::string out;                           // empty: standard output
+  // Non-empty: fit the offsets that follow the pose (joint_regressor.h) instead, on estimates that
+  // already carry the fixed ones, and write them here.
+  std::string regressor;
+  double ridge = kRegressorRidge;
+  std::vector<std::string> joints;  // the joints the regressor moves (empty: all)
 };
 int offsetsCommand(const OffsetsArgs& args);
 

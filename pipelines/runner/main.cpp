@@ -97,6 +97,18 @@ int main(int argc, char** argv) {
                    "tracked joints.csv files, one per --truth, in the same order")
       ->required();
   offsets->add_option("--out", offsets_args.out, "write the step here (default: print it)");
+  offsets->add_option(
+      "--regressor", offsets_args.regressor,
+      "instead, learn the offsets that follow the pose (pose.joint_offsets.regressor) "
+      "from estimates that carry the fixed ones, and write their CSV here");
+  offsets
+      ->add_option("--ridge", offsets_args.ridge,
+                   "with --regressor: the ridge weight per frame on the pose's features")
+      ->capture_default_str();
+  offsets
+      ->add_option("--joints", offsets_args.joints,
+                   "with --regressor: the joints it moves (default: all)")
+      ->delimiter(',');
 
   ArmPriorArgs arm_prior_args;
   CLI::App* arm_prior = app.add_subcommand(

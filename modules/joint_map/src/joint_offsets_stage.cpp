@@ -1,5 +1,6 @@
 #include "voxcap/joint_map/joint_offsets_stage.h"
 
+#include <filesystem>
 #include <sstream>
 
 namespace voxcap {
@@ -14,6 +15,11 @@ void JointOffsetsStage::declareOptions(Options& options) {
                     "(joint_offsets.h)",
                 &text_[k], std::string("0 0 0"));
   }
+  options.add("regressor",
+              "a CSV of offsets that follow the pose (joint_regressor.h, written by voxcap offsets "
+              "--regressor), relative to the pipeline file, applied after the fixed offsets; "
+              "empty: none",
+              &regressor_path_, std::string());
 }
 
 JointOffsets JointOffsetsStage::parse() const {
@@ -31,11 +37,23 @@ JointOffsets JointOffsetsStage::parse() const {
 
 void JointOffsetsStage::checkOptions() const { parse(); }
 
-void JointOffsetsStage::prepare(const StageContext&) { offsets_ = parse(); }
+void JointOffsetsStage::prepare(const StageContext& context) {
+  offsets_ = parse();
+  regressor_.reset();
+  if (regressor_path_.empty()) return;
+  const std::filesystem::path path = std::filesystem::path(context.pipeline_dir) / regressor_path_;
+  try {
+    regressor_ = JointRegressor::read(path.string());
+  } catch (const Error& e) {
+    throw optionError("regressor", e.what());
+  }
+}
 
 Payload JointOffsetsStage::run(const Payload& input, FrameContext&) {
   PosePayload out = std::get<PosePayload>(input);
-  if (apply_ && !out.pose.empty()) out.pose = applyJointOffsets(out.pose, offsets_);
+  if (!apply_ || out.pose.empty()) return out;
+  out.pose = applyJointOffsets(out.pose, offsets_);
+  if (regressor_) out.pose = regressor_->apply(out.pose);
   return out;
 }
 
