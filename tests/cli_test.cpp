@@ -128,6 +128,26 @@ TEST_CASE("voxcap offsets learns a pose.joint_offsets step that a pipeline takes
   CHECK(before == Approx(50.0).margin(0.1));
   CHECK(after < 1.0);
   const JointRegressor learned = JointRegressor::read(dir.file("reg.csv"));
+  // --groups: each file scored by a regressor learned on the other groups' files only.
+  const std::string two = " --truth " + dir.file("ds/joints.csv") + " --truth " +
+                          dir.file("ds/joints.csv") + " --estimate " + dir.file("est.csv") +
+                          " --estimate " + dir.file("est.csv");
+  const Result groups = run("offsets" + two + " --regressor " + dir.file("r4.csv") +
+                            " --groups first --groups second");
+  REQUIRE(groups.code == 0);
+  for (const char* label : {"left out first:", "left out second:"}) {
+    const auto at = groups.output.find(label);
+    REQUIRE(at != std::string::npos);
+    double b = 0, a = 0;
+    REQUIRE(std::sscanf(groups.output.substr(groups.output.find("frames, ", at)).c_str(),
+                        "frames, %lf -> %lf", &b, &a) == 2);
+    CHECK(b == Approx(50.0).margin(0.1));
+    CHECK(a < 1.0);
+  }
+  const Result one_label =
+      run("offsets" + two + " --regressor " + dir.file("r5.csv") + " --groups first");
+  CHECK(one_label.code == 1);
+  CHECK_THAT(one_label.output, Catch::Contains("1 --groups against 2 --truth"));
   CHECK(learned.weights.cwiseAbs().maxCoeff() > 0.01);
   const Result ridge =
       run("offsets --truth " + dir.file("ds/joints.csv") + " --estimate " + dir.file("est.csv") +

@@ -162,7 +162,31 @@ std::pair<double, double> errorBeforeAfter(const std::vector<PosePair>& pairs, M
   return {before / std::max(n, 1), after / std::max(n, 1)};
 }
 
-int regressorCommand(const OffsetsArgs& args, const std::vector<PosePair>& pairs) {
+// Leave one group out: each file scored (Eq. (7), mean over its frames) before and with a
+// regressor learned on the other groups' files. `file_pairs[i]`: the pairs of file i.
+void crossValidate(const OffsetsArgs& args, const std::vector<std::vector<PosePair>>& file_pairs,
+                   const std::vector<Joint>& moved) {
+  std::vector<std::string> labels = args.groups;
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  for (const std::string& label : labels) {
+    std::vector<PosePair> others;
+    for (std::size_t i = 0; i < file_pairs.size(); ++i)
+      if (args.groups[i] != label)
+        others.insert(others.end(), file_pairs[i].begin(), file_pairs[i].end());
+    const JointRegressor regressor = fitJointRegressor(others, args.ridge, moved);
+    for (std::size_t i = 0; i < file_pairs.size(); ++i) {
+      if (args.groups[i] != label) continue;
+      const auto [before, after] = errorBeforeAfter(
+          file_pairs[i], [&](const Skeleton& pose) { return regressor.apply(pose); });
+      std::printf("left out %s: %s: %zu frames, %.2f -> %.2f mm\n", label.c_str(),
+                  args.estimate[i].c_str(), file_pairs[i].size(), before, after);
+    }
+  }
+}
+
+int regressorCommand(const OffsetsArgs& args, const std::vector<PosePair>& pairs,
+                     const std::vector<std::vector<PosePair>>& file_pairs) {
   if (!(args.ridge >= 0)) throw Error("offsets: --ridge must be 0 or more");
   std::vector<Joint> moved;
   for (const std::string& name : args.joints) {
@@ -174,6 +198,12 @@ int regressorCommand(const OffsetsArgs& args, const std::vector<PosePair>& pairs
       throw Error("offsets: --joints: no joint '" + name + "' (valid: " + valid + ")");
     }
     moved.push_back(*j);
+  }
+  if (!args.groups.empty()) {
+    if (args.groups.size() != args.truth.size())
+      throw Error("offsets: " + std::to_string(args.groups.size()) + " --groups against " +
+                  std::to_string(args.truth.size()) + " --truth files (one label each)");
+    crossValidate(args, file_pairs, moved);
   }
   const JointRegressor regressor = fitJointRegressor(pairs, args.ridge, moved);
   const auto [before, after] =
@@ -193,10 +223,13 @@ int offsetsCommand(const OffsetsArgs& args) {
     throw Error("offsets: " + std::to_string(args.truth.size()) + " --truth files against " +
                 std::to_string(args.estimate.size()) + " --estimate files (they pair in order)");
   std::vector<PosePair> pairs;
-  for (std::size_t i = 0; i < args.truth.size(); ++i)
-    pairByFrame(readJointsCsv(args.estimate[i]), readJointsCsv(args.truth[i]), pairs);
+  std::vector<std::vector<PosePair>> file_pairs(args.truth.size());
+  for (std::size_t i = 0; i < args.truth.size(); ++i) {
+    pairByFrame(readJointsCsv(args.estimate[i]), readJointsCsv(args.truth[i]), file_pairs[i]);
+    pairs.insert(pairs.end(), file_pairs[i].begin(), file_pairs[i].end());
+  }
   if (pairs.empty()) throw Error("offsets: the files share no frame with a pose");
-  if (!args.regressor.empty()) return regressorCommand(args, pairs);
+  if (!args.regressor.empty()) return regressorCommand(args, pairs, file_pairs);
   const JointOffsets offsets = fitJointOffsets(pairs);
   const auto [before, after] = errorBeforeAfter(
       pairs, [&](const Skeleton& pose) { return applyJointOffsets(pose, offsets); });

@@ -62,6 +62,9 @@ struct OffsetsArgs {
   std::string regressor;
   double ridge = kRegressorRidge;
   std::vector<std::string> joints;  // the joints the regressor moves (empty: all)
+  // One label per --truth file (a clip's name): each file is also scored with a regressor
+  // learned on the other labels' files only (leave one group out).
+  std::vector<std::string> groups;
 };
 int offsetsCommand(const OffsetsArgs& args);
 

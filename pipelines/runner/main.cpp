@@ -109,6 +109,9 @@ int main(int argc, char** argv) {
       ->add_option("--joints", offsets_args.joints,
                    "with --regressor: the joints it moves (default: all)")
       ->delimiter(',');
+  offsets->add_option("--groups", offsets_args.groups,
+                      "with --regressor: a label per --truth file (its clip); each file is also "
+                      "scored with a regressor learned on the other labels' files only");
 
   ArmPriorArgs arm_prior_args;
   CLI::App* arm_prior = app.add_subcommand(
