@@ -172,16 +172,25 @@ long resolveDoubts(const Rig& rig, const Box3d& volume, std::vector<cv::Mat>& ma
     // Each ray in each camera's coordinates (homogeneous pixels without distortion): origin and
     // direction, the point at t is a + t b.
     std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> along(n);
-    // The blocks of s x s pixels that hold a doubted pixel, each once.
-    std::vector<cv::Point> pixels;
-    cv::findNonZero(doubted, pixels);
-    const int blocks_x = (doubted.cols + s - 1) / s;
-    std::vector<uchar> seen(static_cast<std::size_t>(blocks_x) * ((doubted.rows + s - 1) / s), 0);
-    for (const cv::Point& pixel : pixels) {
-      uchar& once = seen[static_cast<std::size_t>(pixel.y / s) * blocks_x + pixel.x / s];
-      if (once) continue;
-      once = 1;
-      const int x = pixel.x / s * s, y = pixel.y / s * s;
+    // The blocks of s x s pixels that hold a doubted pixel, each once: a row of blocks is read
+    // through the OR of its s pixel rows, which costs less than listing every doubted pixel. Each
+    // block's verdict is its own, so the order they are decided in changes nothing.
+    std::vector<cv::Point> blocks;
+    std::vector<uchar> any(doubted.cols);
+    for (int y = 0; y < doubted.rows; y += s) {
+      const uchar* row = doubted.ptr<uchar>(y);
+      std::copy(row, row + doubted.cols, any.begin());
+      for (int r = y + 1; r < std::min(y + s, doubted.rows); ++r) {
+        const uchar* next = doubted.ptr<uchar>(r);
+        for (int x = 0; x < doubted.cols; ++x) any[x] |= next[x];
+      }
+      for (int x = 0; x < doubted.cols; x += s)
+        if (std::any_of(any.begin() + x, any.begin() + std::min(x + s, doubted.cols),
+                        [](uchar v) { return v != 0; }))
+          blocks.emplace_back(x, y);
+    }
+    for (const cv::Point& origin : blocks) {
+      const int x = origin.x, y = origin.y;
       const cv::Rect block = cv::Rect(x, y, s, s) & cv::Rect(0, 0, doubted.cols, doubted.rows);
       const Ray ray = cam.ray({x + 0.5 * (s - 1), y + 0.5 * (s - 1)});
       double t0 = 0, t1 = 0;
