@@ -7,6 +7,7 @@
 
 #include "voxcap/core/error.h"
 #include "voxcap/io/atomic_file.h"
+#include "voxcap/io/number_text.h"
 
 namespace voxcap {
 namespace {
@@ -29,13 +30,6 @@ std::vector<std::string> splitCsv(const std::string& line) {
     s = b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
   }
   return cells;
-}
-
-bool parseDouble(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
 }
 
 }  // namespace
@@ -98,7 +92,7 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
                                           std::to_string(header.size()));
     PoseRow row;
     double f = 0;
-    if (!parseDouble(cells[frame_col], f) || !(f >= 0) || f != std::floor(f) || f > 1e9)
+    if (!parseNumber(cells[frame_col], f) || !(f >= 0) || f != std::floor(f) || f > 1e9)
       throw fileError(where(line_no), "frame '" + cells[frame_col] +
                                           "' is not a non-negative integer (at most 10^9)");
     row.frame = static_cast<int>(f);
@@ -117,7 +111,7 @@ std::vector<PoseRow> parseJointsCsv(const std::string& text, const std::string& 
           ++empty;
           continue;
         }
-        if (!parseDouble(s, p[a]))
+        if (!parseNumber(s, p[a]))
           throw fileError(where(line_no),
                           "column '" + header[jc[a]] + "': '" + s + "' is not a finite number");
       }

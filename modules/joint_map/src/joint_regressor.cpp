@@ -2,11 +2,11 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "voxcap/core/error.h"
+#include "voxcap/io/number_text.h"
 
 namespace voxcap {
 namespace {
@@ -24,12 +24,6 @@ double torsoLength(const Skeleton& pose) {
   return (pose[Joint::Neck] - pose[Joint::Pelvis]).norm();
 }
 
-bool complete(const Skeleton& pose) {
-  for (int k = 0; k < kNumJoints; ++k)
-    if (!pose.has(static_cast<Joint>(k))) return false;
-  return true;
-}
-
 std::string header() {
   std::string out = "joint,axis";
   for (int b = 0; b < kRegressorBones; ++b)
@@ -41,7 +35,7 @@ std::string header() {
 }  // namespace
 
 bool regressorFeatures(const Skeleton& pose, RegressorFeatures& features, Eigen::Matrix3d& axes) {
-  if (!complete(pose) || !jointFrame(pose, Joint::Pelvis, axes)) return false;
+  if (!pose.complete() || !jointFrame(pose, Joint::Pelvis, axes)) return false;
   for (int b = 0; b < kRegressorBones; ++b) {
     const Joint j = boneAt(b);
     const Eigen::Vector3d bone = pose[j] - pose[jointParent(j)];
@@ -90,14 +84,8 @@ JointRegressor JointRegressor::read(const std::string& path) {
     int count = 0;
     while (std::getline(cells, cell, ',')) {
       if (count < kRegressorFeatures) {
-        std::size_t used = 0;
         double value = 0;
-        try {
-          value = std::stod(cell, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != cell.size() || !std::isfinite(value))
+        if (!parseNumber(cell, value))
           throw fileError(path, where + "not a number: '" + cell + "'");
         out.weights(row, count) = value;
       }
@@ -137,7 +125,7 @@ JointRegressor fitJointRegressor(const std::vector<PosePair>& pairs, double ridg
   for (const PosePair& p : pairs) {
     RegressorFeatures f;
     Eigen::Matrix3d axes;
-    if (!complete(p.truth) || !regressorFeatures(p.estimate, f, axes)) continue;
+    if (!p.truth.complete() || !regressorFeatures(p.estimate, f, axes)) continue;
     double error = 0;
     for (int k = 0; k < kNumJoints; ++k)
       error += (p.truth.position[k] - p.estimate.position[k]).norm() / kNumJoints;
