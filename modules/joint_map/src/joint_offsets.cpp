@@ -29,12 +29,6 @@ bool isLimbJoint(Joint j) {
   }
 }
 
-// The torso's length, or 0 when the pose has no torso.
-double torsoLength(const Skeleton& pose) {
-  if (!pose.has(Joint::Neck) || !pose.has(Joint::Pelvis)) return 0.0;
-  return (pose[Joint::Neck] - pose[Joint::Pelvis]).norm();
-}
-
 double median(std::vector<double>& values) {
   const auto mid = values.begin() + values.size() / 2;
   std::nth_element(values.begin(), mid, values.end());
@@ -43,6 +37,11 @@ double median(std::vector<double>& values) {
 }
 
 }  // namespace
+
+double torsoLength(const Skeleton& pose) {
+  if (!pose.has(Joint::Neck) || !pose.has(Joint::Pelvis)) return 0.0;
+  return (pose[Joint::Neck] - pose[Joint::Pelvis]).norm();
+}
 
 bool jointFrame(const Skeleton& pose, Joint j, Eigen::Matrix3d& axes) {
   for (Joint k :

@@ -20,10 +20,6 @@ Joint boneAt(int b) { return static_cast<Joint>(b < idx(Joint::Neck) ? b : b + 2
 static_assert(idx(Joint::Head) == 0 && idx(Joint::Neck) == 1 && idx(Joint::Pelvis) == 2,
               "boneAt skips the neck and the pelvis, the second and third joints");
 
-double torsoLength(const Skeleton& pose) {
-  return (pose[Joint::Neck] - pose[Joint::Pelvis]).norm();
-}
-
 std::string header() {
   std::string out = "joint,axis";
   for (int b = 0; b < kRegressorBones; ++b)

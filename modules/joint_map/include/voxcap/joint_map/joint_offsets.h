@@ -22,6 +22,9 @@ struct JointOffsets {
   JointOffsets() { offset.fill(Eigen::Vector3d::Zero()); }
 };
 
+// The torso's length (neck to pelvis), the offsets' unit; 0 when the pose has no torso.
+double torsoLength(const Skeleton& pose);
+
 // Joint j's frame in `pose`, its axes as rows. For an elbow, wrist, knee or ankle: along the bone
 // from its parent, then the body's left made perpendicular to it, then their cross product. For
 // the others: the torso's axis (pelvis to neck), the body's left, their cross product. False when
