@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
+#include <queue>
+#include <random>
+#include <tuple>
 
 #include "scene.h"
 #include "voxcap/detection/voxel_graph.h"
@@ -60,4 +64,67 @@ TEST_CASE("a voxel's depth counts the steps to the nearest surface voxel", "[det
   CHECK(depth[(3 * 7 + 3) * 7 + 3] == 3);
   CHECK(depth[(1 * 7 + 3) * 7 + 3] == 1);
   CHECK(*std::max_element(depth.begin(), depth.end()) == 3);
+}
+
+TEST_CASE("geodesic distances and paths are a priority queue's, bit for bit", "[detection]") {
+  // A random blob of 2 cm voxels (each cell of a 14 x 12 x 16 box kept with probability 0.6),
+  // against a textbook Dijkstra over the same 26-neighbour steps with a priority queue of
+  // (distance, voxel): the same distances exactly, and each voxel's parent the neighbour that
+  // queue settles first among those that give its distance.
+  std::mt19937 random(7);
+  std::bernoulli_distribution keep(0.6);
+  LabelledCloud blob;
+  std::map<std::tuple<int, int, int>, int> cell_voxel;
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 12; ++j)
+      for (int i = 0; i < 14; ++i)
+        if (keep(random)) {
+          cell_voxel[{i, j, k}] = static_cast<int>(blob.size());
+          blob.push_back(at(i, j, k));
+        }
+  const int n = static_cast<int>(blob.size());
+  const VoxelGraph graph(blob, test::gridOf(blob));
+  const int source = n / 2;
+  std::vector<double> d(n, VoxelGraph::kUnreached);
+  std::vector<int> parent(n, -2);
+  graph.lowerFrom({source}, d, VoxelGraph::kUnreached, &parent);
+
+  std::vector<double> ref(n, VoxelGraph::kUnreached);
+  std::vector<int> ref_parent(n, -2);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  ref[source] = 0.0;
+  ref_parent[source] = -1;
+  open.emplace(0.0, source);
+  while (!open.empty()) {
+    const auto [dv, v] = open.top();
+    open.pop();
+    if (dv > ref[v]) continue;
+    const int i = static_cast<int>(std::floor(blob[v].x / 0.02f));
+    const int j = static_cast<int>(std::floor(blob[v].y / 0.02f));
+    const int k = static_cast<int>(std::floor(blob[v].z / 0.02f));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cell_voxel.find({i + dx, j + dy, k + dz});
+          if (it == cell_voxel.end() || it->second == v) continue;
+          const int w = it->second;
+          const double dw =
+              dv + graph.voxelSize() * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+          if (dw < ref[w]) {
+            ref[w] = dw;
+            ref_parent[w] = v;
+            open.emplace(dw, w);
+          }
+        }
+  }
+  int reached = 0, same = 0, same_parent = 0;
+  for (int v = 0; v < n; ++v) {
+    reached += ref[v] < VoxelGraph::kUnreached;
+    same += d[v] == ref[v];
+    same_parent += parent[v] == ref_parent[v];
+  }
+  CHECK(reached > n / 2);
+  CHECK(same == n);
+  CHECK(same_parent == n);
 }

@@ -5,52 +5,95 @@
 #include <queue>
 #include <utility>
 
+#include "voxcap/core/voxel_index.h"
+
 namespace voxcap {
 
 VoxelGraph::VoxelGraph(const LabelledCloud& cloud, const VoxelGrid& grid)
-    : index_(cloud, grid), voxel_size_(grid.voxelSize()) {
-  centres_.reserve(cloud.size());
-  slot_.reserve(cloud.size());
-  for (std::size_t v = 0; v < cloud.size(); ++v) {
-    centres_.emplace_back(cloud[v].x, cloud[v].y, cloud[v].z);
-    slot_.push_back(index_.slotOf(static_cast<int>(v)));
-  }
-  // The neighbours' offsets in the index's order, and each step's length from the cell offsets.
+    : voxel_size_(grid.voxelSize()) {
+  const VoxelIndex index(cloud, grid);
+  // Each neighbour offset's step length, from its cell offsets.
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        const std::ptrdiff_t offset = index_.step(dx, dy, dz);
+        const std::ptrdiff_t offset = index.step(dx, dy, dz);
         for (int k = 0; k < 26; ++k)
-          if (index_.neighbours()[k] == offset)
+          if (index.neighbours()[k] == offset)
             step_length_[k] =
                 voxel_size_ * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
       }
+  const std::size_t n = cloud.size();
+  centres_.reserve(n);
+  surface_.assign(n, false);
+  first_edge_.reserve(n + 1);
+  neighbour_.reserve(26 * n);
+  step_.reserve(26 * n);
+  for (std::size_t v = 0; v < n; ++v) {
+    centres_.emplace_back(cloud[v].x, cloud[v].y, cloud[v].z);
+    const std::size_t slot = index.slotOf(static_cast<int>(v));
+    first_edge_.push_back(static_cast<int>(neighbour_.size()));
+    for (int k = 0; k < 26; ++k) {
+      const int w = index.voxelAt(slot + index.neighbours()[k]);
+      if (w < 0) continue;
+      neighbour_.push_back(w);
+      step_.push_back(static_cast<std::uint8_t>(k));
+    }
+    for (std::ptrdiff_t face : index.faces())
+      if (index.voxelAt(slot + face) < 0) {
+        surface_[v] = true;
+        break;
+      }
+  }
+  first_edge_.push_back(static_cast<int>(neighbour_.size()));
 }
 
 void VoxelGraph::lowerFrom(const std::vector<int>& sources, std::vector<double>& distance,
                            double limit, std::vector<int>* parent) const {
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  // Dijkstra with a bucket queue (Dial's): bucket k holds the voxels lowered to a distance in
+  // [k, k + 1) voxel sizes. No step is shorter than a voxel, so a voxel of bucket k lowers only
+  // voxels of later buckets and every voxel of bucket k is settled when its turn comes: the
+  // distances are a priority queue's. No step is longer than sqrt(3) voxels, so four buckets in
+  // a ring hold every voxel not yet settled. A voxel lowered again (in floating point, into the
+  // bucket being emptied) is expanded again.
+  constexpr int kRing = 4;
+  const double width = voxel_size_;
+  std::array<std::vector<std::pair<double, int>>, kRing> bucket;
+  std::size_t pending = 0;
+  auto bucketOf = [&](double d) { return static_cast<long>(d / width); };
+  // Where two paths reach a voxel at the same distance, its parent is the one a priority queue of
+  // (distance, voxel) settles first: the nearer, then the lower index.
+  std::vector<char> lowered_here;
+  if (parent) lowered_here.assign(size(), 0);
   for (int s : sources) {
     distance[s] = 0.0;
-    if (parent) (*parent)[s] = -1;
-    open.emplace(0.0, s);
+    if (parent) (*parent)[s] = -1, lowered_here[s] = 1;
+    bucket[0].emplace_back(0.0, s);
+    ++pending;
   }
-  while (!open.empty()) {
-    const auto [d, v] = open.top();
-    open.pop();
-    if (d > distance[v]) continue;  // a stale entry
-    for (int k = 0; k < 26; ++k) {
-      const int w = index_.voxelAt(slot_[v] + index_.neighbours()[k]);
-      if (w < 0) continue;
-      const double dw = d + step_length_[k];
-      if (dw < distance[w] && dw <= limit) {
-        distance[w] = dw;
-        if (parent) (*parent)[w] = v;
-        open.emplace(dw, w);
+  for (long k = 0; pending > 0; ++k) {
+    std::vector<std::pair<double, int>>& here = bucket[k % kRing];
+    for (std::size_t i = 0; i < here.size(); ++i) {
+      const auto [d, v] = here[i];
+      --pending;
+      if (d > distance[v]) continue;  // a stale entry
+      for (int e = first_edge_[v]; e < first_edge_[v + 1]; ++e) {
+        const int w = neighbour_[e];
+        const double dw = d + step_length_[step_[e]];
+        if (dw > limit) continue;
+        if (dw < distance[w]) {
+          distance[w] = dw;
+          if (parent) (*parent)[w] = v, lowered_here[w] = 1;
+          const long b = std::max(k, bucketOf(dw));
+          bucket[b % kRing].emplace_back(dw, w);
+          ++pending;
+        } else if (parent && dw == distance[w] && lowered_here[w]) {
+          const int p = (*parent)[w];
+          if (p >= 0 && (d < distance[p] || (d == distance[p] && v < p))) (*parent)[w] = v;
+        }
       }
     }
+    here.clear();
   }
 }
 
@@ -82,10 +125,11 @@ std::vector<VoxelGraph::Peak> VoxelGraph::peaks(const std::vector<double>& value
   for (int v : order) {
     root[v] = v;
     peak_of[v] = v;
-    for (std::ptrdiff_t step : index_.neighbours()) {
-      const int w = index_.voxelAt(slot_[v] + step);
-      if (w < 0 || root[w] < 0) continue;
-      const int a = find(v), b = find(w);
+    int a = v;  // the root of v's component, kept through the unions below
+    for (int e = first_edge_[v]; e < first_edge_[v + 1]; ++e) {
+      const int w = neighbour_[e];
+      if (root[w] < 0) continue;
+      const int b = find(w);
       if (a == b) continue;
       // The lower of the two peaks ends here.
       const bool a_higher = value[peak_of[a]] > value[peak_of[b]] ||
@@ -94,6 +138,7 @@ std::vector<VoxelGraph::Peak> VoxelGraph::peaks(const std::vector<double>& value
       const double prominence = value[peak_of[end]] - value[v];
       if (prominence >= min_prominence) out.push_back({peak_of[end], prominence});
       root[end] = keep;
+      a = keep;
     }
   }
   if (!order.empty()) {
@@ -110,18 +155,16 @@ std::vector<int> VoxelGraph::depths() const {
   std::vector<int> depth(size(), -1);
   std::queue<int> open;
   for (std::size_t v = 0; v < size(); ++v)
-    for (std::ptrdiff_t face : index_.faces())
-      if (index_.voxelAt(slot_[v] + face) < 0) {
-        depth[v] = 0;
-        open.push(static_cast<int>(v));
-        break;
-      }
+    if (surface_[v]) {
+      depth[v] = 0;
+      open.push(static_cast<int>(v));
+    }
   while (!open.empty()) {
     const int v = open.front();
     open.pop();
-    for (std::ptrdiff_t step : index_.neighbours()) {
-      const int w = index_.voxelAt(slot_[v] + step);
-      if (w >= 0 && depth[w] < 0) {
+    for (int e = first_edge_[v]; e < first_edge_[v + 1]; ++e) {
+      const int w = neighbour_[e];
+      if (depth[w] < 0) {
         depth[w] = depth[v] + 1;
         open.push(w);
       }

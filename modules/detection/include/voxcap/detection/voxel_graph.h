@@ -4,11 +4,12 @@
 // whatever its pose (extremities.h): the geodesic distance from the torso along a limb does not
 // change as the limb bends.
 
+#include <array>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
 #include "voxcap/core/voxel_grid.h"
-#include "voxcap/core/voxel_index.h"
 
 namespace voxcap {
 
@@ -49,11 +50,16 @@ class VoxelGraph {
   std::vector<int> depths() const;
 
  private:
-  VoxelIndex index_;
-  std::vector<Eigen::Vector3d> centres_;
-  std::vector<std::size_t> slot_;
-  double voxel_size_;
+  // The neighbours of voxel v: neighbour_[first_edge_[v]] to neighbour_[first_edge_[v + 1] - 1],
+  // in the order of VoxelIndex::neighbours(), with the index of each one's step (into
+  // step_length_) beside it. Built once, so that each search reads a voxel's neighbours from one
+  // short run of memory instead of 26 reads of the index's sparse array.
+  std::vector<int> first_edge_, neighbour_;
+  std::vector<std::uint8_t> step_;
   std::array<double, 26> step_length_{};
+  std::vector<Eigen::Vector3d> centres_;
+  std::vector<bool> surface_;  // a face neighbour is empty
+  double voxel_size_;
 };
 
 }  // namespace voxcap
