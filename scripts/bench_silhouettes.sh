@@ -66,6 +66,10 @@ for c in "${cases[@]}"; do
   ours="$(score "$ds")"
   one="$(score "$ds" --silhouette.extract.consistency=false)"
   base="$(score "$ds" --silhouette.extract.consistency=false --silhouette.extract.shadow_texture=false)"
+  # The JPEG frames' masks, and both without the texture test's significance (the baseline).
+  jpg="$(score "$ds.jpg")"
+  nosig="$(score "$ds" --silhouette.extract.shadow_min_significance=0)"
+  jpg_nosig="$(score "$ds.jpg" --silhouette.extract.shadow_min_significance=0)"
   # The same capture without its plate (links to its frames, truth and rig).
   np="$work/noplate$i"
   mkdir -p "$np"
@@ -90,15 +94,17 @@ for c in "${cases[@]}"; do
   e_img="$(err "$work/img$i")"
   e_true="$(err "$work/true$i")"
   e_np="$(err "$work/np$i")"
+  e_jpg="$(err "$work/jpg$i")"
   rate() { sed -n 's/.* at \([0-9.]*\) fps end to end.*/\1/p' "$1" | tail -1; }
   fps="$(rate "$work/img$i.log")"
   fps_jpg="$(rate "$work/jpg$i.log")"
   fps_jpg2="$(rate "$work/jpg2_$i.log")"
   python3 - "$ours" "$one" "$base" "${e_img:-}" "${e_true:-}" "${fps:-}" "$(basename "$motion")" "$rig" \
-    "$scene" "$b" "$est" "$med" "${e_np:-}" "${fps_jpg:-}" "${fps_jpg2:-}" >>"$rows" <<'EOF'
+    "$scene" "$b" "$est" "$med" "${e_np:-}" "${fps_jpg:-}" "${fps_jpg2:-}" "$jpg" "$nosig" \
+    "$jpg_nosig" "${e_jpg:-}" >>"$rows" <<'EOF'
 import re, sys
 (ours, one, base, e_img, e_true, fps, motion, rig, scene, body, est, med, e_np, fps_jpg,
- fps_jpg2) = sys.argv[1:]
+ fps_jpg2, jpg, nosig, jpg_nosig, e_jpg) = sys.argv[1:]
 def figures(text):
     m = re.search(r"IoU mean ([\d.]+), 10th percentile ([\d.]+); person missed ([\d.]+)%, "
                   r"false positive ([\d.]+)%", text)
@@ -109,12 +115,14 @@ inside = re.search(r"inside the capture volume \((\d+) frames.*IoU mean ([\d.]+)
                    r"([\d.]+)", ours)
 inside = inside.groups() if inside else ("-", None, None)
 e, m = figures(est), figures(med)
+j, n0, j0 = figures(jpg), figures(nosig), figures(jpg_nosig)
 f = lambda v, p="%.3f": "-" if v is None else p % v
 ratio = "-" if not (e_img and e_true) else "%.2f" % (float(e_img) / float(e_true))
 body = body.replace("makehuman:", "MH ").replace("procedural", "proc.")
 cells = [motion, rig, f"`{scene}`", body, f(o[0]), f(o[1]), f(o[2], "%.1f%%"), f(o[3], "%.1f%%"),
          inside[0], f(inside[1] and float(inside[1])), f(inside[2] and float(inside[2])),
          f(v[0]), f(v[1]), f(v[2], "%.1f%%"), f(v[3], "%.1f%%"), f(b[0]), f(b[1]),
+         f(j[0]), f(j[1]), f(j[2], "%.1f%%"), e_jpg or "-", f(n0[0]), f(n0[1]), f(j0[0]), f(j0[1]),
          e_img or "-", e_true or "-", ratio, fps or "-", fps_jpg or "-", fps_jpg2 or "-",
          f(e[0]), f(e[1]), f(m[0]), f(m[1]), e_np or "-"]
 print("| " + " | ".join(cells) + " |")
@@ -138,7 +146,10 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo "clean-up closing before it opens), scored by \`voxcap masks\`; \`inside\`: the same masks over the"
   echo "frames whose every true joint lies inside the rig's capture volume (outside it the cameras do not"
   echo "decide together, and nothing is carved or tracked); \`one view\`:"
-  echo "the same with \`consistency: false\`; \`colour only\`: also \`shadow_texture: false\`; all in the"
+  echo "the same with \`consistency: false\`; \`colour only\`: also \`shadow_texture: false\`; \`JPEG\`:"
+  echo "the masks of the same capture written as JPEG frames (quality 95), with the tracking error from"
+  echo "them; \`no significance\`: PNG and JPEG masks with \`shadow_min_significance: 0\` (a few"
+  echo "pixels' correlation may confirm a shadow; the baseline of that option); all in the"
   echo "same run. Errors: Eq. (7), mm, from"
   echo "\`pipelines/track_from_images.yaml\` (extracted masks) and \`pipelines/track.yaml\` (true"
   echo "masks); \`fps\`: the extracted-mask run end to end on one core, 656x490 frames (PNG: decoding"
@@ -149,8 +160,8 @@ doc="$root/docs/benchmarks-silhouettes.md"
   echo "from the capture (\`background: auto\`, docs/method.md) and from the median of frames, and the"
   echo "tracking error from the estimated one's."
   echo
-  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | inside: frames | IoU mean | p10 | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | fps, JPEG | fps, JPEG, 2 threads | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| motion | rig | scene | body | IoU mean | IoU p10 | missed | false pos. | inside: frames | IoU mean | p10 | one view: IoU mean | p10 | missed | false pos. | colour only: IoU mean | p10 | JPEG: IoU mean | p10 | missed | error | no significance: IoU mean | p10 | JPEG: IoU mean | p10 | error, extracted | error, true masks | ratio | fps | fps, JPEG | fps, JPEG, 2 threads | no plate: IoU mean | p10 | median: IoU mean | p10 | error, no plate |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   cat "$rows"
 } >"$doc"
 cat "$doc"

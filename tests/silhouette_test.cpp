@@ -202,6 +202,41 @@ TEST_CASE("a grey shirt against a grey wall that differs only in texture is kept
   CHECK(cv::countNonZero(subtractBackground(img, bg, o)(shirt)) < 0.2 * shirt.area());
 }
 
+TEST_CASE("a few shadow-coloured pixels that happen to follow the texture confirm no shadow",
+          "[silhouette]") {
+  // A wall of random grey texture. A red sleeve (no shadow's colour) crossed by a 1-pixel line of
+  // the wall dimmed to 60%, as a fold of a dark shirt can by chance: its window holds 7 shadow
+  // pixels that correlate perfectly with the wall. A broad true shadow beside it, the wall at 60%.
+  // (Doubted pixels are those the colour tests alone decide, where the wall has no texture.)
+  const int w = 120, h = 80;
+  cv::Mat grey(h, w, CV_8UC1);
+  cv::RNG(5).fill(grey, cv::RNG::UNIFORM, 110, 210);
+  cv::Mat bg;
+  cv::cvtColor(grey, bg, cv::COLOR_GRAY2BGR);
+  cv::Mat img = bg.clone();
+  const cv::Rect sleeve(10, 10, 21, 60), line(20, 10, 1, 60), shadow(60, 10, 50, 60);
+  img(sleeve).setTo(cv::Scalar(40, 40, 200));
+  img(line) = bg(line) * 0.6;
+  img(shadow) = bg(shadow) * 0.6;
+  const cv::Rect line_inside(20, 20, 1, 40);  // away from the sleeve's ends
+
+  ForegroundOptions o;
+  cv::Mat shadows, doubted;
+  cv::Mat fg = subtractBackground(img, bg, o, &shadows, &doubted);
+  // The line is a shadow by colour on a textured wall, but too few pixels confirm it: the person's.
+  CHECK(cv::countNonZero(fg(line_inside)) == line_inside.area());
+  // The broad shadow's windows are full: it is confirmed, neither the person nor doubted inside.
+  const cv::Rect shadow_inside(65, 15, 40, 50);
+  CHECK(cv::countNonZero(shadows(shadow_inside)) == shadow_inside.area());
+  CHECK(cv::countNonZero(fg(shadow_inside)) == 0);
+  CHECK(cv::countNonZero(doubted(shadow_inside)) == 0);
+  // Without the significance the line's chance correlation confirms it as shadow.
+  o.shadow_min_significance = 0;
+  fg = subtractBackground(img, bg, o, &shadows, &doubted);
+  CHECK(cv::countNonZero(fg(line_inside)) == 0);
+  CHECK(cv::countNonZero(shadows(line_inside)) == line_inside.area());
+}
+
 TEST_CASE(
     "silhouette.extract holds on a dark-skinned subject in dark clothes before a light wall, "
     "with the lamp's shadow on the floor and the wall",

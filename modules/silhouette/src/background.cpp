@@ -88,9 +88,9 @@ class WindowCorrelation {
     cv::cvtColor(image(box_), a_, cv::COLOR_BGR2GRAY);
     cv::cvtColor(background(box_), b_, cv::COLOR_BGR2GRAY);
   }
-  // The correlation over the window at image pixel (x, y) (clipped to the image), and the
-  // background's standard deviation there.
-  void at(int x, int y, double& ncc, double& background_std) {
+  // The correlation over the window at image pixel (x, y) (clipped to the image), the
+  // background's standard deviation there, and the number of pixels they were taken over.
+  void at(int x, int y, double& ncc, double& background_std, int& count) {
     x -= box_.x;
     y -= box_.y;
     if (y == y_ && x == x_ + 1) {
@@ -104,6 +104,7 @@ class WindowCorrelation {
     x_ = x;
     y_ = y;
     const GreySums& s = sums_;
+    count = static_cast<int>(s.n);
     if (s.n < kMinTexturePixels) {
       ncc = background_std = 0.0;
       return;
@@ -302,8 +303,13 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
     bool shadow = kind.at<uchar>(p) == kShadowByColour, confirmed = false;
     if (shadow && texture) {
       double ncc = 0, contrast = 0;
-      texture->at(p.x, p.y, ncc, contrast);
-      confirmed = contrast >= o.shadow_min_contrast && ncc >= o.shadow_min_ncc;
+      int count = 0;
+      texture->at(p.x, p.y, ncc, contrast, count);
+      // A correlation of n pixels whose frame and background are unrelated lies within about
+      // 1 / sqrt(n - 1) of 0; over a few pixels (a shadow's edge, a limb's folds) a high one is
+      // often chance, the more so in smoothed (compressed) frames.
+      confirmed = contrast >= o.shadow_min_contrast && ncc >= o.shadow_min_ncc &&
+                  ncc * std::sqrt(count - 1.0) >= o.shadow_min_significance;
       shadow = contrast < o.shadow_min_contrast || confirmed;
     }
     if (shadow && !confirmed && doubted) doubted->at<uchar>(p) = 255;

@@ -59,6 +59,10 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
   o.add("shadow_window_px", "the texture test's window radius, pixels", &shadow_window_, 3);
   o.add("shadow_min_ncc", "a shadow's correlation with the background over the window, at least",
         &shadow_ncc_, 0.5);
+  o.add("shadow_min_significance",
+        "...and at least this many standard errors of a chance correlation (1 / sqrt(n - 1) over "
+        "n pixels), so that a few pixels cannot confirm a shadow; 0: off",
+        &shadow_significance_, 3.0);
   o.add("shadow_min_contrast",
         "the background's grey standard deviation over the window below which it has no texture "
         "to compare (the colour tests decide there)",
@@ -134,6 +138,7 @@ void SilhouetteExtractStage::checkOptions() const {
   if (shadow_window_ < 1) throw optionError("shadow_window_px", "must be at least 1");
   if (!(shadow_ncc_ >= -1 && shadow_ncc_ <= 1))
     throw optionError("shadow_min_ncc", "must be in [-1, 1]");
+  requireNonNegative("shadow_min_significance", shadow_significance_);
   requireNonNegative("shadow_min_contrast", shadow_contrast_);
   if (open_px_ < 0 || close_px_ < 0)
     throw optionError(open_px_ < 0 ? "open_px" : "close_px", "must not be negative");
@@ -161,6 +166,7 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   e.foreground.shadow_texture = shadow_texture_;
   e.foreground.shadow_window_px = shadow_window_;
   e.foreground.shadow_min_ncc = shadow_ncc_;
+  e.foreground.shadow_min_significance = shadow_significance_;
   e.foreground.shadow_min_contrast = shadow_contrast_;
   e.cleanup.open_radius_px = open_px_;
   e.cleanup.close_radius_px = close_px_;

@@ -27,6 +27,10 @@ struct ForegroundOptions {
   bool shadow_texture = true;  // a shadow must also keep the background's texture
   int shadow_window_px = 3;    // the texture test's window: (2 r + 1)^2 pixels
   double shadow_min_ncc = 0.5;  // the frame's correlation with the background there, at least
+  // ...and at least this many of its standard errors under unrelated images (1 / sqrt(n - 1) for a
+  // window of n shadow pixels), so that a few pixels' chance correlation confirms no shadow; 0:
+  // off.
+  double shadow_min_significance = 3.0;
   // The background's grey standard deviation over the window below which it has no texture to
   // compare (sensor noise alone): the colour tests decide there.
   double shadow_min_contrast = 5.0;

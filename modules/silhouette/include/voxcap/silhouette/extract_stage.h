@@ -55,7 +55,7 @@ class SilhouetteExtractStage : public Stage {
   double shadow_min_ = 0.35, shadow_max_ = 0.92, shadow_chroma_ = 0.035;
   bool shadow_texture_ = true;
   int shadow_window_ = 3;
-  double shadow_ncc_ = 0.5, shadow_contrast_ = 5.0;
+  double shadow_ncc_ = 0.5, shadow_significance_ = 3.0, shadow_contrast_ = 5.0;
   int open_px_ = 1, close_px_ = 1, max_components_ = 1;
   double min_component_fraction_ = 0.1, max_hole_fraction_ = 0.001;
   int history_ = 300;
