@@ -202,6 +202,37 @@ TEST_CASE("a grey shirt against a grey wall that differs only in texture is kept
   CHECK(cv::countNonZero(subtractBackground(img, bg, o)(shirt)) < 0.2 * shirt.area());
 }
 
+TEST_CASE("the outline that colour alone marks is dropped, an outline of brightness kept",
+          "[silhouette]") {
+  // A pink wall; a blue shirt of the wall's brightness (colour alone tells it) and a dark
+  // trouser leg beside it; a ring one pixel wide round the shirt of the wall's brightness with
+  // some of the shirt's colour, as 4:2:0 colour bleeds.
+  const int w = 90, h = 70;
+  const cv::Vec3b wall(150, 110, 200), shirt(200, 150, 110), bleed(165, 120, 175);
+  cv::Mat bg(h, w, CV_8UC3, cv::Scalar(wall[0], wall[1], wall[2]));
+  cv::Mat img = bg.clone();
+  const cv::Rect shirt_box(10, 10, 30, 50), ring(9, 9, 32, 52), leg(60, 10, 15, 50);
+  img(ring).setTo(cv::Scalar(bleed[0], bleed[1], bleed[2]));
+  img(shirt_box).setTo(cv::Scalar(shirt[0], shirt[1], shirt[2]));
+  img(leg).setTo(cv::Scalar(40, 40, 40));
+  cv::Mat mask(h, w, CV_8UC1, cv::Scalar(0));
+  mask(ring).setTo(255);  // the colour test took the ring too
+  mask(leg).setTo(255);
+  cv::Mat refined = mask.clone();
+  dropColourOnlyOutline(refined, img, bg, 10.0);
+  CHECK(cv::countNonZero(refined(ring)) == shirt_box.area());  // the ring gone, the shirt kept
+  CHECK(cv::countNonZero(refined(leg)) == leg.area());         // brightness marks its outline
+  // Only one pixel: the shirt's own outline (colour alone too) stays once the ring is gone.
+  CHECK(cv::countNonZero(refined) == cv::countNonZero(mask) - (ring.area() - shirt_box.area()));
+  // Where told to skip (an undecided background), the ring stays.
+  cv::Mat skip(h, w, CV_8UC1, cv::Scalar(255));
+  cv::Mat kept = mask.clone();
+  dropColourOnlyOutline(kept, img, bg, 10.0, skip);
+  CHECK(cv::countNonZero(kept != mask) == 0);
+  CHECK_THROWS_WITH(dropColourOnlyOutline(kept, img(cv::Rect(0, 0, 10, 10)), bg, 10.0),
+                    Catch::Contains("one size"));
+}
+
 TEST_CASE("a few shadow-coloured pixels that happen to follow the texture confirm no shadow",
           "[silhouette]") {
   // A wall of random grey texture. A red sleeve (no shadow's colour) crossed by a 1-pixel line of

@@ -326,4 +326,31 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
   return fg;
 }
 
+void dropColourOnlyOutline(cv::Mat& mask, const cv::Mat& image, const cv::Mat& background,
+                           double level, const cv::Mat& skip) {
+  if (mask.empty()) return;
+  if (image.type() != CV_8UC3 || background.type() != CV_8UC3 || image.size() != mask.size() ||
+      background.size() != mask.size() || (!skip.empty() && skip.size() != mask.size()))
+    throw Error(
+        "outline refinement: the mask, frame and background must be of one size, the "
+        "frame and background 8-bit colour");
+  // The squared grey-axis component of a difference (dB, dG, dR) is (dB + dG + dR)^2 / 3.
+  const double level2 = 3.0 * level * level;
+  cv::Mat inner;
+  cv::erode(mask, inner, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+  for (int y = 0; y < mask.rows; ++y) {
+    uchar* m = mask.ptr<uchar>(y);
+    const uchar* in = inner.ptr<uchar>(y);
+    const uchar* sk = skip.empty() ? nullptr : skip.ptr<uchar>(y);
+    const uchar* a = image.ptr<uchar>(y);
+    const uchar* b = background.ptr<uchar>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!m[x] || in[x] || (sk && sk[x])) continue;
+      const int grey =
+          (a[3 * x] - b[3 * x]) + (a[3 * x + 1] - b[3 * x + 1]) + (a[3 * x + 2] - b[3 * x + 2]);
+      if (grey * grey <= level2) m[x] = 0;
+    }
+  }
+}
+
 }  // namespace voxcap

@@ -63,6 +63,11 @@ void SilhouetteExtractStage::declareOptions(Options& o) {
         "...and at least this many standard errors of a chance correlation (1 / sqrt(n - 1) over "
         "n pixels), so that a few pixels cannot confirm a shadow; 0: off",
         &shadow_significance_, 3.0);
+  o.add("chroma_half_resolution",
+        "the frames' colour is known at half the resolution of their brightness (JPEG, video: "
+        "4:2:0) and bleeds a pixel across the outline: an outline pixel that differs from the "
+        "background by colour alone is not the person's",
+        &chroma_half_, false);
   o.add("shadow_min_contrast",
         "the background's grey standard deviation over the window below which it has no texture "
         "to compare (the colour tests decide there)",
@@ -167,6 +172,7 @@ ExtractorOptions SilhouetteExtractStage::extractorOptions() const {
   e.foreground.shadow_window_px = shadow_window_;
   e.foreground.shadow_min_ncc = shadow_ncc_;
   e.foreground.shadow_min_significance = shadow_significance_;
+  e.chroma_half_resolution = chroma_half_;
   e.foreground.shadow_min_contrast = shadow_contrast_;
   e.cleanup.open_radius_px = open_px_;
   e.cleanup.close_radius_px = close_px_;
@@ -372,6 +378,11 @@ Payload SilhouetteExtractStage::run(const Payload& input, FrameContext&) {
       any = any || cv::countNonZero(smaller[c]) > 0;
     }
   if (any) resolveDoubts(rig_, volume_, out.masks, smaller, consistencyOptions(), {}, shadows);
+  // Last, the outline that colour alone marks (its background unknown where undecided).
+  parallelFor(frames.cameraCount(), [&](int c) {
+    if (!out.masks[c].empty())
+      extractors_[c].refineOutline(out.masks[c], frames.image(c), undecided_[c]);
+  });
   for (int c = 0; c < frames.cameraCount(); ++c)
     if (frames.image(c).empty())
       spdlog::warn("silhouette.extract: frame {}: camera {}: {}", frames.frame(), names_[c],

@@ -57,7 +57,18 @@ SilhouetteExtractor::SilhouetteExtractor(SilhouetteExtractor&&) noexcept = defau
 SilhouetteExtractor& SilhouetteExtractor::operator=(SilhouetteExtractor&&) noexcept = default;
 
 cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
-  return cleanMask(extractRaw(frame, nullptr), options_.cleanup);
+  cv::Mat mask = cleanMask(extractRaw(frame, nullptr), options_.cleanup);
+  refineOutline(mask, frame);
+  return mask;
+}
+
+void SilhouetteExtractor::refineOutline(cv::Mat& mask, const cv::Mat& frame,
+                                        const cv::Mat& skip) const {
+  if (!options_.chroma_half_resolution || adaptive_ || mask.empty()) return;
+  const ForegroundOptions& f = options_.foreground;
+  const bool hysteresis = f.weak_threshold > 0 && f.weak_threshold < f.threshold;
+  dropColourOnlyOutline(mask, bgrOrThrow(frame), background_,
+                        hysteresis ? f.weak_threshold : f.threshold, skip);
 }
 
 cv::Mat SilhouetteExtractor::extractRaw(const cv::Mat& frame, cv::Mat* doubted,

@@ -53,4 +53,13 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
                            const ForegroundOptions& options, cv::Mat* shadows = nullptr,
                            cv::Mat* doubted = nullptr);
 
+// Colour known at half the resolution of brightness (JPEG's and video's 4:2:0 chroma) bleeds a
+// pixel across every edge, so a person's colour marks a ring of background round him. Takes out of
+// `mask` (CV_8UC1) the pixels of its outline (with a neighbour outside it, 8-connected) whose
+// brightness alone does not differ from `background`'s by `level` (the difference's component
+// along the grey axis, in the units of the BGR distance), except where `skip` is set. One pixel:
+// the colour's own resolution.
+void dropColourOnlyOutline(cv::Mat& mask, const cv::Mat& image, const cv::Mat& background,
+                           double level, const cv::Mat& skip = cv::Mat());
+
 }  // namespace voxcap

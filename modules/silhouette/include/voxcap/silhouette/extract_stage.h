@@ -56,6 +56,7 @@ class SilhouetteExtractStage : public Stage {
   bool shadow_texture_ = true;
   int shadow_window_ = 3;
   double shadow_ncc_ = 0.5, shadow_significance_ = 3.0, shadow_contrast_ = 5.0;
+  bool chroma_half_ = false;
   int open_px_ = 1, close_px_ = 1, max_components_ = 1;
   double min_component_fraction_ = 0.1, max_hole_fraction_ = 0.001;
   int history_ = 300;

@@ -28,6 +28,9 @@ struct ExtractorOptions {
   // background this fraction of the way to the frame, so that it follows slowly drifting light.
   // 0: the background stays as given.
   double background_rate = 0.0;
+  // Static model: drop the outline pixels that differ from the background by colour alone
+  // (dropColourOnlyOutline, background.h), for frames whose colour is at half resolution.
+  bool chroma_half_resolution = false;
 };
 
 class SilhouetteExtractor {
@@ -45,6 +48,9 @@ class SilhouetteExtractor {
   // The same before the clean-up, and the pixels it doubts and all it calls shadow (background.h;
   // the static model only, else left empty).
   cv::Mat extractRaw(const cv::Mat& frame, cv::Mat* doubted, cv::Mat* shadows = nullptr);
+  // With chroma_half_resolution and the static model, `mask` (of `frame`) without its outline
+  // pixels that only colour tells from the background, but where `skip` is set.
+  void refineOutline(cv::Mat& mask, const cv::Mat& frame, const cv::Mat& skip = cv::Mat()) const;
   const ExtractorOptions& options() const { return options_; }
 
  private:
