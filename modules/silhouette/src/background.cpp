@@ -256,7 +256,7 @@ cv::Mat subtractBackground(const cv::Mat& image, const cv::Mat& background,
   // The distance test first, on every pixel without a branch; the pixels over the threshold are
   // few, and only they are tested further here.
   const int t2 = static_cast<int>(std::floor(o.threshold * o.threshold));
-  const bool hysteresis = o.weak_threshold > 0 && o.weak_threshold < o.threshold;
+  const bool hysteresis = o.hysteresis();
   const int weak2 =
       hysteresis ? static_cast<int>(std::floor(o.weak_threshold * o.weak_threshold)) : t2;
   cv::Mat kind(image.size(), CV_8UC1);

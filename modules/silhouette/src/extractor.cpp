@@ -65,10 +65,8 @@ cv::Mat SilhouetteExtractor::extract(const cv::Mat& frame) {
 void SilhouetteExtractor::refineOutline(cv::Mat& mask, const cv::Mat& frame,
                                         const cv::Mat& skip) const {
   if (!options_.chroma_half_resolution || adaptive_ || mask.empty()) return;
-  const ForegroundOptions& f = options_.foreground;
-  const bool hysteresis = f.weak_threshold > 0 && f.weak_threshold < f.threshold;
-  dropColourOnlyOutline(mask, bgrOrThrow(frame), background_,
-                        hysteresis ? f.weak_threshold : f.threshold, skip);
+  dropColourOnlyOutline(mask, bgrOrThrow(frame), background_, options_.foreground.weakestLevel(),
+                        skip);
 }
 
 cv::Mat SilhouetteExtractor::extractRaw(const cv::Mat& frame, cv::Mat* doubted,

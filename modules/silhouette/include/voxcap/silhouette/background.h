@@ -18,6 +18,10 @@ struct ForegroundOptions {
   // differs from the background's, is the person's too when it touches, through such pixels, one
   // over `threshold` (a forearm of the wall's brightness joined to its hand); 0: off.
   double weak_threshold = 10.0;
+  // Whether the weak differences are in use (weak_threshold in (0, threshold)), and the least
+  // distance at which any pixel is the person's: weak_threshold then, else threshold.
+  bool hysteresis() const { return weak_threshold > 0 && weak_threshold < threshold; }
+  double weakestLevel() const { return hysteresis() ? weak_threshold : threshold; }
   bool suppress_shadows = true;
   double shadow_min_brightness =
       0.35;  // a shadow keeps this much of the background's brightness, at least...
